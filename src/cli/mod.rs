@@ -1,0 +1,179 @@
+//! Subcommands and the flags they share.
+
+pub mod bench;
+pub mod compare;
+pub mod deck;
+pub mod fit;
+pub mod frc;
+pub mod free;
+pub mod response;
+pub mod static_cmd;
+pub mod study;
+pub mod surface;
+
+use anyhow::Result;
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use roughcontact::report::OutputDir;
+use roughcontact::surface::{HeightMap, RidgeIndexing, SurfaceKind, WmParams};
+use std::path::PathBuf;
+
+#[derive(Parser, Debug)]
+#[command(name = "roughcontact", version, about = "Dynamics of rough fractal contacts: surfaces, static contact, power-law fits, contact oscillators")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Generate a rough surface (Weierstrass-Mandelbrot) or an analytic test surface.
+    Surface(surface::SurfaceCmd),
+    /// Static force-displacement curve of the rough block pressed by a rigid flat.
+    Static(static_cmd::StaticCmd),
+    /// Write a self-contained input deck for an external solver.
+    Deck(deck::DeckCmd),
+    /// Fit P* = k (δ*)^n to a force curve.
+    Fit(fit::FitCmd),
+    /// Free vibration of the contact oscillator: u_max and Ω₀(u₀).
+    Free(free::FreeCmd),
+    /// Forced time history of the contact oscillator.
+    Response(response::ResponseCmd),
+    /// Frequency-response curve of the contact oscillator.
+    Frc(frc::FrcCmd),
+    /// Run a study file end to end.
+    Study(study::StudyCmd),
+    /// Solve one contact case with several solvers and compare.
+    Compare(compare::CompareCmd),
+    /// Speed against error of every numerical method.
+    Bench(bench::BenchCmd),
+}
+
+pub fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Surface(a) => surface::run(a),
+        Command::Static(a) => static_cmd::run(a),
+        Command::Deck(a) => deck::run(a),
+        Command::Fit(a) => fit::run(a),
+        Command::Free(a) => free::run(a),
+        Command::Response(a) => response::run(a),
+        Command::Frc(a) => frc::run(a),
+        Command::Study(a) => study::run(a),
+        Command::Compare(a) => compare::run(a),
+        Command::Bench(a) => bench::run(a),
+    }
+}
+
+/// `-o DIR` and `--json`, shared by every subcommand.
+#[derive(Args, Debug, Clone)]
+pub struct OutputArgs {
+    /// Output directory (created if missing).
+    #[arg(short = 'o', long = "output", default_value = "roughcontact-out")]
+    pub output: PathBuf,
+    /// Print one JSON object on stdout instead of human-readable text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl OutputArgs {
+    /// Check the directory is usable before doing any work (nothing is created).
+    pub fn check(&self) -> Result<()> {
+        OutputDir::check(&self.output)?;
+        Ok(())
+    }
+    pub fn create(&self) -> Result<OutputDir> {
+        Ok(OutputDir::create(&self.output)?)
+    }
+    /// Print `value` as JSON when `--json`, else the human text.
+    pub fn emit(&self, value: &serde_json::Value, human: &str) {
+        if self.json {
+            println!("{}", serde_json::to_string_pretty(value).expect("JSON serialisation"));
+        } else {
+            print!("{human}");
+        }
+    }
+    /// A progress bar, hidden under `--json` or when stderr is not a terminal.
+    pub fn progress(&self, len: u64, message: &str) -> indicatif::ProgressBar {
+        use std::io::IsTerminal;
+        if self.json || !std::io::stderr().is_terminal() {
+            return indicatif::ProgressBar::hidden();
+        }
+        let pb = indicatif::ProgressBar::new(len);
+        pb.set_style(
+            indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({elapsed}, eta {eta})")
+                .unwrap()
+                .progress_chars("=> "),
+        );
+        pb.set_message(message.to_string());
+        pb
+    }
+}
+
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KindArg {
+    /// Weierstrass-Mandelbrot fractal (Yan-Komvopoulos form).
+    Wm,
+    /// One paraboloidal asperity of radius --radius at the block centre (Hertz check).
+    Paraboloid,
+    /// A flat top.
+    Flat,
+}
+
+/// The surface flags, the same wherever a command takes a surface. Defaults: SPEC.md §1.
+#[derive(Args, Debug, Clone)]
+pub struct SurfaceArgs {
+    /// Surface kind.
+    #[arg(long, value_enum, default_value_t = KindArg::Wm)]
+    pub kind: KindArg,
+    /// Fractal dimension D, 2 < D < 3.
+    #[arg(long, default_value_t = 2.4, allow_negative_numbers = true)]
+    pub dimension: f64,
+    /// Fractal roughness G (m), > 0.
+    #[arg(long, default_value_t = 1.36e-11, allow_negative_numbers = true)]
+    pub roughness: f64,
+    /// Sample length L (m): the block edge.
+    #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
+    pub length: f64,
+    /// Cut-off length L_s (m), 0 < L_s < L.
+    #[arg(long, default_value_t = 1.5e-7, allow_negative_numbers = true)]
+    pub cutoff: f64,
+    /// Frequency density γ > 1.
+    #[arg(long, default_value_t = 1.5, allow_negative_numbers = true)]
+    pub gamma: f64,
+    /// Number of ridges M ≥ 1 (M = 1: the surface varies in x only).
+    #[arg(long, default_value_t = 1)]
+    pub ridges: usize,
+    /// First ridge index: 1 (m = 1..M, default) or 0 (the thesis's printed m = 0..M).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(0..=1))]
+    pub ridge_start: u8,
+    /// Grid points per side N ≥ 2.
+    #[arg(long, default_value_t = 50)]
+    pub grid: usize,
+    /// Seed of the random phases.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Apex radius of curvature R (m) for --kind paraboloid.
+    #[arg(long, default_value_t = 1e-5, allow_negative_numbers = true)]
+    pub radius: f64,
+}
+
+impl SurfaceArgs {
+    pub fn kind(&self) -> SurfaceKind {
+        match self.kind {
+            KindArg::Wm => SurfaceKind::Wm(WmParams {
+                fractal_dimension: self.dimension,
+                roughness: self.roughness,
+                length: self.length,
+                cutoff: self.cutoff,
+                gamma: self.gamma,
+                ridges: self.ridges,
+                indexing: if self.ridge_start == 0 { RidgeIndexing::FromZero } else { RidgeIndexing::FromOne },
+                seed: self.seed,
+            }),
+            KindArg::Paraboloid => SurfaceKind::Paraboloid { radius: self.radius, length: self.length },
+            KindArg::Flat => SurfaceKind::Flat { length: self.length },
+        }
+    }
+    pub fn height_map(&self) -> Result<HeightMap> {
+        Ok(HeightMap::generate(&self.kind(), self.grid)?)
+    }
+}

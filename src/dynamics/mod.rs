@@ -1,0 +1,2 @@
+//! The nonlinear contact oscillator (SPEC.md §3): models, integrator, free vibration,
+//! time histories and frequency-response curves.

@@ -1,0 +1,54 @@
+//! The library's error type. Every variant carries the data a user needs to fix the problem:
+//! the parameter and its value, the file and line, the command and the tail of its log.
+
+use std::path::PathBuf;
+
+/// Result alias used across the library.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A parameter outside its admissible range.
+    #[error("invalid parameter {name} = {value}: {reason}")]
+    InvalidParameter { name: String, value: String, reason: String },
+
+    /// Reading or writing a file failed.
+    #[error("{action} {path}: {source}")]
+    Io { action: &'static str, path: PathBuf, #[source] source: std::io::Error },
+
+    /// A file's content is malformed.
+    #[error("{path}:{line}: {message}")]
+    Parse { path: PathBuf, line: usize, message: String },
+
+    /// An iterative method did not converge.
+    #[error("{method} did not converge: {detail}")]
+    NotConverged { method: String, detail: String },
+
+    /// A numerical failure (singular matrix, NaN, ...).
+    #[error("numerical failure in {context}: {detail}")]
+    Numerical { context: String, detail: String },
+
+    /// An external program failed. `log_tail` holds the last lines of its stderr/stdout.
+    #[error("{program} failed ({status}); command: {command}; work dir: {workdir}\n--- log tail ---\n{log_tail}")]
+    External { program: String, command: String, workdir: PathBuf, status: String, log_tail: String },
+
+    /// Anything else, with an explanation.
+    #[error("{0}")]
+    Other(String),
+}
+
+impl Error {
+    /// Convenience constructor for [`Error::InvalidParameter`].
+    pub fn param(name: &str, value: impl std::fmt::Display, reason: &str) -> Error {
+        Error::InvalidParameter { name: name.to_string(), value: value.to_string(), reason: reason.to_string() }
+    }
+    /// Convenience constructor for [`Error::Io`].
+    pub fn io(action: &'static str, path: impl Into<PathBuf>, source: std::io::Error) -> Error {
+        Error::Io { action, path: path.into(), source }
+    }
+}
+
+/// Check a condition on a parameter, returning [`Error::InvalidParameter`] when it fails.
+pub fn require(ok: bool, name: &str, value: impl std::fmt::Display, reason: &str) -> Result<()> {
+    if ok { Ok(()) } else { Err(Error::param(name, value, reason)) }
+}

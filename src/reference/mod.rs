@@ -1,0 +1,1 @@
+//! Closed-form solutions used by tests, benchmarks and `verify`.

@@ -1,0 +1,95 @@
+//! Writing results: atomic file output (temp file then rename, so a failed run never leaves a
+//! half-written file that looks complete), CSV tables and Markdown tables.
+
+use crate::error::{Error, Result};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// An output directory that has been created and checked to be writable.
+#[derive(Debug, Clone)]
+pub struct OutputDir {
+    root: PathBuf,
+}
+
+impl OutputDir {
+    /// Create `path` (and parents) and check that a file can be written in it.
+    /// Nothing is left behind by the check.
+    pub fn create(path: impl AsRef<Path>) -> Result<OutputDir> {
+        let root = path.as_ref().to_path_buf();
+        std::fs::create_dir_all(&root).map_err(|e| Error::io("cannot create output directory", &root, e))?;
+        let probe = tempfile::NamedTempFile::new_in(&root)
+            .map_err(|e| Error::io("output directory is not writable", &root, e))?;
+        drop(probe);
+        Ok(OutputDir { root })
+    }
+
+    /// Check that `path` could be used as an output dir without creating anything:
+    /// it either exists and is a writable directory, or its nearest existing ancestor is.
+    pub fn check(path: impl AsRef<Path>) -> Result<()> {
+        let p = path.as_ref();
+        let mut anc = Some(p);
+        while let Some(a) = anc {
+            if a.exists() {
+                if !a.is_dir() {
+                    return Err(Error::io("output path is not a directory", a, std::io::Error::other("not a directory")));
+                }
+                return tempfile::NamedTempFile::new_in(a)
+                    .map(|_| ())
+                    .map_err(|e| Error::io("output directory is not writable", p, e));
+            }
+            anc = a.parent().filter(|x| !x.as_os_str().is_empty());
+        }
+        Ok(())
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.root
+    }
+
+    /// Full path of a file in this directory.
+    pub fn file(&self, name: &str) -> PathBuf {
+        self.root.join(name)
+    }
+
+    /// Write `bytes` to `name` atomically; returns the path written.
+    pub fn write(&self, name: &str, bytes: &[u8]) -> Result<PathBuf> {
+        let path = self.file(name);
+        write_atomic(&path, bytes)?;
+        Ok(path)
+    }
+
+    /// Write a CSV file from a header and rows of numbers (full precision).
+    pub fn write_csv(&self, name: &str, header: &[&str], rows: &[Vec<f64>]) -> Result<PathBuf> {
+        self.write(name, csv_string(header, rows).as_bytes())
+    }
+}
+
+/// Write a file atomically: write a temporary file in the same directory, then rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(|e| Error::io("cannot write in", dir, e))?;
+    tmp.write_all(bytes).map_err(|e| Error::io("cannot write", path, e))?;
+    tmp.persist(path).map_err(|e| Error::io("cannot write", path, e.error))?;
+    Ok(())
+}
+
+/// A CSV text from a header and numeric rows; numbers in shortest round-trip form.
+pub fn csv_string(header: &[&str], rows: &[Vec<f64>]) -> String {
+    let mut s = header.join(",");
+    s.push('\n');
+    for r in rows {
+        let line: Vec<String> = r.iter().map(|v| format!("{v:e}")).collect();
+        s.push_str(&line.join(","));
+        s.push('\n');
+    }
+    s
+}
+
+/// A Markdown table from a header and rows of already formatted cells.
+pub fn markdown_table(header: &[&str], rows: &[Vec<String>]) -> String {
+    let mut s = format!("| {} |\n|{}\n", header.join(" | "), "---|".repeat(header.len()));
+    for r in rows {
+        s.push_str(&format!("| {} |\n", r.join(" | ")));
+    }
+    s
+}

@@ -1,0 +1,1 @@
+//! End-to-end studies from a TOML configuration.

@@ -1,0 +1,93 @@
+//! Height-map files: `surface.csv` (header `x,y,z`, metres, one grid point a line, x the slow
+//! index), legacy VTK structured grid (opens in ParaView), and reading a CSV back with checks.
+
+use super::HeightMap;
+use crate::error::{Error, Result};
+use std::path::Path;
+
+impl HeightMap {
+    /// CSV text: header `x,y,z`, then N² lines.
+    pub fn to_csv(&self) -> String {
+        let xs = self.coords();
+        let mut s = String::with_capacity(self.n * self.n * 40 + 8);
+        s.push_str("x,y,z\n");
+        for (i, x) in xs.iter().enumerate() {
+            for (j, y) in xs.iter().enumerate() {
+                s.push_str(&format!("{:e},{:e},{:e}\n", x, y, self.at(i, j)));
+            }
+        }
+        s
+    }
+
+    /// Legacy VTK STRUCTURED_GRID with point data `height` (m).
+    pub fn to_vtk(&self) -> String {
+        let xs = self.coords();
+        let n = self.n;
+        let mut s = format!(
+            "# vtk DataFile Version 3.0\nroughcontact height map (m)\nASCII\nDATASET STRUCTURED_GRID\nDIMENSIONS {n} {n} 1\nPOINTS {} double\n",
+            n * n
+        );
+        // VTK wants x fastest.
+        for j in 0..n {
+            for i in 0..n {
+                s.push_str(&format!("{:e} {:e} {:e}\n", xs[i], xs[j], self.at(i, j)));
+            }
+        }
+        s.push_str(&format!("POINT_DATA {}\nSCALARS height double 1\nLOOKUP_TABLE default\n", n * n));
+        for j in 0..n {
+            for i in 0..n {
+                s.push_str(&format!("{:e}\n", self.at(i, j)));
+            }
+        }
+        s
+    }
+
+    /// Read a CSV with columns `x,y,z` (any order, more columns allowed) on a square regular grid.
+    pub fn read_csv(path: &Path) -> Result<HeightMap> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io("cannot read surface file", path, e))?;
+        let perr = |line: usize, message: String| Error::Parse { path: path.to_path_buf(), line, message };
+        let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+        let (_, header) = lines.next().ok_or_else(|| perr(1, "empty file".into()))?;
+        let cols: Vec<String> = header.split(',').map(|c| c.trim().to_lowercase()).collect();
+        let find = |name: &str| cols.iter().position(|c| c == name).ok_or_else(|| perr(1, format!("missing column '{name}' in header '{header}'")));
+        let (ix, iy, iz) = (find("x")?, find("y")?, find("z")?);
+        let mut pts = Vec::new();
+        for (k, l) in lines {
+            let f: Vec<&str> = l.split(',').collect();
+            let get = |c: usize| -> Result<f64> {
+                let s = f.get(c).ok_or_else(|| perr(k + 1, format!("expected {} columns, found {}", cols.len(), f.len())))?;
+                let v: f64 = s.trim().parse().map_err(|_| perr(k + 1, format!("'{}' is not a number", s.trim())))?;
+                if v.is_finite() { Ok(v) } else { Err(perr(k + 1, format!("non-finite value '{}'", s.trim()))) }
+            };
+            pts.push((get(ix)?, get(iy)?, get(iz)?));
+        }
+        let m = pts.len();
+        let n = (m as f64).sqrt().round() as usize;
+        if n < 2 || n * n != m {
+            return Err(perr(1, format!("{m} points do not form a square N x N grid (N >= 2)")));
+        }
+        let mut xs: Vec<f64> = pts.iter().map(|p| p.0).collect();
+        xs.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        xs.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * (a.abs() + b.abs() + 1e-300));
+        let x0 = xs[0];
+        let length = xs[xs.len() - 1] - x0;
+        if xs.len() != n || !(length > 0.0) {
+            return Err(perr(1, format!("x takes {} distinct values, expected N = {n}", xs.len())));
+        }
+        let h = length / (n - 1) as f64;
+        let mut z = vec![f64::NAN; m];
+        for (k, p) in pts.iter().enumerate() {
+            let fi = (p.0 - x0) / h;
+            let fj = (p.1 - x0) / h;
+            let (i, j) = (fi.round(), fj.round());
+            if (fi - i).abs() > 1e-6 || (fj - j).abs() > 1e-6 || i < 0.0 || j < 0.0 || i as usize >= n || j as usize >= n {
+                return Err(perr(k + 2, format!("point ({:e}, {:e}) is not on the regular grid", p.0, p.1)));
+            }
+            z[i as usize * n + j as usize] = p.2;
+        }
+        if z.iter().any(|v| v.is_nan()) {
+            return Err(perr(1, "grid has missing or duplicated points".into()));
+        }
+        Ok(HeightMap { length, n, z, source: None })
+    }
+}
