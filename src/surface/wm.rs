@@ -164,38 +164,51 @@ impl WmSurface {
     }
 
     /// Heights on the grid `xs × ys`, row-major z[i * ys.len() + j] = z(xs[i], ys[j]).
+    /// Rows are computed in parallel on the available cores; each row stays in cache while
+    /// every wave is added to it.
     pub fn grid(&self, xs: &[f64], ys: &[f64]) -> Vec<f64> {
         let (nx, ny) = (xs.len(), ys.len());
-        let mut z = vec![0.0; nx * ny];
-        let mut cx = vec![0.0; nx];
-        let mut sx = vec![0.0; nx];
-        let mut cy = vec![0.0; ny];
-        let mut sy = vec![0.0; ny];
+        let nw = self.waves.len();
+        // Per wave: A cos(kx x + φ), A sin(kx x + φ) on x; cos(ky y), sin(ky y) on y.
+        let mut cx = vec![0.0; nw * nx];
+        let mut sx = vec![0.0; nw * nx];
+        let mut cy = vec![0.0; nw * ny];
+        let mut sy = vec![0.0; nw * ny];
         let mut constant = 0.0;
-        for w in &self.waves {
-            constant += w.amplitude * w.phase.cos();
+        for (w, wave) in self.waves.iter().enumerate() {
+            constant += wave.amplitude * wave.phase.cos();
             for (i, &x) in xs.iter().enumerate() {
-                let (s, c) = (w.kx * x + w.phase).sin_cos();
-                cx[i] = w.amplitude * c;
-                sx[i] = w.amplitude * s;
+                let (s, c) = (wave.kx * x + wave.phase).sin_cos();
+                cx[w * nx + i] = wave.amplitude * c;
+                sx[w * nx + i] = wave.amplitude * s;
             }
             for (j, &y) in ys.iter().enumerate() {
-                let (s, c) = (w.ky * y).sin_cos();
-                cy[j] = c;
-                sy[j] = s;
-            }
-            // z -= A cos(kx x + φ + ky y) = A [cos(kx x+φ) cos(ky y) - sin(kx x+φ) sin(ky y)]
-            let rows = z.chunks_mut(ny);
-            for (i, row) in rows.enumerate() {
-                let (a, b) = (cx[i], sx[i]);
-                for j in 0..ny {
-                    row[j] -= a * cy[j] - b * sy[j];
-                }
+                let (s, c) = (wave.ky * y).sin_cos();
+                cy[w * ny + j] = c;
+                sy[w * ny + j] = s;
             }
         }
-        for v in z.iter_mut() {
-            *v += constant;
-        }
+        let mut z = vec![constant; nx * ny];
+        let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(nx.max(1));
+        let rows_per = nx.div_ceil(threads).max(1);
+        std::thread::scope(|scope| {
+            for (chunk, block) in z.chunks_mut(rows_per * ny).enumerate() {
+                let (cx, sx, cy, sy) = (&cx, &sx, &cy, &sy);
+                scope.spawn(move || {
+                    for (r, row) in block.chunks_mut(ny).enumerate() {
+                        let i = chunk * rows_per + r;
+                        for w in 0..nw {
+                            // z -= A cos(kx x + φ + ky y) = A [cos(kx x+φ) cos(ky y) - sin(kx x+φ) sin(ky y)]
+                            let (a, b) = (cx[w * nx + i], sx[w * nx + i]);
+                            let (c, s) = (&cy[w * ny..(w + 1) * ny], &sy[w * ny..(w + 1) * ny]);
+                            for j in 0..ny {
+                                row[j] -= a * c[j] - b * s[j];
+                            }
+                        }
+                    }
+                });
+            }
+        });
         z
     }
 }
