@@ -48,3 +48,33 @@ pub fn peak_rss_bytes() -> Option<u64> {
     let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kb * 1024)
 }
+
+/// Groups of rows with the same (case, method), in input order.
+pub fn groups(rows: &[BenchRow]) -> Vec<((String, String), Vec<&BenchRow>)> {
+    let mut out: Vec<((String, String), Vec<&BenchRow>)> = Vec::new();
+    for r in rows {
+        let key = (r.case.clone(), r.method.clone());
+        match out.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, v)) => v.push(r),
+            None => out.push((key, vec![r])),
+        }
+    }
+    out
+}
+
+/// Internal consistency of a work-precision table: within each (case, method) group whose
+/// errors are above round-off (1e-12), the most expensive setting (by evaluations where given,
+/// else seconds) is at least as accurate as the cheapest. Returns the groups that fail.
+pub fn inconsistent_groups(rows: &[BenchRow]) -> Vec<String> {
+    groups(rows)
+        .into_iter()
+        .filter(|(_, g)| g.len() >= 2 && g.iter().any(|r| r.error > 1e-12))
+        .filter(|(_, g)| {
+            let work = |r: &BenchRow| r.evaluations.map(|e| e as f64).unwrap_or(r.seconds);
+            let cheap = g.iter().min_by(|a, b| work(a).partial_cmp(&work(b)).unwrap()).unwrap();
+            let dear = g.iter().max_by(|a, b| work(a).partial_cmp(&work(b)).unwrap()).unwrap();
+            !(dear.error <= cheap.error) || g.iter().any(|r| !r.error.is_finite())
+        })
+        .map(|((c, m), _)| format!("{c} / {m}"))
+        .collect()
+}
