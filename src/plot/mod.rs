@@ -245,7 +245,9 @@ pub fn heatmap(path: &Path, title: &str, x: &[f64], y: &[f64], z: &[Vec<f64>]) -
         let half = |v: &[f64], i: usize, n: usize| -> (f64, f64) {
             let lo = if i == 0 { v[0] } else { 0.5 * (v[i - 1] + v[i]) };
             let hi = if i + 1 == n { v[n - 1] } else { 0.5 * (v[i] + v[i + 1]) };
-            (lo * 1e6, hi * 1e6)
+            // Overlap neighbours slightly so anti-aliasing leaves no seams.
+            let pad = 0.02 * (hi - lo);
+            ((lo - pad) * 1e6, (hi + pad) * 1e6)
         };
         chart
             .draw_series((0..nx).flat_map(|i| (0..ny).map(move |j| (i, j))).map(|(i, j)| {
@@ -262,7 +264,7 @@ pub fn heatmap(path: &Path, title: &str, x: &[f64], y: &[f64], z: &[Vec<f64>]) -
             .caption("z (nm)", ("sans-serif", 16))
             .build_cartesian_2d(0.0..1.0, zmin * 1e9..(zmin + span) * 1e9)
             .map_err(plot_err)?;
-        cb.configure_mesh().disable_mesh().disable_x_axis().y_label_formatter(&|v| format!("{v:.2}")).draw().map_err(plot_err)?;
+        cb.configure_mesh().disable_mesh().disable_x_axis().y_label_style(("sans-serif", 14)).y_label_formatter(&|v| format!("{v:.2}")).draw().map_err(plot_err)?;
         let steps = 100;
         cb.draw_series((0..steps).map(|k| {
             let a = zmin + span * k as f64 / steps as f64;
