@@ -3,6 +3,7 @@
 //! differences, and the yield condition after every update.
 
 use roughcontact::fe::material::{elastic_tangent, stress_update, von_mises, MaterialState, Tangent, Update, Voigt};
+use roughcontact::bench::material::{uniaxial_strain_exact, uniaxial_strain_path};
 use roughcontact::fe::Material;
 
 const E: f64 = 200e9;
@@ -89,24 +90,16 @@ fn uniaxial_stress_reproduces_bilinear_curve_with_unloading() {
 
 #[test]
 fn uniaxial_strain_matches_closed_form() {
-    // Uniaxial (and plane) strain ε = (ε, 0, 0, 0, 0, 0). Closed form: mean stress p = K ε
-    // (plastic flow is isochoric); q = σ_xx - σ_yy = 2μ(ε - 3/2 ε̄_p) = Y + H ε̄_p on yield, so
-    // ε̄_p = (2μ|ε| - Y)/(3μ + H); σ_xx = p + (2/3) q sign ε, σ_yy = σ_zz = p - q/3 sign ε.
+    // Closed form in bench::material (module doc there): p = K ε, q = 2μ(|ε| - 3/2 ε̄_p) = Y + H ε̄_p.
     let mu = E / (2.0 * (1.0 + NU));
-    let k = E / (3.0 * (1.0 - 2.0 * NU));
     for &et in &[10e9, 0.0] {
         let m = bilinear(et);
-        let h = m.hardening_modulus().unwrap();
         let mut state = MaterialState::default();
         for i in 1..=40 {
             let eps = -(Y / (2.0 * mu)) * (0.1 * i as f64 - 0.05); // up to 4 times the yield strain, compressive
             let u = stress_update(&m, &[eps, 0.0, 0.0, 0.0, 0.0, 0.0], &state);
             state = u.state;
-            let ep = ((2.0 * mu * eps.abs() - Y) / (3.0 * mu + h)).max(0.0);
-            let q = 2.0 * mu * (eps.abs() - 1.5 * ep);
-            let p = k * eps;
-            let sxx = p - 2.0 / 3.0 * q;
-            let syy = p + q / 3.0;
+            let (sxx, syy, ep) = uniaxial_strain_exact(&m, eps);
             let tol = 1e-10 * Y;
             assert!((u.stress[0] - sxx).abs() <= tol && (u.stress[1] - syy).abs() <= tol && (u.stress[2] - syy).abs() <= tol,
                 "eps={eps}: {:?} vs ({sxx}, {syy})", u.stress);
@@ -114,6 +107,12 @@ fn uniaxial_strain_matches_closed_form() {
             assert_eq!(u.plastic, ep > 0.0);
         }
     }
+    // The benchmark path (one update per step, large steps too) meets the same tolerance.
+    for row in roughcontact::bench::material::rows(true) {
+        assert!(row.error <= 1e-10, "{}: {}", row.method, row.error);
+        assert_eq!(row.evaluations, Some(10_000));
+    }
+    assert!(uniaxial_strain_path(&bilinear(10e9), Y, 3) <= 1e-10);
 }
 
 #[test]
