@@ -268,3 +268,58 @@ fn oriented(kind: CellKind, cell: Vec<usize>, points: &[[f64; 3]]) -> Vec<usize>
         reversal(kind).iter().map(|&i| cell[i]).collect()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Gmsh mid-edge nodes of the quadratic cells, after the vertices.
+    fn edges(kind: CellKind) -> &'static [(usize, usize)] {
+        match kind {
+            CellKind::Tri6 => &[(0, 1), (1, 2), (2, 0)],
+            CellKind::Tet10 => &[(0, 1), (1, 2), (2, 0), (3, 0), (3, 2), (3, 1)],
+            _ => &[],
+        }
+    }
+
+    /// A cell of each kind with negative orientation (mirrored reference cell), with exact
+    /// mid-edge nodes, must come out positive with every mid-edge node still between its ends.
+    #[test]
+    fn reversal_fixes_orientation_and_keeps_mid_edge_nodes() {
+        let mirror = |p: [f64; 3]| [p[1], p[0], p[2]];
+        let cases: [(CellKind, Vec<[f64; 3]>); 6] = [
+            (CellKind::Tri3, vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]),
+            (CellKind::Tri6, vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]),
+            (CellKind::Quad4, vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]]),
+            (CellKind::Tet4, vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]),
+            (CellKind::Tet10, vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]),
+            (
+                CellKind::Hex8,
+                vec![
+                    [0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0],
+                    [0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0],
+                ],
+            ),
+        ];
+        for (kind, vertices) in cases {
+            let mut points = vertices.clone();
+            for &(a, b) in edges(kind) {
+                points.push(std::array::from_fn(|k| 0.5 * (vertices[a][k] + vertices[b][k])));
+            }
+            let cell: Vec<usize> = (0..kind.nodes()).collect();
+            assert!(orientation(kind, &cell, &points) > 0.0, "{kind:?}: reference cell positive");
+            let mirrored: Vec<[f64; 3]> = points.iter().map(|&p| mirror(p)).collect();
+            assert!(orientation(kind, &cell, &mirrored) < 0.0, "{kind:?}: mirrored cell negative");
+            let fixed = oriented(kind, cell.clone(), &mirrored);
+            assert!(orientation(kind, &fixed, &mirrored) > 0.0, "{kind:?}");
+            let mut sorted = fixed.clone();
+            sorted.sort_unstable();
+            assert_eq!(sorted, cell, "{kind:?}: a permutation");
+            let nv = kind.nodes() - edges(kind).len();
+            for (k, &(a, b)) in edges(kind).iter().enumerate() {
+                let (pa, pb, pm) = (mirrored[fixed[a]], mirrored[fixed[b]], mirrored[fixed[nv + k]]);
+                assert!((0..3).all(|d| pm[d] == 0.5 * (pa[d] + pb[d])), "{kind:?} edge ({a},{b})");
+            }
+        }
+    }
+}
