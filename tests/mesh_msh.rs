@@ -311,3 +311,24 @@ fn unsupported_cells_and_missing_groups_are_clear_errors() {
     let m = parse_msh(text.as_bytes(), &p).unwrap();
     check_sets(&m);
 }
+
+#[test]
+fn hand_written_file_with_sparse_node_tags() {
+    // One tetrahedron with node tags 10, 20, 30, 40 (sparse: mshio keeps the tag map), its
+    // face z = 0 in group 1 and face y = 0 in group 2; no $PhysicalNames (tag contract).
+    let text = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Entities\n0 0 2 1\n\
+1 0 0 0 1 1 0 1 1 0\n2 0 0 0 1 0 1 1 2 0\n1 0 0 0 1 1 1 1 10 2 1 2\n$EndEntities\n\
+$Nodes\n1 4 10 40\n3 1 0 4\n10\n20\n30\n40\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n$EndNodes\n\
+$Elements\n3 3 1 3\n2 1 2 1\n1 10 30 20\n2 2 2 1\n2 10 20 40\n3 1 4 1\n3 10 20 30 40\n$EndElements\n";
+    let m = parse_msh(text.as_bytes(), Path::new("one_tet.msh")).unwrap();
+    assert_eq!((m.dim, m.kind), (3, CellKind::Tet4));
+    assert_eq!(m.nodes, vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
+    assert_eq!(m.cells, vec![vec![0, 1, 2, 3]]);
+    assert!((measure(&m, &m.cells[0]) - 1.0 / 6.0).abs() <= 1e-16);
+    assert_eq!(m.node_set("bottom"), &[0, 1, 2]);
+    assert_eq!(m.node_set("top"), &[0, 1, 3]);
+    // An element naming a node that does not exist.
+    let bad = text.replace("3 10 20 30 40", "3 10 20 30 50");
+    let e = parse_msh(bad.as_bytes(), Path::new("one_tet.msh")).unwrap_err().to_string();
+    assert!(e.contains("one_tet.msh") && e.contains("node tag 50"), "{e}");
+}
