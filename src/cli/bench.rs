@@ -20,7 +20,7 @@ pub struct BenchCmd {
 
 /// The benchmark sections, in report order.
 fn sections() -> Vec<(&'static str, fn(bool) -> Vec<BenchRow>)> {
-    vec![("surface", bench::surface::surface_generation)]
+    vec![("surface", bench::surface::surface_generation), ("material", bench::material::rows)]
 }
 
 pub fn run(a: BenchCmd) -> Result<()> {
