@@ -1,2 +1,5 @@
 //! The nonlinear contact oscillator (SPEC.md §3): models, integrator, free vibration,
 //! time histories and frequency-response curves.
+
+pub mod model;
+pub mod ode;
