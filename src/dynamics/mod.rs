@@ -3,3 +3,5 @@
 
 pub mod model;
 pub mod ode;
+pub mod free;
+pub mod response;

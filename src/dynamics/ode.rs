@@ -316,7 +316,8 @@ impl<'a> Dopri5<'a> {
         let mut next_stop = self.stop_times.iter().position(|&s| s > t0).unwrap_or(self.stop_times.len());
         // Sign of each g at the current step start (the post-crossing sign after a restart).
         let mut g_start: Vec<f64> = self.events.iter().map(|e| (e.function)(t, &y)).collect();
-        let mut sign_start: Vec<bool> = g_start.iter().map(|&g| g >= 0.0).collect();
+        // An event exactly at zero at t0 takes its sign from the end of the first step.
+        let mut sign_start: Vec<Option<bool>> = g_start.iter().map(|&g| (g != 0.0).then_some(g > 0.0)).collect();
 
         let mut h = match (o.fixed_step, o.h_init) {
             (Some(h), _) | (None, Some(h)) => h.min(o.h_max),
@@ -377,12 +378,12 @@ impl<'a> Dopri5<'a> {
 
             // Event signs at the step end.
             let g_end: Vec<f64> = self.events.iter().map(|e| (e.function)(st.t1(), &st.y1)).collect();
-            let crossed = |i: usize| (g_end[i] >= 0.0) != sign_start[i];
+            let crossed = |i: usize| sign_start[i].is_some_and(|s| (g_end[i] >= 0.0) != s);
             // Earliest switching crossing strictly inside the step: discard and land on it.
             let mut land_at: Option<(f64, usize)> = None;
             for (i, e) in self.events.iter().enumerate() {
                 if e.switching && crossed(i) {
-                    let tr = self.locate(e, &st, g_start[i], sign_start[i], g_end[i], &mut gbuf);
+                    let tr = self.locate(e, &st, g_start[i], sign_start[i] == Some(true), g_end[i], &mut gbuf);
                     let tol = root_tol(st.t1());
                     let inside = tr > t + tol && tr < st.t1() - tol;
                     if inside && land_at.map_or(true, |(tl, _)| tr < tl) {
@@ -409,7 +410,7 @@ impl<'a> Dopri5<'a> {
                 let at_end = landed.map(|l| l.0) == Some(i);
                 if at_end {
                     // Landed on a switching surface: the crossing is at the step end.
-                    let rising = !sign_start[i];
+                    let rising = sign_start[i] == Some(false);
                     if e.reports(rising) {
                         hits.push(EventHit { index: i, t: st.t1(), y: st.y1.clone(), rising });
                     }
@@ -422,7 +423,7 @@ impl<'a> Dopri5<'a> {
                 if !e.reports(rising) {
                     continue;
                 }
-                let tr = self.locate(e, &st, g_start[i], sign_start[i], g_end[i], &mut gbuf);
+                let tr = self.locate(e, &st, g_start[i], sign_start[i] == Some(true), g_end[i], &mut gbuf);
                 let mut yr = vec![0.0; d];
                 st.dense(tr, &mut yr);
                 hits.push(EventHit { index: i, t: tr, y: yr, rising });
@@ -455,7 +456,7 @@ impl<'a> Dopri5<'a> {
             f.copy_from_slice(&st.f1);
             for i in 0..self.events.len() {
                 g_start[i] = g_end[i];
-                sign_start[i] = if landed.map(|l| l.0) == Some(i) { !sign_start[i] } else { g_end[i] >= 0.0 };
+                sign_start[i] = Some(if landed.map(|l| l.0) == Some(i) { sign_start[i] == Some(false) } else { g_end[i] >= 0.0 });
             }
             if hits_target && next_stop < self.stop_times.len() && target == self.stop_times[next_stop] {
                 sol.stops.push((t, y.clone()));
