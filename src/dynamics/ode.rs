@@ -338,6 +338,18 @@ impl<'a> Dopri5<'a> {
                     detail: format!("max_steps = {} exceeded at t = {t} (t_end = {t_end})", o.max_steps),
                 });
             }
+            // A stop (or t_end) within rounding of t (e.g. after a restart just before it) is reached.
+            let near = |s: f64| s - t <= 4.0 * f64::EPSILON * t.abs().max(1.0);
+            while next_stop < self.stop_times.len() && near(self.stop_times[next_stop]) {
+                sol.stops.push((self.stop_times[next_stop], y.clone()));
+                next_stop += 1;
+            }
+            if near(t_end) {
+                sol.t = t_end;
+                sol.y = y;
+                sol.stats = stats;
+                return Ok(sol);
+            }
             // Clip to the next stop time / t_end, landing exactly.
             let target = if next_stop < self.stop_times.len() { self.stop_times[next_stop].min(t_end) } else { t_end };
             let mut h_try = h.min(o.h_max);
@@ -467,6 +479,11 @@ impl<'a> Dopri5<'a> {
             }
             h = landed.map_or(h_next, |l| l.1.max(h_next));
             if t >= t_end {
+                // Stop times equal to t_end up to rounding.
+                while next_stop < self.stop_times.len() && self.stop_times[next_stop] - t <= 4.0 * f64::EPSILON * t.abs().max(1.0) {
+                    sol.stops.push((self.stop_times[next_stop], y.clone()));
+                    next_stop += 1;
+                }
                 sol.t = t;
                 sol.y = y;
                 sol.stats = stats;
