@@ -1,14 +1,78 @@
-//! `roughcontact free` (not yet implemented).
+//! `roughcontact free`: u_max and the natural frequency Ω₀(u₀) of the free undamped contact
+//! oscillator (thesis §3.4, Figs. 3.4-3.8), for one exponent or a comma list in one plot.
 
-use anyhow::{bail, Result};
+use anyhow::{Context, Result};
 use clap::Args;
+use roughcontact::dynamics::free::{orbit, u_max, FreeOrbit};
+use roughcontact::plot::{LinePlot, Style};
+use serde_json::json;
 
 #[derive(Args, Debug)]
 pub struct FreeCmd {
+    /// Exponent n > 0, or a comma list (one curve each, in one plot).
+    #[arg(long, required = true, value_delimiter = ',', allow_negative_numbers = true)]
+    pub exponent: Vec<f64>,
+    /// Initial displacements u₀ (at rest), comma list; default: a curve over -1 ≤ u₀ ≤ u_max.
+    /// Values beyond u_max (or ≤ -1) give orbits with contact loss.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub u0: Option<Vec<f64>>,
+    /// Points of the default curve.
+    #[arg(long, default_value_t = 201, value_parser = clap::value_parser!(u64).range(2..))]
+    pub points: u64,
     #[command(flatten)]
     pub out: super::OutputArgs,
 }
 
-pub fn run(_a: FreeCmd) -> Result<()> {
-    bail!("'roughcontact free' is not implemented yet")
+pub fn run(a: FreeCmd) -> Result<()> {
+    a.out.check()?;
+    let mut orbits: Vec<Vec<FreeOrbit>> = Vec::new();
+    for &n in &a.exponent {
+        let u0s: Vec<f64> = match &a.u0 {
+            Some(list) => list.clone(),
+            None => {
+                let um = u_max(n);
+                (0..a.points).map(|i| -1.0 + (um + 1.0) * i as f64 / (a.points - 1) as f64).collect()
+            }
+        };
+        let curve = u0s.iter().map(|&u0| orbit(n, u0).with_context(|| format!("free vibration n = {n}, u0 = {u0}"))).collect::<Result<Vec<_>>>()?;
+        orbits.push(curve);
+    }
+
+    let dir = a.out.create()?;
+    let rows: Vec<Vec<f64>> = orbits
+        .iter()
+        .flatten()
+        .map(|o| vec![o.exponent, o.u0, o.omega0, o.period, o.contact_loss as u8 as f64, o.u_low, o.u_high, o.flight_time])
+        .collect();
+    let csv = dir.write_csv("free.csv", &["exponent", "u0", "omega0", "period", "contact_loss", "u_low", "u_high", "flight_time"], &rows)?;
+    let style = if a.u0.is_some() { Style::LinePoints } else { Style::Solid };
+    let mut plot = LinePlot::new("Natural frequency of the free contact oscillator", "initial displacement u0", "natural frequency Ω0");
+    for (i, curve) in orbits.iter().enumerate() {
+        plot.add(&format!("n = {}", a.exponent[i]), curve.iter().map(|o| (o.u0, o.omega0)).collect(), style, i);
+    }
+    let svg = dir.file("free.svg");
+    plot.save(&svg)?;
+
+    let u_maxes: Vec<f64> = a.exponent.iter().map(|&n| u_max(n)).collect();
+    let points: Vec<serde_json::Value> = orbits
+        .iter()
+        .flatten()
+        .map(|o| json!({"exponent": o.exponent, "u0": o.u0, "omega0": o.omega0, "period": o.period, "contact_loss": o.contact_loss}))
+        .collect();
+    let (exponent, u_max_json) = if a.exponent.len() == 1 { (json!(a.exponent[0]), json!(u_maxes[0])) } else { (json!(a.exponent), json!(u_maxes)) };
+    let value = json!({
+        "exponent": exponent,
+        "u_max": u_max_json,
+        "points": points,
+        "files": [csv.display().to_string(), svg.display().to_string()],
+    });
+    let mut human = String::new();
+    for (i, &n) in a.exponent.iter().enumerate() {
+        let c = &orbits[i];
+        let (lo, hi) = c.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), o| (l.min(o.omega0), h.max(o.omega0)));
+        human += &format!("n = {n}: u_max = {:.6}, Ω0 in [{lo:.6}, {hi:.6}] over {} points\n", u_maxes[i], c.len());
+    }
+    human += &format!("wrote {} and {}\n", csv.display(), svg.display());
+    a.out.emit(&value, &human);
+    Ok(())
 }

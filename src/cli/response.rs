@@ -1,14 +1,157 @@
-//! `roughcontact response` (not yet implemented).
+//! `roughcontact response`: a forced time history of the contact oscillator (thesis Figs.
+//! 3.24-3.27, 4.15-4.20): CSV, time-displacement plot, phase portrait, and a summary of the
+//! last forcing period.
 
-use anyhow::{bail, Result};
-use clap::Args;
+use anyhow::{bail, Context, Result};
+use clap::{ArgGroup, Args, ValueEnum};
+use roughcontact::dynamics::model::{Excitation, Oscillator, Restoring};
+use roughcontact::dynamics::ode::Options;
+use roughcontact::dynamics::response::{time_history, ResponseOptions};
+use roughcontact::plot::{LinePlot, Style};
+use serde_json::json;
+
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModelArg {
+    /// Model I: force excitation (F̂/n) cos(Ωτ).
+    Force,
+    /// Model II, consistent relative-displacement form: forcing Z Ω² cos(Ωτ), u = relative displacement.
+    Base,
+    /// Model II as printed in the thesis (eq. 4.7), cos^n := sign(cos)|cos|^n.
+    BaseThesis,
+}
+
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RestoringArg {
+    /// (1/n)[(1+u)_+^n - 1], with contact loss.
+    Exact,
+    /// Cubic Taylor form u + α₂u² + α₃u³.
+    Taylor,
+}
 
 #[derive(Args, Debug)]
+#[command(group(ArgGroup::new("excitation").required(true).args(["force", "base"])))]
 pub struct ResponseCmd {
+    /// Excitation model.
+    #[arg(long, value_enum, default_value_t = ModelArg::Force)]
+    pub model: ModelArg,
+    /// Exponent n > 0.
+    #[arg(long, allow_negative_numbers = true)]
+    pub exponent: f64,
+    /// Damping ratio ζ ≥ 0.
+    #[arg(long, allow_negative_numbers = true)]
+    pub damping: f64,
+    /// Normalised force amplitude F̂ = F/W (model force).
+    #[arg(long, allow_negative_numbers = true)]
+    pub force: Option<f64>,
+    /// Normalised base amplitude Z = Y/z_s (models base, base-thesis).
+    #[arg(long, allow_negative_numbers = true)]
+    pub base: Option<f64>,
+    /// Normalised excitation frequency Ω > 0.
+    #[arg(long, allow_negative_numbers = true)]
+    pub omega: f64,
+    /// Restoring force law.
+    #[arg(long, value_enum, default_value_t = RestoringArg::Exact)]
+    pub restoring: RestoringArg,
+    /// Initial displacement u(0).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub u0: f64,
+    /// Initial velocity u'(0).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub v0: f64,
+    /// Forcing periods integrated.
+    #[arg(long, default_value_t = 100)]
+    pub periods: u64,
+    /// Last periods written to the CSV and plots.
+    #[arg(long, default_value_t = 20)]
+    pub record_periods: u64,
+    /// Samples per forcing period in the CSV and plots.
+    #[arg(long, default_value_t = 100)]
+    pub samples_per_period: usize,
+    /// Relative tolerance of the integrator (atol = rtol/100).
+    #[arg(long, default_value_t = 1e-9)]
+    pub rtol: f64,
+    /// Most integrator steps before giving up with an error.
+    #[arg(long, default_value_t = 2_000_000)]
+    pub max_steps: u64,
+    /// Tolerance for `periodic`: max |Δu|, |Δu'| of the last two Poincaré points.
+    #[arg(long, default_value_t = 1e-6)]
+    pub periodic_tol: f64,
     #[command(flatten)]
     pub out: super::OutputArgs,
 }
 
-pub fn run(_a: ResponseCmd) -> Result<()> {
-    bail!("'roughcontact response' is not implemented yet")
+pub fn run(a: ResponseCmd) -> Result<()> {
+    a.out.check()?;
+    let excitation = match (a.model, a.force, a.base) {
+        (ModelArg::Force, Some(f), None) => Excitation::Force { amplitude: f },
+        (ModelArg::Base, None, Some(z)) => Excitation::Base { amplitude: z },
+        (ModelArg::BaseThesis, None, Some(z)) => Excitation::BaseThesis { amplitude: z },
+        (ModelArg::Force, _, _) => bail!("--model force takes --force F (not --base)"),
+        _ => bail!("--model base and base-thesis take --base Z (not --force)"),
+    };
+    let restoring = match a.restoring {
+        RestoringArg::Exact => Restoring::Exact,
+        RestoringArg::Taylor => Restoring::Taylor,
+    };
+    let osc = Oscillator { exponent: a.exponent, damping_ratio: a.damping, excitation, restoring, omega: a.omega };
+    osc.validate()?;
+    let opts = ResponseOptions {
+        periods: a.periods,
+        record_periods: a.record_periods,
+        samples_per_period: a.samples_per_period,
+        ode: Options { rtol: a.rtol, atol: a.rtol * 1e-2, max_steps: a.max_steps, ..Default::default() },
+        periodic_tolerance: a.periodic_tol,
+    };
+    let th = time_history(&osc, a.u0, a.v0, &opts).context("time history")?;
+
+    let dir = a.out.create()?;
+    let rows: Vec<Vec<f64>> = (0..th.tau.len()).map(|i| vec![th.tau[i], th.u[i], th.v[i]]).collect();
+    let csv = dir.write_csv("response.csv", &["tau", "u", "v"], &rows)?;
+    let prow: Vec<Vec<f64>> = th.poincare.iter().map(|p| p.to_vec()).collect();
+    let pcsv = dir.write_csv("poincare.csv", &["tau", "u", "v"], &prow)?;
+    let label = format!("n = {}, ζ = {}, Ω = {}", a.exponent, a.damping, a.omega);
+    let displacement = if a.model == ModelArg::Base { "relative displacement u" } else { "displacement u" };
+    let time_plot = LinePlot::new("Time history", "time τ", displacement).with(&label, th.tau.iter().copied().zip(th.u.iter().copied()).collect(), Style::Solid, 0);
+    let time_svg = dir.file("response.svg");
+    time_plot.save(&time_svg)?;
+    let phase_plot = LinePlot::new("Phase portrait", displacement, "velocity u'").with(&label, th.u.iter().copied().zip(th.v.iter().copied()).collect(), Style::Solid, 0);
+    let phase_svg = dir.file("phase.svg");
+    phase_plot.save(&phase_svg)?;
+
+    let model = match a.model {
+        ModelArg::Force => "force",
+        ModelArg::Base => "base",
+        ModelArg::BaseThesis => "base-thesis",
+    };
+    let files: Vec<String> = [&csv, &pcsv, &time_svg, &phase_svg].iter().map(|p| p.display().to_string()).collect();
+    let value = json!({
+        "model": model,
+        "exponent": a.exponent,
+        "damping": a.damping,
+        "excitation_amplitude": excitation.amplitude(),
+        "omega": a.omega,
+        "restoring": if restoring == Restoring::Exact { "exact" } else { "taylor" },
+        "periods": a.periods,
+        "max": th.max,
+        "min": th.min,
+        "amplitude": th.amplitude,
+        "contact_loss": th.contact_loss,
+        "contact_losses": th.contact_losses,
+        "periodic": th.periodic,
+        "poincare_mismatch": th.poincare_mismatch,
+        "rhs_evaluations": th.stats.rhs_evaluations,
+        "files": files,
+    });
+    let human = format!(
+        "{model} model, {label}: over the last period max = {:.8}, min = {:.8}, amplitude = {:.8}; contact loss: {}; periodic: {} (Poincaré mismatch {:.2e})\nwrote {}\n",
+        th.max,
+        th.min,
+        th.amplitude,
+        th.contact_loss,
+        th.periodic,
+        th.poincare_mismatch,
+        files.join(", ")
+    );
+    a.out.emit(&value, &human);
+    Ok(())
 }
