@@ -1,2 +1,7 @@
 //! The nonlinear contact oscillator (SPEC.md §3): models, integrator, free vibration,
 //! time histories and frequency-response curves.
+
+pub mod model;
+pub mod ode;
+pub mod free;
+pub mod response;
