@@ -1,6 +1,8 @@
 //! Meshes: nodes, cells and boundary node sets, shared by the built-in mesher, the Gmsh
 //! reader and every solver.
 
+pub mod builder;
+
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 

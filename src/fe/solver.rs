@@ -1,0 +1,348 @@
+//! The load-stepping driver of the built-in FE contact solver.
+//!
+//! Solves, for each δ_k of the case's schedule (SPEC.md §2), the static equilibrium
+//! f_int(u) = 0 on the free DOFs with u = 0 on the base ("bottom") and the rigid-flat
+//! contact conditions of [`super::contact`] at the "top" nodes, and reports the total reaction
+//! P(δ_k) = Σ_i λ_i (per unit depth × L in 2D), the number of nodes in contact and the contact
+//! area. Method: Newton's method with the consistent tangent (`fe::material`), merged with
+//! the primal-dual active-set update of the contact nodes (semi-smooth Newton), constrained
+//! DOFs imposed by editing matrix values on a fixed pattern, a sparse LLᵀ whose symbolic
+//! analysis is done once (`fe::sparse`). A linear elastic block keeps one stiffness and
+//! refactorises only when the set of constrained DOFs changes. A load step that does not
+//! converge is cut in half (up to [`MAX_CUTS`] times), then the solve fails with an error
+//! naming the step and the residual.
+//!
+//! Convergence: ‖r_free‖ ≤ 1e-8 max(‖r_constrained‖, ...), imposed displacements met and the
+//! active set unchanged over the iteration.
+
+use super::assembly::Assembler;
+use super::case::{ContactCase, ContactSolver, ForceCurve, ForcePoint, Material, Mesher, Space, WorkDir};
+use super::contact::RigidFlat;
+use super::material::MaterialState;
+use super::sparse::{Cholesky, LowerCsc};
+use crate::error::{Error, Result};
+use crate::mesh::{builder, Mesh};
+use std::time::Instant;
+
+/// Halvings of a load step before the solve fails.
+pub const MAX_CUTS: usize = 8;
+/// Newton (and active-set) iterations per load increment.
+pub const MAX_ITERATIONS: usize = 30;
+/// Relative tolerance on the free residual.
+pub const RESIDUAL_TOLERANCE: f64 = 1e-8;
+
+/// The built-in solver behind [`ContactSolver`]: meshes the case with the built-in mesher and
+/// calls [`solve_on_mesh`].
+pub struct BuiltinSolver;
+
+impl ContactSolver for BuiltinSolver {
+    fn name(&self) -> &str {
+        "builtin"
+    }
+    fn solve(&self, case: &ContactCase, _work: &WorkDir) -> Result<ForceCurve> {
+        let mesh = case_mesh(case)?;
+        solve_on_mesh(&mesh, case, &mut |_| {})
+    }
+}
+
+/// The built-in mesh of `case` (Hex8 in 3D, Quad4 in 2D).
+pub fn case_mesh(case: &ContactCase) -> Result<Mesh> {
+    case.validate()?;
+    if case.mesh.mesher != Mesher::Builtin {
+        return Err(Error::param("mesher", "gmsh", "the built-in solver meshes with the built-in mesher; pass a Gmsh mesh to fe::solver::solve_on_mesh"));
+    }
+    builder::block_mesh(&case.surface, case.space, &case.mesh)
+}
+
+/// Per-step details beyond the [`ForcePoint`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepInfo {
+    pub delta: f64,
+    /// Newton iterations summed over the (possibly cut) increments of the step.
+    pub iterations: usize,
+    /// Increments the step took (1 = no cutting).
+    pub increments: usize,
+    /// Numeric factorisations done in the step.
+    pub factorizations: usize,
+    /// Gauss points yielding at the end of the step.
+    pub plastic_points: usize,
+    /// Peak contact pressure estimate max_i λ_i / A_i (Pa).
+    pub max_pressure: f64,
+}
+
+/// Solve `case` on `mesh` (cell kinds Tri3, Tri6, Quad4 in 2D; Tet4, Tet10, Hex8 in 3D).
+/// Node sets: "top" (contact candidates), "bottom" (fixed); optional "fixed_x", "fixed_y",
+/// "fixed_z" fix one displacement component (rollers, symmetry planes; in 2D "fixed_y" is the
+/// vertical). In 2D the forces are scaled by the depth L. `progress` is called after each
+/// load step. The mesh's geometry (not `case.surface`) defines the body; `case.surface.length`
+/// is the L of the normalisation.
+pub fn solve_on_mesh(mesh: &Mesh, case: &ContactCase, progress: &mut dyn FnMut(&ForcePoint)) -> Result<ForceCurve> {
+    solve_detailed(mesh, case, progress).map(|(c, _)| c)
+}
+
+/// As [`solve_on_mesh`], also returning per-step details.
+pub fn solve_detailed(mesh: &Mesh, case: &ContactCase, progress: &mut dyn FnMut(&ForcePoint)) -> Result<(ForceCurve, Vec<StepInfo>)> {
+    case.validate()?;
+    let start = Instant::now();
+    let expected = match case.space {
+        Space::TwoD => 2,
+        Space::ThreeD => 3,
+    };
+    if mesh.dim != expected {
+        return Err(Error::param("space", format!("{:?}", case.space), &format!("the mesh is {}D", mesh.dim)));
+    }
+    let length = case.surface.length;
+    let depth = if mesh.dim == 2 { length } else { 1.0 };
+    let mut model = Model::new(mesh, case.material, depth, case.delta_max)?;
+    let mut points = Vec::with_capacity(case.steps);
+    let mut infos = Vec::with_capacity(case.steps);
+    let mut done = 0.0;
+    for (k, &target) in case.deltas().iter().enumerate() {
+        let mut info = StepInfo { delta: target, iterations: 0, increments: 0, factorizations: 0, plastic_points: 0, max_pressure: 0.0 };
+        let mut increment = target - done;
+        let mut cuts = 0;
+        while done < target {
+            let next = if target - done <= increment * (1.0 + 1e-12) { target } else { done + increment };
+            match model.increment(next, &mut info) {
+                Ok(()) => {
+                    done = next;
+                    info.increments += 1;
+                }
+                Err(residual) => {
+                    cuts += 1;
+                    if cuts > MAX_CUTS {
+                        return Err(Error::NotConverged {
+                            method: "Newton (built-in FE contact)".into(),
+                            detail: format!(
+                                "load step {} of {} (δ = {:e} m): no convergence after {} step cuts (last increment to δ = {next:e} m), free residual {residual:e} N",
+                                k + 1,
+                                case.steps,
+                                target,
+                                MAX_CUTS
+                            ),
+                        });
+                    }
+                    increment *= 0.5;
+                }
+            }
+        }
+        let (force, nodes, area, max_pressure) = model.contact_summary(depth);
+        info.max_pressure = max_pressure;
+        info.plastic_points = model.plastic_points;
+        let p = ForcePoint { delta: target, force: force * depth, contact_nodes: Some(nodes), contact_area: Some(area) };
+        progress(&p);
+        points.push(p);
+        infos.push(info);
+    }
+    let curve = ForceCurve {
+        solver: "builtin".into(),
+        points,
+        length,
+        nominal_area: length * length,
+        e_star: case.material.e_star(),
+        dofs: model.asm.dofs,
+        seconds: start.elapsed().as_secs_f64(),
+        peak_memory_bytes: crate::bench::peak_rss_bytes(),
+    };
+    Ok((curve, infos))
+}
+
+/// The discrete problem and its converged state.
+struct Model {
+    material: Material,
+    elastic: bool,
+    asm: Assembler,
+    /// The assembled tangent (the constant stiffness when elastic).
+    stiffness: LowerCsc,
+    /// The tangent with constraints imposed, as factorised.
+    system: LowerCsc,
+    chol: Cholesky,
+    /// Constrained-DOF mask of the current factorisation (elastic reuse).
+    factored: Option<Vec<bool>>,
+    flat: RigidFlat,
+    fixed: Vec<bool>,
+    vertical: usize,
+    u: Vec<f64>,
+    states: Vec<MaterialState>,
+    active: Vec<bool>,
+    /// Reactions λ_i at the converged state.
+    reaction: Vec<f64>,
+    plastic_points: usize,
+    /// Penetration tolerance (m).
+    gap_tolerance: f64,
+}
+
+impl Model {
+    fn new(mesh: &Mesh, material: Material, depth: f64, delta_max: f64) -> Result<Model> {
+        let mut asm = Assembler::new(mesh)?;
+        let flat = RigidFlat::new(mesh, depth)?;
+        let mut fixed = vec![false; asm.dofs];
+        for &n in mesh.node_set("bottom") {
+            for d in 0..mesh.dim {
+                fixed[n * mesh.dim + d] = true;
+            }
+        }
+        for (d, name) in ["fixed_x", "fixed_y", "fixed_z"].iter().enumerate().take(mesh.dim) {
+            for &n in mesh.node_set(name) {
+                fixed[n * mesh.dim + d] = true;
+            }
+        }
+        let u = vec![0.0; asm.dofs];
+        let states = vec![MaterialState::default(); asm.points()];
+        let elastic = matches!(material, Material::Elastic { .. });
+        if elastic {
+            asm.assemble(&material, &u, &states, true);
+        }
+        let chol = Cholesky::analyse(&asm.matrix)?;
+        let stiffness = asm.matrix.clone();
+        let system = asm.matrix.clone();
+        let ntop = flat.nodes.len();
+        Ok(Model {
+            material,
+            elastic,
+            asm,
+            stiffness,
+            system,
+            chol,
+            factored: None,
+            flat,
+            fixed,
+            vertical: mesh.dim - 1,
+            u,
+            states,
+            active: vec![false; ntop],
+            reaction: vec![0.0; ntop],
+            plastic_points: 0,
+            gap_tolerance: 1e-9 * delta_max,
+        })
+    }
+
+    fn dof(&self, t: usize) -> usize {
+        self.flat.nodes[t] * self.asm.dim + self.vertical
+    }
+
+    /// Internal force, trial states and yielding points at `u`; refreshes `stiffness` when plastic.
+    fn residual(&mut self, u: &[f64]) -> (Vec<f64>, Vec<MaterialState>, usize) {
+        if self.elastic {
+            (self.stiffness.sym_matvec(u), self.states.clone(), 0)
+        } else {
+            let a = self.asm.assemble(&self.material, u, &self.states, true);
+            self.stiffness.values.copy_from_slice(&self.asm.matrix.values);
+            (a.internal, a.states, a.plastic_points)
+        }
+    }
+
+    /// Newton to equilibrium at interference `delta` from the converged state; on failure the
+    /// converged state is untouched and the last free-residual norm is returned.
+    fn increment(&mut self, delta: f64, info: &mut StepInfo) -> std::result::Result<(), f64> {
+        let mut u = self.u.clone();
+        let mut active = self.active.clone();
+        let ntop = self.flat.nodes.len();
+        let mut last = f64::NAN;
+        for it in 0..MAX_ITERATIONS {
+            let (f, states, plastic) = self.residual(&u);
+            info.iterations += 1;
+            // Active-set update (the reactions of active nodes, the gaps of the others).
+            let mut changed = false;
+            let reaction_scale = (0..ntop).filter(|&t| active[t]).map(|t| f[self.dof(t)].abs()).fold(0.0, f64::max);
+            for t in 0..ntop {
+                let dof = self.dof(t);
+                let limit = self.flat.gap[t] - delta;
+                if active[t] {
+                    if -f[dof] < -RESIDUAL_TOLERANCE * reaction_scale && it > 0 {
+                        active[t] = false;
+                        changed = true;
+                    }
+                } else if u[dof] > limit + self.gap_tolerance {
+                    active[t] = true;
+                    changed = true;
+                }
+            }
+            let mut constrained = self.fixed.clone();
+            let mut target = vec![0.0; self.asm.dofs];
+            for t in 0..ntop {
+                if active[t] {
+                    let dof = self.dof(t);
+                    constrained[dof] = true;
+                    target[dof] = self.flat.gap[t] - delta - u[dof];
+                }
+            }
+            let (mut free2, mut cons2) = (0.0, 0.0);
+            for i in 0..self.asm.dofs {
+                if constrained[i] { cons2 += f[i] * f[i] } else { free2 += f[i] * f[i] }
+            }
+            let (free, reference) = (free2.sqrt(), cons2.sqrt());
+            last = free;
+            if !free.is_finite() {
+                return Err(free);
+            }
+            let defect = target.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            if !changed && it > 0 && free <= RESIDUAL_TOLERANCE * reference && defect <= self.gap_tolerance {
+                self.u = u;
+                self.states = states;
+                self.active = active;
+                self.plastic_points = plastic;
+                self.reaction = (0..ntop).map(|t| if self.active[t] { -f[self.dof(t)] } else { 0.0 }).collect();
+                return Ok(());
+            }
+            // Newton step on the free DOFs with the imposed increments `target` on the others.
+            let refactor = !self.elastic || self.factored.as_ref() != Some(&constrained);
+            let mut rhs: Vec<f64> = f.iter().map(|v| -v).collect();
+            let k = &self.stiffness;
+            for j in 0..k.n {
+                for p in k.col_ptr[j]..k.col_ptr[j + 1] {
+                    let i = k.row_idx[p];
+                    let (ci, cj) = (constrained[i], constrained[j]);
+                    let v = k.values[p];
+                    if refactor {
+                        self.system.values[p] = if i == j || !(ci || cj) { v } else { 0.0 };
+                    }
+                    if i != j {
+                        if cj && !ci {
+                            rhs[i] -= v * target[j];
+                        } else if ci && !cj {
+                            rhs[j] -= v * target[i];
+                        }
+                    }
+                }
+            }
+            for i in 0..k.n {
+                if constrained[i] {
+                    rhs[i] = self.system.values[self.system.col_ptr[i]] * target[i];
+                }
+            }
+            if refactor {
+                if self.chol.factorize(&self.system).is_err() {
+                    return Err(last);
+                }
+                info.factorizations += 1;
+                self.factored = Some(constrained);
+            }
+            self.chol.solve(&mut rhs);
+            for (ui, di) in u.iter_mut().zip(&rhs) {
+                *ui += di;
+            }
+        }
+        Err(last)
+    }
+
+    /// (Σ λ_i, nodes in contact, contact area, max λ_i / A_i) at the converged state (λ per unit
+    /// depth in 2D, where A_i includes the depth).
+    fn contact_summary(&self, depth: f64) -> (f64, usize, f64, f64) {
+        let mut force = 0.0;
+        let mut nodes = 0;
+        let mut area = 0.0;
+        let mut pmax: f64 = 0.0;
+        for t in 0..self.flat.nodes.len() {
+            if self.active[t] {
+                force += self.reaction[t];
+                nodes += 1;
+                area += self.flat.area[t];
+                if self.flat.area[t] > 0.0 {
+                    pmax = pmax.max(self.reaction[t] * depth / self.flat.area[t]);
+                }
+            }
+        }
+        (force, nodes, area, pmax)
+    }
+}
