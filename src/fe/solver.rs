@@ -80,8 +80,26 @@ pub fn solve_on_mesh(mesh: &Mesh, case: &ContactCase, progress: &mut dyn FnMut(&
     solve_detailed(mesh, case, progress).map(|(c, _)| c)
 }
 
-/// As [`solve_on_mesh`], also returning per-step details.
+/// How each load step is solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// [`Method::Condensed`] for a linear elastic material, else [`Method::Newton`].
+    Auto,
+    /// Linear elasticity only: one factorisation of K; the contact problem is condensed on the
+    /// top nodes' vertical DOFs, G λ = δ - g on the active set with the compliance
+    /// G = (K⁻¹)_zz (one solve per node that ever touches), primal-dual active set.
+    Condensed,
+    /// Newton with the consistent tangent and the active set updated every iteration.
+    Newton,
+}
+
+/// As [`solve_on_mesh`], also returning per-step details ([`Method::Auto`]).
 pub fn solve_detailed(mesh: &Mesh, case: &ContactCase, progress: &mut dyn FnMut(&ForcePoint)) -> Result<(ForceCurve, Vec<StepInfo>)> {
+    solve_with(mesh, case, Method::Auto, progress)
+}
+
+/// As [`solve_detailed`] with a chosen [`Method`].
+pub fn solve_with(mesh: &Mesh, case: &ContactCase, method: Method, progress: &mut dyn FnMut(&ForcePoint)) -> Result<(ForceCurve, Vec<StepInfo>)> {
     case.validate()?;
     let start = Instant::now();
     let expected = match case.space {
@@ -93,7 +111,17 @@ pub fn solve_detailed(mesh: &Mesh, case: &ContactCase, progress: &mut dyn FnMut(
     }
     let length = case.surface.length;
     let depth = if mesh.dim == 2 { length } else { 1.0 };
-    let mut model = Model::new(mesh, case.material, depth, case.delta_max)?;
+    let condensed = match method {
+        Method::Auto => matches!(case.material, Material::Elastic { .. }),
+        Method::Condensed => {
+            if !matches!(case.material, Material::Elastic { .. }) {
+                return Err(Error::param("method", "condensed", "the condensed contact solve needs a linear elastic material"));
+            }
+            true
+        }
+        Method::Newton => false,
+    };
+    let mut model = if condensed { Engine::Condensed(Condensed::new(mesh, &case.material, depth, case.delta_max)?) } else { Engine::Newton(Box::new(Model::new(mesh, case.material, depth, case.delta_max)?)) };
     let mut points = Vec::with_capacity(case.steps);
     let mut infos = Vec::with_capacity(case.steps);
     let mut done = 0.0;
@@ -126,9 +154,9 @@ pub fn solve_detailed(mesh: &Mesh, case: &ContactCase, progress: &mut dyn FnMut(
                 }
             }
         }
-        let (force, nodes, area, max_pressure) = model.contact_summary(depth);
+        let (force, nodes, area, max_pressure) = model.contact().summary(depth);
         info.max_pressure = max_pressure;
-        info.plastic_points = model.plastic_points;
+        info.plastic_points = model.plastic_points();
         let p = ForcePoint { delta: target, force: force * depth, contact_nodes: Some(nodes), contact_area: Some(area) };
         progress(&p);
         points.push(p);
@@ -140,7 +168,7 @@ pub fn solve_detailed(mesh: &Mesh, case: &ContactCase, progress: &mut dyn FnMut(
         length,
         nominal_area: length * length,
         e_star: case.material.e_star(),
-        dofs: model.asm.dofs,
+        dofs: model.dofs(),
         seconds: start.elapsed().as_secs_f64(),
         peak_memory_bytes: crate::bench::peak_rss_bytes(),
     };
@@ -159,34 +187,19 @@ struct Model {
     chol: Cholesky,
     /// Constrained-DOF mask of the current factorisation (elastic reuse).
     factored: Option<Vec<bool>>,
-    flat: RigidFlat,
+    contact: Contact,
     fixed: Vec<bool>,
     vertical: usize,
     u: Vec<f64>,
     states: Vec<MaterialState>,
-    active: Vec<bool>,
-    /// Reactions λ_i at the converged state.
-    reaction: Vec<f64>,
     plastic_points: usize,
-    /// Penetration tolerance (m).
-    gap_tolerance: f64,
 }
 
 impl Model {
     fn new(mesh: &Mesh, material: Material, depth: f64, delta_max: f64) -> Result<Model> {
         let mut asm = Assembler::new(mesh)?;
         let flat = RigidFlat::new(mesh, depth)?;
-        let mut fixed = vec![false; asm.dofs];
-        for &n in mesh.node_set("bottom") {
-            for d in 0..mesh.dim {
-                fixed[n * mesh.dim + d] = true;
-            }
-        }
-        for (d, name) in ["fixed_x", "fixed_y", "fixed_z"].iter().enumerate().take(mesh.dim) {
-            for &n in mesh.node_set(name) {
-                fixed[n * mesh.dim + d] = true;
-            }
-        }
+        let fixed = fixed_dofs(mesh);
         let u = vec![0.0; asm.dofs];
         let states = vec![MaterialState::default(); asm.points()];
         let elastic = matches!(material, Material::Elastic { .. });
@@ -196,7 +209,6 @@ impl Model {
         let chol = Cholesky::analyse(&asm.matrix)?;
         let stiffness = asm.matrix.clone();
         let system = asm.matrix.clone();
-        let ntop = flat.nodes.len();
         Ok(Model {
             material,
             elastic,
@@ -205,20 +217,17 @@ impl Model {
             system,
             chol,
             factored: None,
-            flat,
+            contact: Contact::new(flat, delta_max),
             fixed,
             vertical: mesh.dim - 1,
             u,
             states,
-            active: vec![false; ntop],
-            reaction: vec![0.0; ntop],
             plastic_points: 0,
-            gap_tolerance: 1e-9 * delta_max,
         })
     }
 
     fn dof(&self, t: usize) -> usize {
-        self.flat.nodes[t] * self.asm.dim + self.vertical
+        self.contact.flat.nodes[t] * self.asm.dim + self.vertical
     }
 
     /// Internal force, trial states and yielding points at `u`; refreshes `stiffness` when plastic.
@@ -236,8 +245,8 @@ impl Model {
     /// converged state is untouched and the last free-residual norm is returned.
     fn increment(&mut self, delta: f64, info: &mut StepInfo) -> std::result::Result<(), f64> {
         let mut u = self.u.clone();
-        let mut active = self.active.clone();
-        let ntop = self.flat.nodes.len();
+        let mut active = self.contact.active.clone();
+        let ntop = self.contact.flat.nodes.len();
         let mut last = f64::NAN;
         for it in 0..MAX_ITERATIONS {
             let (f, states, plastic) = self.residual(&u);
@@ -247,13 +256,13 @@ impl Model {
             let reaction_scale = (0..ntop).filter(|&t| active[t]).map(|t| f[self.dof(t)].abs()).fold(0.0, f64::max);
             for t in 0..ntop {
                 let dof = self.dof(t);
-                let limit = self.flat.gap[t] - delta;
+                let limit = self.contact.flat.gap[t] - delta;
                 if active[t] {
                     if -f[dof] < -RESIDUAL_TOLERANCE * reaction_scale && it > 0 {
                         active[t] = false;
                         changed = true;
                     }
-                } else if u[dof] > limit + self.gap_tolerance {
+                } else if u[dof] > limit + self.contact.gap_tolerance {
                     active[t] = true;
                     changed = true;
                 }
@@ -264,7 +273,7 @@ impl Model {
                 if active[t] {
                     let dof = self.dof(t);
                     constrained[dof] = true;
-                    target[dof] = self.flat.gap[t] - delta - u[dof];
+                    target[dof] = self.contact.flat.gap[t] - delta - u[dof];
                 }
             }
             let (mut free2, mut cons2) = (0.0, 0.0);
@@ -277,12 +286,12 @@ impl Model {
                 return Err(free);
             }
             let defect = target.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            if !changed && it > 0 && free <= RESIDUAL_TOLERANCE * reference && defect <= self.gap_tolerance {
+            if !changed && it > 0 && free <= RESIDUAL_TOLERANCE * reference && defect <= self.contact.gap_tolerance {
                 self.u = u;
                 self.states = states;
-                self.active = active;
                 self.plastic_points = plastic;
-                self.reaction = (0..ntop).map(|t| if self.active[t] { -f[self.dof(t)] } else { 0.0 }).collect();
+                self.contact.reaction = (0..ntop).map(|t| if active[t] { -f[self.dof(t)] } else { 0.0 }).collect();
+                self.contact.active = active;
                 return Ok(());
             }
             // Newton step on the free DOFs with the imposed increments `target` on the others.
@@ -325,10 +334,44 @@ impl Model {
         }
         Err(last)
     }
+}
+
+/// Constrained DOFs: every component on "bottom", one component on "fixed_x/y/z".
+fn fixed_dofs(mesh: &Mesh) -> Vec<bool> {
+    let dim = mesh.dim;
+    let mut fixed = vec![false; mesh.nodes.len() * dim];
+    for &n in mesh.node_set("bottom") {
+        for d in 0..dim {
+            fixed[n * dim + d] = true;
+        }
+    }
+    for (d, name) in ["fixed_x", "fixed_y", "fixed_z"].iter().enumerate().take(dim) {
+        for &n in mesh.node_set(name) {
+            fixed[n * dim + d] = true;
+        }
+    }
+    fixed
+}
+
+/// The contact state at the top nodes.
+struct Contact {
+    flat: RigidFlat,
+    active: Vec<bool>,
+    /// Reactions λ_i (N; per unit depth in 2D) at the converged state.
+    reaction: Vec<f64>,
+    /// Penetration tolerance (m).
+    gap_tolerance: f64,
+}
+
+impl Contact {
+    fn new(flat: RigidFlat, delta_max: f64) -> Contact {
+        let n = flat.nodes.len();
+        Contact { flat, active: vec![false; n], reaction: vec![0.0; n], gap_tolerance: 1e-9 * delta_max }
+    }
 
     /// (Σ λ_i, nodes in contact, contact area, max λ_i / A_i) at the converged state (λ per unit
     /// depth in 2D, where A_i includes the depth).
-    fn contact_summary(&self, depth: f64) -> (f64, usize, f64, f64) {
+    fn summary(&self, depth: f64) -> (f64, usize, f64, f64) {
         let mut force = 0.0;
         let mut nodes = 0;
         let mut area = 0.0;
@@ -344,5 +387,156 @@ impl Model {
             }
         }
         (force, nodes, area, pmax)
+    }
+}
+
+enum Engine {
+    Newton(Box<Model>),
+    Condensed(Condensed),
+}
+
+impl Engine {
+    fn increment(&mut self, delta: f64, info: &mut StepInfo) -> std::result::Result<(), f64> {
+        match self {
+            Engine::Newton(m) => m.increment(delta, info),
+            Engine::Condensed(c) => c.increment(delta, info),
+        }
+    }
+    fn contact(&self) -> &Contact {
+        match self {
+            Engine::Newton(m) => &m.contact,
+            Engine::Condensed(c) => &c.contact,
+        }
+    }
+    fn plastic_points(&self) -> usize {
+        match self {
+            Engine::Newton(m) => m.plastic_points,
+            Engine::Condensed(_) => 0,
+        }
+    }
+    fn dofs(&self) -> usize {
+        match self {
+            Engine::Newton(m) => m.asm.dofs,
+            Engine::Condensed(c) => c.dofs,
+        }
+    }
+}
+
+/// Linear elastic block condensed on the top nodes' vertical DOFs (see [`Method::Condensed`]).
+struct Condensed {
+    contact: Contact,
+    chol: Cholesky,
+    dofs: usize,
+    /// The vertical DOF of each top node.
+    top_dof: Vec<usize>,
+    /// Column t of the compliance G: vertical displacement of every top node under a unit
+    /// upward force at top node t.
+    columns: Vec<Option<Vec<f64>>>,
+}
+
+impl Condensed {
+    fn new(mesh: &Mesh, material: &Material, depth: f64, delta_max: f64) -> Result<Condensed> {
+        let mut asm = Assembler::new(mesh)?;
+        let states = vec![MaterialState::default(); asm.points()];
+        let dofs = asm.dofs;
+        asm.assemble(material, &vec![0.0; dofs], &states, true);
+        let fixed = fixed_dofs(mesh);
+        let mut k = asm.matrix;
+        for j in 0..k.n {
+            for p in k.col_ptr[j]..k.col_ptr[j + 1] {
+                let i = k.row_idx[p];
+                if i != j && (fixed[i] || fixed[j]) {
+                    k.values[p] = 0.0;
+                }
+            }
+        }
+        let mut chol = Cholesky::analyse(&k)?;
+        chol.factorize(&k)?;
+        let flat = RigidFlat::new(mesh, depth)?;
+        let top_dof = flat.nodes.iter().map(|&n| n * mesh.dim + mesh.dim - 1).collect();
+        let ntop = flat.nodes.len();
+        Ok(Condensed { contact: Contact::new(flat, delta_max), chol, dofs, top_dof, columns: vec![None; ntop] })
+    }
+
+    /// Compute the compliance columns of `ts` that are missing (one batched solve).
+    fn ensure_columns(&mut self, ts: &[usize]) {
+        let missing: Vec<usize> = ts.iter().cloned().filter(|&t| self.columns[t].is_none()).collect();
+        if missing.is_empty() {
+            return;
+        }
+        let n = self.dofs;
+        let mut rhs = vec![0.0; n * missing.len()];
+        for (c, &t) in missing.iter().enumerate() {
+            rhs[c * n + self.top_dof[t]] = 1.0;
+        }
+        self.chol.solve_many(&mut rhs, n, missing.len());
+        for (c, &t) in missing.iter().enumerate() {
+            self.columns[t] = Some(self.top_dof.iter().map(|&d| rhs[c * n + d]).collect());
+        }
+    }
+
+    /// Vertical displacements of all top nodes under reactions λ on `set`: u = -G λ.
+    fn displacements(&self, set: &[usize], lambda: &[f64]) -> Vec<f64> {
+        let mut u = vec![0.0; self.top_dof.len()];
+        for (&t, &l) in set.iter().zip(lambda) {
+            let col = self.columns[t].as_ref().expect("compliance column");
+            for (ui, g) in u.iter_mut().zip(col) {
+                *ui -= g * l;
+            }
+        }
+        u
+    }
+
+    fn increment(&mut self, delta: f64, info: &mut StepInfo) -> std::result::Result<(), f64> {
+        let ntop = self.top_dof.len();
+        let mut active = self.contact.active.clone();
+        let prev: Vec<usize> = (0..ntop).filter(|&t| active[t]).collect();
+        let prev_l: Vec<f64> = prev.iter().map(|&t| self.contact.reaction[t]).collect();
+        let mut u = self.displacements(&prev, &prev_l);
+        for t in 0..ntop {
+            if u[t] > self.contact.flat.gap[t] - delta + self.contact.gap_tolerance {
+                active[t] = true;
+            }
+        }
+        let mut worst = f64::NAN;
+        for _ in 0..MAX_ITERATIONS {
+            info.iterations += 1;
+            let set: Vec<usize> = (0..ntop).filter(|&t| active[t]).collect();
+            self.ensure_columns(&set);
+            let m = set.len();
+            let g = nalgebra::DMatrix::from_fn(m, m, |i, j| {
+                let (a, b) = (set[i], set[j]);
+                0.5 * (self.columns[b].as_ref().unwrap()[a] + self.columns[a].as_ref().unwrap()[b])
+            });
+            let b = nalgebra::DVector::from_iterator(m, set.iter().map(|&t| delta - self.contact.flat.gap[t]));
+            let Some(ch) = g.cholesky() else { return Err(worst) };
+            let lambda = ch.solve(&b);
+            u = self.displacements(&set, lambda.as_slice());
+            let mut changed = false;
+            let mut next = vec![false; ntop];
+            for (k, &t) in set.iter().enumerate() {
+                next[t] = lambda[k] > 0.0;
+                changed |= !next[t];
+            }
+            worst = 0.0;
+            for t in 0..ntop {
+                let over = u[t] - (self.contact.flat.gap[t] - delta);
+                if !active[t] && over > self.contact.gap_tolerance {
+                    next[t] = true;
+                    changed = true;
+                    worst = f64::max(worst, over);
+                }
+            }
+            if !changed {
+                self.contact.reaction = vec![0.0; ntop];
+                for (k, &t) in set.iter().enumerate() {
+                    self.contact.reaction[t] = lambda[k];
+                }
+                self.contact.active = active;
+                return Ok(());
+            }
+            active = next;
+        }
+        Err(worst)
     }
 }

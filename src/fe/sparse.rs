@@ -98,9 +98,14 @@ impl Cholesky {
 
     /// Solve K x = b in place (after `factorize`).
     pub fn solve(&self, b: &mut [f64]) {
-        let f = self.factor.as_ref().expect("Cholesky::solve before factorize");
         let n = b.len();
-        f.solve_in_place(MatMut::from_column_major_slice_mut(b, n, 1));
+        self.solve_many(b, n, 1);
+    }
+
+    /// Solve K X = B in place for `ncols` right-hand sides stored column after column.
+    pub fn solve_many(&self, b: &mut [f64], n: usize, ncols: usize) {
+        let f = self.factor.as_ref().expect("Cholesky::solve before factorize");
+        f.solve_in_place(MatMut::from_column_major_slice_mut(b, n, ncols));
     }
 }
 
