@@ -9,7 +9,7 @@
 //! DOFs imposed by editing matrix values on a fixed pattern, a sparse LLᵀ whose symbolic
 //! analysis is done once (`fe::sparse`). A linear elastic block keeps one stiffness and
 //! refactorises only when the set of constrained DOFs changes. A load step that does not
-//! converge is cut in half (up to [`MAX_CUTS`] times), then the solve fails with an error
+//! converge is cut in half (by default up to [`MAX_CUTS`] times), then the solve fails with an error
 //! naming the step and the residual.
 //!
 //! Convergence: ‖r_free‖ ≤ 1e-8 max(‖r_constrained‖, ...), imposed displacements met and the
@@ -24,9 +24,9 @@ use crate::error::{Error, Result};
 use crate::mesh::{builder, Mesh};
 use std::time::Instant;
 
-/// Halvings of a load step before the solve fails.
+/// Default halvings of a load step before the solve fails.
 pub const MAX_CUTS: usize = 8;
-/// Newton (and active-set) iterations per load increment.
+/// Default Newton (and active-set) iterations per load increment.
 pub const MAX_ITERATIONS: usize = 30;
 /// Relative tolerance on the free residual.
 pub const RESIDUAL_TOLERANCE: f64 = 1e-8;
@@ -93,13 +93,30 @@ pub enum Method {
     Newton,
 }
 
-/// As [`solve_on_mesh`], also returning per-step details ([`Method::Auto`]).
-pub fn solve_detailed(mesh: &Mesh, case: &ContactCase, progress: &mut dyn FnMut(&ForcePoint)) -> Result<(ForceCurve, Vec<StepInfo>)> {
-    solve_with(mesh, case, Method::Auto, progress)
+/// Solver settings.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Options {
+    pub method: Method,
+    /// Iterations per load increment before the increment is cut.
+    pub max_iterations: usize,
+    /// Halvings of a load step before the solve fails.
+    pub max_cuts: usize,
 }
 
-/// As [`solve_detailed`] with a chosen [`Method`].
-pub fn solve_with(mesh: &Mesh, case: &ContactCase, method: Method, progress: &mut dyn FnMut(&ForcePoint)) -> Result<(ForceCurve, Vec<StepInfo>)> {
+impl Default for Options {
+    fn default() -> Self {
+        Options { method: Method::Auto, max_iterations: MAX_ITERATIONS, max_cuts: MAX_CUTS }
+    }
+}
+
+/// As [`solve_on_mesh`], also returning per-step details (default [`Options`]).
+pub fn solve_detailed(mesh: &Mesh, case: &ContactCase, progress: &mut dyn FnMut(&ForcePoint)) -> Result<(ForceCurve, Vec<StepInfo>)> {
+    solve_with(mesh, case, &Options::default(), progress)
+}
+
+/// As [`solve_detailed`] with chosen [`Options`].
+pub fn solve_with(mesh: &Mesh, case: &ContactCase, options: &Options, progress: &mut dyn FnMut(&ForcePoint)) -> Result<(ForceCurve, Vec<StepInfo>)> {
+    let method = options.method;
     case.validate()?;
     let start = Instant::now();
     let expected = match case.space {
@@ -131,22 +148,24 @@ pub fn solve_with(mesh: &Mesh, case: &ContactCase, method: Method, progress: &mu
         let mut cuts = 0;
         while done < target {
             let next = if target - done <= increment * (1.0 + 1e-12) { target } else { done + increment };
-            match model.increment(next, &mut info) {
+            match model.increment(next, options.max_iterations, &mut info) {
                 Ok(()) => {
                     done = next;
                     info.increments += 1;
                 }
                 Err(residual) => {
                     cuts += 1;
-                    if cuts > MAX_CUTS {
+                    if cuts > options.max_cuts {
                         return Err(Error::NotConverged {
                             method: "Newton (built-in FE contact)".into(),
                             detail: format!(
-                                "load step {} of {} (δ = {:e} m): no convergence after {} step cuts (last increment to δ = {next:e} m), free residual {residual:e} N",
+                                "load step {} of {} (δ = {:e} m): no convergence after {} step cuts (last increment to δ = {next:e} m), residual {:e} {}",
                                 k + 1,
                                 case.steps,
                                 target,
-                                MAX_CUTS
+                                options.max_cuts,
+                                residual.0,
+                                residual.1,
                             ),
                         });
                     }
@@ -243,12 +262,12 @@ impl Model {
 
     /// Newton to equilibrium at interference `delta` from the converged state; on failure the
     /// converged state is untouched and the last free-residual norm is returned.
-    fn increment(&mut self, delta: f64, info: &mut StepInfo) -> std::result::Result<(), f64> {
+    fn increment(&mut self, delta: f64, max_iterations: usize, info: &mut StepInfo) -> std::result::Result<(), f64> {
         let mut u = self.u.clone();
         let mut active = self.contact.active.clone();
         let ntop = self.contact.flat.nodes.len();
         let mut last = f64::NAN;
-        for it in 0..MAX_ITERATIONS {
+        for it in 0..max_iterations {
             let (f, states, plastic) = self.residual(&u);
             info.iterations += 1;
             // Active-set update (the reactions of active nodes, the gaps of the others).
@@ -396,10 +415,10 @@ enum Engine {
 }
 
 impl Engine {
-    fn increment(&mut self, delta: f64, info: &mut StepInfo) -> std::result::Result<(), f64> {
+    fn increment(&mut self, delta: f64, max_iterations: usize, info: &mut StepInfo) -> std::result::Result<(), (f64, &'static str)> {
         match self {
-            Engine::Newton(m) => m.increment(delta, info),
-            Engine::Condensed(c) => c.increment(delta, info),
+            Engine::Newton(m) => m.increment(delta, max_iterations, info).map_err(|r| (r, "N (norm of the free residual)")),
+            Engine::Condensed(c) => c.increment(delta, max_iterations, info).map_err(|r| (r, "m (largest penetration)")),
         }
     }
     fn contact(&self) -> &Contact {
@@ -487,7 +506,7 @@ impl Condensed {
         u
     }
 
-    fn increment(&mut self, delta: f64, info: &mut StepInfo) -> std::result::Result<(), f64> {
+    fn increment(&mut self, delta: f64, max_iterations: usize, info: &mut StepInfo) -> std::result::Result<(), f64> {
         let ntop = self.top_dof.len();
         let mut active = self.contact.active.clone();
         let prev: Vec<usize> = (0..ntop).filter(|&t| active[t]).collect();
@@ -499,7 +518,7 @@ impl Condensed {
             }
         }
         let mut worst = f64::NAN;
-        for _ in 0..MAX_ITERATIONS {
+        for _ in 0..max_iterations {
             info.iterations += 1;
             let set: Vec<usize> = (0..ntop).filter(|&t| active[t]).collect();
             self.ensure_columns(&set);
