@@ -1,0 +1,79 @@
+//! Built-in FE contact solver, elastic-plastic (von Mises, bilinear isotropic hardening).
+
+use roughcontact::fe::samples::uniaxial_block;
+use roughcontact::fe::solver::{case_mesh, solve_detailed};
+use roughcontact::fe::{solve_on_mesh, ContactCase, Material, MeshSpec, Space};
+use roughcontact::surface::{HeightMap, RidgeIndexing, SurfaceKind, WmParams};
+
+/// Axial stress of J2 bilinear hardening in uniaxial strain ε (compression positive):
+/// σ = K ε + (2/3) q, q = 2 G ε up to q = Y, then dq/dε = 2 G H / (H + 3 G)
+/// (from dq = 2G (dε - 3/2 dε̄_p), dq = H dε̄_p; no plastic volume change).
+fn uniaxial_strain_stress(e: f64, nu: f64, y: f64, et: f64, strain: f64) -> f64 {
+    let (g, k) = (e / (2.0 * (1.0 + nu)), e / (3.0 * (1.0 - 2.0 * nu)));
+    let h = e * et / (e - et);
+    let ey = y / (2.0 * g);
+    let q = if strain <= ey { 2.0 * g * strain } else { y + 2.0 * g * h / (h + 3.0 * g) * (strain - ey) };
+    k * strain + 2.0 / 3.0 * q
+}
+
+/// A homogeneous uniaxial-strain test (flat block, rollers) follows the bilinear law exactly
+/// through yield, for E_t = 10 GPa and for perfect plasticity E_t = 0, in 2D and 3D.
+#[test]
+fn uniaxial_strain_follows_bilinear_law() {
+    let (e, nu, y) = (200e9, 0.3, 250e6);
+    for et in [10e9, 0.0] {
+        for space in [Space::TwoD, Space::ThreeD] {
+            let material = Material::Bilinear { young: e, poisson: nu, yield_strength: y, tangent_modulus: et };
+            // δ_max = 5e-9 m on L = 1 µm: ε = 5e-3, well past ε_y = Y/(2G) ≈ 1.6e-3.
+            let (mesh, case) = uniaxial_block(space, 2, 2, material, 5e-9, 5).unwrap();
+            let (curve, info) = solve_detailed(&mesh, &case, &mut |_| {}).unwrap();
+            let l = case.surface.length;
+            for p in &curve.points {
+                let exact = uniaxial_strain_stress(e, nu, y, et, p.delta / l) * l * l;
+                assert!((p.force / exact - 1.0).abs() < 1e-8, "E_t = {et}, {space:?}: δ = {:e}: P = {} vs {}", p.delta, p.force, exact);
+            }
+            assert_eq!(info[0].plastic_points, 0, "step 1 (ε = 1e-3) is elastic");
+            assert!(info[4].plastic_points > 0, "step 5 (ε = 5e-3) is plastic");
+        }
+    }
+}
+
+/// As Y → ∞ the elastic-plastic curve becomes the elastic one (SPEC.md §2: the thesis's Y
+/// trend must end in its elastic limit): Y = 1e6 GPa gives the elastic curve to 1e-7, and
+/// the curve approaches it monotonically as Y grows.
+#[test]
+fn elastic_limit_as_yield_grows() {
+    let kind = SurfaceKind::Wm(WmParams {
+        fractal_dimension: 2.4,
+        roughness: 1.36e-11,
+        length: 1e-6,
+        cutoff: 1.5e-7,
+        gamma: 1.5,
+        ridges: 1,
+        indexing: RidgeIndexing::FromOne,
+        seed: 2,
+    });
+    let surface = HeightMap::generate(&kind, 20).unwrap();
+    let base = ContactCase {
+        surface,
+        space: Space::TwoD,
+        mesh: MeshSpec { layers: 8, grading: 6.0, refinement: 2, ..MeshSpec::default() },
+        material: Material::Elastic { young: 200e9, poisson: 0.3 },
+        delta_max: 5e-9,
+        steps: 5,
+    };
+    let mesh = case_mesh(&base).unwrap();
+    let elastic = solve_on_mesh(&mesh, &base, &mut |_| {}).unwrap();
+    let mut last_gap = f64::INFINITY;
+    for y in [250e6, 2.5e9, 1e15] {
+        let case = ContactCase { material: Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: y, tangent_modulus: 10e9 }, ..base.clone() };
+        let plastic = solve_on_mesh(&mesh, &case, &mut |_| {}).unwrap();
+        let p_el = elastic.points.last().unwrap().force;
+        let p_pl = plastic.points.last().unwrap().force;
+        let gap = (p_el - p_pl) / p_el;
+        assert!(gap >= -1e-9, "Y = {y:e}: plastic force {p_pl} above elastic {p_el}");
+        assert!(gap <= last_gap + 1e-12, "Y = {y:e}: gap {gap} did not shrink from {last_gap}");
+        last_gap = gap;
+    }
+    assert!(last_gap < 1e-7, "Y = 1e15 Pa: relative gap {last_gap}");
+}
