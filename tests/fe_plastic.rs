@@ -77,3 +77,24 @@ fn elastic_limit_as_yield_grows() {
     }
     assert!(last_gap < 1e-7, "Y = 1e15 Pa: relative gap {last_gap}");
 }
+
+/// Plastic Hertz: yield starts below the surface when the Hertz peak pressure
+/// p0 = (2 E'/π) (δ/R)^(1/2) reaches 1.60 Y (ν = 0.3; Johnson 1985, §6.2). Y is chosen so
+/// that this happens at 0.36 δ_max; the first load step with a yielding Gauss point must
+/// bracket p0 = 1.6 Y within the mesh's resolution (10 %).
+#[test]
+fn plastic_hertz_first_yield_near_1_6_y() {
+    use roughcontact::fe::samples::HertzSample;
+    let s = HertzSample { steps: 10, ..HertzSample::default() };
+    let e_star = s.young / (1.0 - s.poisson * s.poisson);
+    let p0 = |delta: f64| 2.0 * e_star / std::f64::consts::PI * (delta / s.radius).sqrt();
+    let y = 0.6 * p0(s.delta_max()) / 1.6;
+    let case = s.case(Material::Bilinear { young: s.young, poisson: s.poisson, yield_strength: y, tangent_modulus: 10e9 }).unwrap();
+    let mesh = s.mesh(6).unwrap();
+    let (_, info) = solve_detailed(&mesh, &case, &mut |_| {}).unwrap();
+    let first = info.iter().position(|i| i.plastic_points > 0).expect("the block yields");
+    assert!(first > 0, "yield at the first step");
+    let (before, at) = (p0(info[first - 1].delta) / y, p0(info[first].delta) / y);
+    eprintln!("first yield between p0/Y = {before:.3} and {at:.3} (theory 1.60)");
+    assert!(before < 1.6 * 1.1 && at > 1.6 * 0.9, "first yield between p0/Y = {before} and {at}, theory 1.60");
+}
