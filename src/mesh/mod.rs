@@ -1,6 +1,7 @@
 //! Meshes: nodes, cells and boundary node sets, shared by the built-in mesher, the Gmsh
 //! reader and every solver.
 
+pub mod builder;
 pub mod msh;
 
 use serde::{Deserialize, Serialize};
