@@ -200,7 +200,7 @@ fn full_orbit_integral(n: f64, a: f64, b: f64) -> Result<f64> {
             (r / g_end).sqrt() // the limit at the turning point
         }
     };
-    integrate(f, -FRAC_PI_2, FRAC_PI_2, 1e-13)
+    integrate(f, -FRAC_PI_2, FRAC_PI_2, QUAD_TOL)
 }
 
 /// ∫_{-1}^b du/√(2(E - V)) with E - V(-1) = `above` ≥ 0, split at c = (b-1)/2: on [c, b]
@@ -231,8 +231,14 @@ fn touching_integral(n: f64, b: f64, above: f64) -> Result<f64> {
             (2.0 * n).sqrt() // the grazing limit s → 0
         }
     };
-    Ok(integrate(upper, 0.0, FRAC_PI_2, 1e-13)? + integrate(lower, 0.0, (c + 1.0).sqrt(), 1e-13)?)
+    Ok(integrate(upper, 0.0, FRAC_PI_2, QUAD_TOL)? + integrate(lower, 0.0, (c + 1.0).sqrt(), QUAD_TOL)?)
 }
+
+/// Bound on |K15 - G7| per unit length of θ. K15's own error is far smaller (about
+/// |K15 - G7|^1.5 for smooth pieces); pieces where it is not (near the non-analytic point u = -1)
+/// need the tight bound. Ω₀ comes out to ≈1e-13 (checked against the
+/// integrator in tests/dynamics_free.rs and bench::dynamics).
+const QUAD_TOL: f64 = 1e-13;
 
 // Gauss-Kronrod 7/15 nodes and weights (QUADPACK qk15).
 const XGK: [f64; 8] = [
