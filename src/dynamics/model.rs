@@ -447,4 +447,22 @@ mod tests {
         assert_eq!(osc.restoring_force(-1.5), -1.0 / 0.6);
         assert_eq!(osc.restoring_stiffness(-1.5), 0.0);
     }
+
+    #[test]
+    fn forcing_of_each_model() {
+        let osc = Oscillator { exponent: 1.5, damping_ratio: 0.1, excitation: Excitation::Force { amplitude: 0.3 }, restoring: Restoring::Exact, omega: 2.0 };
+        let tau = 1.3; // Ωτ = 2.6 rad: cos < 0, sin > 0
+        let (s, c) = (2.6f64).sin_cos();
+        assert!((osc.forcing(tau) - 0.3 / 1.5 * c).abs() < 1e-15);
+        let base = Oscillator { excitation: Excitation::Base { amplitude: 0.02 }, ..osc };
+        assert!((base.forcing(tau) - 0.02 * 4.0 * c).abs() < 1e-15);
+        // Thesis eq. 4.7 with cos^n := sign(cos)|cos|^n (odd, so the forcing keeps zero mean).
+        let th = Oscillator { excitation: Excitation::BaseThesis { amplitude: 0.02 }, ..osc };
+        let expected = 0.02f64.powf(1.5) / 1.5 * -(c.abs().powf(1.5)) + 2.0 * 0.1 * 0.02 * 2.0 * s;
+        assert!((th.forcing(tau) - expected).abs() < 1e-15);
+        assert!((osc.forcing_period() - std::f64::consts::PI).abs() < 1e-15);
+        // u'' = p - 2ζv - g(u).
+        let a = osc.acceleration(tau, 0.2, -0.3);
+        assert!((a - (osc.forcing(tau) + 0.2 * 0.3 - osc.restoring_force(0.2))).abs() < 1e-15);
+    }
 }

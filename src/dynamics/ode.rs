@@ -233,10 +233,11 @@ impl<'a> Dopri5<'a> {
         self
     }
 
-    fn step<S: System + ?Sized>(&self, sys: &S, t: f64, y: &[f64], f0: &[f64], h: f64, k: &mut [Vec<f64>; 7]) -> Step {
+    /// One trial step from (t, y) with f0 = f(t, y), written into `st` (buffers reused).
+    fn step<S: System + ?Sized>(&self, sys: &S, t: f64, y: &[f64], f0: &[f64], h: f64, k: &mut [Vec<f64>; 7], st: &mut Step) {
         let d = y.len();
         k[0].copy_from_slice(f0);
-        let mut ys = vec![0.0; d];
+        let ys = &mut st.y1;
         for s in 1..7 {
             for i in 0..d {
                 let mut acc = 0.0;
@@ -245,12 +246,12 @@ impl<'a> Dopri5<'a> {
                 }
                 ys[i] = y[i] + h * acc;
             }
-            sys.rhs(t + C[s] * h, &ys, &mut k[s]);
+            sys.rhs(t + C[s] * h, ys, &mut k[s]);
         }
         // ys now holds y1 (stage 7 is evaluated at the 5th-order solution).
         let o = &self.options;
         let mut sum = 0.0;
-        let mut r4 = vec![0.0; d];
+        let [r0, r1, r2, r3, r4] = &mut st.r;
         for i in 0..d {
             let mut e = 0.0;
             let mut dd = 0.0;
@@ -260,13 +261,17 @@ impl<'a> Dopri5<'a> {
             }
             let sc = o.atol + o.rtol * y[i].abs().max(ys[i].abs());
             sum += (h * e / sc).powi(2);
+            r0[i] = y[i];
+            r1[i] = ys[i] - y[i];
+            r2[i] = h * k[0][i] - r1[i];
+            r3[i] = r1[i] - h * k[6][i] - r2[i];
             r4[i] = h * dd;
         }
+        st.f1.copy_from_slice(&k[6]);
         let err = (sum / d as f64).sqrt();
-        let r1: Vec<f64> = (0..d).map(|i| ys[i] - y[i]).collect();
-        let r2: Vec<f64> = (0..d).map(|i| h * k[0][i] - r1[i]).collect();
-        let r3: Vec<f64> = (0..d).map(|i| r1[i] - h * k[6][i] - r2[i]).collect();
-        Step { t0: t, h, f1: k[6].clone(), y1: ys, err: if err.is_nan() { f64::INFINITY } else { err }, r: [y.to_vec(), r1, r2, r3, r4] }
+        st.err = if err.is_nan() { f64::INFINITY } else { err };
+        st.t0 = t;
+        st.h = h;
     }
 
     /// Initial step estimate (HNW I §II.4, "starting step size", order 5).
@@ -324,6 +329,8 @@ impl<'a> Dopri5<'a> {
             _ => self.initial_step(sys, t, &y, &f, &mut stats),
         };
         let mut k: [Vec<f64>; 7] = std::array::from_fn(|_| vec![0.0; d]);
+        let mut st = Step { t0: t, h: 0.0, y1: vec![0.0; d], f1: vec![0.0; d], err: 0.0, r: std::array::from_fn(|_| vec![0.0; d]) };
+        let mut g_end = vec![0.0; self.events.len()];
         let mut steps = 0u64;
         let mut last_rejected = false;
         // A switching event being landed on: (index, proposed step after landing, attempts).
@@ -362,7 +369,7 @@ impl<'a> Dopri5<'a> {
                     detail: format!("step size underflow (h = {h_try:e}) at t = {t}"),
                 });
             }
-            let mut st = self.step(sys, t, &y, &f, h_try, &mut k);
+            self.step(sys, t, &y, &f, h_try, &mut k, &mut st);
             stats.rhs_evaluations += 6;
             let hits_target = landing.is_none() && h_try == target - t;
             if hits_target {
@@ -389,7 +396,9 @@ impl<'a> Dopri5<'a> {
             check_finite(&st.y1, st.t1(), "the state")?;
 
             // Event signs at the step end.
-            let g_end: Vec<f64> = self.events.iter().map(|e| (e.function)(st.t1(), &st.y1)).collect();
+            for (g, e) in g_end.iter_mut().zip(&self.events) {
+                *g = (e.function)(st.t1(), &st.y1);
+            }
             let crossed = |i: usize| sign_start[i].is_some_and(|s| (g_end[i] >= 0.0) != s);
             // Earliest switching crossing strictly inside the step: discard and land on it.
             let mut land_at: Option<(f64, usize)> = None;

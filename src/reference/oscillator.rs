@@ -74,7 +74,7 @@ mod tests {
     fn linear_solution_satisfies_the_equation() {
         let l = LinearOscillator { damping_ratio: 0.07, forcing_amplitude: 0.3, omega: 1.3 };
         let (u0, v0) = (0.2, -0.4);
-        assert_eq!(l.solution(u0, v0, 0.0).0, u0);
+        assert!((l.solution(u0, v0, 0.0).0 - u0).abs() < 1e-15);
         assert!((l.solution(u0, v0, 0.0).1 - v0).abs() < 1e-15);
         let h = 1e-4;
         for tau in [0.5, 3.0, 11.0] {
