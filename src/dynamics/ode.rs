@@ -372,9 +372,6 @@ impl<'a> Dopri5<'a> {
             self.step(sys, t, &y, &f, h_try, &mut k, &mut st);
             stats.rhs_evaluations += 6;
             let hits_target = landing.is_none() && h_try == target - t;
-            if hits_target {
-                st.h = target - t; // exact landing
-            }
             let err = if o.fixed_step.is_some() { 0.0 } else { st.err };
             if err > 1.0 {
                 stats.rejected_steps += 1;
@@ -455,6 +452,8 @@ impl<'a> Dopri5<'a> {
                 hits.truncate(p + 1);
             }
             let t_stop = terminal.map_or(st.t1(), |x| x.0);
+            // Sample times equal to t_end up to rounding belong to the last step.
+            let t_stop = if terminal.is_none() && hits_target && target == t_end { t_end + 4.0 * f64::EPSILON * t_end.abs() } else { t_stop };
             while next_sample < self.sample_times.len() && self.sample_times[next_sample] <= t_stop {
                 let ts = self.sample_times[next_sample];
                 let mut ys = vec![0.0; d];
