@@ -127,3 +127,22 @@ fn hard_integration_inputs_error_cleanly() {
     assert!(Dopri5::new(Options { max_steps: 100_000, ..Default::default() }).solve(&blow, 0.0, &[1.0], 2.0).is_err());
 }
 
+
+#[test]
+fn contact_loss_located_and_restarted_exactly() {
+    // n = 1 from u₀ = 2 at rest: u = 2 cos τ in contact, so contact is lost at τ* = 2π/3 with
+    // u' = -√3; then the flight u'' = 1 lasts 2√3 and contact resumes at τ* + 2√3.
+    let osc = free(1.0);
+    let sol = Dopri5::new(Options { rtol: 1e-12, atol: 1e-14, ..Default::default() })
+        .with_event(contact_event())
+        .solve(&osc, 0.0, &[2.0, 0.0], 6.0)
+        .unwrap();
+    assert_eq!(sol.events.len(), 2);
+    let (loss, land) = (&sol.events[0], &sol.events[1]);
+    let t_loss = 2.0 * std::f64::consts::PI / 3.0;
+    assert!(!loss.rising && land.rising);
+    assert!((loss.t - t_loss).abs() < 1e-11, "{:e}", loss.t - t_loss);
+    assert!((loss.y[0] + 1.0).abs() < 1e-12 && (loss.y[1] + 3f64.sqrt()).abs() < 1e-11);
+    assert!((land.t - (t_loss + 2.0 * 3f64.sqrt())).abs() < 1e-10);
+    assert!((land.y[1] - 3f64.sqrt()).abs() < 1e-10);
+}
