@@ -50,6 +50,7 @@ pub fn peak_rss_bytes() -> Option<u64> {
     let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kb * 1024)
 }
+<<<<<<< HEAD
 
 /// Groups of rows with the same (case, method), in input order.
 pub fn groups(rows: &[BenchRow]) -> Vec<((String, String), Vec<&BenchRow>)> {
@@ -80,3 +81,6 @@ pub fn inconsistent_groups(rows: &[BenchRow]) -> Vec<String> {
         .map(|((c, m), _)| format!("{c} / {m}"))
         .collect()
 }
+=======
+pub mod dynamics;
+>>>>>>> dyn
