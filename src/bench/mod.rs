@@ -1,6 +1,7 @@
 //! Work-precision measurements shared by `roughcontact bench` and the benchmarks: every
 //! numerical method reports rows of (work, error) on a sample problem with a known answer.
 
+pub mod dynamics;
 pub mod fe;
 pub mod material;
 pub mod surface;
@@ -50,7 +51,6 @@ pub fn peak_rss_bytes() -> Option<u64> {
     let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kb * 1024)
 }
-<<<<<<< HEAD
 
 /// Groups of rows with the same (case, method), in input order.
 pub fn groups(rows: &[BenchRow]) -> Vec<((String, String), Vec<&BenchRow>)> {
@@ -81,6 +81,3 @@ pub fn inconsistent_groups(rows: &[BenchRow]) -> Vec<String> {
         .map(|((c, m), _)| format!("{c} / {m}"))
         .collect()
 }
-=======
-pub mod dynamics;
->>>>>>> dyn
