@@ -18,9 +18,16 @@ pub struct BenchCmd {
     pub out: OutputArgs,
 }
 
+type Section = fn(bool) -> roughcontact::Result<Vec<BenchRow>>;
+
 /// The benchmark sections, in report order.
-fn sections() -> Vec<(&'static str, fn(bool) -> Vec<BenchRow>)> {
-    vec![("surface", bench::surface::surface_generation), ("material", bench::material::rows)]
+fn sections() -> Vec<(&'static str, Section)> {
+    vec![
+        ("surface", |q| Ok(bench::surface::surface_generation(q))),
+        ("material", |q| Ok(bench::material::rows(q))),
+        ("dynamics", |q| Ok(bench::dynamics::run(q))),
+        ("fe", bench::fe::run),
+    ]
 }
 
 pub fn run(a: BenchCmd) -> Result<()> {
@@ -30,7 +37,7 @@ pub fn run(a: BenchCmd) -> Result<()> {
     let mut rows = Vec::new();
     for (name, f) in &secs {
         pb.set_message(name.to_string());
-        rows.extend(f(a.quick));
+        rows.extend(f(a.quick).map_err(|e| anyhow::anyhow!("benchmark section {name}: {e}"))?);
         pb.inc(1);
     }
     pb.finish_and_clear();
