@@ -1,2 +1,150 @@
-//! External solvers (Gmsh, FEniCSx, FreeFEM, CalculiX): write a deck from a template, run the
-//! program, parse its reaction forces into a `ForceCurve`.
+//! External solvers (Gmsh, FEniCSx, FreeFEM, CalculiX): write a deck from a template in
+//! `templates/`, run the program in a work dir, parse its reaction forces into a
+//! [`ForceCurve`]. Every solver solves the same [`ContactCase`] as the built-in one (SPEC.md §2:
+//! block L × L × L, bottom fixed, rigid frictionless flat starting at the highest top node and
+//! moving down by δ_i = i δ_max / steps; P(δ) = total normal reaction, positive in
+//! compression) on the same Gmsh mesh (`gmsh::mesh`).
+//!
+//! Contact enforcement: FEniCSx and FreeFEM use a nodal primal-dual active set on the top
+//! nodes (exact: gap = 0 on active nodes, reaction ≥ 0, gap ≥ 0 elsewhere); CalculiX uses its
+//! unilateral gap elements (GAPUNI) from every top node to the flat, a penalty of stiffness
+//! `calculix::PENALTY_FACTOR` · E · h per node (h = top mesh size), which reproduces the active
+//! set to ~5e-5 relative. Any failure is an [`Error::External`]; no partial curve is returned.
+
+pub mod calculix;
+pub mod fenicsx;
+pub mod freefem;
+pub mod gmsh;
+pub mod process;
+
+use crate::error::{Error, Result};
+use crate::fe::case::{ContactCase, ContactSolver, ForceCurve, ForcePoint, Space};
+use std::path::Path;
+use std::time::Duration;
+
+pub use calculix::CalculiX;
+pub use fenicsx::FenicsX;
+pub use freefem::FreeFem;
+pub use gmsh::{Gmsh, MeshFormat};
+pub use process::{Invocation, Program, RunOutcome};
+
+/// Default wall-clock limit of one external run.
+pub const DEFAULT_TIMEOUT: Duration = Duration::from_secs(1800);
+
+/// The external solver called `name` ("fenicsx", "freefem", "calculix"), with default settings.
+pub fn solver_by_name(name: &str) -> Result<Box<dyn ContactSolver>> {
+    match name {
+        "fenicsx" => Ok(Box::new(FenicsX::default())),
+        "freefem" => Ok(Box::new(FreeFem::default())),
+        "calculix" => Ok(Box::new(CalculiX::default())),
+        _ => Err(Error::param("solver", name, "external solvers are fenicsx, freefem, calculix")),
+    }
+}
+
+/// The flat's starting height Z0: the highest point of the top (3D: the whole height map;
+/// 2D: the section y = 0, i.e. `z(x_i, y_0)`).
+pub fn flat_start(case: &ContactCase) -> f64 {
+    top_heights(case).into_iter().fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The heights the mesh's top passes through: the grid (3D) or the row j = 0 (2D).
+pub fn top_heights(case: &ContactCase) -> Vec<f64> {
+    let hm = &case.surface;
+    match case.space {
+        Space::ThreeD => hm.z.clone(),
+        Space::TwoD => (0..hm.n).map(|i| hm.at(i, 0)).collect(),
+    }
+}
+
+/// Numbers as a comma-separated list, each exact to round trip.
+pub fn number_list(values: &[f64]) -> String {
+    values.iter().map(|v| format!("{v:e}")).collect::<Vec<_>>().join(", ")
+}
+
+/// Parse the CSV written by the FEniCSx and FreeFEM scripts
+/// (`step,delta,force,contact_nodes,iterations,dofs`) into force points and the DOF count,
+/// checking that every step of `case` is there with its δ.
+pub fn parse_curve_csv(path: &Path, case: &ContactCase, invocation: &Invocation, workdir: &Path) -> Result<(Vec<ForcePoint>, usize)> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| invocation.failure(workdir, &format!("output {} missing ({e})", path.display())))?;
+    let bad = |line: usize, msg: &str| Error::Parse { path: path.to_path_buf(), line, message: msg.to_string() };
+    let mut lines = text.lines().enumerate();
+    match lines.next() {
+        Some((_, h)) if h.trim() == "step,delta,force,contact_nodes,iterations,dofs" => {}
+        _ => return Err(bad(1, "expected the header step,delta,force,contact_nodes,iterations,dofs")),
+    }
+    let deltas = case.deltas();
+    let mut points = Vec::new();
+    let mut dofs = 0;
+    for (i, line) in lines {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let f: Vec<&str> = line.split(',').map(str::trim).collect();
+        if f.len() != 6 {
+            return Err(bad(i + 1, "expected 6 comma-separated fields"));
+        }
+        let num = |k: usize| f[k].parse::<f64>().ok().filter(|v| v.is_finite());
+        let (Some(delta), Some(force)) = (num(1), num(2)) else { return Err(bad(i + 1, "delta or force is not a finite number")) };
+        let (Ok(nc), Ok(n)) = (f[3].parse::<usize>(), f[5].parse::<usize>()) else { return Err(bad(i + 1, "contact_nodes or dofs is not an integer")) };
+        let k = points.len();
+        if k >= deltas.len() || (delta - deltas[k]).abs() > 1e-9 * case.delta_max {
+            return Err(bad(i + 1, &format!("step {} has delta {delta:e}, expected {:e}", k + 1, deltas.get(k).copied().unwrap_or(f64::NAN))));
+        }
+        dofs = n;
+        points.push(ForcePoint { delta, force, contact_nodes: Some(nc), contact_area: None });
+    }
+    if points.len() != deltas.len() {
+        return Err(bad(text.lines().count(), &format!("{} steps in the output, expected {}", points.len(), deltas.len())));
+    }
+    Ok((points, dofs))
+}
+
+/// The finished curve of one external run.
+pub fn curve(name: &str, case: &ContactCase, points: Vec<ForcePoint>, dofs: usize, run: &RunOutcome) -> ForceCurve {
+    let l = case.surface.length;
+    ForceCurve {
+        solver: name.to_string(),
+        points,
+        length: l,
+        nominal_area: l * l,
+        e_star: case.material.e_star(),
+        dofs,
+        seconds: run.seconds,
+        peak_memory_bytes: run.peak_memory_bytes,
+    }
+}
+
+/// A solver's deck in a directory: the mesh command (already run), the solver command and the
+/// output file it writes.
+#[derive(Debug, Clone)]
+pub struct Deck {
+    pub mesh: Invocation,
+    pub mesh_run: RunOutcome,
+    pub run: Invocation,
+    /// Output file name in the deck dir.
+    pub output: &'static str,
+    /// One line on what it computes.
+    pub description: &'static str,
+}
+
+impl Deck {
+    /// Mesh and solver runs together: summed wall time, larger peak memory.
+    pub fn total(&self, solve: &RunOutcome) -> RunOutcome {
+        let peak = match (self.mesh_run.peak_memory_bytes, solve.peak_memory_bytes) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            (a, b) => a.or(b),
+        };
+        RunOutcome { seconds: self.mesh_run.seconds + solve.seconds, peak_memory_bytes: peak, ..solve.clone() }
+    }
+
+    /// `run.sh`: the exact solver command line, run from the deck dir.
+    pub fn run_sh(&self) -> String {
+        format!(
+            "#!/bin/sh\n# {}\n# The mesh was made by: {}\nset -e\ncd \"$(dirname \"$0\")\"\n{}\n",
+            self.description,
+            self.mesh.command_line(),
+            self.run.command_line()
+        )
+    }
+}

@@ -1,0 +1,219 @@
+//! Running an external program: locate it (`which`, or an explicit search path), run it in a
+//! work dir with a timeout, keep its stdout and stderr as log files there, and turn every
+//! failure into [`Error::External`] with the command, the work dir, the status and the log tail.
+//! Nothing here is numerical.
+
+use crate::error::{Error, Result};
+use std::ffi::OsString;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// An external program and where to find it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Program {
+    /// Executable name (looked up in the search path) or a path to it.
+    pub name: String,
+    /// The Debian package that provides it (named in the error when it is missing).
+    pub debian_package: String,
+    /// Search path used instead of `$PATH` (a `:`-separated list), for tests and odd installs.
+    pub search_path: Option<OsString>,
+}
+
+impl Program {
+    pub fn new(name: &str, debian_package: &str) -> Program {
+        Program { name: name.to_string(), debian_package: debian_package.to_string(), search_path: None }
+    }
+
+    /// The full path of the executable, or an error naming the Debian package to install.
+    pub fn locate(&self) -> Result<PathBuf> {
+        let cwd = std::env::current_dir().unwrap_or_else(|_| PathBuf::from("/"));
+        let found = match &self.search_path {
+            Some(p) => which::which_in(&self.name, Some(p), &cwd),
+            None => which::which(&self.name),
+        };
+        found.map_err(|_| Error::External {
+            program: self.name.clone(),
+            command: self.name.clone(),
+            workdir: cwd,
+            status: "not found".into(),
+            log_tail: format!(
+                "'{}' is not on the search path {:?}; install the Debian package '{}' (apt-get install {})",
+                self.name,
+                self.search_path.clone().or_else(|| std::env::var_os("PATH")).unwrap_or_default(),
+                self.debian_package,
+                self.debian_package
+            ),
+        })
+    }
+}
+
+/// One invocation: program, arguments and extra environment.
+#[derive(Debug, Clone)]
+pub struct Invocation {
+    pub program: Program,
+    pub args: Vec<String>,
+    pub env: Vec<(String, String)>,
+    /// Log files are `<log_stem>.stdout.log` and `<log_stem>.stderr.log` in the work dir.
+    pub log_stem: String,
+    pub timeout: Duration,
+}
+
+/// What a successful run leaves behind.
+#[derive(Debug, Clone)]
+pub struct RunOutcome {
+    pub seconds: f64,
+    /// Peak summed resident memory of the process group, sampled while it ran (bytes).
+    pub peak_memory_bytes: Option<u64>,
+    pub stdout_log: PathBuf,
+    pub stderr_log: PathBuf,
+}
+
+impl Invocation {
+    pub fn new(program: Program, args: &[&str], log_stem: &str, timeout: Duration) -> Invocation {
+        Invocation {
+            program,
+            args: args.iter().map(|s| s.to_string()).collect(),
+            env: Vec::new(),
+            log_stem: log_stem.to_string(),
+            timeout,
+        }
+    }
+
+    pub fn with_env(mut self, key: &str, value: &str) -> Invocation {
+        self.env.push((key.to_string(), value.to_string()));
+        self
+    }
+
+    /// The command line as a shell would read it (environment first).
+    pub fn command_line(&self) -> String {
+        let mut parts: Vec<String> = self.env.iter().map(|(k, v)| format!("{k}={}", shell_quote(v))).collect();
+        parts.push(shell_quote(&self.program.name));
+        parts.extend(self.args.iter().map(|a| shell_quote(a)));
+        parts.join(" ")
+    }
+
+    /// Run in `workdir`; an error unless the program exits 0 within the timeout.
+    pub fn run(&self, workdir: &Path) -> Result<RunOutcome> {
+        let exe = self.program.locate()?;
+        let stdout_log = workdir.join(format!("{}.stdout.log", self.log_stem));
+        let stderr_log = workdir.join(format!("{}.stderr.log", self.log_stem));
+        let out = std::fs::File::create(&stdout_log).map_err(|e| Error::io("cannot create log", &stdout_log, e))?;
+        let err = std::fs::File::create(&stderr_log).map_err(|e| Error::io("cannot create log", &stderr_log, e))?;
+        let mut cmd = Command::new(&exe);
+        cmd.args(&self.args).current_dir(workdir).stdin(Stdio::null()).stdout(out).stderr(err);
+        for (k, v) in &self.env {
+            cmd.env(k, v);
+        }
+        use std::os::unix::process::CommandExt;
+        cmd.process_group(0);
+        let start = Instant::now();
+        let mut child = cmd.spawn().map_err(|e| self.failure(workdir, &format!("cannot start: {e}")))?;
+        let pgid = child.id();
+        let mut peak: Option<u64> = None;
+        let status = loop {
+            match child.try_wait() {
+                Ok(Some(s)) => break s,
+                Ok(None) => {}
+                Err(e) => return Err(self.failure(workdir, &format!("wait failed: {e}"))),
+            }
+            if let Some(rss) = group_rss_bytes(pgid) {
+                peak = Some(peak.map_or(rss, |p: u64| p.max(rss)));
+            }
+            if start.elapsed() > self.timeout {
+                kill_group(pgid);
+                let _ = child.kill();
+                let _ = child.wait();
+                return Err(self.failure(workdir, &format!("killed at the timeout of {:.1} s", self.timeout.as_secs_f64())));
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        };
+        let seconds = start.elapsed().as_secs_f64();
+        if !status.success() {
+            return Err(self.failure(workdir, &format!("exit status {status}")));
+        }
+        Ok(RunOutcome { seconds, peak_memory_bytes: peak, stdout_log, stderr_log })
+    }
+
+    /// An [`Error::External`] for this invocation with the tail of its logs.
+    pub fn failure(&self, workdir: &Path, status: &str) -> Error {
+        let tail = |suffix: &str| {
+            let p = workdir.join(format!("{}.{suffix}.log", self.log_stem));
+            std::fs::read_to_string(&p).map(|s| last_lines(&s, 20)).unwrap_or_default()
+        };
+        Error::External {
+            program: self.program.name.clone(),
+            command: self.command_line(),
+            workdir: workdir.to_path_buf(),
+            status: status.to_string(),
+            log_tail: format!("[stderr]\n{}\n[stdout]\n{}", tail("stderr"), tail("stdout")),
+        }
+    }
+}
+
+/// The last `n` lines of `text`.
+pub fn last_lines(text: &str, n: usize) -> String {
+    let lines: Vec<&str> = text.lines().collect();
+    lines[lines.len().saturating_sub(n)..].join("\n")
+}
+
+fn shell_quote(s: &str) -> String {
+    if !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c)) {
+        s.to_string()
+    } else {
+        format!("'{}'", s.replace('\'', "'\\''"))
+    }
+}
+
+/// Kill every process of the group `pgid` (the child and what it started, e.g. mpirun's ranks).
+fn kill_group(pgid: u32) {
+    let _ = Command::new("kill").arg("-KILL").arg(format!("-{pgid}")).stdout(Stdio::null()).stderr(Stdio::null()).status();
+}
+
+/// Summed VmRSS of the processes in group `pgid`, from /proc (Linux).
+fn group_rss_bytes(pgid: u32) -> Option<u64> {
+    let mut total = 0u64;
+    let mut any = false;
+    for entry in std::fs::read_dir("/proc").ok()?.flatten() {
+        let name = entry.file_name();
+        let Some(pid) = name.to_str().filter(|s| s.bytes().all(|b| b.is_ascii_digit())) else { continue };
+        let Ok(stat) = std::fs::read_to_string(format!("/proc/{pid}/stat")) else { continue };
+        // Fields after the parenthesised command: state ppid pgrp ...
+        let Some(rest) = stat.rsplit_once(')').map(|(_, r)| r) else { continue };
+        let pgrp: Option<u32> = rest.split_whitespace().nth(2).and_then(|s| s.parse().ok());
+        if pgrp != Some(pgid) {
+            continue;
+        }
+        let Ok(status) = std::fs::read_to_string(format!("/proc/{pid}/status")) else { continue };
+        if let Some(kb) = status
+            .lines()
+            .find(|l| l.starts_with("VmRSS:"))
+            .and_then(|l| l.split_whitespace().nth(1))
+            .and_then(|s| s.parse::<u64>().ok())
+        {
+            total += kb * 1024;
+            any = true;
+        }
+    }
+    any.then_some(total)
+}
+
+/// Replace every `{{key}}` in `template` by its value; an error if a placeholder is left.
+pub fn render(template: &str, values: &[(&str, String)]) -> Result<String> {
+    let mut out = template.to_string();
+    for (k, v) in values {
+        out = out.replace(&format!("{{{{{k}}}}}"), v);
+    }
+    if let Some(pos) = out.find("{{") {
+        let end = out[pos..].find("}}").map(|e| pos + e + 2).unwrap_or(out.len().min(pos + 40));
+        return Err(Error::Other(format!("template placeholder {} was not filled", &out[pos..end])));
+    }
+    Ok(out)
+}
+
+/// Write `text` to `dir/name` atomically.
+pub fn write_file(dir: &Path, name: &str, text: &str) -> Result<PathBuf> {
+    let p = dir.join(name);
+    crate::report::write_atomic(&p, text.as_bytes())?;
+    Ok(p)
+}
