@@ -148,3 +148,21 @@ impl Deck {
         )
     }
 }
+
+/// The small rough-block case of the external tests and benchmark: a Weierstrass-Mandelbrot
+/// surface (SPEC.md §1 values, 3 ridges, seed 7) on a `grid` × `grid` height map, Gmsh
+/// mesh of linear tetrahedra (refinement 1, grading 4), δ_max = 0.3 (z_max - z_min) in 4 steps.
+pub fn sample_rough_case(material: crate::fe::case::Material, grid: usize) -> Result<ContactCase> {
+    use crate::fe::case::{MeshSpec, Mesher};
+    use crate::surface::{HeightMap, SurfaceKind, WmParams};
+    let surface = HeightMap::generate(&SurfaceKind::Wm(WmParams { ridges: 3, seed: 7, ..WmParams::default() }), grid)?;
+    let s = surface.stats();
+    Ok(ContactCase {
+        surface,
+        space: Space::ThreeD,
+        mesh: MeshSpec { mesher: Mesher::Gmsh, refinement: 1, layers: 1, grading: 4.0, order: 1 },
+        material,
+        delta_max: 0.3 * (s.z_max - s.z_min),
+        steps: 4,
+    })
+}
