@@ -2,6 +2,7 @@
 //! reader and every solver.
 
 pub mod builder;
+pub mod msh;
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
