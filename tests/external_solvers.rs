@@ -3,7 +3,7 @@
 //! dolfinx and mpirun (CI installs them; see shared notes EXTERNAL-SOLVERS.md).
 
 use roughcontact::error::Error;
-use roughcontact::external::{sample_rough_case, CalculiX, FenicsX, FreeFem};
+use roughcontact::external::{sample_rough_case, BuiltinOnGmsh, CalculiX, FenicsX, FreeFem};
 use roughcontact::fe::case::{ContactSolver, ForceCurve, Material, WorkDir};
 
 const STEEL: Material = Material::Elastic { young: 200e9, poisson: 0.3 };
@@ -34,4 +34,16 @@ fn three_solvers_agree_on_the_rough_block() {
     assert!(max_rel_diff(&cx, &fx) < 1e-3, "CalculiX vs FEniCSx {}", max_rel_diff(&cx, &fx));
     assert_eq!(fx.dofs, ff.dofs);
     assert_eq!(fx.dofs, cx.dofs);
+}
+
+#[test]
+fn external_solvers_agree_with_the_builtin_solver_on_the_same_gmsh_mesh() {
+    let builtin = solve(&BuiltinOnGmsh::default(), STEEL);
+    let fx = solve(&FenicsX::default(), STEEL);
+    let cx = solve(&CalculiX::default(), STEEL);
+    assert_eq!(builtin.dofs, fx.dofs);
+    // Same mesh, same nodal active set: the 1 % of the issue is met by far (measured ~1e-9).
+    assert!(max_rel_diff(&fx, &builtin) < 1e-6, "FEniCSx vs builtin {}", max_rel_diff(&fx, &builtin));
+    // Penalty k = 1e4 E h (measured ~5e-5).
+    assert!(max_rel_diff(&cx, &builtin) < 1e-3, "CalculiX vs builtin {}", max_rel_diff(&cx, &builtin));
 }

@@ -18,7 +18,7 @@ pub mod gmsh;
 pub mod process;
 
 use crate::error::{Error, Result};
-use crate::fe::case::{ContactCase, ContactSolver, ForceCurve, ForcePoint, Space};
+use crate::fe::case::{ContactCase, ContactSolver, ForceCurve, ForcePoint, Mesher, Space, WorkDir};
 use std::path::Path;
 use std::time::Duration;
 
@@ -31,13 +31,37 @@ pub use process::{Invocation, Program, RunOutcome};
 /// Default wall-clock limit of one external run.
 pub const DEFAULT_TIMEOUT: Duration = Duration::from_secs(1800);
 
-/// The external solver called `name` ("fenicsx", "freefem", "calculix"), with default settings.
-pub fn solver_by_name(name: &str) -> Result<Box<dyn ContactSolver>> {
-    match name {
-        "fenicsx" => Ok(Box::new(FenicsX::default())),
-        "freefem" => Ok(Box::new(FreeFem::default())),
-        "calculix" => Ok(Box::new(CalculiX::default())),
-        _ => Err(Error::param("solver", name, "external solvers are fenicsx, freefem, calculix")),
+/// The solver called `name` with default settings: "fenicsx", "freefem", "calculix" (always
+/// on the Gmsh mesh), or "builtin" on the mesh of `case.mesh.mesher` (the built-in mesher, or
+/// exactly the Gmsh mesh the external solvers get).
+pub fn solver_by_name(name: &str, mesher: Mesher) -> Result<Box<dyn ContactSolver>> {
+    match (name, mesher) {
+        ("builtin", Mesher::Builtin) => Ok(Box::new(crate::fe::solver::BuiltinSolver)),
+        ("builtin", Mesher::Gmsh) => Ok(Box::new(BuiltinOnGmsh::default())),
+        ("fenicsx", _) => Ok(Box::new(FenicsX::default())),
+        ("freefem", _) => Ok(Box::new(FreeFem::default())),
+        ("calculix", _) => Ok(Box::new(CalculiX::default())),
+        _ => Err(Error::param("solver", name, "solvers are builtin, fenicsx, freefem, calculix")),
+    }
+}
+
+/// The built-in FE solver on the Gmsh mesh (MSH 4.1, read by `mesh::msh`) that the external
+/// solvers get, so that comparisons are on identical discretisations.
+#[derive(Debug, Clone, Default)]
+pub struct BuiltinOnGmsh {
+    pub gmsh: Gmsh,
+}
+
+impl ContactSolver for BuiltinOnGmsh {
+    fn name(&self) -> &str {
+        "builtin-gmsh"
+    }
+    fn solve(&self, case: &ContactCase, work: &WorkDir) -> Result<ForceCurve> {
+        let (path, _) = self.gmsh.mesh(case, work.path(), MeshFormat::Msh41, case.mesh.order)?;
+        let mesh = crate::mesh::msh::read_msh(&path)?;
+        let mut c = crate::fe::solver::solve_on_mesh(&mesh, case, &mut |_| {})?;
+        c.solver = self.name().to_string();
+        Ok(c)
     }
 }
 
