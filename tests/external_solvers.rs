@@ -47,3 +47,30 @@ fn external_solvers_agree_with_the_builtin_solver_on_the_same_gmsh_mesh() {
     // Penalty k = 1e4 E h (measured ~5e-5).
     assert!(max_rel_diff(&cx, &builtin) < 1e-3, "CalculiX vs builtin {}", max_rel_diff(&cx, &builtin));
 }
+
+#[test]
+fn fenicsx_under_mpirun_gives_the_serial_result() {
+    let serial = solve(&FenicsX::default(), STEEL);
+    let parallel = solve(&FenicsX::parallel(2), STEEL);
+    assert_eq!(parallel.solver, "fenicsx-mpi");
+    assert!(max_rel_diff(&parallel, &serial) < 1e-6, "mpirun -n 2 vs serial {}", max_rel_diff(&parallel, &serial));
+}
+
+#[test]
+fn calculix_elastic_plastic_agrees_with_the_builtin_solver() {
+    // SPEC.md §2 cases E_t = 10 GPa with Y = 250 MPa (strongly plastic here: the force falls
+    // to ~1/3 of the elastic one) and Y = 1619 MPa.
+    let elastic = solve(&BuiltinOnGmsh::default(), STEEL);
+    for (y, tol) in [(250e6, 0.015), (1619e6, 0.015)] {
+        let plastic = Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: y, tangent_modulus: 10e9 };
+        let builtin = solve(&BuiltinOnGmsh::default(), plastic);
+        let cx = solve(&CalculiX::default(), plastic);
+        let (p, e) = (builtin.points.last().unwrap().force, elastic.points.last().unwrap().force);
+        assert!(p < 0.95 * e, "Y = {y}: plastic {p} vs elastic {e}");
+        // Same mesh and steps; CalculiX cuts each step into automatic increments and uses its
+        // own J2 integrator, the builtin takes one increment per step. Stated tolerance 1.5 %;
+        // measured 8.0e-3 (Y = 250 MPa) and 1.4e-3 (Y = 1619 MPa).
+        eprintln!("Y = {y:e}: CalculiX vs builtin {:e}", max_rel_diff(&cx, &builtin));
+        assert!(max_rel_diff(&cx, &builtin) < tol, "Y = {y}: CalculiX vs builtin {}", max_rel_diff(&cx, &builtin));
+    }
+}
