@@ -3,8 +3,11 @@
 //! dolfinx and mpirun (CI installs them; see shared notes EXTERNAL-SOLVERS.md).
 
 use roughcontact::error::Error;
-use roughcontact::external::{sample_rough_case, BuiltinOnGmsh, CalculiX, FenicsX, FreeFem};
-use roughcontact::fe::case::{ContactSolver, ForceCurve, Material, WorkDir};
+use roughcontact::external::{sample_rough_case, BuiltinOnGmsh, CalculiX, FenicsX, FreeFem, Invocation, Program};
+use roughcontact::fe::case::{ContactCase, ContactSolver, ForceCurve, Material, MeshSpec, Mesher, Space, WorkDir};
+use roughcontact::surface::{HeightMap, SurfaceKind, WmParams};
+use std::path::Path;
+use std::time::{Duration, Instant};
 
 const STEEL: Material = Material::Elastic { young: 200e9, poisson: 0.3 };
 
@@ -73,4 +76,172 @@ fn calculix_elastic_plastic_agrees_with_the_builtin_solver() {
         eprintln!("Y = {y:e}: CalculiX vs builtin {:e}", max_rel_diff(&cx, &builtin));
         assert!(max_rel_diff(&cx, &builtin) < tol, "Y = {y}: CalculiX vs builtin {}", max_rel_diff(&cx, &builtin));
     }
+}
+
+#[test]
+fn flat_block_in_full_contact_lies_between_the_uniaxial_bounds() {
+    // Flat top, bottom clamped, every top node pressed by δ: P is linear in δ and, since
+    // linear fields are exact in the FE space, bounded by the uniaxial-stress block
+    // (P = E A δ / L, lateral freedom everywhere) and the uniaxial-strain block
+    // (P = E(1-ν)/((1+ν)(1-2ν)) A δ / L, lateral constraint everywhere).
+    let (l, e, nu) = (1e-6, 200e9, 0.3);
+    let surface = HeightMap::generate(&SurfaceKind::Flat { length: l }, 5).unwrap();
+    let case = ContactCase {
+        surface,
+        space: Space::ThreeD,
+        mesh: MeshSpec { mesher: Mesher::Gmsh, refinement: 1, layers: 1, grading: 2.0, order: 1 },
+        material: STEEL,
+        delta_max: 1e-9,
+        steps: 2,
+    };
+    let work = WorkDir::temporary().unwrap();
+    let ff = FreeFem::default().solve(&case, &work).unwrap();
+    let builtin = BuiltinOnGmsh::default().solve(&case, &WorkDir::temporary().unwrap()).unwrap();
+    let (p1, p2) = (ff.points[0].force, ff.points[1].force);
+    assert!((p2 / p1 - 2.0).abs() < 1e-9, "P(2δ)/P(δ) = {}", p2 / p1);
+    let unit = l * l * case.delta_max / l;
+    let (lower, upper) = (e * unit, e * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu)) * unit);
+    assert!(p2 > lower && p2 < upper, "P = {p2:e} not in ({lower:e}, {upper:e})");
+    let n_contact = ff.points[0].contact_nodes.unwrap();
+    assert!(ff.points.iter().all(|p| p.contact_nodes == Some(n_contact)));
+    assert!(max_rel_diff(&ff, &builtin) < 1e-8, "FreeFEM vs builtin on the flat block {}", max_rel_diff(&ff, &builtin));
+}
+
+/// The case `roughcontact deck --grid 9 --ridges 3 --seed 7 --delta-max 2e-9 --steps 3` builds.
+fn deck_case() -> ContactCase {
+    ContactCase {
+        surface: HeightMap::generate(&SurfaceKind::Wm(WmParams { ridges: 3, seed: 7, ..WmParams::default() }), 9).unwrap(),
+        space: Space::ThreeD,
+        mesh: MeshSpec { mesher: Mesher::Gmsh, refinement: 1, layers: 1, grading: 8.0, order: 1 },
+        material: STEEL,
+        delta_max: 2e-9,
+        steps: 3,
+    }
+}
+
+fn csv_forces(path: &Path) -> Vec<f64> {
+    let text = std::fs::read_to_string(path).unwrap();
+    text.lines().skip(1).map(|l| l.split(',').nth(2).unwrap().parse().unwrap()).collect()
+}
+
+#[test]
+fn a_deck_run_by_its_own_run_sh_gives_the_toolkit_curve() {
+    let out = tempfile::tempdir().unwrap();
+    for (solver, csv) in [("freefem", "curve_freefem.csv"), ("fenicsx", "curve_fenicsx.csv")] {
+        let dir = out.path().join(solver);
+        let st = std::process::Command::new(env!("CARGO_BIN_EXE_roughcontact"))
+            .args(["deck", "--solver", solver, "--grid", "9", "--ridges", "3", "--seed", "7", "--delta-max", "2e-9", "--steps", "3", "-o"])
+            .arg(&dir)
+            .status()
+            .unwrap();
+        assert!(st.success());
+        for f in ["run.sh", "README.md", "block.geo"] {
+            assert!(dir.join(f).exists(), "{solver} deck lacks {f}");
+        }
+        let run = std::process::Command::new("sh").arg(dir.join("run.sh")).current_dir("/").output().unwrap();
+        assert!(run.status.success(), "{solver} run.sh failed: {}", String::from_utf8_lossy(&run.stderr));
+        let from_deck = csv_forces(&dir.join(csv));
+        let solver_obj: Box<dyn ContactSolver> = if solver == "freefem" { Box::new(FreeFem::default()) } else { Box::new(FenicsX::default()) };
+        let toolkit = solver_obj.solve(&deck_case(), &WorkDir::temporary().unwrap()).unwrap();
+        assert_eq!(from_deck.len(), toolkit.points.len());
+        for (a, b) in from_deck.iter().zip(&toolkit.points) {
+            assert!(((a - b.force) / b.force).abs() < 1e-12, "{solver}: deck {a:e} vs toolkit {:e}", b.force);
+        }
+    }
+}
+
+/// A stand-in executable: a shell script with `body`.
+fn fake_program(dir: &Path, name: &str, body: &str) -> Program {
+    use std::os::unix::fs::PermissionsExt;
+    let p = dir.join(name);
+    std::fs::write(&p, format!("#!/bin/sh\n{body}\n")).unwrap();
+    std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o755)).unwrap();
+    Program::new(p.to_str().unwrap(), "fake")
+}
+
+fn fake_freefem(body: &str, timeout: Duration) -> (FreeFem, tempfile::TempDir) {
+    let bin = tempfile::tempdir().unwrap();
+    let program = fake_program(bin.path(), "FreeFem++", body);
+    (FreeFem { program, timeout, ..FreeFem::default() }, bin)
+}
+
+fn external_status(r: Result<ForceCurve, Error>) -> (String, String) {
+    match r {
+        Err(Error::External { status, log_tail, command, workdir, .. }) => {
+            assert!(!command.is_empty() && !workdir.as_os_str().is_empty());
+            (status, log_tail)
+        }
+        other => panic!("expected Error::External, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_solver_missing_from_the_path_names_its_debian_package() {
+    let case = sample_rough_case(STEEL, 5).unwrap();
+    let mut ff = FreeFem::default();
+    ff.program.search_path = Some("/nonexistent".into());
+    let (status, tail) = external_status(ff.solve(&case, &WorkDir::temporary().unwrap()));
+    assert_eq!(status, "not found");
+    assert!(tail.contains("apt-get install freefem++"), "{tail}");
+    let mut cx = CalculiX::default();
+    cx.gmsh.program.search_path = Some("/nonexistent".into());
+    let (_, tail) = external_status(cx.solve(&case, &WorkDir::temporary().unwrap()));
+    assert!(tail.contains("'gmsh'"), "{tail}");
+}
+
+#[test]
+fn a_nonzero_exit_is_an_error_with_the_log_tail() {
+    let case = sample_rough_case(STEEL, 5).unwrap();
+    let (ff, _bin) = fake_freefem("echo 'fatal: singular matrix' >&2; exit 3", DEFAULT);
+    let (status, tail) = external_status(ff.solve(&case, &WorkDir::temporary().unwrap()));
+    assert!(status.contains("exit status: 3"), "{status}");
+    assert!(tail.contains("fatal: singular matrix"), "{tail}");
+    // The real CalculiX on a broken input deck.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("bad.inp"), "*NODE\n1, a, b, c\n*STEP\n*STATIC\n*END STEP\n").unwrap();
+    let inv = Invocation::new(Program::new("ccx", "calculix-ccx"), &["-i", "bad"], "ccx", DEFAULT);
+    match inv.run(dir.path()) {
+        Err(Error::External { status, log_tail, .. }) => {
+            assert!(status.starts_with("exit status"), "{status}");
+            assert!(log_tail.contains("ERROR"), "{log_tail}");
+        }
+        other => panic!("expected an error, got {other:?}"),
+    }
+}
+
+const DEFAULT: Duration = Duration::from_secs(60);
+
+#[test]
+fn a_solver_running_past_the_timeout_is_killed() {
+    let case = sample_rough_case(STEEL, 5).unwrap();
+    let (ff, _bin) = fake_freefem("sleep 30", Duration::from_secs(1));
+    let t = Instant::now();
+    let (status, _) = external_status(ff.solve(&case, &WorkDir::temporary().unwrap()));
+    assert!(status.contains("timeout"), "{status}");
+    assert!(t.elapsed() < Duration::from_secs(20), "took {:?}", t.elapsed());
+}
+
+#[test]
+fn missing_or_garbled_output_is_an_error_not_a_curve() {
+    let case = sample_rough_case(STEEL, 5).unwrap();
+    // Exit 0, no output file.
+    let (ff, _bin) = fake_freefem("exit 0", DEFAULT);
+    let (status, _) = external_status(ff.solve(&case, &WorkDir::temporary().unwrap()));
+    assert!(status.contains("missing"), "{status}");
+    // Garbled numbers.
+    let header = "step,delta,force,contact_nodes,iterations,dofs";
+    let (ff, _bin) = fake_freefem(&format!("printf '{header}\\n1,abc,1.0,1,1,10\\n' > curve_freefem.csv"), DEFAULT);
+    assert!(matches!(ff.solve(&case, &WorkDir::temporary().unwrap()), Err(Error::Parse { .. })));
+    // A truncated curve (1 of 4 steps).
+    let d1 = case.deltas()[0];
+    let (ff, _bin) = fake_freefem(&format!("printf '{header}\\n1,{d1:e},1.0,1,1,10\\n' > curve_freefem.csv"), DEFAULT);
+    match ff.solve(&case, &WorkDir::temporary().unwrap()) {
+        Err(Error::Parse { message, .. }) => assert!(message.contains("expected 4"), "{message}"),
+        other => panic!("expected a parse error, got {other:?}"),
+    }
+    // CalculiX: a .dat without the force blocks.
+    let bin = tempfile::tempdir().unwrap();
+    let program = fake_program(bin.path(), "ccx", "echo garbage > contact.dat");
+    let cx = CalculiX { program, ..CalculiX::default() };
+    assert!(matches!(cx.solve(&case, &WorkDir::temporary().unwrap()), Err(Error::Parse { .. })));
 }
