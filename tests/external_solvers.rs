@@ -245,3 +245,15 @@ fn missing_or_garbled_output_is_an_error_not_a_curve() {
     let cx = CalculiX { program, ..CalculiX::default() };
     assert!(matches!(cx.solve(&case, &WorkDir::temporary().unwrap()), Err(Error::Parse { .. })));
 }
+
+#[test]
+fn fenicsx_plane_strain_agrees_with_the_builtin_solver() {
+    // The section y = 0 of the sample surface, 17 grid points, plane strain (forces × L).
+    let mut case = sample_rough_case(STEEL, 17).unwrap();
+    case.space = Space::TwoD;
+    let fx = FenicsX::default().solve(&case, &WorkDir::temporary().unwrap()).unwrap();
+    let builtin = BuiltinOnGmsh::default().solve(&case, &WorkDir::temporary().unwrap()).unwrap();
+    eprintln!("2D: {} dofs, P = {:?}", fx.dofs, fx.points.iter().map(|p| p.force).collect::<Vec<_>>());
+    assert_eq!(fx.dofs, builtin.dofs);
+    assert!(max_rel_diff(&fx, &builtin) < 1e-6, "2D FEniCSx vs builtin {}", max_rel_diff(&fx, &builtin));
+}
