@@ -35,6 +35,12 @@ pub enum MaterialArg {
 pub enum SolverArg {
     /// The built-in FE solver (no external program).
     Builtin,
+    /// FEniCSx (dolfinx), always on the Gmsh mesh.
+    Fenicsx,
+    /// FreeFEM, always on the Gmsh mesh.
+    Freefem,
+    /// CalculiX, always on the Gmsh mesh.
+    Calculix,
 }
 
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -136,12 +142,18 @@ pub fn run(a: StaticCmd) -> Result<()> {
     };
     case.validate()?;
     let curve = match a.solver {
-        SolverArg::Builtin => {
+        SolverArg::Builtin if mesher == Mesher::Builtin => {
             let mesh = roughcontact::fe::solver::case_mesh(&case)?;
             let bar = a.out.progress(case.steps as u64, "static");
             let c = roughcontact::fe::solve_on_mesh(&mesh, &case, &mut |_| bar.inc(1))?;
             bar.finish_and_clear();
             c
+        }
+        // External solvers and the built-in one on the Gmsh mesh; deck and logs kept in DIR/work-<solver>.
+        other => {
+            let name = format!("{other:?}").to_lowercase();
+            let work = roughcontact::fe::WorkDir::at(a.out.output.join(format!("work-{name}")))?;
+            roughcontact::external::solver_by_name(&name, mesher)?.solve(&case, &work)?
         }
     };
     let norm = curve.normalized();
