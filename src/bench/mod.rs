@@ -1,6 +1,8 @@
 //! Work-precision measurements shared by `roughcontact bench` and the benchmarks: every
 //! numerical method reports rows of (work, error) on a sample problem with a known answer.
 
+pub mod external;
+
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 

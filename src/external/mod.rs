@@ -57,10 +57,12 @@ impl ContactSolver for BuiltinOnGmsh {
         "builtin-gmsh"
     }
     fn solve(&self, case: &ContactCase, work: &WorkDir) -> Result<ForceCurve> {
-        let (path, _) = self.gmsh.mesh(case, work.path(), MeshFormat::Msh41, case.mesh.order)?;
+        let (path, mesh_run) = self.gmsh.mesh(case, work.path(), MeshFormat::Msh41, case.mesh.order)?;
         let mesh = crate::mesh::msh::read_msh(&path)?;
         let mut c = crate::fe::solver::solve_on_mesh(&mesh, case, &mut |_| {})?;
         c.solver = self.name().to_string();
+        // Like the external solvers' times, include the Gmsh run.
+        c.seconds += mesh_run.seconds;
         Ok(c)
     }
 }
