@@ -63,7 +63,8 @@ pub struct Invocation {
 #[derive(Debug, Clone)]
 pub struct RunOutcome {
     pub seconds: f64,
-    /// Peak summed resident memory of the process group, sampled while it ran (bytes).
+    /// Peak summed resident memory of the process and its descendants, sampled every 50 ms
+    /// while it ran (bytes; a lower bound for runs shorter than that).
     pub peak_memory_bytes: Option<u64>,
     pub stdout_log: PathBuf,
     pub stderr_log: PathBuf,
@@ -117,7 +118,7 @@ impl Invocation {
                 Ok(None) => {}
                 Err(e) => return Err(self.failure(workdir, &format!("wait failed: {e}"))),
             }
-            if let Some(rss) = group_rss_bytes(pgid) {
+            if let Some(rss) = tree_rss_bytes(pgid) {
                 peak = Some(peak.map_or(rss, |p: u64| p.max(rss)));
             }
             if start.elapsed() > self.timeout {
@@ -126,7 +127,7 @@ impl Invocation {
                 let _ = child.wait();
                 return Err(self.failure(workdir, &format!("killed at the timeout of {:.1} s", self.timeout.as_secs_f64())));
             }
-            std::thread::sleep(Duration::from_millis(20));
+            std::thread::sleep(Duration::from_millis(50));
         };
         let seconds = start.elapsed().as_secs_f64();
         if !status.success() {
@@ -170,20 +171,34 @@ fn kill_group(pgid: u32) {
     let _ = Command::new("kill").arg("-KILL").arg(format!("-{pgid}")).stdout(Stdio::null()).stderr(Stdio::null()).status();
 }
 
-/// Summed VmRSS of the processes in group `pgid`, from /proc (Linux).
-fn group_rss_bytes(pgid: u32) -> Option<u64> {
+/// Summed VmRSS of the process `root` and all its descendants (mpirun's ranks included), from
+/// /proc (Linux).
+fn tree_rss_bytes(root: u32) -> Option<u64> {
+    let mut parent = std::collections::HashMap::new();
+    for entry in std::fs::read_dir("/proc").ok()?.flatten() {
+        let Some(pid) = entry.file_name().to_str().and_then(|s| s.parse::<u32>().ok()) else { continue };
+        let Ok(stat) = std::fs::read_to_string(format!("/proc/{pid}/stat")) else { continue };
+        // Fields after the parenthesised command: state ppid ...
+        let ppid = stat.rsplit_once(')').and_then(|(_, r)| r.split_whitespace().nth(1)).and_then(|s| s.parse::<u32>().ok());
+        if let Some(ppid) = ppid {
+            parent.insert(pid, ppid);
+        }
+    }
+    let in_tree = |mut pid: u32| {
+        for _ in 0..64 {
+            if pid == root {
+                return true;
+            }
+            match parent.get(&pid) {
+                Some(&p) if p > 1 => pid = p,
+                _ => return false,
+            }
+        }
+        false
+    };
     let mut total = 0u64;
     let mut any = false;
-    for entry in std::fs::read_dir("/proc").ok()?.flatten() {
-        let name = entry.file_name();
-        let Some(pid) = name.to_str().filter(|s| s.bytes().all(|b| b.is_ascii_digit())) else { continue };
-        let Ok(stat) = std::fs::read_to_string(format!("/proc/{pid}/stat")) else { continue };
-        // Fields after the parenthesised command: state ppid pgrp ...
-        let Some(rest) = stat.rsplit_once(')').map(|(_, r)| r) else { continue };
-        let pgrp: Option<u32> = rest.split_whitespace().nth(2).and_then(|s| s.parse().ok());
-        if pgrp != Some(pgid) {
-            continue;
-        }
+    for &pid in parent.keys().filter(|&&p| in_tree(p)) {
         let Ok(status) = std::fs::read_to_string(format!("/proc/{pid}/status")) else { continue };
         if let Some(kb) = status
             .lines()
