@@ -257,3 +257,34 @@ fn fenicsx_plane_strain_agrees_with_the_builtin_solver() {
     assert_eq!(fx.dofs, builtin.dofs);
     assert!(max_rel_diff(&fx, &builtin) < 1e-6, "2D FEniCSx vs builtin {}", max_rel_diff(&fx, &builtin));
 }
+
+fn static_json(dir: &Path, solver: &str) -> serde_json::Value {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_roughcontact"))
+        .args(["static", "--solver", solver, "--mesher", "gmsh", "--space", "3d", "--grid", "9", "--ridges", "3", "--seed", "7"])
+        .args(["--delta-max", "2e-9", "--steps", "3", "--json", "-o"])
+        .arg(dir.join(solver))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "static --solver {solver}: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn static_with_an_external_solver_reports_like_the_builtin_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let builtin = static_json(dir.path(), "builtin");
+    let calculix = static_json(dir.path(), "calculix");
+    let keys = |v: &serde_json::Value| v.as_object().unwrap().keys().cloned().collect::<Vec<_>>();
+    assert_eq!(keys(&builtin), keys(&calculix));
+    assert_eq!(builtin["solver"], "builtin-gmsh");
+    assert_eq!(calculix["solver"], "calculix");
+    assert_eq!(builtin["dofs"], calculix["dofs"]);
+    for (a, b) in builtin["curve"].as_array().unwrap().iter().zip(calculix["curve"].as_array().unwrap()) {
+        let (fa, fb) = (a["force"].as_f64().unwrap(), b["force"].as_f64().unwrap());
+        assert!(((fa - fb) / fa).abs() < 1e-3, "builtin {fa:e} vs calculix {fb:e}");
+    }
+    for f in ["force.csv", "force.svg"] {
+        assert!(dir.path().join("calculix").join(f).exists(), "no {f}");
+    }
+    assert!(dir.path().join("calculix/work-calculix/calculix.stdout.log").exists());
+}
