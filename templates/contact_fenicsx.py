@@ -3,7 +3,11 @@
 # Run serially:  /usr/bin/python3 contact_fenicsx.py
 # or in parallel: mpirun -n 2 /usr/bin/python3 contact_fenicsx.py   (results identical)
 #
-# Problem (roughcontact SPEC.md section 2): linear elastic block (3D, or plane strain in 2D),
+# Problem (roughcontact SPEC.md section 2): linear elastic block (3D, or plane strain in 2D), or
+# (3D, P1) von Mises plasticity with linear isotropic hardening (yield YIELD, plastic modulus
+# HARD; radial return per cell, one-point = exact for P1 strains, consistent tangent, Newton
+# merged with the active set and a backtracking line search: converged when the free residual is below 1e-9 of the
+# reaction and the active set is unchanged),
 # bottom (physical group 1) fixed, rigid frictionless flat starting at z = Z0 (the highest top
 # node) and moving down by delta. Contact on the top nodes (physical group 2) by a nodal
 # primal-dual active set: an active node has its vertical displacement prescribed to the flat
@@ -34,6 +38,9 @@ NU = {{poisson}}
 Z0 = {{flat_start}}
 DELTAS = [{{deltas}}]
 DEPTH = {{depth}}
+PLASTIC = {{plastic}}
+YIELD = {{yield_strength}}
+HARD = {{hardening}}
 GAP_TOL = {{gap_tol}}
 LAM_TOL_REL = 1e-10
 MAX_ITER = 100
@@ -94,46 +101,166 @@ b = K0.createVecLeft()
 r = K0.createVecLeft()
 sol = K0.createVecRight()
 sol.set(0.0)
-rows_out = []
-failed = 0
-for step, delta in enumerate(DELTAS, start=1):
-    flat = Z0 - delta
-    uz = sol.array_r[top_rows]
-    active = top_z + uz > flat - GAP_TOL
-    for it in range(1, MAX_ITER + 1):
-        rows = np.concatenate([bottom_rows, top_rows[active]]).astype(np.int32)
-        x.set(0.0)
-        xa = x.getArray()
-        xa[top_rows[active]] = flat - top_z[active]
-        x.setArray(xa)
-        b.set(0.0)
-        K = K0.copy()
-        K.zeroRowsColumns((rows + first).astype(PETSc.IntType), 1.0, x, b)
-        ksp.setOperators(K)
-        ksp.solve(b, sol)
-        if ksp.getConvergedReason() < 0 or not np.all(np.isfinite(sol.array_r)):
-            failed = 3
-            break
-        K0.mult(sol, r)
-        lam = -r.array_r[top_rows]
-        gap = flat - (top_z + sol.array_r[top_rows])
-        lam_scale = comm.allreduce(np.max(np.abs(lam), initial=0.0), op=MPI.MAX)
-        new_active = np.where(active, lam >= -LAM_TOL_REL * lam_scale, gap < -GAP_TOL)
-        changed = comm.allreduce(int(np.count_nonzero(new_active != active)), op=MPI.SUM)
-        active = new_active
-        K.destroy()
-        if changed == 0:
-            break
-    else:
-        failed = 2
-    if failed:
-        break
-    force = comm.allreduce(float(np.sum(lam)), op=MPI.SUM) * DEPTH
-    n_contact = comm.allreduce(int(np.count_nonzero(active)), op=MPI.SUM)
-    rows_out.append((step, delta, force, n_contact, it))
-    if comm.rank == 0:
-        print(f"step {step} delta {delta:.6e} force {force:.9e} contact {n_contact} iterations {it}", flush=True)
 
+
+def solve_elastic():
+    rows_out = []
+    failed = 0
+    for step, delta in enumerate(DELTAS, start=1):
+        flat = Z0 - delta
+        uz = sol.array_r[top_rows]
+        active = top_z + uz > flat - GAP_TOL
+        for it in range(1, MAX_ITER + 1):
+            rows = np.concatenate([bottom_rows, top_rows[active]]).astype(np.int32)
+            x.set(0.0)
+            xa = x.getArray()
+            xa[top_rows[active]] = flat - top_z[active]
+            x.setArray(xa)
+            b.set(0.0)
+            K = K0.copy()
+            K.zeroRowsColumns((rows + first).astype(PETSc.IntType), 1.0, x, b)
+            ksp.setOperators(K)
+            ksp.solve(b, sol)
+            if ksp.getConvergedReason() < 0 or not np.all(np.isfinite(sol.array_r)):
+                failed = 3
+                break
+            K0.mult(sol, r)
+            lam = -r.array_r[top_rows]
+            gap = flat - (top_z + sol.array_r[top_rows])
+            lam_scale = comm.allreduce(np.max(np.abs(lam), initial=0.0), op=MPI.MAX)
+            new_active = np.where(active, lam >= -LAM_TOL_REL * lam_scale, gap < -GAP_TOL)
+            changed = comm.allreduce(int(np.count_nonzero(new_active != active)), op=MPI.SUM)
+            active = new_active
+            K.destroy()
+            if changed == 0:
+                break
+        else:
+            failed = 2
+        if failed:
+            break
+        force = comm.allreduce(float(np.sum(lam)), op=MPI.SUM) * DEPTH
+        n_contact = comm.allreduce(int(np.count_nonzero(active)), op=MPI.SUM)
+        rows_out.append((step, delta, force, n_contact, it))
+        if comm.rank == 0:
+            print(f"step {step} delta {delta:.6e} force {force:.9e} contact {n_contact} iterations {it}", flush=True)
+    return rows_out, failed, step, delta
+
+
+def solve_plastic():
+    s2 = np.sqrt(2.0)
+
+    def eps_m(w):
+        e = eps(w)
+        return ufl.as_vector([e[0, 0], e[1, 1], e[2, 2], s2 * e[1, 2], s2 * e[0, 2], s2 * e[0, 1]])
+
+    W = fem.VectorFunctionSpace(msh, ("DG", 0), dim=6)
+    T = fem.TensorFunctionSpace(msh, ("DG", 0), shape=(6, 6))
+    sig, tangent, strain, uf = fem.Function(W), fem.Function(T), fem.Function(W), fem.Function(V)
+    strain_expr = fem.Expression(eps_m(uf), W.element.interpolation_points())
+    a_t = fem.form(ufl.inner(ufl.dot(tangent, eps_m(u)), eps_m(v)) * ufl.dx)
+    r_form = fem.form(ufl.inner(sig, eps_m(v)) * ufl.dx)
+    m6 = np.array([1.0, 1.0, 1.0, 0.0, 0.0, 0.0])
+    pdev = np.eye(6) - np.outer(m6, m6) / 3.0
+    ce = lmbda * np.outer(m6, m6) + 2 * mu * np.eye(6)
+    bulk = lmbda + 2 * mu / 3
+    ncells = strain.x.array.size // 6
+    ep_n, al_n = np.zeros((ncells, 6)), np.zeros(ncells)
+
+    def return_map(e):
+        st = (e - ep_n) @ ce
+        s = st @ pdev
+        snorm = np.linalg.norm(s, axis=1)
+        q = np.sqrt(1.5) * snorm
+        f = q - (YIELD + HARD * al_n)
+        y = f > 1e-12 * YIELD
+        dg = np.where(y, f / (3 * mu + HARD), 0.0)
+        n = s / np.where(snorm > 0, snorm, 1.0)[:, None]
+        stress = st - (2 * mu * np.sqrt(1.5) * dg)[:, None] * n
+        ep = ep_n + (np.sqrt(1.5) * dg)[:, None] * n
+        c = np.broadcast_to(ce, (ncells, 6, 6)).copy()
+        theta = 1 - 3 * mu * dg[y] / q[y]
+        thetabar = 3 * mu / (3 * mu + HARD) - (1 - theta)
+        c[y] = (bulk * np.outer(m6, m6)[None] + 2 * mu * theta[:, None, None] * pdev[None]
+                - 2 * mu * thetabar[:, None, None] * np.einsum("ni,nj->nij", n[y], n[y]))
+        return stress, ep, al_n + dg, c
+
+    def free_residual(w, is_free):
+        uf.x.array[: n_owned * bs] = w.array_r
+        uf.x.scatter_forward()
+        strain.interpolate(strain_expr)
+        sig.x.array[:] = return_map(strain.x.array.reshape(-1, 6))[0].ravel()
+        rt = dolfinx.fem.petsc.assemble_vector(r_form)
+        rt.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
+        return np.sqrt(comm.allreduce(float(np.sum(rt.array_r[: n_owned * bs][is_free] ** 2)), op=MPI.SUM))
+
+    free = np.ones(n_owned * bs, dtype=bool)
+    free[bottom_rows] = False
+    rows_out = []
+    failed = 0
+    step, delta = 0, 0.0
+    for step, delta in enumerate(DELTAS, start=1):
+        flat = Z0 - delta
+        active = top_z + sol.array_r[top_rows] > flat - GAP_TOL
+        for it in range(1, MAX_ITER + 1):
+            uf.x.array[: n_owned * bs] = sol.array_r
+            uf.x.scatter_forward()
+            strain.interpolate(strain_expr)
+            stress, ep, al, c = return_map(strain.x.array.reshape(-1, 6))
+            sig.x.array[:] = stress.ravel()
+            tangent.x.array[:] = c.ravel()
+            R = dolfinx.fem.petsc.assemble_vector(r_form)
+            R.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
+            res = R.array_r[: n_owned * bs].copy()
+            lam = -res[top_rows]
+            gap = flat - (top_z + sol.array_r[top_rows])
+            lam_scale = comm.allreduce(np.max(np.abs(lam), initial=0.0), op=MPI.MAX)
+            new_active = np.where(active, lam >= -LAM_TOL_REL * lam_scale, gap < -GAP_TOL)
+            changed = comm.allreduce(int(np.count_nonzero(new_active != active)), op=MPI.SUM)
+            active = new_active
+            is_free = free.copy()
+            is_free[top_rows[active]] = False
+            r_free = np.sqrt(comm.allreduce(float(np.sum(res[is_free] ** 2)), op=MPI.SUM))
+            r_all = np.sqrt(comm.allreduce(float(np.sum(res ** 2)), op=MPI.SUM))
+            met = comm.allreduce(float(np.max(np.abs(gap[active]), initial=0.0)), op=MPI.MAX) <= GAP_TOL
+            if changed == 0 and met and r_free <= 1e-9 * max(r_all, 1e-300):
+                break
+            K = dolfinx.fem.petsc.assemble_matrix(a_t)
+            K.assemble()
+            rows = np.concatenate([bottom_rows, top_rows[active]]).astype(np.int32)
+            x.set(0.0)
+            xa = x.getArray()
+            xa[top_rows[active]] = gap[active]
+            x.setArray(xa)
+            b.setArray(-res)
+            K.zeroRowsColumns((rows + first).astype(PETSc.IntType), 1.0, x, b)
+            ksp.setOperators(K)
+            du = K.createVecRight()
+            ksp.solve(b, du)
+            if ksp.getConvergedReason() < 0 or not np.all(np.isfinite(du.array_r)):
+                return rows_out, 3, step, delta
+            # Backtracking line search on the free residual (a full step across a kink of the
+            # yield surface can overshoot): halve until it decreases, at most 6 times.
+            base = sol.copy()
+            alpha = 1.0
+            for _ in range(6):
+                sol.waxpy(alpha, du, base)
+                if r_free == 0.0 or free_residual(sol, is_free) < r_free:
+                    break
+                alpha *= 0.5
+            K.destroy()
+        else:
+            return rows_out, 2, step, delta
+        ep_n[:], al_n[:] = ep, al
+        force = comm.allreduce(float(np.sum(lam[active])), op=MPI.SUM) * DEPTH
+        n_contact = comm.allreduce(int(np.count_nonzero(active)), op=MPI.SUM)
+        n_plastic = comm.allreduce(int(np.count_nonzero(al > 0)), op=MPI.SUM)
+        rows_out.append((step, delta, force, n_contact, it))
+        if comm.rank == 0:
+            print(f"step {step} delta {delta:.6e} force {force:.9e} contact {n_contact} iterations {it} plastic cells (incl. ghosts) {n_plastic}", flush=True)
+    return rows_out, failed, step, delta
+
+
+rows_out, failed, step, delta = solve_plastic() if PLASTIC else solve_elastic()
 if failed:
     if comm.rank == 0:
         what = "active set did not converge" if failed == 2 else "linear solve failed"

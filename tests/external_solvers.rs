@@ -60,7 +60,7 @@ fn fenicsx_under_mpirun_gives_the_serial_result() {
 }
 
 #[test]
-fn calculix_elastic_plastic_agrees_with_the_builtin_solver() {
+fn calculix_and_fenicsx_elastic_plastic_agree_with_the_builtin_solver() {
     // SPEC.md §2 cases E_t = 10 GPa with Y = 250 MPa (strongly plastic here: the force falls
     // to ~1/3 of the elastic one) and Y = 1619 MPa.
     let elastic = solve(&BuiltinOnGmsh::default(), STEEL);
@@ -75,6 +75,11 @@ fn calculix_elastic_plastic_agrees_with_the_builtin_solver() {
         // measured 8.0e-3 (Y = 250 MPa) and 1.4e-3 (Y = 1619 MPa).
         eprintln!("Y = {y:e}: CalculiX vs builtin {:e}", max_rel_diff(&cx, &builtin));
         assert!(max_rel_diff(&cx, &builtin) < tol, "Y = {y}: CalculiX vs builtin {}", max_rel_diff(&cx, &builtin));
+        // FEniCSx: one increment per step, radial return per P1 cell, Newton with line search;
+        // measured 2.3e-3 (Y = 250 MPa) and 1.2e-3 (Y = 1619 MPa) from the builtin.
+        let fx = solve(&FenicsX::default(), plastic);
+        eprintln!("Y = {y:e}: FEniCSx vs builtin {:e}, vs CalculiX {:e}", max_rel_diff(&fx, &builtin), max_rel_diff(&fx, &cx));
+        assert!(max_rel_diff(&fx, &builtin) < tol, "Y = {y}: FEniCSx vs builtin {}", max_rel_diff(&fx, &builtin));
     }
 }
 

@@ -4,8 +4,10 @@
 //! Solves the linear-elastic (3D or plane-strain) block of SPEC.md §2 on the Gmsh MSH 4.1
 //! mesh, elements P1 or P2; contact by a nodal primal-dual active set on the top nodes
 //! (gap tolerance 1e-10 δ_max, reaction tolerance 1e-10 max λ), each linear solve by MUMPS
-//! LU. P = Σ λ_i over the top nodes (2D: per unit depth × L). Elastic-plastic cases are
-//! refused (not implemented in the script).
+//! LU. P = Σ λ_i over the top nodes (2D: per unit depth × L). Elastic-plastic (3D, P1 only):
+//! von Mises with linear isotropic hardening, radial return per cell (exact one-point rule for
+//! P1), consistent tangent, Newton merged with the active set (free residual ≤ 1e-9 of the
+//! reaction norm, active set unchanged).
 
 use super::gmsh::{Gmsh, MeshFormat};
 use super::process::{render, write_file, Invocation, Program};
@@ -52,9 +54,15 @@ impl FenicsX {
     /// The script for `case`, reading `mesh_file` and writing [`OUTPUT`].
     pub fn script(case: &ContactCase, mesh_file: &str) -> Result<String> {
         case.validate()?;
-        if let Material::Bilinear { .. } = case.material {
-            return Err(Error::param("material", "bilinear", "the FEniCSx script is linear elastic only (use calculix for plasticity)"));
-        }
+        let (plastic, yield_strength, hardening) = match case.material {
+            Material::Elastic { .. } => ("False", 0.0, 0.0),
+            Material::Bilinear { yield_strength, .. } => {
+                if case.space != Space::ThreeD || case.mesh.order != 1 {
+                    return Err(Error::param("material", "bilinear", "the FEniCSx plasticity is for 3D linear tetrahedra only (--space 3d --order 1)"));
+                }
+                ("True", yield_strength, case.material.hardening_modulus().unwrap_or(0.0))
+            }
+        };
         let depth = if case.space == Space::TwoD { case.surface.length } else { 1.0 };
         render(
             TEMPLATE,
@@ -69,6 +77,9 @@ impl FenicsX {
                 ("deltas", number_list(&case.deltas())),
                 ("depth", format!("{depth:e}")),
                 ("gap_tol", format!("{:e}", 1e-10 * case.delta_max)),
+                ("plastic", plastic.to_string()),
+                ("yield_strength", format!("{yield_strength:e}")),
+                ("hardening", format!("{hardening:e}")),
             ],
         )
     }
@@ -94,7 +105,7 @@ impl FenicsX {
             mesh_run,
             run: self.invocation(),
             output: OUTPUT,
-            description: "FEniCSx (dolfinx 0.5.2): linear elastic block, rigid frictionless flat, nodal primal-dual active set on the top nodes, MUMPS LU.",
+            description: "FEniCSx (dolfinx 0.5.2): elastic or (3D, P1) elastic-plastic block, rigid frictionless flat, nodal primal-dual active set on the top nodes, MUMPS LU.",
         })
     }
 }

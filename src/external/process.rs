@@ -131,7 +131,7 @@ impl Invocation {
         };
         let seconds = start.elapsed().as_secs_f64();
         if !status.success() {
-            return Err(self.failure(workdir, &format!("exit status {status}")));
+            return Err(self.failure(workdir, &status.to_string()));
         }
         Ok(RunOutcome { seconds, peak_memory_bytes: peak, stdout_log, stderr_log })
     }
