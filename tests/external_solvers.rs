@@ -3,7 +3,7 @@
 //! dolfinx and mpirun (CI installs them; see shared notes EXTERNAL-SOLVERS.md).
 
 use roughcontact::error::Error;
-use roughcontact::external::{sample_rough_case, BuiltinOnGmsh, CalculiX, FenicsX, FreeFem, Invocation, Program};
+use roughcontact::external::{calculix, sample_rough_case, BuiltinOnGmsh, CalculiX, FenicsX, FreeFem, Gmsh, Invocation, MeshFormat, Program};
 use roughcontact::fe::case::{ContactCase, ContactSolver, ForceCurve, Material, MeshSpec, Mesher, Space, WorkDir};
 use roughcontact::surface::{HeightMap, SurfaceKind, WmParams};
 use std::path::Path;
@@ -57,6 +57,30 @@ fn fenicsx_under_mpirun_gives_the_serial_result() {
     let parallel = solve(&FenicsX::parallel(2), STEEL);
     assert_eq!(parallel.solver, "fenicsx-mpi");
     assert!(max_rel_diff(&parallel, &serial) < 1e-6, "mpirun -n 2 vs serial {}", max_rel_diff(&parallel, &serial));
+    // Elastic-plastic too (Newton, active set and line search decided on global reductions).
+    let plastic = Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 1619e6, tangent_modulus: 10e9 };
+    let (serial, parallel) = (solve(&FenicsX::default(), plastic), solve(&FenicsX::parallel(2), plastic));
+    assert!(max_rel_diff(&parallel, &serial) < 1e-6, "plastic mpirun -n 2 vs serial {}", max_rel_diff(&parallel, &serial));
+}
+
+#[test]
+fn the_gmsh_mesh_passes_through_every_height_map_point() {
+    let case = sample_rough_case(STEEL, 9).unwrap();
+    let work = WorkDir::temporary().unwrap();
+    let (path, _) = Gmsh::default().mesh(&case, work.path(), MeshFormat::Msh41, 1).unwrap();
+    let mesh = roughcontact::mesh::msh::read_msh(&path).unwrap();
+    let hm = &case.surface;
+    let xs = hm.coords();
+    let top = mesh.node_set("top");
+    let tol = 1e-12 * hm.length;
+    for i in 0..hm.n {
+        for j in 0..hm.n {
+            let hit = top.iter().map(|&k| mesh.nodes[k]).find(|p| (p[0] - xs[i]).abs() < tol && (p[1] - xs[j]).abs() < tol);
+            let p = hit.unwrap_or_else(|| panic!("no top node at grid point ({i}, {j})"));
+            assert!((p[2] - hm.at(i, j)).abs() <= 1e-15 * hm.length, "z at ({i}, {j}): {} vs {}", p[2], hm.at(i, j));
+        }
+    }
+    assert!(mesh.node_set("bottom").iter().all(|&k| (mesh.nodes[k][2] + hm.length).abs() < tol));
 }
 
 #[test]
@@ -132,7 +156,7 @@ fn csv_forces(path: &Path) -> Vec<f64> {
 #[test]
 fn a_deck_run_by_its_own_run_sh_gives_the_toolkit_curve() {
     let out = tempfile::tempdir().unwrap();
-    for (solver, csv) in [("freefem", "curve_freefem.csv"), ("fenicsx", "curve_fenicsx.csv")] {
+    for (solver, csv) in [("freefem", "curve_freefem.csv"), ("fenicsx", "curve_fenicsx.csv"), ("calculix", "contact.dat")] {
         let dir = out.path().join(solver);
         let st = std::process::Command::new(env!("CARGO_BIN_EXE_roughcontact"))
             .args(["deck", "--solver", solver, "--grid", "9", "--ridges", "3", "--seed", "7", "--delta-max", "2e-9", "--steps", "3", "-o"])
@@ -145,8 +169,18 @@ fn a_deck_run_by_its_own_run_sh_gives_the_toolkit_curve() {
         }
         let run = std::process::Command::new("sh").arg(dir.join("run.sh")).current_dir("/").output().unwrap();
         assert!(run.status.success(), "{solver} run.sh failed: {}", String::from_utf8_lossy(&run.stderr));
-        let from_deck = csv_forces(&dir.join(csv));
-        let solver_obj: Box<dyn ContactSolver> = if solver == "freefem" { Box::new(FreeFem::default()) } else { Box::new(FenicsX::default()) };
+        let from_deck = if solver == "calculix" {
+            // P = -RF3 of the flat, µN in the deck.
+            let dat = std::fs::read_to_string(dir.join(csv)).unwrap();
+            calculix::parse_dat_totals(&dat, "FLAT").into_iter().map(|(_, fz)| -fz.unwrap() * 1e-6).collect()
+        } else {
+            csv_forces(&dir.join(csv))
+        };
+        let solver_obj: Box<dyn ContactSolver> = match solver {
+            "freefem" => Box::new(FreeFem::default()),
+            "fenicsx" => Box::new(FenicsX::default()),
+            _ => Box::new(CalculiX::default()),
+        };
         let toolkit = solver_obj.solve(&deck_case(), &WorkDir::temporary().unwrap()).unwrap();
         assert_eq!(from_deck.len(), toolkit.points.len());
         for (a, b) in from_deck.iter().zip(&toolkit.points) {
