@@ -327,3 +327,18 @@ fn static_with_an_external_solver_reports_like_the_builtin_one() {
     }
     assert!(dir.path().join("calculix/work-calculix/calculix.stdout.log").exists());
 }
+
+#[test]
+fn quadratic_elements_agree_across_solvers() {
+    // Tet10 (Gmsh -order 2; FreeFEM: P2 on the linear mesh, the same straight-sided space).
+    let mut case = sample_rough_case(STEEL, 5).unwrap();
+    case.mesh.order = 2;
+    let run = |s: &dyn ContactSolver| s.solve(&case, &WorkDir::temporary().unwrap()).unwrap_or_else(|e| panic!("{}: {e}", s.name()));
+    let (builtin, fx, ff, cx) = (run(&BuiltinOnGmsh::default()), run(&FenicsX::default()), run(&FreeFem::default()), run(&CalculiX::default()));
+    eprintln!("order 2: {} dofs; fenicsx {:e}, freefem {:e}, calculix {:e} from builtin", builtin.dofs, max_rel_diff(&fx, &builtin), max_rel_diff(&ff, &builtin), max_rel_diff(&cx, &builtin));
+    assert_eq!(fx.dofs, builtin.dofs);
+    // Measured: FEniCSx 9e-14, FreeFEM 1.5e-12, CalculiX (penalty) 1.3e-4.
+    assert!(max_rel_diff(&fx, &builtin) < 1e-6);
+    assert!(max_rel_diff(&ff, &builtin) < 1e-6);
+    assert!(max_rel_diff(&cx, &builtin) < 1e-3);
+}
