@@ -10,6 +10,9 @@
 //! rough block against the exact active set: relative force error 3e-3 at factor 1e2,
 //! 4e-4 at 1e3, 4e-5 at 1e4 (error ∝ 1/k). Units in the deck: µm, µN, MPa (CalculiX's
 //! absolute tolerances fail at metre scale for a 1 µm block). P = -ΣRF3 of the flat nodes.
+//! Rejected alternative (measured): `*CONTACT PAIR, TYPE=NODE TO SURFACE` against a C3D8
+//! `*RIGID BODY` plate converged to a force 11 % below the active set at the first step and
+//! diverged for stiff penalties; GAPUNI converges to it as 1/k.
 
 use super::gmsh::{mesh_sizes, Gmsh, MeshFormat};
 use super::process::{render, write_file, Invocation, Program};
@@ -237,6 +240,18 @@ pub fn parse_dat_totals(text: &str, set: &str) -> Vec<(f64, Option<f64>)> {
         out.push((t, fz));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn dat_totals_are_read_per_time_point() {
+        let dat = "\n total force (fx,fy,fz) for set FLAT and time  0.5000000E+00\n\n        0.000000E+00  0.000000E+00 -7.020782E+01\n\n total force (fx,fy,fz) for set BOTTOM and time  0.5000000E+00\n\n  0. 0. 7.020782E+01\n total force (fx,fy,fz) for set FLAT and time  0.1000000E+01\n\n  0. 0. nan\n";
+        let t = super::parse_dat_totals(dat, "FLAT");
+        assert_eq!(t.len(), 2);
+        assert_eq!(t[0], (0.5, Some(-70.20782)));
+        assert_eq!(t[1], (1.0, None));
+    }
 }
 
 impl ContactSolver for CalculiX {

@@ -232,3 +232,27 @@ pub fn write_file(dir: &Path, name: &str, text: &str) -> Result<PathBuf> {
     crate::report::write_atomic(&p, text.as_bytes())?;
     Ok(p)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn render_fills_placeholders_and_rejects_leftovers() {
+        assert_eq!(render("a {{x}} b {{y}}", &[("x", "1".into()), ("y", "2".into())]).unwrap(), "a 1 b 2");
+        let e = render("a {{x}} b {{zz}}", &[("x", "1".into())]).unwrap_err().to_string();
+        assert!(e.contains("{{zz}}"), "{e}");
+    }
+
+    #[test]
+    fn command_line_quotes_what_a_shell_would_split() {
+        let inv = Invocation::new(Program::new("prog", "pkg"), &["-i", "a b", "x'y"], "log", Duration::from_secs(1)).with_env("K", "v 1");
+        assert_eq!(inv.command_line(), "K='v 1' prog -i 'a b' 'x'\\''y'");
+    }
+
+    #[test]
+    fn last_lines_keeps_the_tail() {
+        assert_eq!(last_lines("1\n2\n3\n", 2), "2\n3");
+        assert_eq!(last_lines("1", 5), "1");
+    }
+}
