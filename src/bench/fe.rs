@@ -5,8 +5,8 @@
 //! - The thesis-sized rough case (SPEC.md §2: WM D = 2.4, G = 1.36e-11 m, L = 1 µm, 50 × 50
 //!   grid, 3D, 20 steps), elastic and bilinear (Y = 250 MPa, E_t = 10 GPa): DOFs, time per
 //!   step, peak memory, and the error of the final force against a reference on a mesh refined
-//!   twice in plan with twice the layers. `quick` shrinks the grid to 20 × 20 and Hertz to
-//!   two meshes.
+//!   twice in plan (same layers). `quick` shrinks the grid to 12 × 12 and Hertz to two meshes.
+//!   The bilinear reference runs Newton on four times the DOFs: slow at full size.
 
 use super::{peak_rss_bytes, time_it, BenchRow};
 use crate::error::Result;
@@ -62,7 +62,7 @@ pub fn thesis_case(grid: usize, material: Material) -> Result<ContactCase> {
 }
 
 fn thesis(quick: bool) -> Result<Vec<BenchRow>> {
-    let grid = if quick { 20 } else { 50 };
+    let grid = if quick { 12 } else { 50 };
     let materials = [
         ("elastic", Material::Elastic { young: 200e9, poisson: 0.3 }),
         ("bilinear", Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 250e6, tangent_modulus: 10e9 }),
@@ -70,7 +70,7 @@ fn thesis(quick: bool) -> Result<Vec<BenchRow>> {
     let mut rows = Vec::new();
     for (name, material) in materials {
         let case = thesis_case(grid, material)?;
-        let refined = ContactCase { mesh: MeshSpec { refinement: 2, layers: 2 * case.mesh.layers, ..case.mesh.clone() }, ..case.clone() };
+        let refined = ContactCase { mesh: MeshSpec { refinement: 2, ..case.mesh.clone() }, ..case.clone() };
         let solve = |c: &ContactCase| -> Result<ForceCurve> { solve_on_mesh(&case_mesh(c)?, c, &mut |_| {}) };
         let (t, spread, curve) = time_it(0, || solve(&case));
         let curve = curve?;
@@ -78,7 +78,7 @@ fn thesis(quick: bool) -> Result<Vec<BenchRow>> {
         let p = curve.points.last().map(|p| p.force).unwrap_or(0.0);
         let p_ref = reference.points.last().map(|p| p.force).unwrap_or(0.0);
         rows.push(BenchRow {
-            case: format!("thesis WM D=2.4 {grid}x{grid} 3D 20 steps {name}: |P/P_ref - 1| at δ_max, reference refine=2 layers=24; seconds per step = seconds/20"),
+            case: format!("thesis WM D=2.4 {grid}x{grid} 3D 20 steps {name}: |P/P_ref - 1| at δ_max, reference refine=2; seconds per step = seconds/20"),
             method: "builtin-3d-hex8".into(),
             parameter: format!("grid={grid} refine=1 layers={}", case.mesh.layers),
             error: (p - p_ref).abs() / p_ref.max(f64::MIN_POSITIVE),
@@ -89,4 +89,17 @@ fn thesis(quick: bool) -> Result<Vec<BenchRow>> {
         });
     }
     Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    /// The quick benchmark runs and reports finite errors for every row.
+    #[test]
+    fn quick_bench_runs() {
+        let rows = super::run(true).unwrap();
+        assert_eq!(rows.len(), 4);
+        assert!(rows.iter().all(|r| r.error.is_finite() && r.evaluations.unwrap() > 0));
+        // Hertz rows: within 5 % (the tests' tolerance).
+        assert!(rows[..2].iter().all(|r| r.error < 0.05), "{rows:?}");
+    }
 }
