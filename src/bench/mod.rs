@@ -2,6 +2,7 @@
 //! numerical method reports rows of (work, error) on a sample problem with a known answer.
 
 pub mod external;
+pub mod fe;
 
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
