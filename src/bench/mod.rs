@@ -3,6 +3,7 @@
 
 pub mod external;
 pub mod fe;
+pub mod material;
 
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
