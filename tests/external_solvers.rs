@@ -161,9 +161,9 @@ fn a_deck_run_by_its_own_run_sh_gives_the_toolkit_curve() {
         let st = std::process::Command::new(env!("CARGO_BIN_EXE_roughcontact"))
             .args(["deck", "--solver", solver, "--grid", "9", "--ridges", "3", "--seed", "7", "--delta-max", "2e-9", "--steps", "3", "-o"])
             .arg(&dir)
-            .status()
+            .output()
             .unwrap();
-        assert!(st.success());
+        assert!(st.status.success(), "deck --solver {solver}: {}", String::from_utf8_lossy(&st.stderr));
         for f in ["run.sh", "README.md", "block.geo"] {
             assert!(dir.join(f).exists(), "{solver} deck lacks {f}");
         }
