@@ -86,23 +86,28 @@ fn the_gmsh_mesh_passes_through_every_height_map_point() {
 #[test]
 fn calculix_and_fenicsx_elastic_plastic_agree_with_the_builtin_solver() {
     // SPEC.md §2 cases E_t = 10 GPa with Y = 250 MPa (strongly plastic here: the force falls
-    // to ~1/3 of the elastic one) and Y = 1619 MPa.
+    // to ~1/3 of the elastic one) and Y = 1619 MPa. The plastic curve depends on the load
+    // increments (for every solver: 4 vs 16 steps moves it by 1.9 % at Y = 250 MPa), so the
+    // strongly plastic case runs 16 steps (measured max over the steps: CalculiX 2.9e-3,
+    // FEniCSx 6.3e-4 from the builtin; at the last step all within 6e-4); at 4
+    // steps CalculiX's automatic sub-increments (max 1/steps) differ by 8e-3 from one
+    // increment per step. Y = 1619 MPa at 4 steps: measured CalculiX 1.4e-3, FEniCSx 1.2e-3.
     let elastic = solve(&BuiltinOnGmsh::default(), STEEL);
-    for (y, tol) in [(250e6, 0.015), (1619e6, 0.015)] {
+    for (y, steps, tol) in [(250e6, 16, 5e-3), (1619e6, 4, 5e-3)] {
         let plastic = Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: y, tangent_modulus: 10e9 };
-        let builtin = solve(&BuiltinOnGmsh::default(), plastic);
-        let cx = solve(&CalculiX::default(), plastic);
+        let mut case = sample_rough_case(plastic, 9).unwrap();
+        case.steps = steps;
+        let run = |s: &dyn ContactSolver| s.solve(&case, &WorkDir::temporary().unwrap()).unwrap_or_else(|e| panic!("{}: {e}", s.name()));
+        let (builtin, cx, fx) = (run(&BuiltinOnGmsh::default()), run(&CalculiX::default()), run(&FenicsX::default()));
         let (p, e) = (builtin.points.last().unwrap().force, elastic.points.last().unwrap().force);
         assert!(p < 0.95 * e, "Y = {y}: plastic {p} vs elastic {e}");
-        // Same mesh and steps; CalculiX cuts each step into automatic increments and uses its
-        // own J2 integrator, the builtin takes one increment per step. Stated tolerance 1.5 %;
-        // measured 8.0e-3 (Y = 250 MPa) and 1.4e-3 (Y = 1619 MPa).
-        eprintln!("Y = {y:e}: CalculiX vs builtin {:e}", max_rel_diff(&cx, &builtin));
+        eprintln!(
+            "Y = {y:e}, {steps} steps: CalculiX vs builtin {:e}, FEniCSx vs builtin {:e}, FEniCSx vs CalculiX {:e}",
+            max_rel_diff(&cx, &builtin),
+            max_rel_diff(&fx, &builtin),
+            max_rel_diff(&fx, &cx)
+        );
         assert!(max_rel_diff(&cx, &builtin) < tol, "Y = {y}: CalculiX vs builtin {}", max_rel_diff(&cx, &builtin));
-        // FEniCSx: one increment per step, radial return per P1 cell, Newton with line search;
-        // measured 2.3e-3 (Y = 250 MPa) and 1.2e-3 (Y = 1619 MPa) from the builtin.
-        let fx = solve(&FenicsX::default(), plastic);
-        eprintln!("Y = {y:e}: FEniCSx vs builtin {:e}, vs CalculiX {:e}", max_rel_diff(&fx, &builtin), max_rel_diff(&fx, &cx));
         assert!(max_rel_diff(&fx, &builtin) < tol, "Y = {y}: FEniCSx vs builtin {}", max_rel_diff(&fx, &builtin));
     }
 }
