@@ -258,11 +258,18 @@ const DEFAULT: Duration = Duration::from_secs(60);
 #[test]
 fn a_solver_running_past_the_timeout_is_killed() {
     let case = sample_rough_case(STEEL, 5).unwrap();
-    let (ff, _bin) = fake_freefem("sleep 30", Duration::from_secs(1));
+    // The fake starts a grandchild (as mpirun starts ranks): it must die too.
+    let (ff, _bin) = fake_freefem("sleep 30 &\necho $! > grandchild.pid\nwait", Duration::from_secs(1));
+    let work = WorkDir::temporary().unwrap();
     let t = Instant::now();
-    let (status, _) = external_status(ff.solve(&case, &WorkDir::temporary().unwrap()));
+    let (status, _) = external_status(ff.solve(&case, &work));
     assert!(status.contains("timeout"), "{status}");
     assert!(t.elapsed() < Duration::from_secs(20), "took {:?}", t.elapsed());
+    let pid = std::fs::read_to_string(work.path().join("grandchild.pid")).unwrap();
+    std::thread::sleep(Duration::from_millis(200));
+    let state = std::fs::read_to_string(format!("/proc/{}/stat", pid.trim())).unwrap_or_default();
+    // Gone, or a zombie waiting for init to reap it.
+    assert!(state.is_empty() || state.contains(") Z"), "grandchild {} still running: {state}", pid.trim());
 }
 
 #[test]

@@ -106,11 +106,9 @@ impl Invocation {
         for (k, v) in &self.env {
             cmd.env(k, v);
         }
-        use std::os::unix::process::CommandExt;
-        cmd.process_group(0);
         let start = Instant::now();
         let mut child = cmd.spawn().map_err(|e| self.failure(workdir, &format!("cannot start: {e}")))?;
-        let pgid = child.id();
+        let pid = child.id();
         let mut peak: Option<u64> = None;
         let status = loop {
             match child.try_wait() {
@@ -118,11 +116,11 @@ impl Invocation {
                 Ok(None) => {}
                 Err(e) => return Err(self.failure(workdir, &format!("wait failed: {e}"))),
             }
-            if let Some(rss) = tree_rss_bytes(pgid) {
+            if let Some(rss) = tree_rss_bytes(pid) {
                 peak = Some(peak.map_or(rss, |p: u64| p.max(rss)));
             }
             if start.elapsed() > self.timeout {
-                kill_group(pgid);
+                kill_tree(pid);
                 let _ = child.kill();
                 let _ = child.wait();
                 return Err(self.failure(workdir, &format!("killed at the timeout of {:.1} s", self.timeout.as_secs_f64())));
@@ -166,22 +164,29 @@ fn shell_quote(s: &str) -> String {
     }
 }
 
-/// Kill every process of the group `pgid` (the child and what it started, e.g. mpirun's ranks).
-fn kill_group(pgid: u32) {
-    let _ = Command::new("kill").arg("-KILL").arg(format!("-{pgid}")).stdout(Stdio::null()).stderr(Stdio::null()).status();
+/// Kill the process `root` and all its descendants (e.g. mpirun's ranks), each by its own
+/// positive pid (never a negative process-group argument to `kill`).
+fn kill_tree(root: u32) {
+    let mut pids = process_tree(root);
+    pids.sort_unstable();
+    pids.dedup();
+    for pid in pids.into_iter().filter(|&p| p > 1) {
+        let _ = Command::new("kill").arg("-KILL").arg(pid.to_string()).stdout(Stdio::null()).stderr(Stdio::null()).status();
+    }
 }
 
-/// Summed VmRSS of the process `root` and all its descendants (mpirun's ranks included), from
-/// /proc (Linux).
-fn tree_rss_bytes(root: u32) -> Option<u64> {
+/// The pids of `root` and its descendants, from /proc (Linux).
+fn process_tree(root: u32) -> Vec<u32> {
     let mut parent = std::collections::HashMap::new();
-    for entry in std::fs::read_dir("/proc").ok()?.flatten() {
-        let Some(pid) = entry.file_name().to_str().and_then(|s| s.parse::<u32>().ok()) else { continue };
-        let Ok(stat) = std::fs::read_to_string(format!("/proc/{pid}/stat")) else { continue };
-        // Fields after the parenthesised command: state ppid ...
-        let ppid = stat.rsplit_once(')').and_then(|(_, r)| r.split_whitespace().nth(1)).and_then(|s| s.parse::<u32>().ok());
-        if let Some(ppid) = ppid {
-            parent.insert(pid, ppid);
+    if let Ok(dir) = std::fs::read_dir("/proc") {
+        for entry in dir.flatten() {
+            let Some(pid) = entry.file_name().to_str().and_then(|s| s.parse::<u32>().ok()) else { continue };
+            let Ok(stat) = std::fs::read_to_string(format!("/proc/{pid}/stat")) else { continue };
+            // Fields after the parenthesised command: state ppid ...
+            let ppid = stat.rsplit_once(')').and_then(|(_, r)| r.split_whitespace().nth(1)).and_then(|s| s.parse::<u32>().ok());
+            if let Some(ppid) = ppid {
+                parent.insert(pid, ppid);
+            }
         }
     }
     let in_tree = |mut pid: u32| {
@@ -196,9 +201,14 @@ fn tree_rss_bytes(root: u32) -> Option<u64> {
         }
         false
     };
+    parent.keys().copied().filter(|&p| in_tree(p)).collect()
+}
+
+/// Summed VmRSS of the process `root` and all its descendants (mpirun's ranks included).
+fn tree_rss_bytes(root: u32) -> Option<u64> {
     let mut total = 0u64;
     let mut any = false;
-    for &pid in parent.keys().filter(|&&p| in_tree(p)) {
+    for pid in process_tree(root) {
         let Ok(status) = std::fs::read_to_string(format!("/proc/{pid}/status")) else { continue };
         if let Some(kb) = status
             .lines()
