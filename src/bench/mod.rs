@@ -2,6 +2,7 @@
 //! numerical method reports rows of (work, error) on a sample problem with a known answer.
 
 pub mod dynamics;
+pub mod external;
 pub mod fe;
 pub mod material;
 pub mod surface;
