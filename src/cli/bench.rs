@@ -27,6 +27,7 @@ fn sections() -> Vec<(&'static str, Section)> {
         ("material", |q| Ok(bench::material::rows(q))),
         ("dynamics", |q| Ok(bench::dynamics::run(q))),
         ("fe", bench::fe::run),
+        ("external", |q| Ok(bench::external::external_solvers(q))),
     ]
 }
 
