@@ -1,2 +1,4 @@
 //! The nonlinear contact oscillator (SPEC.md §3): models, integrator, free vibration,
 //! time histories and frequency-response curves.
+
+pub mod continuation;
