@@ -2,3 +2,5 @@
 //! time histories and frequency-response curves.
 
 pub mod continuation;
+pub mod model;
+pub mod ode;
