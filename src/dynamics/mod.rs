@@ -2,5 +2,6 @@
 //! time histories and frequency-response curves.
 
 pub mod continuation;
+pub mod hbm;
 pub mod model;
 pub mod ode;
