@@ -5,3 +5,4 @@ pub mod continuation;
 pub mod hbm;
 pub mod model;
 pub mod ode;
+pub mod shooting;
