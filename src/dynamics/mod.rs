@@ -6,3 +6,4 @@ pub mod hbm;
 pub mod model;
 pub mod ode;
 pub mod shooting;
+pub mod sweep;
