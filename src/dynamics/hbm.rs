@@ -165,6 +165,19 @@ impl HarmonicBalance {
         })
     }
 
+    /// The coefficients of the orbit through the state `y0` at τ = 0, integrated over one
+    /// period at frequency Ω (a starting guess where the linear one fails).
+    pub fn from_orbit(&self, omega: f64, y0: [f64; 2]) -> Result<DVector<f64>> {
+        use crate::dynamics::ode::{Direction, Dopri5, Event, Options};
+        let osc = self.at(omega);
+        let times: Vec<f64> = self.thetas().map(|t| t / omega).collect();
+        let o = Options { rtol: 1e-10, atol: 1e-12, h_max: osc.forcing_period() / 16.0, ..Options::default() };
+        let solver = Dopri5::new(o).with_sample_times(times).with_event(Event::new(|_, y: &[f64]| y[0] + 1.0, Direction::Both).switching());
+        let sol = solver.solve(&osc, 0.0, &y0, osc.forcing_period())?;
+        let u = DVector::from_iterator(sol.samples.len(), sol.samples.iter().map(|(_, y)| y[0]));
+        Ok(&self.projection * u)
+    }
+
     /// u(θ) at θ.
     pub fn displacement(&self, x: &DVector<f64>, theta: f64) -> f64 {
         (1..=self.harmonics).fold(x[0], |acc, k| {

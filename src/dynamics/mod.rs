@@ -7,3 +7,4 @@ pub mod model;
 pub mod ode;
 pub mod shooting;
 pub mod sweep;
+pub mod frc;

@@ -43,7 +43,7 @@ pub struct OrbitSummary {
     pub amplitude: f64,
     /// √(a₁² + b₁²) of u's Fourier series at the forcing frequency.
     pub first_harmonic: f64,
-    /// min u < −1: the surfaces separate during part of the period.
+    /// Exact law and min u < −1: the surfaces separate during part of the period.
     pub contact_loss: bool,
 }
 
@@ -167,7 +167,8 @@ pub fn orbit_summary(osc: &Oscillator, x: &[f64], options: Options) -> Result<Or
         b += y[0] * s;
     }
     let first_harmonic = 2.0 / samples as f64 * a.hypot(b);
-    Ok(OrbitSummary { max, min, amplitude: 0.5 * (max - min), first_harmonic, contact_loss: min < -1.0 })
+    let contact_loss = osc.restoring == Restoring::Exact && min < -1.0;
+    Ok(OrbitSummary { max, min, amplitude: 0.5 * (max - min), first_harmonic, contact_loss })
 }
 
 /// Eigenvalues of a real 2 × 2 matrix.
