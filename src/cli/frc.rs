@@ -1,14 +1,222 @@
-//! `roughcontact frc` (not yet implemented).
+//! `roughcontact frc`: frequency-response curves of the contact oscillator (one or several
+//! exponents), with folds, jumps, stability and the free-vibration backbone.
 
-use anyhow::{bail, Result};
-use clap::Args;
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use roughcontact::dynamics::frc::{frequency_response, Frc, FrcSettings, Method};
+use roughcontact::dynamics::model::{Excitation, Oscillator, Restoring};
+use roughcontact::plot::{Arrow, LinePlot, Style};
+use serde_json::json;
+use std::time::Instant;
+
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModelArg {
+    /// Model I: force excitation (F̂/n) cos Ωτ.
+    Force,
+    /// Model II, consistent relative-displacement form: Z Ω² cos Ωτ.
+    Base,
+    /// Model II as printed in the thesis (eq. 4.7).
+    BaseThesis,
+}
+
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RestoringArg {
+    Exact,
+    Taylor,
+}
+
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MethodArg {
+    /// Shooting + pseudo-arclength continuation (stable and unstable branches).
+    Continuation,
+    /// Harmonic balance + continuation + Hill stability (fast; smooth motion only).
+    Hbm,
+    /// Time-domain sweep up and down (stable branches only, the thesis's method).
+    Sweep,
+}
 
 #[derive(Args, Debug)]
 pub struct FrcCmd {
+    /// Excitation model.
+    #[arg(long, value_enum, default_value_t = ModelArg::Force)]
+    pub model: ModelArg,
+    /// Exponent n of the contact law (> 0); a comma-separated list gives one comparison plot.
+    #[arg(long, value_delimiter = ',', required = true, allow_negative_numbers = true)]
+    pub exponent: Vec<f64>,
+    /// Damping ratio ζ ≥ 0.
+    #[arg(long, allow_negative_numbers = true)]
+    pub damping: f64,
+    /// Force amplitude F̂ = F/W (model force).
+    #[arg(long, allow_negative_numbers = true, conflicts_with = "base")]
+    pub force: Option<f64>,
+    /// Base amplitude Z = Y/z_s (models base, base-thesis).
+    #[arg(long, allow_negative_numbers = true)]
+    pub base: Option<f64>,
+    /// Lowest frequency Ω.
+    #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
+    pub omega_min: f64,
+    /// Highest frequency Ω.
+    #[arg(long, default_value_t = 1.5, allow_negative_numbers = true)]
+    pub omega_max: f64,
+    #[arg(long, value_enum, default_value_t = MethodArg::Continuation)]
+    pub method: MethodArg,
+    #[arg(long, value_enum, default_value_t = RestoringArg::Exact)]
+    pub restoring: RestoringArg,
+    /// Harmonic balance: number of harmonics H (default: adapted).
+    #[arg(long)]
+    pub harmonics: Option<usize>,
+    /// Sweep: number of frequencies.
+    #[arg(long, default_value_t = 121)]
+    pub sweep_points: usize,
     #[command(flatten)]
     pub out: super::OutputArgs,
 }
 
-pub fn run(_a: FrcCmd) -> Result<()> {
-    bail!("'roughcontact frc' is not implemented yet")
+fn oscillator(a: &FrcCmd, n: f64) -> Result<Oscillator> {
+    let excitation = match (a.model, a.force, a.base) {
+        (ModelArg::Force, Some(f), None) => Excitation::Force { amplitude: f },
+        (ModelArg::Base, None, Some(z)) => Excitation::Base { amplitude: z },
+        (ModelArg::BaseThesis, None, Some(z)) => Excitation::BaseThesis { amplitude: z },
+        (ModelArg::Force, _, _) => bail!("--model force needs --force F (and no --base)"),
+        (_, _, _) => bail!("--model base / base-thesis needs --base Z (and no --force)"),
+    };
+    let restoring = match a.restoring {
+        RestoringArg::Exact => Restoring::Exact,
+        RestoringArg::Taylor => Restoring::Taylor,
+    };
+    let osc = Oscillator { exponent: n, damping_ratio: a.damping, excitation, restoring, omega: a.omega_min };
+    osc.validate()?;
+    Ok(osc)
+}
+
+/// The free-vibration backbone (pending the free-vibration module's merge).
+fn backbone(_n: f64, _amax: f64) -> Vec<(f64, f64)> {
+    Vec::new()
+}
+
+fn curve_json(n: f64, frc: &Frc) -> serde_json::Value {
+    json!({
+        "exponent": n,
+        "points": frc.points,
+        "folds": frc.folds,
+        "period_doublings": frc.period_doublings,
+        "jumps": frc.jumps,
+        "jump_up": frc.jump_up,
+        "jump_down": frc.jump_down,
+        "harmonics": frc.harmonics,
+        "notes": frc.notes,
+    })
+}
+
+pub fn run(a: FrcCmd) -> Result<()> {
+    a.out.check()?;
+    let oscillators = a.exponent.iter().map(|&n| oscillator(&a, n)).collect::<Result<Vec<_>>>()?;
+    let method = match a.method {
+        MethodArg::Continuation => Method::Continuation,
+        MethodArg::Hbm => Method::Hbm,
+        MethodArg::Sweep => Method::Sweep,
+    };
+    let settings = FrcSettings {
+        method,
+        omega_min: a.omega_min,
+        omega_max: a.omega_max,
+        harmonics: a.harmonics,
+        sweep_points: a.sweep_points,
+        ..Default::default()
+    };
+    let bar = a.out.progress(oscillators.len() as u64, "frequency-response curves");
+    let start = Instant::now();
+    let mut curves = Vec::new();
+    for osc in &oscillators {
+        let frc = frequency_response(osc, &settings).with_context(|| format!("FRC for n = {}", osc.exponent))?;
+        curves.push(frc);
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let seconds = start.elapsed().as_secs_f64();
+
+    let dir = a.out.create()?;
+    let header = ["exponent", "omega", "amplitude", "max", "min", "first_harmonic", "stable", "branch", "contact_loss"];
+    let mut rows = Vec::new();
+    let mut plot = LinePlot::new("Frequency response", "Ω", "amplitude (max − min)/2");
+    for (c, (frc, osc)) in curves.iter().zip(&oscillators).enumerate() {
+        let n = osc.exponent;
+        for p in &frc.points {
+            rows.push(vec![n, p.omega, p.amplitude, p.max, p.min, p.first_harmonic, p.stable as u8 as f64, p.branch as f64, p.contact_loss as u8 as f64]);
+        }
+        // One series per stretch (branch) of constant stability, sharing the end points.
+        let mut first = true;
+        let mut i = 0;
+        while i < frc.points.len() {
+            let b = frc.points[i].branch;
+            let mut j = i;
+            while j + 1 < frc.points.len() && frc.points[j + 1].branch == b {
+                j += 1;
+            }
+            let end = if method != Method::Sweep && j + 1 < frc.points.len() { j + 1 } else { j };
+            let pts: Vec<(f64, f64)> = frc.points[i..=end].iter().map(|p| (p.omega, p.amplitude)).collect();
+            let stable = frc.points[i].stable;
+            let style = match (method, stable) {
+                (Method::Sweep, _) => Style::LinePoints,
+                (_, true) => Style::Solid,
+                (_, false) => Style::Dashed,
+            };
+            let label = if method == Method::Sweep {
+                format!("n = {n}, sweep {}", if b == 0 { "up" } else { "down" })
+            } else if first {
+                format!("n = {n} (stable solid, unstable dashed)")
+            } else {
+                String::new()
+            };
+            first = false;
+            plot.add(&label, pts, style, c);
+            i = j + 1;
+        }
+        for j in &frc.jumps {
+            plot.arrows.push(Arrow { from: (j.omega, j.from_amplitude), to: (j.omega, j.to_amplitude), colour: c });
+        }
+        let amax = frc.points.iter().map(|p| p.amplitude).fold(0.0, f64::max);
+        let bb = backbone(n, amax);
+        if !bb.is_empty() {
+            plot.add(&format!("n = {n} backbone Ω₀"), bb, Style::Points, c);
+        }
+    }
+    let csv = dir.write_csv("frc.csv", &header, &rows)?;
+    let svg = dir.file("frc.svg");
+    plot.save(&svg)?;
+
+    let mut value = curve_json(oscillators[0].exponent, &curves[0]);
+    value["method"] = json!(method);
+    value["seconds"] = json!(seconds);
+    if curves.len() > 1 {
+        value["curves"] = json!(curves.iter().zip(&oscillators).map(|(f, o)| curve_json(o.exponent, f)).collect::<Vec<_>>());
+    }
+    dir.write("frc.json", serde_json::to_string_pretty(&value)?.as_bytes())?;
+
+    let mut human = String::new();
+    for (frc, osc) in curves.iter().zip(&oscillators) {
+        human.push_str(&format!("n = {}: {} points", osc.exponent, frc.points.len()));
+        if let Some(h) = frc.harmonics {
+            human.push_str(&format!(", H = {h}"));
+        }
+        human.push('\n');
+        for f in &frc.folds {
+            human.push_str(&format!("  fold at Ω = {:.6}, amplitude {:.6}\n", f.omega, f.amplitude));
+        }
+        for f in &frc.period_doublings {
+            human.push_str(&format!("  period doubling at Ω = {:.6}, amplitude {:.6}\n", f.omega, f.amplitude));
+        }
+        if let Some(w) = frc.jump_up {
+            human.push_str(&format!("  jump up at Ω = {w:.6}\n"));
+        }
+        if let Some(w) = frc.jump_down {
+            human.push_str(&format!("  jump down at Ω = {w:.6}\n"));
+        }
+        for note in &frc.notes {
+            human.push_str(&format!("  note: {note}\n"));
+        }
+    }
+    human.push_str(&format!("{seconds:.3} s; wrote {}, {}\n", csv.display(), svg.display()));
+    a.out.emit(&value, &human);
+    Ok(())
 }
