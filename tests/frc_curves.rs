@@ -1,0 +1,143 @@
+//! Frequency-response curves: closed forms, cross-checks between the three methods, folds,
+//! jumps, stability and hard cases (issue 4, "What it must show").
+
+use roughcontact::dynamics::continuation::Problem;
+use roughcontact::dynamics::frc::{frequency_response, shooting_at, Frc, FrcPoint, FrcSettings, Method};
+use roughcontact::dynamics::hbm::HarmonicBalance;
+use roughcontact::dynamics::model::{Excitation, Oscillator, Restoring};
+use roughcontact::dynamics::ode::{Dopri5, Options};
+use roughcontact::dynamics::shooting::Shooting;
+use nalgebra::DVector;
+use std::f64::consts::PI;
+
+fn force(n: f64, zeta: f64, f: f64) -> Oscillator {
+    Oscillator { exponent: n, damping_ratio: zeta, excitation: Excitation::Force { amplitude: f }, restoring: Restoring::Exact, omega: 1.0 }
+}
+
+fn settings(method: Method, a: f64, b: f64) -> FrcSettings {
+    FrcSettings { method, omega_min: a, omega_max: b, ..Default::default() }
+}
+
+/// The benchmark's sample problem: n = 1.5372 (thesis Table 2.1, D = 2.4), ζ = 0.05,
+/// F̂ = 0.16: folds at Ω ≈ 0.9175 and 0.9017, contact lost on the upper branch.
+fn fold_case() -> Oscillator {
+    force(1.5372, 0.05, 0.16)
+}
+
+/// Linear steady state of u'' + 2ζu' + u = q cos Ωτ: amplitude q/√((1−Ω²)² + (2ζΩ)²)
+/// (e.g. Thomson & Dahleh, Theory of Vibration, eq. 3.1-5).
+fn linear_amplitude(q: f64, zeta: f64, w: f64) -> f64 {
+    q / ((1.0 - w * w).powi(2) + (2.0 * zeta * w).powi(2)).sqrt()
+}
+
+fn assert_finite(frc: &Frc) {
+    for p in &frc.points {
+        for v in [p.omega, p.amplitude, p.max, p.min, p.first_harmonic] {
+            assert!(v.is_finite(), "non-finite value in {p:?}");
+        }
+    }
+}
+
+/// n = 1 without contact loss (F̂ = 0.05: peak amplitude 0.5 < 1) is the linear oscillator:
+/// shooting-continuation and harmonic balance give the closed form to 1e-8 over 0.3..1.5.
+#[test]
+fn linear_closed_form() {
+    let osc = force(1.0, 0.05, 0.05);
+    for method in [Method::Continuation, Method::Hbm] {
+        let frc = frequency_response(&osc, &settings(method, 0.3, 1.5)).unwrap();
+        assert!(frc.points.len() > 50);
+        assert!(frc.folds.is_empty() && frc.jump_up.is_none() && frc.jump_down.is_none());
+        assert!((frc.points[0].omega - 0.3).abs() < 1e-14 && (frc.points.last().unwrap().omega - 1.5).abs() < 1e-14);
+        for p in &frc.points {
+            let a = linear_amplitude(0.05, 0.05, p.omega);
+            assert!((p.amplitude - a).abs() < 1e-8, "{method:?} Ω = {}: {} vs {a}", p.omega, p.amplitude);
+            assert!((p.first_harmonic - a).abs() < 1e-8, "{method:?} first harmonic at Ω = {}", p.omega);
+            assert!((p.max - a).abs() < 1e-8 && (p.min + a).abs() < 1e-8);
+            assert!(p.stable && !p.contact_loss);
+        }
+    }
+}
+
+/// Interpolated amplitude of the stable continuation stretches at Ω, nearest to `a`, and the
+/// unknowns of the curve point nearest to it (a Newton guess).
+fn nearest_stable<'a>(points: &'a [FrcPoint], w: f64, a: f64) -> Option<&'a FrcPoint> {
+    points
+        .windows(2)
+        .filter(|q| q[0].stable && q[1].stable && (q[0].omega - w) * (q[1].omega - w) <= 0.0)
+        .map(|q| if (q[0].omega - w).abs() < (q[1].omega - w).abs() { &q[0] } else { &q[1] })
+        .min_by(|p, q| (p.amplitude - a).abs().total_cmp(&(q.amplitude - a).abs()))
+}
+
+/// Sweep up and down lie on the stable branches of the continuation to 1e-6 (the continuation
+/// orbit Newton-corrected at the sweep's Ω from the nearest stable curve point), and the jumps
+/// are at the folds to within the sweep's frequency step.
+#[test]
+fn sweep_matches_continuation_and_jumps_at_folds() {
+    let osc = fold_case();
+    let cont = frequency_response(&osc, &settings(Method::Continuation, 0.85, 0.97)).unwrap();
+    assert_eq!(cont.folds.len(), 2, "{:?}", cont.folds);
+    let mut s = settings(Method::Sweep, 0.85, 0.97);
+    s.sweep_points = 25;
+    let step = 0.12 / 24.0;
+    let sw = frequency_response(&osc, &s).unwrap();
+    for p in &sw.points {
+        let c = nearest_stable(&cont.points, p.omega, p.amplitude).expect("a stable branch at the sweep's Ω");
+        let (orbit, stable) = shooting_at(&osc, p.omega, &c.unknowns, &s).unwrap();
+        assert!(stable, "Ω = {}", p.omega);
+        assert!((orbit.amplitude - p.amplitude).abs() < 1e-6, "Ω = {}: continuation {} vs sweep {}", p.omega, orbit.amplitude, p.amplitude);
+    }
+    // Softening: the jump up (sweeping up) at the fold of the lower branch (larger Ω),
+    // the jump down (sweeping down) at the fold of the upper branch.
+    let (fu, fd) = (cont.folds[0].omega.max(cont.folds[1].omega), cont.folds[0].omega.min(cont.folds[1].omega));
+    assert!((cont.jump_up.unwrap() - fu).abs() < 1e-12 && (cont.jump_down.unwrap() - fd).abs() < 1e-12);
+    let (ju, jd) = (sw.jump_up.expect("sweep jump up"), sw.jump_down.expect("sweep jump down"));
+    assert!((ju - fu).abs() <= step, "jump up {ju} vs fold {fu}");
+    assert!((jd - fd).abs() <= step, "jump down {jd} vs fold {fd}");
+}
+
+/// Floquet: the branch between the folds has a multiplier outside the unit circle, the others
+/// none; det Φ = e^{−2ζT} (Liouville) at every point; integrating from the unstable orbit the
+/// Poincaré iterates leave it at the rate of the largest multiplier and settle on a stable orbit.
+#[test]
+fn floquet_unstable_branch_leaves() {
+    let osc = fold_case();
+    let s = settings(Method::Continuation, 0.85, 0.97);
+    let sh = Shooting::new(osc).unwrap();
+    let frc = frequency_response(&osc, &s).unwrap();
+    let unstable: Vec<&FrcPoint> = frc.points.iter().filter(|p| !p.stable).collect();
+    assert!(unstable.len() >= 3, "the unstable branch is traced");
+    let (fd, fu) = (frc.folds[1].omega, frc.folds[0].omega);
+    for p in &frc.points {
+        let x = DVector::from_vec(p.unknowns.clone());
+        let lin = sh.evaluate(&x, p.omega).unwrap();
+        let mu = sh.multipliers(&x, p.omega, &lin).unwrap();
+        let det = (mu[0] * mu[1]).re;
+        assert!((det - (-2.0 * 0.05 * 2.0 * PI / p.omega).exp()).abs() < 1e-8, "Liouville at Ω = {}", p.omega);
+        assert_eq!(p.stable, mu.iter().all(|m| m.norm() < 1.0));
+        if !p.stable {
+            assert!(p.omega > fd - 1e-9 && p.omega < fu + 1e-9, "unstable only between the folds");
+        }
+    }
+    // The middle of the unstable branch.
+    let p = unstable[unstable.len() / 2];
+    let x = DVector::from_vec(p.unknowns.clone());
+    let lin = sh.evaluate(&x, p.omega).unwrap();
+    let mu_max = sh.multipliers(&x, p.omega, &lin).unwrap().iter().map(|m| m.norm()).fold(0.0, f64::max);
+    assert!(mu_max > 1.0);
+    let o = Oscillator { omega: p.omega, ..osc };
+    let period = o.forcing_period();
+    let stops: Vec<f64> = (1..=200).map(|k| k as f64 * period).collect();
+    let start = [p.unknowns[0] + 1e-9, p.unknowns[1]];
+    let sol = Dopri5::new(Options { rtol: 1e-12, atol: 1e-14, h_max: period / 16.0, ..Options::default() })
+        .with_stop_times(stops)
+        .with_event(roughcontact::dynamics::ode::Event::new(|_, y: &[f64]| y[0] + 1.0, roughcontact::dynamics::ode::Direction::Both).switching())
+        .solve(&o, 0.0, &start, 200.0 * period)
+        .unwrap();
+    let dist: Vec<f64> = sol.stops.iter().map(|(_, y)| (y[0] - p.unknowns[0]).hypot(y[1] - p.unknowns[1])).collect();
+    // Early growth rate (distances 1e-8 .. 1e-5: linear regime) against μ_max.
+    let (k0, k1) = (dist.iter().position(|&d| d > 1e-8).unwrap(), dist.iter().position(|&d| d > 1e-5).unwrap());
+    assert!(k1 > k0 + 2);
+    let rate = (dist[k1] / dist[k0]).powf(1.0 / (k1 - k0) as f64);
+    assert!((rate / mu_max - 1.0).abs() < 0.05, "growth {rate} vs μ_max {mu_max}");
+    assert!(dist.last().unwrap() > &1e-2, "left the unstable orbit");
+}
