@@ -141,3 +141,108 @@ fn floquet_unstable_branch_leaves() {
     assert!((rate / mu_max - 1.0).abs() < 0.05, "growth {rate} vs μ_max {mu_max}");
     assert!(dist.last().unwrap() > &1e-2, "left the unstable orbit");
 }
+
+/// Where the motion is smooth (no contact loss: F̂ = 0.1 keeps min u > −0.71), shooting and
+/// harmonic balance agree to 1e-6 in amplitude: force model with the exact law, and the
+/// consistent base model with the Taylor law. Shooting starts from the HBM orbit's state
+/// (u(0), u'(0)) = (Σ a_k, Ω Σ k b_k).
+#[test]
+fn shooting_matches_harmonic_balance_when_smooth() {
+    let cases = [
+        force(1.5372, 0.05, 0.1),
+        Oscillator { excitation: Excitation::Base { amplitude: 0.08 }, restoring: Restoring::Taylor, ..force(1.5372, 0.05, 0.0) },
+    ];
+    for osc in cases {
+        let s = settings(Method::Hbm, 0.3, 1.5);
+        let hb = frequency_response(&osc, &s).unwrap();
+        assert!(hb.notes.is_empty(), "{:?}", hb.notes);
+        let h = hb.harmonics.unwrap();
+        for p in hb.points.iter().step_by(7) {
+            assert!(!p.contact_loss);
+            let c = &p.unknowns;
+            let u0: f64 = c[0] + (1..=h).map(|k| c[2 * k - 1]).sum::<f64>();
+            let v0: f64 = p.omega * (1..=h).map(|k| k as f64 * c[2 * k]).sum::<f64>();
+            let (orbit, stable) = shooting_at(&osc, p.omega, &[u0, v0], &s).unwrap();
+            assert!((orbit.amplitude - p.amplitude).abs() < 1e-6, "Ω = {}: shooting {} vs HBM {}", p.omega, orbit.amplitude, p.amplitude);
+            assert!((orbit.first_harmonic - p.first_harmonic).abs() < 1e-6);
+            assert_eq!(stable, p.stable, "stability at Ω = {}", p.omega);
+        }
+    }
+}
+
+/// Superharmonic resonances: the k-th harmonic of the orbit peaks at Ω ≈ 1/k (k = 2, 3, 4;
+/// the backbone is within 2 % of 1 at these amplitudes) and the continuation puts at least
+/// 5 points within ±0.02 of each peak.
+#[test]
+fn superharmonic_resonances_resolved() {
+    let osc = force(1.5372, 0.05, 0.3);
+    let mut s = settings(Method::Hbm, 0.2, 0.6);
+    s.harmonics = Some(16);
+    let frc = frequency_response(&osc, &s).unwrap();
+    let pts = &frc.points;
+    for k in 2..=4usize {
+        let ck: Vec<f64> = pts.iter().map(|p| p.unknowns[2 * k - 1].hypot(p.unknowns[2 * k])).collect();
+        let peaks: Vec<f64> = (1..pts.len() - 1).filter(|&i| ck[i] > ck[i - 1] && ck[i] > ck[i + 1]).map(|i| pts[i].omega).collect();
+        let near = peaks.iter().find(|&&w| (w * k as f64 - 1.0).abs() < 0.05);
+        let w = *near.unwrap_or_else(|| panic!("no peak of harmonic {k} near 1/{k}: {peaks:?}"));
+        let count = pts.iter().filter(|p| (p.omega - w).abs() < 0.02).count();
+        assert!(count >= 5, "harmonic {k}: {count} points near its peak at {w}");
+    }
+}
+
+/// Hard cases: a correct answer or a clear error, never NaN or a hang (ranges kept small).
+#[test]
+fn hard_cases_answer_or_clear_error() {
+    let cases = [
+        ("zeta = 0.001", force(1.5372, 0.001, 0.01), 0.95, 1.0),
+        ("repeated contact loss", force(1.5372, 0.05, 0.5), 0.7, 0.8),
+        ("n = 0.6", force(0.6, 0.05, 0.1), 1.05, 1.12),
+        ("n = 2.1", force(2.1, 0.05, 0.2), 0.8, 0.9),
+    ];
+    for (name, osc, a, b) in cases {
+        match frequency_response(&osc, &settings(Method::Continuation, a, b)) {
+            Ok(frc) => {
+                assert_finite(&frc);
+                assert!(frc.points.len() > 5, "{name}");
+                for f in &frc.folds {
+                    assert!(f.omega.is_finite() && f.amplitude.is_finite());
+                }
+            }
+            Err(e) => assert!(!e.to_string().is_empty(), "{name}"),
+        }
+    }
+    // Bad input names the parameter.
+    let e = frequency_response(&force(-1.0, 0.05, 0.1), &settings(Method::Hbm, 0.3, 1.5)).unwrap_err().to_string();
+    assert!(e.contains("exponent"), "{e}");
+    let e = frequency_response(&force(1.5, 0.05, 0.1), &settings(Method::Hbm, 1.5, 0.3)).unwrap_err().to_string();
+    assert!(e.contains("omega_max"), "{e}");
+    // A sweep whose transients outlast the period budget stops with an error, not a hang.
+    let mut s = settings(Method::Sweep, 0.95, 1.0);
+    s.sweep.max_periods = 50;
+    let e = frequency_response(&force(1.5372, 0.001, 0.01), &s).unwrap_err().to_string();
+    assert!(e.contains("periods"), "{e}");
+}
+
+/// The HBM Jacobian against finite differences along a converged curve is in the unit tests;
+/// here Hill's multipliers against shooting's on the fold case's lower branch (no contact loss).
+#[test]
+fn hill_matches_shooting_multipliers() {
+    let osc = fold_case();
+    let hb = HarmonicBalance::new(osc, 16).unwrap();
+    let sh = Shooting::new(osc).unwrap();
+    for w in [0.5, 0.85, 1.2] {
+        let s = FrcSettings::default();
+        let p = roughcontact::dynamics::continuation::correct_at(&hb, &hb.linear_guess(w).unwrap(), w, &s.continuation).unwrap();
+        let c = &p.x;
+        let u0: f64 = c[0] + (1..=16).map(|k| c[2 * k - 1]).sum::<f64>();
+        let v0: f64 = w * (1..=16).map(|k| k as f64 * c[2 * k]).sum::<f64>();
+        let q = roughcontact::dynamics::continuation::correct_at(&sh, &DVector::from_vec(vec![u0, v0]), w, &s.continuation).unwrap();
+        let mut a: Vec<_> = p.multipliers.clone();
+        let mut b: Vec<_> = q.multipliers.clone();
+        a.sort_by(|x, y| x.im.total_cmp(&y.im));
+        b.sort_by(|x, y| x.im.total_cmp(&y.im));
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).norm() < 1e-6, "Ω = {w}: Hill {x} vs shooting {y}");
+        }
+    }
+}
