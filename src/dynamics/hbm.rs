@@ -178,6 +178,14 @@ impl HarmonicBalance {
         Ok(&self.projection * u)
     }
 
+    /// The state (u, u') at τ = 0 of the orbit x at frequency Ω: (Σ a_k, Ω Σ k b_k), the
+    /// shooting unknowns of the same orbit.
+    pub fn initial_state(&self, x: &DVector<f64>, omega: f64) -> [f64; 2] {
+        let u = x[0] + (1..=self.harmonics).map(|k| x[2 * k - 1]).sum::<f64>();
+        let v = omega * (1..=self.harmonics).map(|k| k as f64 * x[2 * k]).sum::<f64>();
+        [u, v]
+    }
+
     /// u(θ) at θ.
     pub fn displacement(&self, x: &DVector<f64>, theta: f64) -> f64 {
         (1..=self.harmonics).fold(x[0], |acc, k| {
