@@ -2,9 +2,11 @@
 //! time histories and frequency-response curves.
 
 pub mod continuation;
+pub mod frc;
+pub mod free;
 pub mod hbm;
 pub mod model;
 pub mod ode;
+pub mod response;
 pub mod shooting;
 pub mod sweep;
-pub mod frc;
