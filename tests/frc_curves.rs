@@ -171,13 +171,14 @@ fn shooting_matches_harmonic_balance_when_smooth() {
 }
 
 /// Superharmonic resonances: the k-th harmonic of the orbit peaks at Ω ≈ 1/k (k = 2, 3, 4;
-/// the backbone is within 2 % of 1 at these amplitudes) and the continuation puts at least
-/// 5 points within ±0.02 of each peak.
+/// the backbone is within 2 % of 1 at these amplitudes) and the continuation with a step of
+/// at most 0.005 (`--max-step`) puts at least 5 points within ±0.02 of each peak.
 #[test]
 fn superharmonic_resonances_resolved() {
     let osc = force(1.5372, 0.05, 0.3);
     let mut s = settings(Method::Hbm, 0.2, 0.6);
     s.harmonics = Some(16);
+    s.continuation.max_step = 0.005;
     let frc = frequency_response(&osc, &s).unwrap();
     let pts = &frc.points;
     for k in 2..=4usize {
@@ -244,5 +245,41 @@ fn hill_matches_shooting_multipliers() {
         for (x, y) in a.iter().zip(&b) {
             assert!((x - y).norm() < 1e-6, "Ω = {w}: Hill {x} vs shooting {y}");
         }
+    }
+}
+
+/// Softening for n > 1, hardening for n < 1, and for small forcing (ζ = 0.01, peak amplitude
+/// ≈ 0.5, no contact loss) the peak lies on the free-vibration backbone Ω₀(A) of
+/// `dynamics::free` (same amplitude (u_high − u_low)/2): |Ω_peak − Ω₀(A_peak)| is a small
+/// fraction of the shift 1 − Ω₀: within 3ζ² (the damped linear peak is off by ζ² = 1e-4;
+/// measured: 1.0e-4 for both n, against shifts of 0.012 and 0.004).
+#[test]
+fn softening_hardening_and_backbone() {
+    for (n, softening) in [(1.5372, true), (0.6914, false)] {
+        let zeta = 0.01;
+        let osc = force(n, zeta, 0.5 * n * 2.0 * zeta);
+        let frc = frequency_response(&osc, &settings(Method::Hbm, 0.9, 1.1)).unwrap();
+        assert!(frc.folds.is_empty(), "n = {n}: {:?}", frc.folds);
+        let p = &frc.points;
+        let i = (0..p.len()).max_by(|&a, &b| p[a].amplitude.total_cmp(&p[b].amplitude)).unwrap();
+        // Parabola through the three points at the top.
+        let (x0, x1, x2) = (p[i - 1].omega, p[i].omega, p[i + 1].omega);
+        let (y0, y1, y2) = (p[i - 1].amplitude, p[i].amplitude, p[i + 1].amplitude);
+        let d1 = (y1 - y0) / (x1 - x0);
+        let d2 = ((y2 - y1) / (x2 - x1) - d1) / (x2 - x0);
+        let w_peak = 0.5 * (x0 + x1) - d1 / (2.0 * d2);
+        let a_peak = y1;
+        assert!(!p[i].contact_loss && a_peak > 0.4 && a_peak < 0.6);
+        assert_eq!(w_peak < 1.0, softening, "n = {n}: peak at {w_peak}");
+        // Backbone: the free orbit of amplitude a_peak, by bisection on its upper turning point.
+        let amp = |u0: f64| roughcontact::dynamics::free::orbit(n, u0).unwrap().amplitude();
+        let (mut lo, mut hi) = (0.1, 1.2 * a_peak + 0.2);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if amp(mid) < a_peak { lo = mid } else { hi = mid }
+        }
+        let w0 = roughcontact::dynamics::free::orbit(n, 0.5 * (lo + hi)).unwrap().omega0;
+        assert!((w_peak - w0).abs() < 3.0 * zeta * zeta, "n = {n}: peak {w_peak} vs backbone {w0}");
+        assert!((1.0 - w0).abs() > 30.0 * zeta * zeta, "n = {n}: the backbone shift is resolved");
     }
 }

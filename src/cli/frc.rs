@@ -4,6 +4,7 @@
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use roughcontact::dynamics::frc::{frequency_response, Frc, FrcSettings, Method};
+use roughcontact::dynamics::free;
 use roughcontact::dynamics::model::{Excitation, Oscillator, Restoring};
 use roughcontact::plot::{Arrow, LinePlot, Style};
 use serde_json::json;
@@ -65,6 +66,9 @@ pub struct FrcCmd {
     /// Harmonic balance: number of harmonics H (default: adapted).
     #[arg(long)]
     pub harmonics: Option<usize>,
+    /// Continuation: largest arclength step (smaller resolves narrow superharmonic peaks).
+    #[arg(long, default_value_t = 0.03)]
+    pub max_step: f64,
     /// Sweep: number of frequencies.
     #[arg(long, default_value_t = 121)]
     pub sweep_points: usize,
@@ -89,9 +93,15 @@ fn oscillator(a: &FrcCmd, n: f64) -> Result<Oscillator> {
     Ok(osc)
 }
 
-/// The free-vibration backbone (pending the free-vibration module's merge).
-fn backbone(_n: f64, _amax: f64) -> Vec<(f64, f64)> {
-    Vec::new()
+/// The free-vibration backbone Ω₀ against the amplitude (u_high − u_low)/2, up to `amax`
+/// (beyond u_max the free orbit flies: contact loss).
+fn backbone(n: f64, amax: f64) -> Vec<(f64, f64)> {
+    let u_top = 2.0 * amax.max(1e-3);
+    (1..=80)
+        .filter_map(|i| free::orbit(n, u_top * i as f64 / 80.0).ok())
+        .filter(|o| o.amplitude() <= amax * 1.05)
+        .map(|o| (o.omega0, o.amplitude()))
+        .collect()
 }
 
 fn curve_json(n: f64, frc: &Frc) -> serde_json::Value {
@@ -116,7 +126,10 @@ pub fn run(a: FrcCmd) -> Result<()> {
         MethodArg::Hbm => Method::Hbm,
         MethodArg::Sweep => Method::Sweep,
     };
-    let settings = FrcSettings {
+    if !(a.max_step.is_finite() && a.max_step > 0.0) {
+        bail!("--max-step must be finite and > 0 (got {})", a.max_step);
+    }
+    let mut settings = FrcSettings {
         method,
         omega_min: a.omega_min,
         omega_max: a.omega_max,
@@ -124,6 +137,7 @@ pub fn run(a: FrcCmd) -> Result<()> {
         sweep_points: a.sweep_points,
         ..Default::default()
     };
+    settings.continuation.max_step = a.max_step;
     let bar = a.out.progress(oscillators.len() as u64, "frequency-response curves");
     let start = Instant::now();
     let mut curves = Vec::new();

@@ -63,7 +63,7 @@ impl Default for FrcSettings {
             harmonic_tolerance: 1e-9,
             sweep_points: 121,
             sweep: SweepSettings::default(),
-            continuation: continuation::Settings { max_step: 0.01, ..Default::default() },
+            continuation: continuation::Settings { max_step: 0.03, max_turn: 0.1, ..Default::default() },
             shooting: shooting::default_options(),
         }
     }
