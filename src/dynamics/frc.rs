@@ -132,7 +132,11 @@ pub fn frequency_response(osc: &Oscillator, s: &FrcSettings) -> Result<Frc> {
             let sh = Shooting { oscillator: *osc, options: s.shooting };
             let curve = continuation::trace(&sh, &DVector::from_vec(x0.to_vec()), s.omega_min, 1.0, &cs)?;
             let summaries = curve.points.iter().map(|p| sh.summary(p.x.as_slice(), p.lambda)).collect::<Result<Vec<_>>>()?;
-            Ok(from_curve(Method::Continuation, &curve, &summaries, None, vec![]))
+            let mut notes = vec![];
+            if osc.restoring == crate::dynamics::model::Restoring::Exact && osc.exponent < 1.0 {
+                notes.push("n < 1: g'(u) is unbounded at u = -1, so the monodromy and R_Ω are central differences of the period map (multipliers to about 1e-6)".to_string());
+            }
+            Ok(from_curve(Method::Continuation, &curve, &summaries, None, notes))
         }
         Method::Hbm => {
             let mut h = s.harmonics.unwrap_or(8);
