@@ -167,7 +167,8 @@ pub fn run(a: FrcCmd) -> Result<()> {
             while j + 1 < frc.points.len() && frc.points[j + 1].branch == b {
                 j += 1;
             }
-            let end = if method != Method::Sweep && j + 1 < frc.points.len() { j + 1 } else { j };
+            let joins = j + 1 < frc.points.len() && frc.points[j + 1].piece == frc.points[j].piece;
+            let end = if method != Method::Sweep && joins { j + 1 } else { j };
             let pts: Vec<(f64, f64)> = frc.points[i..=end].iter().map(|p| (p.omega, p.amplitude)).collect();
             let stable = frc.points[i].stable;
             let style = match (method, stable) {

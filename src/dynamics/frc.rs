@@ -18,7 +18,7 @@
 //! are the Ω where the amplitude jumps up / down (sweeping down / up for a softening curve),
 //! the largest such jump when there are several.
 
-use crate::dynamics::continuation::{self, BifurcationKind, Curve};
+use crate::dynamics::continuation::{self, BifurcationKind, Curve, Problem};
 use crate::dynamics::hbm::HarmonicBalance;
 use crate::dynamics::model::Oscillator;
 use crate::dynamics::ode::Options;
@@ -81,6 +81,9 @@ pub struct FrcPoint {
     /// Continuation: index of the stretch of constant stability along the curve (0, 1, 2, …);
     /// sweep: 0 sweep up, 1 sweep down.
     pub branch: usize,
+    /// Continuation: 0 for the curve traced from Ω_min, 1 for a second piece traced from
+    /// Ω_max when the first left through Ω_min; sweep: 0.
+    pub piece: usize,
     pub contact_loss: bool,
     /// The method's unknowns: (u, u') at τ = 0 (shooting, sweep) or harmonic coefficients.
     #[serde(skip)]
@@ -124,53 +127,62 @@ pub fn frequency_response(osc: &Oscillator, s: &FrcSettings) -> Result<Frc> {
     require(s.omega_max.is_finite() && s.omega_max > s.omega_min, "omega_max", s.omega_max, "must be finite and > omega_min")?;
     let mut cs = s.continuation.clone();
     cs.lambda_range = (s.omega_min, s.omega_max);
-    let start = Oscillator { omega: s.omega_min, ..*osc };
+    let steady = |omega: f64| sweep::steady_state(&Oscillator { omega, ..*osc }, [0.0, 0.0], &s.sweep).map(|(x, _)| x);
     match s.method {
         Method::Sweep => by_sweep(osc, s),
         Method::Continuation => {
-            let (x0, _) = sweep::steady_state(&start, [0.0, 0.0], &s.sweep)?;
             let sh = Shooting { oscillator: *osc, options: s.shooting };
-            let curve = continuation::trace(&sh, &DVector::from_vec(x0.to_vec()), s.omega_min, 1.0, &cs)?;
-            let summaries = curve.points.iter().map(|p| sh.summary(p.x.as_slice(), p.lambda)).collect::<Result<Vec<_>>>()?;
+            let pieces = trace_pieces(&sh, |w| Ok(DVector::from_vec(steady(w)?.to_vec())), &cs)?;
+            let summaries = pieces.iter().map(|c| c.points.iter().map(|p| sh.summary(p.x.as_slice(), p.lambda)).collect::<Result<Vec<_>>>()).collect::<Result<Vec<_>>>()?;
             let mut notes = vec![];
             if osc.restoring == crate::dynamics::model::Restoring::Exact && osc.exponent < 1.0 {
                 notes.push("n < 1: g'(u) is unbounded at u = -1, so the monodromy and R_Ω are central differences of the period map (multipliers to about 1e-6)".to_string());
             }
-            Ok(from_curve(Method::Continuation, &curve, &summaries, None, notes))
+            Ok(from_curves(Method::Continuation, &pieces, &summaries, None, notes))
         }
         Method::Hbm => {
             let mut h = s.harmonics.unwrap_or(8);
             loop {
                 let hb = HarmonicBalance::new(*osc, h)?;
-                let x0 = match hb.linear_guess(s.omega_min).and_then(|g| continuation::correct_at(&hb, &g, s.omega_min, &cs)) {
-                    Ok(p) => p.x,
-                    Err(_) => {
-                        let (y0, _) = sweep::steady_state(&start, [0.0, 0.0], &s.sweep)?;
-                        hb.from_orbit(s.omega_min, y0)?
-                    }
+                let guess = |w: f64| match hb.linear_guess(w).and_then(|g| continuation::correct_at(&hb, &g, w, &cs)) {
+                    Ok(p) => Ok(p.x),
+                    Err(_) => hb.from_orbit(w, steady(w)?),
                 };
-                let curve = continuation::trace(&hb, &x0, s.omega_min, 1.0, &cs)?;
-                let summaries: Vec<OrbitSummary> = curve.points.iter().map(|p| hbm_summary(&hb, &p.x)).collect();
-                let amax = summaries.iter().map(|q| q.amplitude).fold(0.0, f64::max);
-                let tail = curve.points.iter().map(|p| hb.tail(&p.x)).fold(0.0, f64::max);
+                let pieces = trace_pieces(&hb, guess, &cs)?;
+                let summaries: Vec<Vec<OrbitSummary>> = pieces.iter().map(|c| c.points.iter().map(|p| hbm_summary(&hb, &p.x)).collect()).collect();
+                let amax = summaries.iter().flatten().map(|q| q.amplitude).fold(0.0, f64::max);
+                let tail = pieces.iter().flat_map(|c| c.points.iter()).map(|p| hb.tail(&p.x)).fold(0.0, f64::max);
                 let converged = tail <= s.harmonic_tolerance * amax.max(1e-300);
                 if s.harmonics.is_some() || converged || h >= 32 {
                     let mut notes = vec![];
-                    let lost = summaries.iter().filter(|q| q.contact_loss).count();
+                    let total: usize = summaries.iter().map(|v| v.len()).sum();
+                    let lost = summaries.iter().flatten().filter(|q| q.contact_loss).count();
                     if lost > 0 {
                         notes.push(format!(
-                            "contact is lost at {lost} of {} points: g(u) is not smooth at u = -1, the harmonic coefficients decay algebraically (last harmonic {tail:.1e} of {amax:.3}) and harmonic balance is not accurate there; use --method continuation (shooting)",
-                            summaries.len()
+                            "contact is lost at {lost} of {total} points: g(u) is not smooth at u = -1, the harmonic coefficients decay algebraically (last harmonic {tail:.1e} of {amax:.3}) and harmonic balance is not accurate there; use --method continuation (shooting)"
                         ));
                     } else if !converged {
                         notes.push(format!("last harmonic {tail:.1e} above the tolerance {:.1e} × {amax:.3} with H = {h}", s.harmonic_tolerance));
                     }
-                    return Ok(from_curve(Method::Hbm, &curve, &summaries, Some(h), notes));
+                    return Ok(from_curves(Method::Hbm, &pieces, &summaries, Some(h), notes));
                 }
                 h *= 2;
             }
         }
     }
+}
+
+/// Trace from Ω_min upwards; if the curve turns back and leaves through Ω_min (folds whose
+/// other branch lies beyond the range), trace a second piece from Ω_max downwards.
+fn trace_pieces<P: Problem>(problem: &P, guess: impl Fn(f64) -> Result<DVector<f64>>, cs: &continuation::Settings) -> Result<Vec<Curve>> {
+    let (a, b) = cs.lambda_range;
+    let first = continuation::trace(problem, &guess(a)?, a, 1.0, cs)?;
+    let reached = first.points.last().is_some_and(|p| (p.lambda - b).abs() <= 1e-12 * b);
+    let mut pieces = vec![first];
+    if !reached {
+        pieces.push(continuation::trace(problem, &guess(b)?, b, -1.0, cs)?);
+    }
+    Ok(pieces)
 }
 
 fn hbm_summary(hb: &HarmonicBalance, x: &DVector<f64>) -> OrbitSummary {
@@ -188,28 +200,40 @@ fn point(omega: f64, q: &OrbitSummary, stable: bool, branch: usize, unknowns: &[
         first_harmonic: q.first_harmonic,
         stable,
         branch,
+        piece: 0,
         contact_loss: q.contact_loss,
         unknowns: unknowns.to_vec(),
     }
 }
 
-fn from_curve(method: Method, curve: &Curve, summaries: &[OrbitSummary], harmonics: Option<usize>, notes: Vec<String>) -> Frc {
-    let mut points = Vec::with_capacity(curve.points.len());
+fn from_curves(method: Method, pieces: &[Curve], summaries: &[Vec<OrbitSummary>], harmonics: Option<usize>, notes: Vec<String>) -> Frc {
+    let mut points: Vec<FrcPoint> = Vec::new();
+    let (mut folds, mut period_doublings, mut fold_index) = (vec![], vec![], vec![]);
     let mut branch = 0;
-    for (i, p) in curve.points.iter().enumerate() {
-        if i > 0 && p.stable != curve.points[i - 1].stable {
-            branch += 1;
+    for (k, (curve, sums)) in pieces.iter().zip(summaries).enumerate() {
+        let offset = points.len();
+        for (i, p) in curve.points.iter().enumerate() {
+            if (i == 0 && k > 0) || (i > 0 && p.stable != curve.points[i - 1].stable) {
+                branch += 1;
+            }
+            let mut q = point(p.lambda, &sums[i], p.stable, branch, p.x.as_slice());
+            q.piece = k;
+            points.push(q);
         }
-        points.push(point(p.lambda, &summaries[i], p.stable, branch, p.x.as_slice()));
+        for b in &curve.bifurcations {
+            let found = Bifurcation { omega: curve.points[b.point].lambda, amplitude: sums[b.point].amplitude };
+            match b.kind {
+                BifurcationKind::Fold => {
+                    folds.push(found);
+                    fold_index.push(offset + b.point);
+                }
+                BifurcationKind::PeriodDoubling => period_doublings.push(found),
+            }
+        }
     }
-    let pick = |kind| {
-        curve.bifurcations.iter().filter(|b| b.kind == kind).map(|b| Bifurcation { omega: curve.points[b.point].lambda, amplitude: summaries[b.point].amplitude }).collect::<Vec<_>>()
-    };
-    let folds = pick(BifurcationKind::Fold);
-    let fold_index: Vec<usize> = curve.bifurcations.iter().filter(|b| b.kind == BifurcationKind::Fold).map(|b| b.point).collect();
     let jumps: Vec<JumpAt> = fold_index.iter().filter_map(|&i| jump_at_fold(&points, i)).collect();
     let (jump_up, jump_down) = main_jumps(&jumps);
-    Frc { method, points, folds, period_doublings: pick(BifurcationKind::PeriodDoubling), jumps, jump_up, jump_down, harmonics, notes }
+    Frc { method, points, folds, period_doublings, jumps, jump_up, jump_down, harmonics, notes }
 }
 
 /// The jump from the fold at `points[i]` to the stable orbit at the same Ω nearest in
@@ -226,7 +250,7 @@ fn jump_at_fold(points: &[FrcPoint], i: usize) -> Option<JumpAt> {
             continue; // the segments at the fold itself
         }
         let (p, q) = (&points[j], &points[j + 1]);
-        if !(p.stable && q.stable) || (p.omega - w) * (q.omega - w) > 0.0 || p.omega == q.omega {
+        if !(p.stable && q.stable) || p.piece != q.piece || (p.omega - w) * (q.omega - w) > 0.0 || p.omega == q.omega {
             continue;
         }
         let other = p.amplitude + (q.amplitude - p.amplitude) * (w - p.omega) / (q.omega - p.omega);
