@@ -127,14 +127,20 @@ pub fn frequency_response(osc: &Oscillator, s: &FrcSettings) -> Result<Frc> {
     require(s.omega_max.is_finite() && s.omega_max > s.omega_min, "omega_max", s.omega_max, "must be finite and > omega_min")?;
     let mut cs = s.continuation.clone();
     cs.lambda_range = (s.omega_min, s.omega_max);
-    let steady = |omega: f64| sweep::steady_state(&Oscillator { omega, ..*osc }, [0.0, 0.0], &s.sweep).map(|(x, _)| x);
+    // A starting orbit for Newton: the steady state from rest, or where 300 periods lead
+    // when the transients are slower than that (Newton finishes the job).
+    let steady = |omega: f64| {
+        let o = Oscillator { omega, ..*osc };
+        let budget = SweepSettings { max_periods: s.sweep.max_periods.min(300), ..s.sweep.clone() };
+        sweep::steady_state(&o, [0.0, 0.0], &budget).map(|(x, _)| x).or_else(|_| sweep::advance(&o, [0.0, 0.0], 300, s.sweep.options))
+    };
     match s.method {
         Method::Sweep => by_sweep(osc, s),
         Method::Continuation => {
             let sh = Shooting { oscillator: *osc, options: s.shooting };
-            let pieces = trace_pieces(&sh, |w| Ok(DVector::from_vec(steady(w)?.to_vec())), &cs)?;
-            let summaries = pieces.iter().map(|c| c.points.iter().map(|p| sh.summary(p.x.as_slice(), p.lambda)).collect::<Result<Vec<_>>>()).collect::<Result<Vec<_>>>()?;
             let mut notes = vec![];
+            let pieces = trace_pieces(&sh, |w| Ok(DVector::from_vec(steady(w)?.to_vec())), &cs, &mut notes)?;
+            let summaries = pieces.iter().map(|c| c.points.iter().map(|p| sh.summary(p.x.as_slice(), p.lambda)).collect::<Result<Vec<_>>>()).collect::<Result<Vec<_>>>()?;
             if osc.restoring == crate::dynamics::model::Restoring::Exact && osc.exponent < 1.0 {
                 notes.push("n < 1: g'(u) is unbounded at u = -1, so the monodromy and R_Ω are central differences of the period map (multipliers to about 1e-6)".to_string());
             }
@@ -148,13 +154,13 @@ pub fn frequency_response(osc: &Oscillator, s: &FrcSettings) -> Result<Frc> {
                     Ok(p) => Ok(p.x),
                     Err(_) => hb.from_orbit(w, steady(w)?),
                 };
-                let pieces = trace_pieces(&hb, guess, &cs)?;
+                let mut notes = vec![];
+                let pieces = trace_pieces(&hb, guess, &cs, &mut notes)?;
                 let summaries: Vec<Vec<OrbitSummary>> = pieces.iter().map(|c| c.points.iter().map(|p| hbm_summary(&hb, &p.x)).collect()).collect();
                 let amax = summaries.iter().flatten().map(|q| q.amplitude).fold(0.0, f64::max);
                 let tail = pieces.iter().flat_map(|c| c.points.iter()).map(|p| hb.tail(&p.x)).fold(0.0, f64::max);
                 let converged = tail <= s.harmonic_tolerance * amax.max(1e-300);
                 if s.harmonics.is_some() || converged || h >= 32 {
-                    let mut notes = vec![];
                     let total: usize = summaries.iter().map(|v| v.len()).sum();
                     let lost = summaries.iter().flatten().filter(|q| q.contact_loss).count();
                     if lost > 0 {
@@ -173,14 +179,18 @@ pub fn frequency_response(osc: &Oscillator, s: &FrcSettings) -> Result<Frc> {
 }
 
 /// Trace from Ω_min upwards; if the curve turns back and leaves through Ω_min (folds whose
-/// other branch lies beyond the range), trace a second piece from Ω_max downwards.
-fn trace_pieces<P: Problem>(problem: &P, guess: impl Fn(f64) -> Result<DVector<f64>>, cs: &continuation::Settings) -> Result<Vec<Curve>> {
+/// other branch lies beyond the range), trace a second piece from Ω_max downwards. If that
+/// second piece cannot be started or traced, the first is returned with a note.
+fn trace_pieces<P: Problem>(problem: &P, guess: impl Fn(f64) -> Result<DVector<f64>>, cs: &continuation::Settings, notes: &mut Vec<String>) -> Result<Vec<Curve>> {
     let (a, b) = cs.lambda_range;
     let first = continuation::trace(problem, &guess(a)?, a, 1.0, cs)?;
     let reached = first.points.last().is_some_and(|p| (p.lambda - b).abs() <= 1e-12 * b);
     let mut pieces = vec![first];
     if !reached {
-        pieces.push(continuation::trace(problem, &guess(b)?, b, -1.0, cs)?);
+        match guess(b).and_then(|x| continuation::trace(problem, &x, b, -1.0, cs)) {
+            Ok(second) => pieces.push(second),
+            Err(e) => notes.push(format!("the curve from Ω = {a} turns back and leaves through Ω = {a}; the piece from Ω = {b} could not be traced: {e}")),
+        }
     }
     Ok(pieces)
 }

@@ -105,6 +105,19 @@ pub fn steady_state(osc: &Oscillator, x: [f64; 2], s: &SweepSettings) -> Result<
     })
 }
 
+/// The Poincaré point after `periods` forcing periods from `x` (no steady-state test).
+pub fn advance(osc: &Oscillator, x: [f64; 2], periods: usize, options: Options) -> Result<[f64; 2]> {
+    let period = osc.forcing_period();
+    let mut o = options;
+    o.h_max = o.h_max.min(period / 16.0);
+    let mut solver = Dopri5::new(o);
+    if osc.restoring == Restoring::Exact {
+        solver = solver.with_event(Event::new(|_, y: &[f64]| y[0] + 1.0, Direction::Both).switching());
+    }
+    let sol = solver.solve(osc, 0.0, &x, periods.max(1) as f64 * period)?;
+    Ok([sol.y[0], sol.y[1]])
+}
+
 fn one_way(osc: &Oscillator, omegas: impl Iterator<Item = f64>, mut x: [f64; 2], s: &SweepSettings) -> Result<Vec<SweepPoint>> {
     let mut out = Vec::new();
     for omega in omegas {
