@@ -283,3 +283,23 @@ fn softening_hardening_and_backbone() {
         assert!((1.0 - w0).abs() > 30.0 * zeta * zeta, "n = {n}: the backbone shift is resolved");
     }
 }
+
+/// Light damping (ζ = 0.001, F̂ = 0.01): the resonance leans so far that the upper fold lies
+/// below the range; the curve from Ω_min turns at the lower fold and leaves through Ω_min,
+/// so a second piece is traced from Ω_max: it carries the stable upper branch, onto which
+/// the jump up at the lower fold lands.
+#[test]
+fn light_damping_curve_in_two_pieces() {
+    let osc = force(1.5372, 0.001, 0.01);
+    let frc = frequency_response(&osc, &settings(Method::Continuation, 0.9, 1.1)).unwrap();
+    assert_finite(&frc);
+    assert!(frc.notes.is_empty(), "{:?}", frc.notes);
+    assert_eq!(frc.folds.len(), 1, "{:?}", frc.folds);
+    assert!(frc.points.iter().any(|p| p.piece == 0) && frc.points.iter().any(|p| p.piece == 1));
+    let fold = frc.folds[0];
+    assert_eq!(frc.jump_up, Some(fold.omega));
+    assert!(frc.jump_down.is_none());
+    let jump = frc.jumps[0];
+    let upper = frc.points.iter().filter(|p| p.piece == 1 && p.stable && (p.omega - fold.omega).abs() < 0.01).map(|p| p.amplitude).fold(0.0, f64::max);
+    assert!(jump.to_amplitude > 1.5 * jump.from_amplitude && upper >= jump.to_amplitude * 0.9, "{jump:?} upper {upper}");
+}

@@ -13,6 +13,11 @@
 //!   ([`sweep`](crate::dynamics::sweep)): stable orbits only, jumps to within the frequency
 //!   step.
 //!
+//! Continuation starts at Ω_min from the steady state of a time integration (Newton finishes
+//! it); if the curve turns back and leaves through Ω_min (a fold whose partner lies below the
+//! range, e.g. for light damping), a second piece is traced down from Ω_max
+//! ([`FrcPoint::piece`]). Isolas not connected to either end are not found.
+//!
 //! Jumps on a continuation curve: at a fold where a stable branch ends, a slow sweep jumps to
 //! the other stable orbit at the same Ω (the one nearest in amplitude); `jump_up` / `jump_down`
 //! are the Ω where the amplitude jumps up / down (sweeping down / up for a softening curve),
