@@ -72,9 +72,9 @@ impl crate::dynamics::ode::System for Augmented {
     }
 }
 
-/// Default shooting tolerances: tight enough for 1e-9 orbits.
+/// Default shooting tolerances (amplitudes to about 1e-9; see `bench::frc`).
 pub fn default_options() -> Options {
-    Options { rtol: 1e-11, atol: 1e-13, ..Options::default() }
+    Options { rtol: 1e-10, atol: 1e-12, ..Options::default() }
 }
 
 impl Shooting {
