@@ -143,6 +143,8 @@ pub fn frequency_response(osc: &Oscillator, s: &FrcSettings) -> Result<Frc> {
         Method::Sweep => by_sweep(osc, s),
         Method::Continuation => {
             let sh = Shooting { oscillator: *osc, options: s.shooting };
+            // Newton cannot resolve updates below the integration error of the period map.
+            cs.tolerance = cs.tolerance.max(100.0 * s.shooting.rtol);
             let mut notes = vec![];
             let pieces = trace_pieces(&sh, |w| Ok(DVector::from_vec(steady(w)?.to_vec())), &cs, &mut notes)?;
             let summaries = pieces.iter().map(|c| c.points.iter().map(|p| sh.summary(p.x.as_slice(), p.lambda)).collect::<Result<Vec<_>>>()).collect::<Result<Vec<_>>>()?;
