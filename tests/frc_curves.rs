@@ -191,7 +191,9 @@ fn superharmonic_resonances_resolved() {
     }
 }
 
-/// Hard cases: a correct answer or a clear error, never NaN or a hang (ranges kept small).
+/// Hard cases: a correct answer or a clear error, never NaN or a hang (ranges kept small):
+/// light damping, repeated contact loss (F̂ = 0.5, amplitude ≈ 2.5 with flights), n = 0.6
+/// (finite-difference monodromy), n = 2.1.
 #[test]
 fn hard_cases_answer_or_clear_error() {
     let cases = [
@@ -201,15 +203,13 @@ fn hard_cases_answer_or_clear_error() {
         ("n = 2.1", force(2.1, 0.05, 0.2), 0.8, 0.9),
     ];
     for (name, osc, a, b) in cases {
-        match frequency_response(&osc, &settings(Method::Continuation, a, b)) {
-            Ok(frc) => {
-                assert_finite(&frc);
-                assert!(frc.points.len() > 5, "{name}");
-                for f in &frc.folds {
-                    assert!(f.omega.is_finite() && f.amplitude.is_finite());
-                }
-            }
-            Err(e) => assert!(!e.to_string().is_empty(), "{name}"),
+        // All four are answered (an error would also be acceptable by the issue, but these
+        // are within reach and guarded against regressions).
+        let frc = frequency_response(&osc, &settings(Method::Continuation, a, b)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_finite(&frc);
+        assert!(frc.points.len() > 5, "{name}");
+        for f in &frc.folds {
+            assert!(f.omega.is_finite() && f.amplitude.is_finite());
         }
     }
     // Bad input names the parameter.
