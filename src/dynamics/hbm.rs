@@ -238,12 +238,6 @@ impl HarmonicBalance {
     pub fn tail(&self, x: &DVector<f64>) -> f64 {
         x[2 * self.harmonics - 1].hypot(x[2 * self.harmonics])
     }
-
-    /// The same solution with `harmonics` harmonics (truncated or zero-padded).
-    pub fn resize(&self, x: &DVector<f64>, harmonics: usize) -> DVector<f64> {
-        let m = 2 * harmonics + 1;
-        DVector::from_iterator(m, (0..m).map(|i| if i < x.len() { x[i] } else { 0.0 }))
-    }
 }
 
 impl Problem for HarmonicBalance {

@@ -54,13 +54,6 @@ pub struct Jump {
     pub sweeping_up: bool,
 }
 
-impl Jump {
-    /// The amplitude jumps up (else down).
-    pub fn upward(&self) -> bool {
-        self.to_amplitude > self.from_amplitude
-    }
-}
-
 #[derive(Debug, Clone)]
 pub struct Sweep {
     pub up: Vec<SweepPoint>,
