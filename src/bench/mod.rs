@@ -4,6 +4,7 @@
 pub mod dynamics;
 pub mod external;
 pub mod fe;
+pub mod frc;
 pub mod material;
 pub mod surface;
 

@@ -26,6 +26,7 @@ fn sections() -> Vec<(&'static str, Section)> {
         ("surface", |q| Ok(bench::surface::surface_generation(q))),
         ("material", |q| Ok(bench::material::rows(q))),
         ("dynamics", |q| Ok(bench::dynamics::run(q))),
+        ("frc", |q| Ok(bench::frc::rows(q))),
         ("fe", bench::fe::run),
         ("external", |q| Ok(bench::external::external_solvers(q))),
     ]
