@@ -311,6 +311,9 @@ impl Model {
                 self.plastic_points = plastic;
                 self.contact.reaction = (0..ntop).map(|t| if active[t] { -f[self.dof(t)] } else { 0.0 }).collect();
                 self.contact.active = active;
+                let dofs: Vec<usize> = (0..ntop).map(|t| self.dof(t)).collect();
+                let u = &self.u;
+                self.contact.mark_touching(delta, |t| u[dofs[t]]);
                 return Ok(());
             }
             // Newton step on the free DOFs with the imposed increments `target` on the others.
@@ -376,6 +379,9 @@ fn fixed_dofs(mesh: &Mesh) -> Vec<bool> {
 struct Contact {
     flat: RigidFlat,
     active: Vec<bool>,
+    /// Nodes on the flat (active, or inactive with a zero reaction but no gap, as the corner
+    /// nodes of quadratic faces under a smooth pressure): these count as in contact.
+    touching: Vec<bool>,
     /// Reactions λ_i (N; per unit depth in 2D) at the converged state.
     reaction: Vec<f64>,
     /// Penetration tolerance (m).
@@ -385,7 +391,14 @@ struct Contact {
 impl Contact {
     fn new(flat: RigidFlat, delta_max: f64) -> Contact {
         let n = flat.nodes.len();
-        Contact { flat, active: vec![false; n], reaction: vec![0.0; n], gap_tolerance: 1e-9 * delta_max }
+        Contact { flat, active: vec![false; n], touching: vec![false; n], reaction: vec![0.0; n], gap_tolerance: 1e-9 * delta_max }
+    }
+
+    /// Mark the touching nodes given the vertical displacements `u_top` of the top nodes.
+    fn mark_touching(&mut self, delta: f64, u_top: impl Fn(usize) -> f64) {
+        for t in 0..self.flat.nodes.len() {
+            self.touching[t] = self.active[t] || u_top(t) >= self.flat.gap[t] - delta - self.gap_tolerance;
+        }
     }
 
     /// (Σ λ_i, nodes in contact, contact area, max λ_i / A_i) at the converged state (λ per unit
@@ -396,8 +409,8 @@ impl Contact {
         let mut area = 0.0;
         let mut pmax: f64 = 0.0;
         for t in 0..self.flat.nodes.len() {
-            if self.active[t] {
-                force += self.reaction[t];
+            force += self.reaction[t];
+            if self.touching[t] {
                 nodes += 1;
                 area += self.flat.area[t];
                 if self.flat.area[t] > 0.0 {
@@ -552,6 +565,7 @@ impl Condensed {
                     self.contact.reaction[t] = lambda[k];
                 }
                 self.contact.active = active;
+                self.contact.mark_touching(delta, |t| u[t]);
                 return Ok(());
             }
             active = next;
