@@ -5,7 +5,7 @@
 //! - The thesis-sized rough case (SPEC.md §2: WM D = 2.4, G = 1.36e-11 m, L = 1 µm, 50 × 50
 //!   grid, 3D, 20 steps), elastic and bilinear (Y = 250 MPa, E_t = 10 GPa): DOFs, time per
 //!   step, peak memory, and the error of the final force against a reference on a mesh refined
-//!   twice in plan (same layers). `quick` shrinks the grid to 12 × 12 and Hertz to two meshes.
+//!   twice in plan (same layers). `quick` shrinks the case to an 8 × 8 grid and 5 steps, and Hertz to two meshes.
 //!   The bilinear reference runs Newton on four times the DOFs: slow at full size.
 
 use super::{peak_rss_bytes, time_it, BenchRow};
@@ -45,8 +45,8 @@ fn hertz(quick: bool) -> Result<Vec<BenchRow>> {
     Ok(rows)
 }
 
-/// The thesis-sized rough case with `grid` points per side.
-pub fn thesis_case(grid: usize, material: Material) -> Result<ContactCase> {
+/// The thesis-sized rough case with `grid` points per side and `steps` steps (thesis: 50, 20).
+pub fn thesis_case(grid: usize, steps: usize, material: Material) -> Result<ContactCase> {
     let kind = SurfaceKind::Wm(WmParams {
         fractal_dimension: 2.4,
         roughness: 1.36e-11,
@@ -58,18 +58,18 @@ pub fn thesis_case(grid: usize, material: Material) -> Result<ContactCase> {
         seed: 1,
     });
     let surface = HeightMap::generate(&kind, grid)?;
-    Ok(ContactCase { surface, space: Space::ThreeD, mesh: MeshSpec::default(), material, delta_max: 1e-8, steps: 20 })
+    Ok(ContactCase { surface, space: Space::ThreeD, mesh: MeshSpec::default(), material, delta_max: 1e-8, steps })
 }
 
 fn thesis(quick: bool) -> Result<Vec<BenchRow>> {
-    let grid = if quick { 12 } else { 50 };
+    let (grid, steps) = if quick { (8, 5) } else { (50, 20) };
     let materials = [
         ("elastic", Material::Elastic { young: 200e9, poisson: 0.3 }),
         ("bilinear", Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 250e6, tangent_modulus: 10e9 }),
     ];
     let mut rows = Vec::new();
     for (name, material) in materials {
-        let case = thesis_case(grid, material)?;
+        let case = thesis_case(grid, steps, material)?;
         let refined = ContactCase { mesh: MeshSpec { refinement: 2, ..case.mesh.clone() }, ..case.clone() };
         let solve = |c: &ContactCase| -> Result<ForceCurve> { solve_on_mesh(&case_mesh(c)?, c, &mut |_| {}) };
         let (t, spread, curve) = time_it(0, || solve(&case));
@@ -78,7 +78,7 @@ fn thesis(quick: bool) -> Result<Vec<BenchRow>> {
         let p = curve.points.last().map(|p| p.force).unwrap_or(0.0);
         let p_ref = reference.points.last().map(|p| p.force).unwrap_or(0.0);
         rows.push(BenchRow {
-            case: format!("thesis WM D=2.4 {grid}x{grid} 3D 20 steps {name}: |P/P_ref - 1| at δ_max, reference refine=2; seconds per step = seconds/20"),
+            case: format!("thesis WM D=2.4 {grid}x{grid} 3D {steps} steps {name}: |P/P_ref - 1| at δ_max, reference refine=2; seconds per step = seconds/{steps}"),
             method: "builtin-3d-hex8".into(),
             parameter: format!("grid={grid} refine=1 layers={}", case.mesh.layers),
             error: (p - p_ref).abs() / p_ref.max(f64::MIN_POSITIVE),
