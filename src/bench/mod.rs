@@ -2,6 +2,7 @@
 //! numerical method reports rows of (work, error) on a sample problem with a known answer.
 
 pub mod fe;
+pub mod material;
 
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
