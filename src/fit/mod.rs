@@ -5,6 +5,20 @@
 //!
 //! Confidence intervals: estimate ± t_{0.975, m-2} · standard error, Student's t quantile
 //! computed from the regularised incomplete beta function (Numerical Recipes, 3rd ed., §6.4).
+//!
+//! Submodules: [`nonlinear`] (the power law by Levenberg-Marquardt on the linear scale),
+//! [`local`] (the local exponent d ln P*/d ln δ*), [`piecewise`] (continuous piecewise power
+//! law with least-squares breakpoints), [`report`] (fit window, the full report, CSV/JSON IO).
+
+pub mod local;
+pub mod nonlinear;
+pub mod piecewise;
+pub mod report;
+
+pub use local::{local_exponent, LocalExponent};
+pub use nonlinear::{power_law_nonlinear, NonlinearFit};
+pub use piecewise::{piecewise_power_law, PiecewiseFit, Segment};
+pub use report::{analyse, read_curve_csv, read_fit, FitOptions, FitReport, FitWindow, Law, Method, OperatingLaw, Residual, WindowChoice};
 
 use serde::{Deserialize, Serialize};
 
