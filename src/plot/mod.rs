@@ -274,3 +274,22 @@ pub fn heatmap(path: &Path, title: &str, x: &[f64], y: &[f64], z: &[Vec<f64>]) -
     }
     crate::report::write_atomic(path, svg.as_bytes())
 }
+
+/// Several [`LinePlot`]s side by side in one SVG (left to right), e.g. a log-log fit with its
+/// local exponent beside it. Each panel keeps its own size.
+pub fn side_by_side(plots: &[&LinePlot]) -> Result<String> {
+    let mut body = String::new();
+    let (mut x, mut height) = (0u32, 0u32);
+    for p in plots {
+        let (w, h) = p.size.unwrap_or((900, 600));
+        let svg = p.to_svg()?;
+        let start = svg.find("<svg").ok_or_else(|| Error::Other("plotting failed: no <svg> element".into()))?;
+        body.push_str(&format!("<svg x=\"{x}\" y=\"0\" {}", &svg[start + 5..]));
+        body.push('\n');
+        x += w;
+        height = height.max(h);
+    }
+    Ok(format!(
+        "<svg width=\"{x}\" height=\"{height}\" viewBox=\"0 0 {x} {height}\" xmlns=\"http://www.w3.org/2000/svg\">\n{body}</svg>\n"
+    ))
+}
