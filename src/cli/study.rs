@@ -1,14 +1,95 @@
-//! `roughcontact study` (not yet implemented).
+//! `roughcontact study CONFIG.toml -o DIR [--quick] [--seeds K]`: run a study file end to
+//! end (surfaces, static contact, fits, report) with resumable stages.
 
-use anyhow::{bail, Result};
+use anyhow::Result;
 use clap::Args;
+use roughcontact::study::report::write_report;
+use roughcontact::study::{run_static, solver_by_name, Progress, RunOptions, StudyConfig};
+use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct StudyCmd {
+    /// The study file (TOML), e.g. fixtures/thesis.toml.
+    pub config: PathBuf,
+    /// Reduced resolution (the file's [quick] section): for CI and a first look.
+    #[arg(long)]
+    pub quick: bool,
+    /// Repeat every surface over K random phase sets and report the mean and spread of k, n.
+    #[arg(long)]
+    pub seeds: Option<usize>,
+    /// Static solver, overriding the file's static.solver.
+    #[arg(long)]
+    pub solver: Option<String>,
     #[command(flatten)]
     pub out: super::OutputArgs,
 }
 
-pub fn run(_a: StudyCmd) -> Result<()> {
-    bail!("'roughcontact study' is not implemented yet")
+/// Progress bars per stage (hidden under --json or off a terminal).
+struct Bars<'a> {
+    out: &'a super::OutputArgs,
+    bar: Option<indicatif::ProgressBar>,
+}
+
+impl Progress for Bars<'_> {
+    fn start(&mut self, stage: &str, total: usize) {
+        self.bar = Some(self.out.progress(total as u64, stage));
+    }
+    fn item(&mut self, _label: &str, _reused: bool) {
+        if let Some(b) = &self.bar {
+            b.inc(1);
+        }
+    }
+    fn finish(&mut self) {
+        if let Some(b) = self.bar.take() {
+            b.finish_and_clear();
+        }
+    }
+}
+
+pub fn run(a: StudyCmd) -> Result<()> {
+    a.out.check()?;
+    if a.seeds == Some(0) {
+        anyhow::bail!("invalid parameter seeds = 0: need >= 1");
+    }
+    let text = std::fs::read_to_string(&a.config).map_err(|e| anyhow::anyhow!("cannot read study file {}: {e}", a.config.display()))?;
+    let cfg = StudyConfig::parse(&text, &a.config)?;
+    let solver = solver_by_name(a.solver.as_deref().unwrap_or(&cfg.statics.solver))?;
+    let out = a.out.create()?;
+    let mut bars = Bars { out: &a.out, bar: None };
+    let res = run_static(&cfg, &out, RunOptions { quick: a.quick, seeds: a.seeds }, solver.as_ref(), &mut bars)?;
+    write_report(&cfg, &text, &res, &out)?;
+    let report = out.file("report.md");
+
+    let cases: Vec<serde_json::Value> = (0..cfg.case.len())
+        .map(|c| {
+            let f = &res.runs[c][0].fit;
+            let (k, n) = res.spread(c);
+            serde_json::json!({
+                "name": cfg.case[c].name, "k": f.k, "n": f.n, "k_ci": f.k_ci, "n_ci": f.n_ci, "r2": f.r2,
+                "window": f.window, "warnings": f.warnings,
+                "k_mean": k.mean, "k_std": k.std, "n_mean": n.mean, "n_std": n.std,
+                "thesis_k": cfg.case[c].thesis_k, "thesis_n": cfg.case[c].thesis_n,
+            })
+        })
+        .collect();
+    let json = serde_json::json!({
+        "study": res.name, "quick": res.quick, "seeds": res.seeds, "solver": res.solver,
+        "stages_computed": res.computed, "stages_reused": res.reused,
+        "cases": cases, "report": report.display().to_string(),
+    });
+    let mut human = format!("study '{}' ({} cases, solver {}, {} seed(s){})\n", res.name, cfg.case.len(), res.solver, res.seeds, if res.quick { ", quick" } else { "" });
+    for (c, spec) in cfg.case.iter().enumerate() {
+        let f = &res.runs[c][0].fit;
+        human.push_str(&format!(
+            "  {:<16} k = {:<10.4} n = {:<8.4} (thesis {}){}\n",
+            spec.name,
+            f.k,
+            f.n,
+            spec.thesis_n.map_or("–".into(), |v| format!("{v}")),
+            if f.warnings.is_empty() { "" } else { "  [warnings]" }
+        ));
+    }
+    human.push_str(&format!("stages computed {}, reused {}\nwrote {}\n", res.computed, res.reused, report.display()));
+    a.out.emit(&json, &human);
+    Ok(())
 }

@@ -1,0 +1,592 @@
+//! The study file (TOML): surfaces, materials, the cases that pair them, static-contact
+//! settings, fit settings, dynamics settings and the reduced resolution of `--quick`.
+//!
+//! Parsing is strict (`deny_unknown_fields`); every error names the key and the line:
+//! syntax, unknown keys, missing values and wrong types through the spans of `toml`'s errors,
+//! out-of-range values through the span of the offending key (located with `toml::de::DeTable`).
+//! See `fixtures/thesis.toml` for a complete example.
+
+use crate::error::{Error, Result};
+use crate::fe::{ContactCase, Material, MeshSpec, Mesher, Space};
+use crate::fit::{FitOptions, Law, Method, WindowChoice};
+use crate::surface::{HeightMap, RidgeIndexing, SurfaceKind, WmParams};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+fn one() -> usize {
+    1
+}
+
+/// The whole study file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyConfig {
+    pub study: StudySection,
+    /// Defaults for every `[[surface]]` (each surface may override them).
+    #[serde(default)]
+    pub surface_defaults: SurfaceDefaults,
+    pub surface: Vec<SurfaceSpec>,
+    pub material: Vec<MaterialSpec>,
+    pub case: Vec<CaseSpec>,
+    #[serde(rename = "static")]
+    pub statics: StaticSpec,
+    #[serde(default)]
+    pub fit: FitSpec,
+    pub dynamics: Option<DynamicsSpec>,
+    #[serde(default)]
+    pub quick: QuickSpec,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudySection {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// Random phase sets per surface (seed, seed+1, ...), ≥ 1; `--seeds` overrides.
+    #[serde(default = "one")]
+    pub seeds: usize,
+}
+
+/// Shared surface parameters (SPEC.md §1 thesis values by default).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SurfaceDefaults {
+    /// L (m).
+    pub length: f64,
+    /// L_s (m).
+    pub cutoff: f64,
+    pub gamma: f64,
+    /// M.
+    pub ridges: usize,
+    /// 1: m = 1..M; 0: the thesis's printed m = 0..M.
+    pub ridge_start: u8,
+    /// Grid points per side.
+    pub grid: usize,
+    /// Seed of the random phases (first realisation).
+    pub seed: u64,
+}
+
+impl Default for SurfaceDefaults {
+    fn default() -> Self {
+        SurfaceDefaults { length: 1e-6, cutoff: 1.5e-7, gamma: 1.5, ridges: 1, ridge_start: 1, grid: 50, seed: 1 }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum SurfaceKindName {
+    #[default]
+    Wm,
+    Paraboloid,
+    Flat,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceSpec {
+    pub name: String,
+    #[serde(default)]
+    pub kind: SurfaceKindName,
+    /// D (wm).
+    pub dimension: Option<f64>,
+    /// G (m) (wm).
+    pub roughness: Option<f64>,
+    /// Apex radius R (m) (paraboloid).
+    pub radius: Option<f64>,
+    pub length: Option<f64>,
+    pub cutoff: Option<f64>,
+    pub gamma: Option<f64>,
+    pub ridges: Option<usize>,
+    pub ridge_start: Option<u8>,
+    pub grid: Option<usize>,
+    pub seed: Option<u64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MaterialKindName {
+    Elastic,
+    Bilinear,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSpec {
+    pub name: String,
+    pub kind: MaterialKindName,
+    /// E (Pa).
+    pub young: f64,
+    /// ν.
+    pub poisson: f64,
+    /// Y (Pa) (bilinear).
+    pub yield_strength: Option<f64>,
+    /// E_t (Pa) (bilinear).
+    pub tangent_modulus: Option<f64>,
+}
+
+/// One static contact case: a surface on a material, with the thesis's values where it gives them.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseSpec {
+    pub name: String,
+    pub surface: String,
+    pub material: String,
+    /// Thesis table(s) this case belongs to, e.g. ["2.1", "3.1"].
+    #[serde(default)]
+    pub tables: Vec<String>,
+    pub thesis_k: Option<f64>,
+    pub thesis_n: Option<f64>,
+    pub thesis_u_max: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SpaceName {
+    #[serde(rename = "2d")]
+    TwoD,
+    #[serde(rename = "3d")]
+    ThreeD,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StaticSpec {
+    /// Solver name: builtin, fenicsx, freefem, calculix (or winkler, the elastic-foundation estimate).
+    #[serde(default = "builtin")]
+    pub solver: String,
+    pub space: SpaceName,
+    /// Displacement steps.
+    pub steps: usize,
+    /// Final interference δ_max (m).
+    pub delta_max: f64,
+    #[serde(default)]
+    pub mesh: MeshSection,
+}
+
+fn builtin() -> String {
+    "builtin".into()
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MeshSection {
+    pub mesher: Mesher,
+    pub refinement: usize,
+    pub layers: usize,
+    pub grading: f64,
+    pub order: usize,
+}
+
+impl Default for MeshSection {
+    fn default() -> Self {
+        let m = MeshSpec::default();
+        MeshSection { mesher: m.mesher, refinement: m.refinement, layers: m.layers, grading: m.grading, order: m.order }
+    }
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FitSpec {
+    /// auto, all, steps:FIRST,LAST or delta:LO,HI.
+    pub window: String,
+    pub tolerance: f64,
+    pub smoothing: usize,
+    pub law: Law,
+    pub method: Method,
+    pub segments: usize,
+}
+
+impl Default for FitSpec {
+    fn default() -> Self {
+        let d = FitOptions::default();
+        FitSpec { window: "auto".into(), tolerance: d.tolerance, smoothing: d.smoothing, law: d.law, method: d.method, segments: d.segments }
+    }
+}
+
+/// Dynamics settings (SPEC.md §3). The thesis does not give ζ: state it here.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DynamicsSpec {
+    /// ζ = c / (2 m ω_s), ≥ 0.
+    pub damping_ratio: f64,
+    /// Points of the Ω₀(u₀) curves between u_min and u_max.
+    #[serde(default = "u0_points")]
+    pub u0_points: usize,
+    pub model1: Option<Model1Spec>,
+    pub model2: Option<Model2Spec>,
+    pub phase: Option<PhaseSpec>,
+}
+
+fn u0_points() -> usize {
+    41
+}
+
+/// Model I, force excitation: FRCs for every case's fitted n at each F̂.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Model1Spec {
+    /// F̂ = F / W values.
+    pub forcing: Vec<f64>,
+    /// [Ω_min, Ω_max].
+    pub omega: [f64; 2],
+    pub points: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BaseForm {
+    /// The thesis's eq. 4.7 (cos^n read as sign(cos)|cos|^n).
+    Thesis,
+    /// The relative-displacement form of SPEC.md §3.
+    Consistent,
+}
+
+/// Model II, base excitation: one run per Z with the cases it applies to.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Model2Spec {
+    pub form: BaseForm,
+    pub omega: [f64; 2],
+    pub points: usize,
+    pub run: Vec<Model2Run>,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Model2Run {
+    /// Z = Y / z_s.
+    pub z: f64,
+    /// Case names (their fitted n are used) ...
+    #[serde(default)]
+    pub cases: Vec<String>,
+    /// ... and/or explicit exponents.
+    #[serde(default)]
+    pub exponents: Vec<f64>,
+}
+
+/// Phase portraits of free vibration.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PhaseSpec {
+    pub exponents: Vec<f64>,
+    pub u0: Vec<f64>,
+}
+
+/// What `--quick` reduces.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct QuickSpec {
+    pub grid: usize,
+    pub steps: usize,
+    pub layers: usize,
+    pub u0_points: usize,
+    pub omega_points: usize,
+}
+
+impl Default for QuickSpec {
+    fn default() -> Self {
+        QuickSpec { grid: 12, steps: 12, layers: 4, u0_points: 11, omega_points: 30 }
+    }
+}
+
+/// A path to a key in the study file, e.g. `surface[2].dimension`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum KeyPart {
+    Key(String),
+    Index(usize),
+}
+
+fn path_string(path: &[KeyPart]) -> String {
+    let mut s = String::new();
+    for p in path {
+        match p {
+            KeyPart::Key(k) if s.is_empty() => s.push_str(k),
+            KeyPart::Key(k) => s.push_str(&format!(".{k}")),
+            KeyPart::Index(i) => s.push_str(&format!("[{i}]")),
+        }
+    }
+    s
+}
+
+fn key(parts: &[&str]) -> Vec<KeyPart> {
+    parts.iter().map(|p| KeyPart::Key(p.to_string())).collect()
+}
+
+fn at(table: &str, i: usize, field: &str) -> Vec<KeyPart> {
+    vec![KeyPart::Key(table.into()), KeyPart::Index(i), KeyPart::Key(field.into())]
+}
+
+/// 1-based line of byte offset `pos` in `text`.
+fn line_of(text: &str, pos: usize) -> usize {
+    text[..pos.min(text.len())].bytes().filter(|&b| b == b'\n').count() + 1
+}
+
+/// Line of the key at `path` (or of the deepest enclosing table that exists).
+fn locate(text: &str, path: &[KeyPart]) -> usize {
+    let Ok(root) = toml::de::DeTable::parse(text) else { return 1 };
+    let mut line = 1;
+    let mut table = root.get_ref();
+    let mut array: Option<&toml::de::DeArray> = None;
+    for part in path {
+        let next = match (part, array) {
+            (KeyPart::Key(k), None) => table.iter().find(|(key, _)| key.get_ref().as_ref() == k.as_str()).map(|(key, v)| {
+                line = line_of(text, key.span().start);
+                v
+            }),
+            (KeyPart::Index(i), Some(a)) => a.get(*i).inspect(|v| line = line_of(text, v.span().start)),
+            _ => None,
+        };
+        let Some(v) = next else { break };
+        array = None;
+        match v.get_ref() {
+            toml::de::DeValue::Table(t) => table = t,
+            toml::de::DeValue::Array(a) => array = Some(a),
+            _ => {}
+        }
+    }
+    line
+}
+
+/// An error in the study file at `path`, located to its line.
+fn config_error(file: &Path, text: &str, path: &[KeyPart], message: &str) -> Error {
+    Error::Parse { path: file.to_path_buf(), line: locate(text, path), message: format!("key `{}`: {message}", path_string(path)) }
+}
+
+impl StudyConfig {
+    /// Read and validate a study file.
+    pub fn read(path: &Path) -> Result<StudyConfig> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io("cannot read study file", path, e))?;
+        StudyConfig::parse(&text, path)
+    }
+
+    /// Parse and validate `text` (`file` names it in errors).
+    pub fn parse(text: &str, file: &Path) -> Result<StudyConfig> {
+        let cfg: StudyConfig = toml::from_str(text).map_err(|e| {
+            let line = e.span().map_or(1, |s| line_of(text, s.start));
+            let src = text.lines().nth(line - 1).unwrap_or("");
+            let key = src.split_once('=').map(|(k, _)| k.trim()).filter(|k| !k.is_empty() && !k.starts_with('['));
+            let message = match key {
+                Some(k) if !e.message().contains(&format!("`{k}`")) => format!("key `{k}`: {}", e.message()),
+                _ => e.message().to_string(),
+            };
+            Error::Parse { path: file.to_path_buf(), line, message }
+        })?;
+        cfg.validate(text, file)?;
+        Ok(cfg)
+    }
+
+    fn validate(&self, text: &str, file: &Path) -> Result<()> {
+        let err = |path: Vec<KeyPart>, msg: &str| config_error(file, text, &path, msg);
+        // A library validation error names the field; map it to the study file's key.
+        let relay = |table: &str, i: usize, e: Error| match e {
+            Error::InvalidParameter { name, value, reason } => {
+                let field = match name.as_str() {
+                    "yield" => "yield_strength",
+                    "tangent" => "tangent_modulus",
+                    n => n,
+                };
+                err(at(table, i, field), &format!("{value}: {reason}"))
+            }
+            e => e,
+        };
+        if self.study.seeds < 1 {
+            return Err(err(key(&["study", "seeds"]), "must be >= 1"));
+        }
+        let mut names = std::collections::HashSet::new();
+        for (i, s) in self.surface.iter().enumerate() {
+            if !names.insert(&s.name) {
+                return Err(err(at("surface", i, "name"), &format!("duplicate surface name '{}'", s.name)));
+            }
+            if s.kind == SurfaceKindName::Wm {
+                for (f, v) in [("dimension", s.dimension), ("roughness", s.roughness)] {
+                    if v.is_none() {
+                        return Err(err(vec![KeyPart::Key("surface".into()), KeyPart::Index(i)], &format!("missing value `{f}` (required for kind = \"wm\")")));
+                    }
+                }
+            }
+            if s.kind == SurfaceKindName::Paraboloid && s.radius.is_none() {
+                return Err(err(vec![KeyPart::Key("surface".into()), KeyPart::Index(i)], "missing value `radius` (required for kind = \"paraboloid\")"));
+            }
+            if s.ridge_start.is_some_and(|r| r > 1) {
+                return Err(err(at("surface", i, "ridge_start"), "must be 0 or 1"));
+            }
+            let grid = s.grid.unwrap_or(self.surface_defaults.grid);
+            if grid < 2 {
+                return Err(err(at("surface", i, "grid"), &format!("{grid}: need >= 2 points per side")));
+            }
+            self.surface_kind(i, 0).validate().map_err(|e| relay("surface", i, e))?;
+        }
+        let mut mnames = std::collections::HashSet::new();
+        for (i, m) in self.material.iter().enumerate() {
+            if !mnames.insert(&m.name) {
+                return Err(err(at("material", i, "name"), &format!("duplicate material name '{}'", m.name)));
+            }
+            if m.kind == MaterialKindName::Bilinear {
+                for (f, v) in [("yield_strength", m.yield_strength), ("tangent_modulus", m.tangent_modulus)] {
+                    if v.is_none() {
+                        return Err(err(vec![KeyPart::Key("material".into()), KeyPart::Index(i)], &format!("missing value `{f}` (required for kind = \"bilinear\")")));
+                    }
+                }
+            }
+            self.material_of(i).validate().map_err(|e| relay("material", i, e))?;
+        }
+        let mut cnames = std::collections::HashSet::new();
+        for (i, c) in self.case.iter().enumerate() {
+            if !cnames.insert(&c.name) {
+                return Err(err(at("case", i, "name"), &format!("duplicate case name '{}'", c.name)));
+            }
+            if !c.name.chars().all(|ch| ch.is_ascii_alphanumeric() || "-_.".contains(ch)) {
+                return Err(err(at("case", i, "name"), &format!("'{}': use letters, digits, '-', '_', '.' only (it names files)", c.name)));
+            }
+            if !self.surface.iter().any(|s| s.name == c.surface) {
+                return Err(err(at("case", i, "surface"), &format!("no [[surface]] named '{}'", c.surface)));
+            }
+            if !self.material.iter().any(|m| m.name == c.material) {
+                return Err(err(at("case", i, "material"), &format!("no [[material]] named '{}'", c.material)));
+            }
+        }
+        let s = &self.statics;
+        if s.steps < 3 {
+            return Err(err(key(&["static", "steps"]), &format!("{}: need >= 3 steps for a fit", s.steps)));
+        }
+        if !(s.delta_max.is_finite() && s.delta_max > 0.0) {
+            return Err(err(key(&["static", "delta_max"]), &format!("{}: must be > 0 (m)", s.delta_max)));
+        }
+        let m = &s.mesh;
+        for (f, ok, v) in [
+            ("refinement", m.refinement >= 1, m.refinement.to_string()),
+            ("layers", m.layers >= 1, m.layers.to_string()),
+            ("grading", m.grading >= 1.0, m.grading.to_string()),
+            ("order", m.order == 1 || m.order == 2, m.order.to_string()),
+        ] {
+            if !ok {
+                return Err(err(key(&["static", "mesh", f]), &format!("{v}: out of range (refinement, layers >= 1; grading >= 1; order 1 or 2)")));
+            }
+        }
+        if let Err(e) = self.fit.window.parse::<WindowChoice>() {
+            return Err(err(key(&["fit", "window"]), &e.to_string()));
+        }
+        if !(self.fit.tolerance > 0.0) {
+            return Err(err(key(&["fit", "tolerance"]), &format!("{}: must be > 0", self.fit.tolerance)));
+        }
+        if self.fit.smoothing < 1 || self.fit.segments < 2 {
+            return Err(err(key(&["fit", if self.fit.smoothing < 1 { "smoothing" } else { "segments" }]), "smoothing >= 1, segments >= 2"));
+        }
+        if let Some(d) = &self.dynamics {
+            if !(d.damping_ratio >= 0.0 && d.damping_ratio.is_finite()) {
+                return Err(err(key(&["dynamics", "damping_ratio"]), &format!("{}: must be >= 0", d.damping_ratio)));
+            }
+            if d.u0_points < 3 {
+                return Err(err(key(&["dynamics", "u0_points"]), "must be >= 3"));
+            }
+            let omega_ok = |o: [f64; 2]| o[0] > 0.0 && o[1] > o[0];
+            if let Some(m1) = &d.model1 {
+                if !omega_ok(m1.omega) {
+                    return Err(err(key(&["dynamics", "model1", "omega"]), "need 0 < omega[0] < omega[1]"));
+                }
+                if let Some(f) = m1.forcing.iter().find(|f| !(**f > 0.0)) {
+                    return Err(err(key(&["dynamics", "model1", "forcing"]), &format!("{f}: F̂ must be > 0")));
+                }
+            }
+            if let Some(m2) = &d.model2 {
+                if !omega_ok(m2.omega) {
+                    return Err(err(key(&["dynamics", "model2", "omega"]), "need 0 < omega[0] < omega[1]"));
+                }
+                for (i, r) in m2.run.iter().enumerate() {
+                    let p = |f: &str| vec![KeyPart::Key("dynamics".into()), KeyPart::Key("model2".into()), KeyPart::Key("run".into()), KeyPart::Index(i), KeyPart::Key(f.into())];
+                    if !(r.z > 0.0) {
+                        return Err(err(p("z"), &format!("{}: Z must be > 0", r.z)));
+                    }
+                    if let Some(c) = r.cases.iter().find(|c| !self.case.iter().any(|k| &k.name == *c)) {
+                        return Err(err(p("cases"), &format!("no [[case]] named '{c}'")));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Number of phase realisations (the file's `study.seeds` unless overridden).
+    pub fn seeds(&self, overridden: Option<usize>) -> usize {
+        overridden.unwrap_or(self.study.seeds).max(1)
+    }
+
+    /// The surface of `[[surface]]` number `i`, realisation `r` (seed + r).
+    pub fn surface_kind(&self, i: usize, r: usize) -> SurfaceKind {
+        let s = &self.surface[i];
+        let d = &self.surface_defaults;
+        let length = s.length.unwrap_or(d.length);
+        match s.kind {
+            SurfaceKindName::Wm => SurfaceKind::Wm(WmParams {
+                fractal_dimension: s.dimension.unwrap_or(f64::NAN),
+                roughness: s.roughness.unwrap_or(f64::NAN),
+                length,
+                cutoff: s.cutoff.unwrap_or(d.cutoff),
+                gamma: s.gamma.unwrap_or(d.gamma),
+                ridges: s.ridges.unwrap_or(d.ridges),
+                indexing: if s.ridge_start.unwrap_or(d.ridge_start) == 0 { RidgeIndexing::FromZero } else { RidgeIndexing::FromOne },
+                seed: s.seed.unwrap_or(d.seed) + r as u64,
+            }),
+            SurfaceKindName::Paraboloid => SurfaceKind::Paraboloid { radius: s.radius.unwrap_or(f64::NAN), length },
+            SurfaceKindName::Flat => SurfaceKind::Flat { length },
+        }
+    }
+
+    /// Grid points per side of surface `i` (reduced under `quick`).
+    pub fn grid(&self, i: usize, quick: bool) -> usize {
+        let g = self.surface[i].grid.unwrap_or(self.surface_defaults.grid);
+        if quick { g.min(self.quick.grid) } else { g }
+    }
+
+    pub fn material_of(&self, i: usize) -> Material {
+        let m = &self.material[i];
+        match m.kind {
+            MaterialKindName::Elastic => Material::Elastic { young: m.young, poisson: m.poisson },
+            MaterialKindName::Bilinear => Material::Bilinear {
+                young: m.young,
+                poisson: m.poisson,
+                yield_strength: m.yield_strength.unwrap_or(f64::NAN),
+                tangent_modulus: m.tangent_modulus.unwrap_or(f64::NAN),
+            },
+        }
+    }
+
+    pub fn surface_index(&self, name: &str) -> usize {
+        self.surface.iter().position(|s| s.name == name).expect("validated")
+    }
+
+    pub fn material_index(&self, name: &str) -> usize {
+        self.material.iter().position(|m| m.name == name).expect("validated")
+    }
+
+    /// The contact case of `[[case]]` number `c` on a given surface height map.
+    pub fn contact_case(&self, c: usize, surface: HeightMap, quick: bool) -> ContactCase {
+        let s = &self.statics;
+        let m = &s.mesh;
+        ContactCase {
+            surface,
+            space: if s.space == SpaceName::TwoD { Space::TwoD } else { Space::ThreeD },
+            mesh: MeshSpec {
+                mesher: m.mesher,
+                refinement: m.refinement,
+                layers: if quick { m.layers.min(self.quick.layers) } else { m.layers },
+                grading: m.grading,
+                order: m.order,
+            },
+            material: self.material_of(self.material_index(&self.case[c].material)),
+            delta_max: s.delta_max,
+            steps: if quick { s.steps.min(self.quick.steps) } else { s.steps },
+        }
+    }
+
+    pub fn fit_options(&self) -> FitOptions {
+        FitOptions {
+            law: self.fit.law,
+            method: self.fit.method,
+            window: self.fit.window.parse().expect("validated"),
+            tolerance: self.fit.tolerance,
+            smoothing: self.fit.smoothing,
+            segments: self.fit.segments,
+        }
+    }
+}
