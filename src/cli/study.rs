@@ -53,7 +53,7 @@ pub fn run(a: StudyCmd) -> Result<()> {
     }
     let text = std::fs::read_to_string(&a.config).map_err(|e| anyhow::anyhow!("cannot read study file {}: {e}", a.config.display()))?;
     let cfg = StudyConfig::parse(&text, &a.config)?;
-    let solver = solver_by_name(a.solver.as_deref().unwrap_or(&cfg.statics.solver))?;
+    let solver = solver_by_name(a.solver.as_deref().unwrap_or(&cfg.statics.solver), cfg.statics.mesh.mesher)?;
     let out = a.out.create()?;
     let mut bars = Bars { out: &a.out, bar: None };
     let res = run_static(&cfg, &out, RunOptions { quick: a.quick, seeds: a.seeds }, solver.as_ref(), &mut bars)?;
