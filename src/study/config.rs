@@ -85,6 +85,7 @@ pub enum SurfaceKindName {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SurfaceSpec {
+    #[serde(default)]
     pub name: String,
     #[serde(default)]
     pub kind: SurfaceKindName,
@@ -113,6 +114,7 @@ pub enum MaterialKindName {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MaterialSpec {
+    #[serde(default)]
     pub name: String,
     pub kind: MaterialKindName,
     /// E (Pa).
@@ -289,6 +291,191 @@ impl Default for QuickSpec {
     }
 }
 
+impl SurfaceSpec {
+    /// The surface, with `defaults` for what it leaves out, realisation `r` (seed + r).
+    pub fn kind(&self, d: &SurfaceDefaults, r: usize) -> SurfaceKind {
+        let length = self.length.unwrap_or(d.length);
+        match self.kind {
+            SurfaceKindName::Wm => SurfaceKind::Wm(WmParams {
+                fractal_dimension: self.dimension.unwrap_or(f64::NAN),
+                roughness: self.roughness.unwrap_or(f64::NAN),
+                length,
+                cutoff: self.cutoff.unwrap_or(d.cutoff),
+                gamma: self.gamma.unwrap_or(d.gamma),
+                ridges: self.ridges.unwrap_or(d.ridges),
+                indexing: if self.ridge_start.unwrap_or(d.ridge_start) == 0 { RidgeIndexing::FromZero } else { RidgeIndexing::FromOne },
+                seed: self.seed.unwrap_or(d.seed) + r as u64,
+            }),
+            SurfaceKindName::Paraboloid => SurfaceKind::Paraboloid { radius: self.radius.unwrap_or(f64::NAN), length },
+            SurfaceKindName::Flat => SurfaceKind::Flat { length },
+        }
+    }
+
+    /// Check the values the kind requires and their ranges; errors name keys under `table[i]`
+    /// (`table` alone for i = usize::MAX).
+    fn check(&self, d: &SurfaceDefaults, table: &str, i: usize, err: &dyn Fn(Vec<KeyPart>, &str) -> Error) -> Result<()> {
+        let here = || if i == usize::MAX { key(&[table]) } else { vec![KeyPart::Key(table.into()), KeyPart::Index(i)] };
+        let field = |f: &str| {
+            let mut p = here();
+            p.push(KeyPart::Key(f.into()));
+            p
+        };
+        if self.kind == SurfaceKindName::Wm {
+            for (f, v) in [("dimension", self.dimension), ("roughness", self.roughness)] {
+                if v.is_none() {
+                    return Err(err(here(), &format!("missing value `{f}` (required for kind = \"wm\")")));
+                }
+            }
+        }
+        if self.kind == SurfaceKindName::Paraboloid && self.radius.is_none() {
+            return Err(err(here(), "missing value `radius` (required for kind = \"paraboloid\")"));
+        }
+        if self.ridge_start.is_some_and(|r| r > 1) {
+            return Err(err(field("ridge_start"), "must be 0 or 1"));
+        }
+        let grid = self.grid.unwrap_or(d.grid);
+        if grid < 2 {
+            return Err(err(field("grid"), &format!("{grid}: need >= 2 points per side")));
+        }
+        self.kind(d, 0).validate().map_err(|e| relay(e, &field, err))
+    }
+}
+
+impl MaterialSpec {
+    pub fn material(&self) -> Material {
+        match self.kind {
+            MaterialKindName::Elastic => Material::Elastic { young: self.young, poisson: self.poisson },
+            MaterialKindName::Bilinear => Material::Bilinear {
+                young: self.young,
+                poisson: self.poisson,
+                yield_strength: self.yield_strength.unwrap_or(f64::NAN),
+                tangent_modulus: self.tangent_modulus.unwrap_or(f64::NAN),
+            },
+        }
+    }
+
+    fn check(&self, here: Vec<KeyPart>, err: &dyn Fn(Vec<KeyPart>, &str) -> Error) -> Result<()> {
+        let field = |f: &str| {
+            let mut p = here.clone();
+            p.push(KeyPart::Key(f.into()));
+            p
+        };
+        if self.kind == MaterialKindName::Bilinear {
+            for (f, v) in [("yield_strength", self.yield_strength), ("tangent_modulus", self.tangent_modulus)] {
+                if v.is_none() {
+                    return Err(err(here.clone(), &format!("missing value `{f}` (required for kind = \"bilinear\")")));
+                }
+            }
+        }
+        self.material().validate().map_err(|e| relay(e, &field, err))
+    }
+}
+
+impl StaticSpec {
+    /// The contact case on `surface` with `material`, reduced by `quick` when given.
+    pub fn case(&self, surface: HeightMap, material: Material, quick: Option<&QuickSpec>) -> ContactCase {
+        let m = &self.mesh;
+        ContactCase {
+            surface,
+            space: if self.space == SpaceName::TwoD { Space::TwoD } else { Space::ThreeD },
+            mesh: MeshSpec {
+                mesher: m.mesher,
+                refinement: m.refinement,
+                layers: quick.map_or(m.layers, |q| m.layers.min(q.layers)),
+                grading: m.grading,
+                order: m.order,
+            },
+            material,
+            delta_max: self.delta_max,
+            steps: quick.map_or(self.steps, |q| self.steps.min(q.steps)),
+        }
+    }
+
+    fn check(&self, err: &dyn Fn(Vec<KeyPart>, &str) -> Error) -> Result<()> {
+        if self.steps < 3 {
+            return Err(err(key(&["static", "steps"]), &format!("{}: need >= 3 steps for a fit", self.steps)));
+        }
+        if !(self.delta_max.is_finite() && self.delta_max > 0.0) {
+            return Err(err(key(&["static", "delta_max"]), &format!("{}: must be > 0 (m)", self.delta_max)));
+        }
+        let m = &self.mesh;
+        for (f, ok, v) in [
+            ("refinement", m.refinement >= 1, m.refinement.to_string()),
+            ("layers", m.layers >= 1, m.layers.to_string()),
+            ("grading", m.grading >= 1.0, m.grading.to_string()),
+            ("order", m.order == 1 || m.order == 2, m.order.to_string()),
+        ] {
+            if !ok {
+                return Err(err(key(&["static", "mesh", f]), &format!("{v}: out of range (refinement, layers >= 1; grading >= 1; order 1 or 2)")));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A library validation error names the field; map it to the file's key.
+fn relay(e: Error, field: &dyn Fn(&str) -> Vec<KeyPart>, err: &dyn Fn(Vec<KeyPart>, &str) -> Error) -> Error {
+    match e {
+        Error::InvalidParameter { name, value, reason } => {
+            let f = match name.as_str() {
+                "yield" => "yield_strength",
+                "tangent" => "tangent_modulus",
+                n => n,
+            };
+            err(field(f), &format!("{value}: {reason}"))
+        }
+        e => e,
+    }
+}
+
+/// Deserialise a TOML file strictly; errors carry the line and, where the line has one, the key.
+pub fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, file: &Path) -> Result<T> {
+    toml::from_str(text).map_err(|e| {
+        let line = e.span().map_or(1, |s| line_of(text, s.start));
+        let src = text.lines().nth(line - 1).unwrap_or("");
+        let key = src.split_once('=').map(|(k, _)| k.trim()).filter(|k| !k.is_empty() && !k.starts_with('['));
+        let message = match key {
+            Some(k) if !e.message().contains(&format!("`{k}`")) => format!("key `{k}`: {}", e.message()),
+            _ => e.message().to_string(),
+        };
+        Error::Parse { path: file.to_path_buf(), line, message }
+    })
+}
+
+/// One contact case for `roughcontact compare`: a `[surface]`, a `[material]` and `[static]`
+/// with the keys of a study file's `[[surface]]`, `[[material]]` and `[static]`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseFile {
+    #[serde(default)]
+    pub surface_defaults: SurfaceDefaults,
+    pub surface: SurfaceSpec,
+    pub material: MaterialSpec,
+    #[serde(rename = "static")]
+    pub statics: StaticSpec,
+    #[serde(default)]
+    pub fit: FitSpec,
+}
+
+impl CaseFile {
+    pub fn read(path: &Path) -> Result<CaseFile> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io("cannot read case file", path, e))?;
+        let c: CaseFile = parse_toml(&text, path)?;
+        let err = |p: Vec<KeyPart>, msg: &str| config_error(path, &text, &p, msg);
+        c.surface.check(&c.surface_defaults, "surface", usize::MAX, &err)?;
+        c.material.check(key(&["material"]), &err)?;
+        c.statics.check(&err)?;
+        Ok(c)
+    }
+
+    /// The contact case.
+    pub fn contact_case(&self) -> Result<ContactCase> {
+        let grid = self.surface.grid.unwrap_or(self.surface_defaults.grid);
+        let map = HeightMap::generate(&self.surface.kind(&self.surface_defaults, 0), grid)?;
+        Ok(self.statics.case(map, self.material.material(), None))
+    }
+}
+
 /// A path to a key in the study file, e.g. `surface[2].dimension`.
 #[derive(Debug, Clone, PartialEq)]
 pub enum KeyPart {
@@ -361,34 +548,13 @@ impl StudyConfig {
 
     /// Parse and validate `text` (`file` names it in errors).
     pub fn parse(text: &str, file: &Path) -> Result<StudyConfig> {
-        let cfg: StudyConfig = toml::from_str(text).map_err(|e| {
-            let line = e.span().map_or(1, |s| line_of(text, s.start));
-            let src = text.lines().nth(line - 1).unwrap_or("");
-            let key = src.split_once('=').map(|(k, _)| k.trim()).filter(|k| !k.is_empty() && !k.starts_with('['));
-            let message = match key {
-                Some(k) if !e.message().contains(&format!("`{k}`")) => format!("key `{k}`: {}", e.message()),
-                _ => e.message().to_string(),
-            };
-            Error::Parse { path: file.to_path_buf(), line, message }
-        })?;
+        let cfg: StudyConfig = parse_toml(text, file)?;
         cfg.validate(text, file)?;
         Ok(cfg)
     }
 
     fn validate(&self, text: &str, file: &Path) -> Result<()> {
         let err = |path: Vec<KeyPart>, msg: &str| config_error(file, text, &path, msg);
-        // A library validation error names the field; map it to the study file's key.
-        let relay = |table: &str, i: usize, e: Error| match e {
-            Error::InvalidParameter { name, value, reason } => {
-                let field = match name.as_str() {
-                    "yield" => "yield_strength",
-                    "tangent" => "tangent_modulus",
-                    n => n,
-                };
-                err(at(table, i, field), &format!("{value}: {reason}"))
-            }
-            e => e,
-        };
         if self.study.seeds < 1 {
             return Err(err(key(&["study", "seeds"]), "must be >= 1"));
         }
@@ -397,38 +563,20 @@ impl StudyConfig {
             if !names.insert(&s.name) {
                 return Err(err(at("surface", i, "name"), &format!("duplicate surface name '{}'", s.name)));
             }
-            if s.kind == SurfaceKindName::Wm {
-                for (f, v) in [("dimension", s.dimension), ("roughness", s.roughness)] {
-                    if v.is_none() {
-                        return Err(err(vec![KeyPart::Key("surface".into()), KeyPart::Index(i)], &format!("missing value `{f}` (required for kind = \"wm\")")));
-                    }
-                }
+            if s.name.is_empty() {
+                return Err(err(vec![KeyPart::Key("surface".into()), KeyPart::Index(i)], "missing value `name`"));
             }
-            if s.kind == SurfaceKindName::Paraboloid && s.radius.is_none() {
-                return Err(err(vec![KeyPart::Key("surface".into()), KeyPart::Index(i)], "missing value `radius` (required for kind = \"paraboloid\")"));
-            }
-            if s.ridge_start.is_some_and(|r| r > 1) {
-                return Err(err(at("surface", i, "ridge_start"), "must be 0 or 1"));
-            }
-            let grid = s.grid.unwrap_or(self.surface_defaults.grid);
-            if grid < 2 {
-                return Err(err(at("surface", i, "grid"), &format!("{grid}: need >= 2 points per side")));
-            }
-            self.surface_kind(i, 0).validate().map_err(|e| relay("surface", i, e))?;
+            s.check(&self.surface_defaults, "surface", i, &err)?;
         }
         let mut mnames = std::collections::HashSet::new();
         for (i, m) in self.material.iter().enumerate() {
             if !mnames.insert(&m.name) {
                 return Err(err(at("material", i, "name"), &format!("duplicate material name '{}'", m.name)));
             }
-            if m.kind == MaterialKindName::Bilinear {
-                for (f, v) in [("yield_strength", m.yield_strength), ("tangent_modulus", m.tangent_modulus)] {
-                    if v.is_none() {
-                        return Err(err(vec![KeyPart::Key("material".into()), KeyPart::Index(i)], &format!("missing value `{f}` (required for kind = \"bilinear\")")));
-                    }
-                }
+            if m.name.is_empty() {
+                return Err(err(vec![KeyPart::Key("material".into()), KeyPart::Index(i)], "missing value `name`"));
             }
-            self.material_of(i).validate().map_err(|e| relay("material", i, e))?;
+            m.check(vec![KeyPart::Key("material".into()), KeyPart::Index(i)], &err)?;
         }
         let mut cnames = std::collections::HashSet::new();
         for (i, c) in self.case.iter().enumerate() {
@@ -445,24 +593,7 @@ impl StudyConfig {
                 return Err(err(at("case", i, "material"), &format!("no [[material]] named '{}'", c.material)));
             }
         }
-        let s = &self.statics;
-        if s.steps < 3 {
-            return Err(err(key(&["static", "steps"]), &format!("{}: need >= 3 steps for a fit", s.steps)));
-        }
-        if !(s.delta_max.is_finite() && s.delta_max > 0.0) {
-            return Err(err(key(&["static", "delta_max"]), &format!("{}: must be > 0 (m)", s.delta_max)));
-        }
-        let m = &s.mesh;
-        for (f, ok, v) in [
-            ("refinement", m.refinement >= 1, m.refinement.to_string()),
-            ("layers", m.layers >= 1, m.layers.to_string()),
-            ("grading", m.grading >= 1.0, m.grading.to_string()),
-            ("order", m.order == 1 || m.order == 2, m.order.to_string()),
-        ] {
-            if !ok {
-                return Err(err(key(&["static", "mesh", f]), &format!("{v}: out of range (refinement, layers >= 1; grading >= 1; order 1 or 2)")));
-            }
-        }
+        self.statics.check(&err)?;
         if let Err(e) = self.fit.window.parse::<WindowChoice>() {
             return Err(err(key(&["fit", "window"]), &e.to_string()));
         }
@@ -513,23 +644,7 @@ impl StudyConfig {
 
     /// The surface of `[[surface]]` number `i`, realisation `r` (seed + r).
     pub fn surface_kind(&self, i: usize, r: usize) -> SurfaceKind {
-        let s = &self.surface[i];
-        let d = &self.surface_defaults;
-        let length = s.length.unwrap_or(d.length);
-        match s.kind {
-            SurfaceKindName::Wm => SurfaceKind::Wm(WmParams {
-                fractal_dimension: s.dimension.unwrap_or(f64::NAN),
-                roughness: s.roughness.unwrap_or(f64::NAN),
-                length,
-                cutoff: s.cutoff.unwrap_or(d.cutoff),
-                gamma: s.gamma.unwrap_or(d.gamma),
-                ridges: s.ridges.unwrap_or(d.ridges),
-                indexing: if s.ridge_start.unwrap_or(d.ridge_start) == 0 { RidgeIndexing::FromZero } else { RidgeIndexing::FromOne },
-                seed: s.seed.unwrap_or(d.seed) + r as u64,
-            }),
-            SurfaceKindName::Paraboloid => SurfaceKind::Paraboloid { radius: s.radius.unwrap_or(f64::NAN), length },
-            SurfaceKindName::Flat => SurfaceKind::Flat { length },
-        }
+        self.surface[i].kind(&self.surface_defaults, r)
     }
 
     /// Grid points per side of surface `i` (reduced under `quick`).
@@ -539,16 +654,7 @@ impl StudyConfig {
     }
 
     pub fn material_of(&self, i: usize) -> Material {
-        let m = &self.material[i];
-        match m.kind {
-            MaterialKindName::Elastic => Material::Elastic { young: m.young, poisson: m.poisson },
-            MaterialKindName::Bilinear => Material::Bilinear {
-                young: m.young,
-                poisson: m.poisson,
-                yield_strength: m.yield_strength.unwrap_or(f64::NAN),
-                tangent_modulus: m.tangent_modulus.unwrap_or(f64::NAN),
-            },
-        }
+        self.material[i].material()
     }
 
     pub fn surface_index(&self, name: &str) -> usize {
@@ -561,22 +667,8 @@ impl StudyConfig {
 
     /// The contact case of `[[case]]` number `c` on a given surface height map.
     pub fn contact_case(&self, c: usize, surface: HeightMap, quick: bool) -> ContactCase {
-        let s = &self.statics;
-        let m = &s.mesh;
-        ContactCase {
-            surface,
-            space: if s.space == SpaceName::TwoD { Space::TwoD } else { Space::ThreeD },
-            mesh: MeshSpec {
-                mesher: m.mesher,
-                refinement: m.refinement,
-                layers: if quick { m.layers.min(self.quick.layers) } else { m.layers },
-                grading: m.grading,
-                order: m.order,
-            },
-            material: self.material_of(self.material_index(&self.case[c].material)),
-            delta_max: s.delta_max,
-            steps: if quick { s.steps.min(self.quick.steps) } else { s.steps },
-        }
+        let material = self.material_of(self.material_index(&self.case[c].material));
+        self.statics.case(surface, material, quick.then_some(&self.quick))
     }
 
     pub fn fit_options(&self) -> FitOptions {
