@@ -198,6 +198,20 @@ pub struct FitSpec {
     pub segments: usize,
 }
 
+impl FitSpec {
+    /// The fit options these settings describe.
+    pub fn options(&self) -> Result<FitOptions> {
+        Ok(FitOptions {
+            law: self.law,
+            method: self.method,
+            window: self.window.parse()?,
+            tolerance: self.tolerance,
+            smoothing: self.smoothing,
+            segments: self.segments,
+        })
+    }
+}
+
 impl Default for FitSpec {
     fn default() -> Self {
         let d = FitOptions::default();
@@ -672,13 +686,6 @@ impl StudyConfig {
     }
 
     pub fn fit_options(&self) -> FitOptions {
-        FitOptions {
-            law: self.fit.law,
-            method: self.fit.method,
-            window: self.fit.window.parse().expect("validated"),
-            tolerance: self.fit.tolerance,
-            smoothing: self.fit.smoothing,
-            segments: self.fit.segments,
-        }
+        self.fit.options().expect("validated")
     }
 }

@@ -4,6 +4,7 @@
 //! [`fit_output`] (the files of one fit), [`winkler`] (a cheap elastic-foundation solver).
 
 pub mod cache;
+pub mod compare;
 pub mod config;
 pub mod fit_output;
 pub mod report;
