@@ -3,6 +3,7 @@
 
 use anyhow::Result;
 use clap::Args;
+use roughcontact::study::dynamics::run_dynamics;
 use roughcontact::study::report::write_report;
 use roughcontact::study::{run_static, solver_by_name, Progress, RunOptions, StudyConfig};
 use std::path::PathBuf;
@@ -17,6 +18,9 @@ pub struct StudyCmd {
     /// Repeat every surface over K random phase sets and report the mean and spread of k, n.
     #[arg(long)]
     pub seeds: Option<usize>,
+    /// Skip the dynamics stages (surfaces, static contact and fits only).
+    #[arg(long)]
+    pub no_dynamics: bool,
     /// Static solver, overriding the file's static.solver.
     #[arg(long)]
     pub solver: Option<String>,
@@ -57,7 +61,11 @@ pub fn run(a: StudyCmd) -> Result<()> {
     let out = a.out.create()?;
     let mut bars = Bars { out: &a.out, bar: None };
     let res = run_static(&cfg, &out, RunOptions { quick: a.quick, seeds: a.seeds }, solver.as_ref(), &mut bars)?;
-    write_report(&cfg, &text, &res, &out)?;
+    let dynamics = match &cfg.dynamics {
+        Some(spec) if !a.no_dynamics => Some(run_dynamics(&cfg, spec, &res, &out, a.quick, &mut bars)?),
+        _ => None,
+    };
+    write_report(&cfg, &text, &res, dynamics.as_ref(), &out)?;
     let report = out.file("report.md");
 
     let cases: Vec<serde_json::Value> = (0..cfg.case.len())
@@ -74,7 +82,8 @@ pub fn run(a: StudyCmd) -> Result<()> {
         .collect();
     let json = serde_json::json!({
         "study": res.name, "quick": res.quick, "seeds": res.seeds, "solver": res.solver,
-        "stages_computed": res.computed, "stages_reused": res.reused,
+        "stages_computed": res.computed + dynamics.as_ref().map_or(0, |d| d.computed),
+        "stages_reused": res.reused + dynamics.as_ref().map_or(0, |d| d.reused),
         "cases": cases, "report": report.display().to_string(),
     });
     let mut human = format!("study '{}' ({} cases, solver {}, {} seed(s){})\n", res.name, cfg.case.len(), res.solver, res.seeds, if res.quick { ", quick" } else { "" });
@@ -89,7 +98,8 @@ pub fn run(a: StudyCmd) -> Result<()> {
             if f.warnings.is_empty() { "" } else { "  [warnings]" }
         ));
     }
-    human.push_str(&format!("stages computed {}, reused {}\nwrote {}\n", res.computed, res.reused, report.display()));
+    let (dc, dr) = dynamics.as_ref().map_or((0, 0), |d| (d.computed, d.reused));
+    human.push_str(&format!("stages computed {}, reused {}\nwrote {}\n", res.computed + dc, res.reused + dr, report.display()));
     a.out.emit(&json, &human);
     Ok(())
 }

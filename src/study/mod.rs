@@ -6,6 +6,7 @@
 pub mod cache;
 pub mod compare;
 pub mod config;
+pub mod dynamics;
 pub mod fit_output;
 pub mod report;
 pub mod run;

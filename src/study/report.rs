@@ -9,10 +9,8 @@ use crate::error::Result;
 use crate::plot::{heatmap, LinePlot, Style};
 use crate::report::{markdown_table, OutputDir};
 
-/// u_max = (n+1)^(1/n) - 1: the largest initial displacement without contact loss (eq. 3.42).
-fn u_max(n: f64) -> f64 {
-    (n + 1.0).powf(1.0 / n) - 1.0
-}
+use super::dynamics::{DynamicsResults, FrcCurve};
+use crate::reference::oscillator::u_max;
 
 fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or("–".into(), |x| format!("{x:.digits$}"))
@@ -44,7 +42,7 @@ impl Table {
 }
 
 /// Write every table, figure and `report.md`; returns the report's Markdown.
-pub fn write_report(cfg: &StudyConfig, config_text: &str, res: &StudyResults, out: &OutputDir) -> Result<String> {
+pub fn write_report(cfg: &StudyConfig, config_text: &str, res: &StudyResults, dynamics: Option<&DynamicsResults>, out: &OutputDir) -> Result<String> {
     for sub in ["tables", "figures", "cases"] {
         let d = out.file(sub);
         std::fs::create_dir_all(&d).map_err(|e| crate::error::Error::io("cannot create directory", &d, e))?;
@@ -110,6 +108,10 @@ pub fn write_report(cfg: &StudyConfig, config_text: &str, res: &StudyResults, ou
                 md.push('\n');
             }
         }
+    }
+
+    if let Some(d) = dynamics {
+        md.push_str(&dynamics_section(cfg, d, out)?);
     }
 
     md.push_str("## Surfaces\n\n");
@@ -254,4 +256,89 @@ fn tables(cfg: &StudyConfig, res: &StudyResults) -> Vec<Table> {
         .collect();
     out.push(Table { name: "fits".into(), title: "Fit diagnostics per case (first realisation)".into(), header, rows });
     out
+}
+
+/// Add an FRC to a plot: stable stretches solid, unstable dashed, one colour per curve.
+fn add_frc(plot: &mut LinePlot, c: &FrcCurve, colour: usize) {
+    let mut first = true;
+    let mut run: Vec<(f64, f64)> = Vec::new();
+    let mut stable = c.points.first().is_some_and(|p| p.stable);
+    let mut flush = |run: &mut Vec<(f64, f64)>, stable: bool, plot: &mut LinePlot| {
+        if run.len() >= 2 {
+            let label = if first { c.label.clone() } else { String::new() };
+            plot.add(&label, std::mem::take(run), if stable { Style::Solid } else { Style::Dashed }, colour);
+            first = false;
+        }
+        run.clear();
+    };
+    for p in &c.points {
+        if p.stable != stable {
+            let last = run.last().copied();
+            flush(&mut run, stable, plot);
+            run.extend(last);
+            stable = p.stable;
+        }
+        run.push((p.omega, p.amplitude));
+    }
+    flush(&mut run, stable, plot);
+}
+
+fn dynamics_section(cfg: &StudyConfig, d: &DynamicsResults, out: &OutputDir) -> Result<String> {
+    let mut md = format!("## Dynamics\n\nζ = {} (the thesis does not give ζ). Exponents: each case's single-law n. FRCs by shooting with pseudo-arclength continuation: stable branches solid, unstable dashed.\n\n", d.damping_ratio);
+    md.push_str("### Free vibration: Ω₀ against u₀ (thesis Figs. 3.4-3.7)\n\n");
+    for (group, members) in groups(cfg) {
+        let tag = group.replace('.', "_");
+        let mut p = LinePlot::new(&format!("natural frequency (cases of {group})"), "u₀", "Ω₀");
+        for (colour, &c) in members.iter().enumerate() {
+            let f = &d.free[c];
+            p.add(&format!("{} (n = {:.3})", f.label, f.n), f.points.clone(), Style::LinePoints, colour);
+        }
+        let file = format!("figures/free_{tag}.svg");
+        p.save(&out.file(&file))?;
+        md.push_str(&format!("![free {group}]({file})\n\n"));
+    }
+    for f in d.free.iter().filter(|f| !f.failures.is_empty()) {
+        md.push_str(&format!("- {} (n = {:.4}): Ω₀ not computed at {}\n", f.label, f.n, f.failures.join("; ")));
+    }
+    let free_rows: Vec<Vec<f64>> = d.free.iter().flat_map(|f| f.points.iter().map(move |&(u, w)| vec![f.n, u, w])).collect();
+    out.write_csv("tables/free.csv", &["n", "u0", "omega0"], &free_rows)?;
+    for (model, curves, what) in [("I", &d.model1, "F̂"), ("II", &d.model2, "Z")] {
+        if curves.is_empty() {
+            continue;
+        }
+        md.push_str(&format!("### Model {model} frequency-response curves\n\n"));
+        let mut levels: Vec<f64> = curves.iter().map(|c| c.level).collect();
+        levels.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        levels.dedup();
+        let mut rows = Vec::new();
+        for level in levels {
+            let mut p = LinePlot::new(&format!("Model {model}, {what} = {level}"), "Ω", "amplitude");
+            for (colour, c) in curves.iter().filter(|c| c.level == level).enumerate() {
+                add_frc(&mut p, c, colour);
+                rows.push(vec![c.label.clone(), format!("{:.4}", c.n), format!("{level}"), c.jump_up.map_or("–".into(), |v| format!("{v:.4}")), c.jump_down.map_or("–".into(), |v| format!("{v:.4}")), c.points.iter().any(|p| p.contact_loss).to_string(), c.notes.join("; ")]);
+            }
+            let file = format!("figures/frc{}_{}.svg", model.len(), format!("{level}").replace('.', "_"));
+            p.save(&out.file(&file))?;
+            md.push_str(&format!("![Model {model} {what}={level}]({file})\n\n"));
+        }
+        let t = Table {
+            name: format!("frc_model{}", model.len()),
+            title: format!("Model {model}: jumps"),
+            header: ["curve", "n", what, "jump up Ω", "jump down Ω", "contact loss", "notes"].map(String::from).to_vec(),
+            rows,
+        };
+        md.push_str(&t.write(out)?);
+    }
+    if !d.phase.is_empty() {
+        let mut p = LinePlot::new("free vibration phase portraits", "u", "u'");
+        let mut ns: Vec<f64> = d.phase.iter().map(|c| c.n).collect();
+        ns.dedup();
+        for c in &d.phase {
+            let colour = ns.iter().position(|&n| n == c.n).unwrap_or(0);
+            p.add(&format!("n = {}, u₀ = {}", c.n, c.u0), c.points.clone(), if c.u0 > 0.0 { Style::Solid } else { Style::Dashed }, colour);
+        }
+        p.save(&out.file("figures/phase.svg"))?;
+        md.push_str("### Phase portraits\n\n![phase portraits](figures/phase.svg)\n\n");
+    }
+    Ok(md)
 }

@@ -1,0 +1,202 @@
+//! The study's dynamics stages (SPEC.md §3), for the exponents n fitted in the static stage:
+//!
+//! - free undamped vibration: Ω₀(u₀) for u₀ across (-1, u_max), u_max = (n+1)^(1/n) - 1
+//!   ([`crate::dynamics::free`]);
+//! - Model I FRCs, u'' + 2ζu' + (1/n)[(1+u)_+^n - 1] = (F̂/n) cos Ωτ, for every case and F̂;
+//! - Model II FRCs (thesis form or consistent form) for each Z and its exponents;
+//! - phase portraits of free vibration from the given u₀.
+//!
+//! FRCs use shooting with pseudo-arclength continuation ([`crate::dynamics::frc`]): stable and
+//! unstable branches. The exponent used is the case's single-law n (its fit window is in the
+//! fit report). Results are stored per stage with their input hash ([`super::cache`]).
+
+use super::cache::{cached, Outcome};
+use super::config::{BaseForm, DynamicsSpec, StudyConfig};
+use super::run::{Progress, StudyResults};
+use crate::dynamics::frc::{frequency_response, FrcSettings, Method};
+use crate::dynamics::free::natural_frequency;
+use crate::dynamics::model::{Excitation, Oscillator, Restoring};
+use crate::dynamics::response::{time_history, ResponseOptions};
+use crate::error::Result;
+use crate::reference::oscillator::u_max;
+use crate::report::OutputDir;
+use serde::{Deserialize, Serialize};
+
+/// Ω₀ against u₀ for one exponent.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct FreeCurve {
+    pub label: String,
+    pub n: f64,
+    pub u_max: f64,
+    /// (u₀, Ω₀).
+    pub points: Vec<(f64, f64)>,
+    /// u₀ where the quadrature failed (left out of `points`), with the error.
+    pub failures: Vec<String>,
+}
+
+/// One point of an FRC.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+pub struct FrcSample {
+    pub omega: f64,
+    pub amplitude: f64,
+    pub stable: bool,
+    pub branch: usize,
+    pub contact_loss: bool,
+}
+
+/// One frequency-response curve.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct FrcCurve {
+    /// "I" (force) or "II" (base).
+    pub model: String,
+    pub label: String,
+    pub n: f64,
+    /// F̂ (Model I) or Z (Model II).
+    pub level: f64,
+    pub points: Vec<FrcSample>,
+    pub jump_up: Option<f64>,
+    pub jump_down: Option<f64>,
+    pub notes: Vec<String>,
+}
+
+/// A free orbit in the phase plane.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct PhaseCurve {
+    pub n: f64,
+    pub u0: f64,
+    /// (u, u').
+    pub points: Vec<(f64, f64)>,
+}
+
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct DynamicsResults {
+    pub free: Vec<FreeCurve>,
+    pub model1: Vec<FrcCurve>,
+    pub model2: Vec<FrcCurve>,
+    pub phase: Vec<PhaseCurve>,
+    pub damping_ratio: f64,
+    pub computed: usize,
+    pub reused: usize,
+}
+
+fn frc(osc: &Oscillator, model: &str, label: String, level: f64, omega: [f64; 2], points: usize) -> Result<FrcCurve> {
+    let mut s = FrcSettings { method: Method::Continuation, omega_min: omega[0], omega_max: omega[1], ..Default::default() };
+    // At most `points` continuation steps' worth of resolution over the range.
+    s.continuation.max_step = s.continuation.max_step.max((omega[1] - omega[0]) / points.max(2) as f64);
+    let f = match frequency_response(osc, &s) {
+        Ok(f) => f,
+        // A failed curve is reported (its note), not fatal to the study.
+        Err(e) => {
+            return Ok(FrcCurve { model: model.into(), label, n: osc.exponent, level, points: vec![], jump_up: None, jump_down: None, notes: vec![format!("FRC failed: {e}")] })
+        }
+    };
+    Ok(FrcCurve {
+        model: model.into(),
+        label,
+        n: osc.exponent,
+        level,
+        points: f.points.iter().map(|p| FrcSample { omega: p.omega, amplitude: p.amplitude, stable: p.stable, branch: p.branch, contact_loss: p.contact_loss }).collect(),
+        jump_up: f.jump_up,
+        jump_down: f.jump_down,
+        notes: f.notes,
+    })
+}
+
+/// Run every dynamics stage of `spec` on the fitted exponents of `res`.
+pub fn run_dynamics(cfg: &StudyConfig, spec: &DynamicsSpec, res: &StudyResults, out: &OutputDir, quick: bool, progress: &mut dyn Progress) -> Result<DynamicsResults> {
+    let mut d = DynamicsResults { damping_ratio: spec.damping_ratio, ..Default::default() };
+    let count = |o: Outcome, d: &mut DynamicsResults| match o {
+        Outcome::Computed => d.computed += 1,
+        Outcome::Reused => d.reused += 1,
+    };
+    let zeta = spec.damping_ratio;
+    let case_n = |c: usize| res.runs[c][0].fit.n;
+    let u0_points = if quick { spec.u0_points.min(cfg.quick.u0_points) } else { spec.u0_points };
+
+    progress.start("free vibration", cfg.case.len());
+    for (c, case) in cfg.case.iter().enumerate() {
+        let n = case_n(c);
+        let key = (n, u0_points);
+        let (curve, o) = cached(out, &format!("stages/free-{}.json", case.name), "free", &key, || {
+            let um = u_max(n);
+            let (lo, hi) = (-0.99, 0.99 * um);
+            let (mut points, mut failures) = (Vec::new(), Vec::new());
+            for u0 in (0..u0_points).map(|i| lo + (hi - lo) * i as f64 / (u0_points - 1) as f64).filter(|u0| u0.abs() > 1e-9) {
+                match natural_frequency(n, u0) {
+                    Ok(w) => points.push((u0, w)),
+                    Err(e) => failures.push(format!("u0 = {u0}: {e}")),
+                }
+            }
+            Ok(FreeCurve { label: case.name.clone(), n, u_max: um, points, failures })
+        })?;
+        count(o, &mut d);
+        progress.item(&case.name, o == Outcome::Reused);
+        d.free.push(curve);
+    }
+    progress.finish();
+
+    if let Some(m1) = &spec.model1 {
+        let points = if quick { m1.points.min(cfg.quick.omega_points) } else { m1.points };
+        progress.start("Model I FRCs", cfg.case.len() * m1.forcing.len());
+        for (c, case) in cfg.case.iter().enumerate() {
+            let n = case_n(c);
+            for &f in &m1.forcing {
+                let osc = Oscillator { exponent: n, damping_ratio: zeta, excitation: Excitation::Force { amplitude: f }, restoring: Restoring::Exact, omega: m1.omega[0] };
+                let key = (n, zeta, f, m1.omega, points);
+                let (curve, o) = cached(out, &format!("stages/frc1-{}-F{f}.json", case.name), "frc-model1", &key, || {
+                    frc(&osc, "I", format!("{} F̂={f}", case.name), f, m1.omega, points)
+                })?;
+                count(o, &mut d);
+                progress.item(&case.name, o == Outcome::Reused);
+                d.model1.push(curve);
+            }
+        }
+        progress.finish();
+    }
+
+    if let Some(m2) = &spec.model2 {
+        let points = if quick { m2.points.min(cfg.quick.omega_points) } else { m2.points };
+        let total: usize = m2.run.iter().map(|r| r.cases.len() + r.exponents.len()).sum();
+        progress.start("Model II FRCs", total);
+        for r in &m2.run {
+            let mut items: Vec<(String, f64)> = r.cases.iter().map(|c| (c.clone(), case_n(cfg.case.iter().position(|k| &k.name == c).expect("validated")))).collect();
+            items.extend(r.exponents.iter().map(|&n| (format!("n={n}"), n)));
+            for (label, n) in items {
+                let excitation = match m2.form {
+                    BaseForm::Thesis => Excitation::BaseThesis { amplitude: r.z },
+                    BaseForm::Consistent => Excitation::Base { amplitude: r.z },
+                };
+                let osc = Oscillator { exponent: n, damping_ratio: zeta, excitation, restoring: Restoring::Exact, omega: m2.omega[0] };
+                let key = (n, zeta, r.z, m2.form, m2.omega, points);
+                let (curve, o) = cached(out, &format!("stages/frc2-{label}-Z{}.json", r.z), "frc-model2", &key, || {
+                    frc(&osc, "II", format!("{label} Z={}", r.z), r.z, m2.omega, points)
+                })?;
+                count(o, &mut d);
+                progress.item(&label, o == Outcome::Reused);
+                d.model2.push(curve);
+            }
+        }
+        progress.finish();
+    }
+
+    if let Some(ph) = &spec.phase {
+        progress.start("phase portraits", ph.exponents.len() * ph.u0.len());
+        for &n in &ph.exponents {
+            for &u0 in &ph.u0 {
+                let (curve, o) = cached(out, &format!("stages/phase-n{n}-u{u0}.json"), "phase", &(n, u0), || {
+                    // One natural period: a forcing of zero amplitude at Ω = Ω₀ sets the period.
+                    let w0 = natural_frequency(n, u0)?;
+                    let osc = Oscillator { exponent: n, damping_ratio: 0.0, excitation: Excitation::Force { amplitude: 0.0 }, restoring: Restoring::Exact, omega: w0 };
+                    let opts = ResponseOptions { periods: 1, record_periods: 1, samples_per_period: 400, ..Default::default() };
+                    let h = time_history(&osc, u0, 0.0, &opts)?;
+                    Ok(PhaseCurve { n, u0, points: h.u.iter().zip(&h.v).map(|(&u, &v)| (u, v)).collect() })
+                })?;
+                count(o, &mut d);
+                progress.item("phase", o == Outcome::Reused);
+                d.phase.push(curve);
+            }
+        }
+        progress.finish();
+    }
+    Ok(d)
+}
