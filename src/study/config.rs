@@ -297,11 +297,24 @@ pub struct QuickSpec {
     pub layers: usize,
     pub u0_points: usize,
     pub omega_points: usize,
+    /// FRCs under `--quick` only for these cases (all when absent).
+    pub dynamics_cases: Option<Vec<String>>,
+    /// Model I: only the first this many F̂ levels.
+    pub forcing_levels: usize,
+    /// Model II: only the first this many runs.
+    pub model2_runs: usize,
 }
 
 impl Default for QuickSpec {
     fn default() -> Self {
-        QuickSpec { grid: 12, steps: 12, layers: 4, u0_points: 11, omega_points: 30 }
+        QuickSpec { grid: 12, steps: 12, layers: 4, u0_points: 11, omega_points: 30, dynamics_cases: None, forcing_levels: 1, model2_runs: 1 }
+    }
+}
+
+impl QuickSpec {
+    /// Whether case `name`'s FRCs run under `--quick`.
+    pub fn runs_dynamics(&self, name: &str) -> bool {
+        self.dynamics_cases.as_ref().is_none_or(|c| c.iter().any(|x| x == name))
     }
 }
 
@@ -616,6 +629,9 @@ impl StudyConfig {
         }
         if self.fit.smoothing < 1 || self.fit.segments < 2 {
             return Err(err(key(&["fit", if self.fit.smoothing < 1 { "smoothing" } else { "segments" }]), "smoothing >= 1, segments >= 2"));
+        }
+        if let Some(c) = self.quick.dynamics_cases.iter().flatten().find(|c| !self.case.iter().any(|k| &k.name == *c)) {
+            return Err(err(key(&["quick", "dynamics_cases"]), &format!("no [[case]] named '{c}'")));
         }
         if let Some(d) = &self.dynamics {
             if !(d.damping_ratio >= 0.0 && d.damping_ratio.is_finite()) {

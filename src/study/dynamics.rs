@@ -137,10 +137,13 @@ pub fn run_dynamics(cfg: &StudyConfig, spec: &DynamicsSpec, res: &StudyResults, 
 
     if let Some(m1) = &spec.model1 {
         let points = if quick { m1.points.min(cfg.quick.omega_points) } else { m1.points };
-        progress.start("Model I FRCs", cfg.case.len() * m1.forcing.len());
-        for (c, case) in cfg.case.iter().enumerate() {
+        let levels = if quick { &m1.forcing[..m1.forcing.len().min(cfg.quick.forcing_levels)] } else { &m1.forcing[..] };
+        let cases: Vec<usize> = (0..cfg.case.len()).filter(|&c| !quick || cfg.quick.runs_dynamics(&cfg.case[c].name)).collect();
+        progress.start("Model I FRCs", cases.len() * levels.len());
+        for &c in &cases {
+            let case = &cfg.case[c];
             let n = case_n(c);
-            for &f in &m1.forcing {
+            for &f in levels {
                 let osc = Oscillator { exponent: n, damping_ratio: zeta, excitation: Excitation::Force { amplitude: f }, restoring: Restoring::Exact, omega: m1.omega[0] };
                 let key = (n, zeta, f, m1.omega, points);
                 let (curve, o) = cached(out, &format!("stages/frc1-{}-F{f}.json", case.name), "frc-model1", &key, || {
@@ -156,10 +159,11 @@ pub fn run_dynamics(cfg: &StudyConfig, spec: &DynamicsSpec, res: &StudyResults, 
 
     if let Some(m2) = &spec.model2 {
         let points = if quick { m2.points.min(cfg.quick.omega_points) } else { m2.points };
-        let total: usize = m2.run.iter().map(|r| r.cases.len() + r.exponents.len()).sum();
+        let runs = if quick { &m2.run[..m2.run.len().min(cfg.quick.model2_runs)] } else { &m2.run[..] };
+        let total: usize = runs.iter().map(|r| r.cases.len() + r.exponents.len()).sum();
         progress.start("Model II FRCs", total);
-        for r in &m2.run {
-            let mut items: Vec<(String, f64)> = r.cases.iter().map(|c| (c.clone(), case_n(cfg.case.iter().position(|k| &k.name == c).expect("validated")))).collect();
+        for r in runs {
+            let mut items: Vec<(String, f64)> = r.cases.iter().filter(|c| !quick || cfg.quick.runs_dynamics(c)).map(|c| (c.clone(), case_n(cfg.case.iter().position(|k| &k.name == c).expect("validated")))).collect();
             items.extend(r.exponents.iter().map(|&n| (format!("n={n}"), n)));
             for (label, n) in items {
                 let excitation = match m2.form {
