@@ -91,11 +91,12 @@ pub fn csv_string(header: &[&str], rows: &[Vec<f64>]) -> String {
     s
 }
 
-/// A Markdown table from a header and rows of already formatted cells.
+/// A Markdown table from a header and rows of already formatted cells ('|' in a cell is escaped).
 pub fn markdown_table(header: &[&str], rows: &[Vec<String>]) -> String {
     let mut s = format!("| {} |\n|{}\n", header.join(" | "), "---|".repeat(header.len()));
     for r in rows {
-        s.push_str(&format!("| {} |\n", r.join(" | ")));
+        let cells: Vec<String> = r.iter().map(|c| c.replace('|', "\\|")).collect();
+        s.push_str(&format!("| {} |\n", cells.join(" | ")));
     }
     s
 }
