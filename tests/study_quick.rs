@@ -32,6 +32,16 @@ fn quick_thesis_study_writes_tables_and_figures() {
         links += 1;
     }
     assert!(links > 30, "only {links} links");
+    // Issue 9 on a built-in FE curve of a rough surface: the fit JSON carries the window, n_loc,
+    // the piecewise law and the warnings, and the figure shows n_loc beside the log-log fit.
+    let fit: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("cases/D2.4-r0-fit.json")).unwrap()).unwrap();
+    for key in ["window", "local_exponent", "segments", "warnings", "k", "n", "k_ci", "n_ci", "r2"] {
+        assert!(fit.get(key).is_some(), "fit.json lacks {key}");
+    }
+    // n_loc at every usable step, at least the window's.
+    assert!(fit["local_exponent"].as_array().unwrap().len() >= fit["residuals"].as_array().unwrap().len());
+    assert_eq!(fit["segments"].as_array().unwrap().len(), 2);
+    assert!(std::fs::read_to_string(out.join("cases/D2.4-r0-fit.svg")).unwrap().contains("local exponent"));
     for f in ["figures/nloc_2_1.svg", "figures/contact_2_2.svg", "figures/free_2_1.svg", "figures/phase.svg", "tables/table_2_2.csv", "tables/frc_model1.csv"] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
