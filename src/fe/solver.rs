@@ -9,7 +9,7 @@
 //! DOFs imposed by editing matrix values on a fixed pattern, a sparse LLᵀ whose symbolic
 //! analysis is done once (`fe::sparse`). A linear elastic block keeps one stiffness and
 //! refactorises only when the set of constrained DOFs changes. A load step that does not
-//! converge is cut in half (up to [`MAX_CUTS`] times), then the solve fails with an error
+//! converge is cut in half (by default up to [`MAX_CUTS`] times), then the solve fails with an error
 //! naming the step and the residual.
 //!
 //! Convergence: ‖r_free‖ ≤ 1e-8 max(‖r_constrained‖, ...), imposed displacements met and the
@@ -24,9 +24,9 @@ use crate::error::{Error, Result};
 use crate::mesh::{builder, Mesh};
 use std::time::Instant;
 
-/// Halvings of a load step before the solve fails.
+/// Default halvings of a load step before the solve fails.
 pub const MAX_CUTS: usize = 8;
-/// Newton (and active-set) iterations per load increment.
+/// Default Newton (and active-set) iterations per load increment.
 pub const MAX_ITERATIONS: usize = 30;
 /// Relative tolerance on the free residual.
 pub const RESIDUAL_TOLERANCE: f64 = 1e-8;
@@ -80,8 +80,43 @@ pub fn solve_on_mesh(mesh: &Mesh, case: &ContactCase, progress: &mut dyn FnMut(&
     solve_detailed(mesh, case, progress).map(|(c, _)| c)
 }
 
-/// As [`solve_on_mesh`], also returning per-step details.
+/// How each load step is solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// [`Method::Condensed`] for a linear elastic material, else [`Method::Newton`].
+    Auto,
+    /// Linear elasticity only: one factorisation of K; the contact problem is condensed on the
+    /// top nodes' vertical DOFs, G λ = δ - g on the active set with the compliance
+    /// G = (K⁻¹)_zz (one solve per node that ever touches), primal-dual active set.
+    Condensed,
+    /// Newton with the consistent tangent and the active set updated every iteration.
+    Newton,
+}
+
+/// Solver settings.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Options {
+    pub method: Method,
+    /// Iterations per load increment before the increment is cut.
+    pub max_iterations: usize,
+    /// Halvings of a load step before the solve fails.
+    pub max_cuts: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { method: Method::Auto, max_iterations: MAX_ITERATIONS, max_cuts: MAX_CUTS }
+    }
+}
+
+/// As [`solve_on_mesh`], also returning per-step details (default [`Options`]).
 pub fn solve_detailed(mesh: &Mesh, case: &ContactCase, progress: &mut dyn FnMut(&ForcePoint)) -> Result<(ForceCurve, Vec<StepInfo>)> {
+    solve_with(mesh, case, &Options::default(), progress)
+}
+
+/// As [`solve_detailed`] with chosen [`Options`].
+pub fn solve_with(mesh: &Mesh, case: &ContactCase, options: &Options, progress: &mut dyn FnMut(&ForcePoint)) -> Result<(ForceCurve, Vec<StepInfo>)> {
+    let method = options.method;
     case.validate()?;
     let start = Instant::now();
     let expected = match case.space {
@@ -93,7 +128,17 @@ pub fn solve_detailed(mesh: &Mesh, case: &ContactCase, progress: &mut dyn FnMut(
     }
     let length = case.surface.length;
     let depth = if mesh.dim == 2 { length } else { 1.0 };
-    let mut model = Model::new(mesh, case.material, depth, case.delta_max)?;
+    let condensed = match method {
+        Method::Auto => matches!(case.material, Material::Elastic { .. }),
+        Method::Condensed => {
+            if !matches!(case.material, Material::Elastic { .. }) {
+                return Err(Error::param("method", "condensed", "the condensed contact solve needs a linear elastic material"));
+            }
+            true
+        }
+        Method::Newton => false,
+    };
+    let mut model = if condensed { Engine::Condensed(Condensed::new(mesh, &case.material, depth, case.delta_max)?) } else { Engine::Newton(Box::new(Model::new(mesh, case.material, depth, case.delta_max)?)) };
     let mut points = Vec::with_capacity(case.steps);
     let mut infos = Vec::with_capacity(case.steps);
     let mut done = 0.0;
@@ -103,22 +148,24 @@ pub fn solve_detailed(mesh: &Mesh, case: &ContactCase, progress: &mut dyn FnMut(
         let mut cuts = 0;
         while done < target {
             let next = if target - done <= increment * (1.0 + 1e-12) { target } else { done + increment };
-            match model.increment(next, &mut info) {
+            match model.increment(next, options.max_iterations, &mut info) {
                 Ok(()) => {
                     done = next;
                     info.increments += 1;
                 }
                 Err(residual) => {
                     cuts += 1;
-                    if cuts > MAX_CUTS {
+                    if cuts > options.max_cuts {
                         return Err(Error::NotConverged {
                             method: "Newton (built-in FE contact)".into(),
                             detail: format!(
-                                "load step {} of {} (δ = {:e} m): no convergence after {} step cuts (last increment to δ = {next:e} m), free residual {residual:e} N",
+                                "load step {} of {} (δ = {:e} m): no convergence after {} step cuts (last increment to δ = {next:e} m), residual {:e} {}",
                                 k + 1,
                                 case.steps,
                                 target,
-                                MAX_CUTS
+                                options.max_cuts,
+                                residual.0,
+                                residual.1,
                             ),
                         });
                     }
@@ -126,9 +173,9 @@ pub fn solve_detailed(mesh: &Mesh, case: &ContactCase, progress: &mut dyn FnMut(
                 }
             }
         }
-        let (force, nodes, area, max_pressure) = model.contact_summary(depth);
+        let (force, nodes, area, max_pressure) = model.contact().summary(depth);
         info.max_pressure = max_pressure;
-        info.plastic_points = model.plastic_points;
+        info.plastic_points = model.plastic_points();
         let p = ForcePoint { delta: target, force: force * depth, contact_nodes: Some(nodes), contact_area: Some(area) };
         progress(&p);
         points.push(p);
@@ -140,7 +187,7 @@ pub fn solve_detailed(mesh: &Mesh, case: &ContactCase, progress: &mut dyn FnMut(
         length,
         nominal_area: length * length,
         e_star: case.material.e_star(),
-        dofs: model.asm.dofs,
+        dofs: model.dofs(),
         seconds: start.elapsed().as_secs_f64(),
         peak_memory_bytes: crate::bench::peak_rss_bytes(),
     };
@@ -159,34 +206,19 @@ struct Model {
     chol: Cholesky,
     /// Constrained-DOF mask of the current factorisation (elastic reuse).
     factored: Option<Vec<bool>>,
-    flat: RigidFlat,
+    contact: Contact,
     fixed: Vec<bool>,
     vertical: usize,
     u: Vec<f64>,
     states: Vec<MaterialState>,
-    active: Vec<bool>,
-    /// Reactions λ_i at the converged state.
-    reaction: Vec<f64>,
     plastic_points: usize,
-    /// Penetration tolerance (m).
-    gap_tolerance: f64,
 }
 
 impl Model {
     fn new(mesh: &Mesh, material: Material, depth: f64, delta_max: f64) -> Result<Model> {
         let mut asm = Assembler::new(mesh)?;
         let flat = RigidFlat::new(mesh, depth)?;
-        let mut fixed = vec![false; asm.dofs];
-        for &n in mesh.node_set("bottom") {
-            for d in 0..mesh.dim {
-                fixed[n * mesh.dim + d] = true;
-            }
-        }
-        for (d, name) in ["fixed_x", "fixed_y", "fixed_z"].iter().enumerate().take(mesh.dim) {
-            for &n in mesh.node_set(name) {
-                fixed[n * mesh.dim + d] = true;
-            }
-        }
+        let fixed = fixed_dofs(mesh);
         let u = vec![0.0; asm.dofs];
         let states = vec![MaterialState::default(); asm.points()];
         let elastic = matches!(material, Material::Elastic { .. });
@@ -196,7 +228,6 @@ impl Model {
         let chol = Cholesky::analyse(&asm.matrix)?;
         let stiffness = asm.matrix.clone();
         let system = asm.matrix.clone();
-        let ntop = flat.nodes.len();
         Ok(Model {
             material,
             elastic,
@@ -205,20 +236,17 @@ impl Model {
             system,
             chol,
             factored: None,
-            flat,
+            contact: Contact::new(flat, delta_max),
             fixed,
             vertical: mesh.dim - 1,
             u,
             states,
-            active: vec![false; ntop],
-            reaction: vec![0.0; ntop],
             plastic_points: 0,
-            gap_tolerance: 1e-9 * delta_max,
         })
     }
 
     fn dof(&self, t: usize) -> usize {
-        self.flat.nodes[t] * self.asm.dim + self.vertical
+        self.contact.flat.nodes[t] * self.asm.dim + self.vertical
     }
 
     /// Internal force, trial states and yielding points at `u`; refreshes `stiffness` when plastic.
@@ -234,12 +262,12 @@ impl Model {
 
     /// Newton to equilibrium at interference `delta` from the converged state; on failure the
     /// converged state is untouched and the last free-residual norm is returned.
-    fn increment(&mut self, delta: f64, info: &mut StepInfo) -> std::result::Result<(), f64> {
+    fn increment(&mut self, delta: f64, max_iterations: usize, info: &mut StepInfo) -> std::result::Result<(), f64> {
         let mut u = self.u.clone();
-        let mut active = self.active.clone();
-        let ntop = self.flat.nodes.len();
+        let mut active = self.contact.active.clone();
+        let ntop = self.contact.flat.nodes.len();
         let mut last = f64::NAN;
-        for it in 0..MAX_ITERATIONS {
+        for it in 0..max_iterations {
             let (f, states, plastic) = self.residual(&u);
             info.iterations += 1;
             // Active-set update (the reactions of active nodes, the gaps of the others).
@@ -247,13 +275,13 @@ impl Model {
             let reaction_scale = (0..ntop).filter(|&t| active[t]).map(|t| f[self.dof(t)].abs()).fold(0.0, f64::max);
             for t in 0..ntop {
                 let dof = self.dof(t);
-                let limit = self.flat.gap[t] - delta;
+                let limit = self.contact.flat.gap[t] - delta;
                 if active[t] {
                     if -f[dof] < -RESIDUAL_TOLERANCE * reaction_scale && it > 0 {
                         active[t] = false;
                         changed = true;
                     }
-                } else if u[dof] > limit + self.gap_tolerance {
+                } else if u[dof] > limit + self.contact.gap_tolerance {
                     active[t] = true;
                     changed = true;
                 }
@@ -264,7 +292,7 @@ impl Model {
                 if active[t] {
                     let dof = self.dof(t);
                     constrained[dof] = true;
-                    target[dof] = self.flat.gap[t] - delta - u[dof];
+                    target[dof] = self.contact.flat.gap[t] - delta - u[dof];
                 }
             }
             let (mut free2, mut cons2) = (0.0, 0.0);
@@ -277,12 +305,15 @@ impl Model {
                 return Err(free);
             }
             let defect = target.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            if !changed && it > 0 && free <= RESIDUAL_TOLERANCE * reference && defect <= self.gap_tolerance {
+            if !changed && it > 0 && free <= RESIDUAL_TOLERANCE * reference && defect <= self.contact.gap_tolerance {
                 self.u = u;
                 self.states = states;
-                self.active = active;
                 self.plastic_points = plastic;
-                self.reaction = (0..ntop).map(|t| if self.active[t] { -f[self.dof(t)] } else { 0.0 }).collect();
+                self.contact.reaction = (0..ntop).map(|t| if active[t] { -f[self.dof(t)] } else { 0.0 }).collect();
+                self.contact.active = active;
+                let dofs: Vec<usize> = (0..ntop).map(|t| self.dof(t)).collect();
+                let u = &self.u;
+                self.contact.mark_touching(delta, |t| u[dofs[t]]);
                 return Ok(());
             }
             // Newton step on the free DOFs with the imposed increments `target` on the others.
@@ -325,17 +356,61 @@ impl Model {
         }
         Err(last)
     }
+}
+
+/// Constrained DOFs: every component on "bottom", one component on "fixed_x/y/z".
+fn fixed_dofs(mesh: &Mesh) -> Vec<bool> {
+    let dim = mesh.dim;
+    let mut fixed = vec![false; mesh.nodes.len() * dim];
+    for &n in mesh.node_set("bottom") {
+        for d in 0..dim {
+            fixed[n * dim + d] = true;
+        }
+    }
+    for (d, name) in ["fixed_x", "fixed_y", "fixed_z"].iter().enumerate().take(dim) {
+        for &n in mesh.node_set(name) {
+            fixed[n * dim + d] = true;
+        }
+    }
+    fixed
+}
+
+/// The contact state at the top nodes.
+struct Contact {
+    flat: RigidFlat,
+    active: Vec<bool>,
+    /// Nodes on the flat (active, or inactive with a zero reaction but no gap, as the corner
+    /// nodes of quadratic faces under a smooth pressure): these count as in contact.
+    touching: Vec<bool>,
+    /// Reactions λ_i (N; per unit depth in 2D) at the converged state.
+    reaction: Vec<f64>,
+    /// Penetration tolerance (m).
+    gap_tolerance: f64,
+}
+
+impl Contact {
+    fn new(flat: RigidFlat, delta_max: f64) -> Contact {
+        let n = flat.nodes.len();
+        Contact { flat, active: vec![false; n], touching: vec![false; n], reaction: vec![0.0; n], gap_tolerance: 1e-9 * delta_max }
+    }
+
+    /// Mark the touching nodes given the vertical displacements `u_top` of the top nodes.
+    fn mark_touching(&mut self, delta: f64, u_top: impl Fn(usize) -> f64) {
+        for t in 0..self.flat.nodes.len() {
+            self.touching[t] = self.active[t] || u_top(t) >= self.flat.gap[t] - delta - self.gap_tolerance;
+        }
+    }
 
     /// (Σ λ_i, nodes in contact, contact area, max λ_i / A_i) at the converged state (λ per unit
     /// depth in 2D, where A_i includes the depth).
-    fn contact_summary(&self, depth: f64) -> (f64, usize, f64, f64) {
+    fn summary(&self, depth: f64) -> (f64, usize, f64, f64) {
         let mut force = 0.0;
         let mut nodes = 0;
         let mut area = 0.0;
         let mut pmax: f64 = 0.0;
         for t in 0..self.flat.nodes.len() {
-            if self.active[t] {
-                force += self.reaction[t];
+            force += self.reaction[t];
+            if self.touching[t] {
                 nodes += 1;
                 area += self.flat.area[t];
                 if self.flat.area[t] > 0.0 {
@@ -344,5 +419,157 @@ impl Model {
             }
         }
         (force, nodes, area, pmax)
+    }
+}
+
+enum Engine {
+    Newton(Box<Model>),
+    Condensed(Condensed),
+}
+
+impl Engine {
+    fn increment(&mut self, delta: f64, max_iterations: usize, info: &mut StepInfo) -> std::result::Result<(), (f64, &'static str)> {
+        match self {
+            Engine::Newton(m) => m.increment(delta, max_iterations, info).map_err(|r| (r, "N (norm of the free residual)")),
+            Engine::Condensed(c) => c.increment(delta, max_iterations, info).map_err(|r| (r, "m (largest penetration)")),
+        }
+    }
+    fn contact(&self) -> &Contact {
+        match self {
+            Engine::Newton(m) => &m.contact,
+            Engine::Condensed(c) => &c.contact,
+        }
+    }
+    fn plastic_points(&self) -> usize {
+        match self {
+            Engine::Newton(m) => m.plastic_points,
+            Engine::Condensed(_) => 0,
+        }
+    }
+    fn dofs(&self) -> usize {
+        match self {
+            Engine::Newton(m) => m.asm.dofs,
+            Engine::Condensed(c) => c.dofs,
+        }
+    }
+}
+
+/// Linear elastic block condensed on the top nodes' vertical DOFs (see [`Method::Condensed`]).
+struct Condensed {
+    contact: Contact,
+    chol: Cholesky,
+    dofs: usize,
+    /// The vertical DOF of each top node.
+    top_dof: Vec<usize>,
+    /// Column t of the compliance G: vertical displacement of every top node under a unit
+    /// upward force at top node t.
+    columns: Vec<Option<Vec<f64>>>,
+}
+
+impl Condensed {
+    fn new(mesh: &Mesh, material: &Material, depth: f64, delta_max: f64) -> Result<Condensed> {
+        let mut asm = Assembler::new(mesh)?;
+        let states = vec![MaterialState::default(); asm.points()];
+        let dofs = asm.dofs;
+        asm.assemble(material, &vec![0.0; dofs], &states, true);
+        let fixed = fixed_dofs(mesh);
+        let mut k = asm.matrix;
+        for j in 0..k.n {
+            for p in k.col_ptr[j]..k.col_ptr[j + 1] {
+                let i = k.row_idx[p];
+                if i != j && (fixed[i] || fixed[j]) {
+                    k.values[p] = 0.0;
+                }
+            }
+        }
+        let mut chol = Cholesky::analyse(&k)?;
+        chol.factorize(&k)?;
+        let flat = RigidFlat::new(mesh, depth)?;
+        let top_dof = flat.nodes.iter().map(|&n| n * mesh.dim + mesh.dim - 1).collect();
+        let ntop = flat.nodes.len();
+        Ok(Condensed { contact: Contact::new(flat, delta_max), chol, dofs, top_dof, columns: vec![None; ntop] })
+    }
+
+    /// Compute the compliance columns of `ts` that are missing (one batched solve).
+    fn ensure_columns(&mut self, ts: &[usize]) {
+        let missing: Vec<usize> = ts.iter().cloned().filter(|&t| self.columns[t].is_none()).collect();
+        if missing.is_empty() {
+            return;
+        }
+        let n = self.dofs;
+        let mut rhs = vec![0.0; n * missing.len()];
+        for (c, &t) in missing.iter().enumerate() {
+            rhs[c * n + self.top_dof[t]] = 1.0;
+        }
+        self.chol.solve_many(&mut rhs, n, missing.len());
+        for (c, &t) in missing.iter().enumerate() {
+            self.columns[t] = Some(self.top_dof.iter().map(|&d| rhs[c * n + d]).collect());
+        }
+    }
+
+    /// Vertical displacements of all top nodes under reactions λ on `set`: u = -G λ.
+    fn displacements(&self, set: &[usize], lambda: &[f64]) -> Vec<f64> {
+        let mut u = vec![0.0; self.top_dof.len()];
+        for (&t, &l) in set.iter().zip(lambda) {
+            let col = self.columns[t].as_ref().expect("compliance column");
+            for (ui, g) in u.iter_mut().zip(col) {
+                *ui -= g * l;
+            }
+        }
+        u
+    }
+
+    fn increment(&mut self, delta: f64, max_iterations: usize, info: &mut StepInfo) -> std::result::Result<(), f64> {
+        let ntop = self.top_dof.len();
+        let mut active = self.contact.active.clone();
+        let prev: Vec<usize> = (0..ntop).filter(|&t| active[t]).collect();
+        let prev_l: Vec<f64> = prev.iter().map(|&t| self.contact.reaction[t]).collect();
+        let mut u = self.displacements(&prev, &prev_l);
+        for t in 0..ntop {
+            if u[t] > self.contact.flat.gap[t] - delta + self.contact.gap_tolerance {
+                active[t] = true;
+            }
+        }
+        let mut worst = f64::NAN;
+        for _ in 0..max_iterations {
+            info.iterations += 1;
+            let set: Vec<usize> = (0..ntop).filter(|&t| active[t]).collect();
+            self.ensure_columns(&set);
+            let m = set.len();
+            let g = nalgebra::DMatrix::from_fn(m, m, |i, j| {
+                let (a, b) = (set[i], set[j]);
+                0.5 * (self.columns[b].as_ref().unwrap()[a] + self.columns[a].as_ref().unwrap()[b])
+            });
+            let b = nalgebra::DVector::from_iterator(m, set.iter().map(|&t| delta - self.contact.flat.gap[t]));
+            let Some(ch) = g.cholesky() else { return Err(worst) };
+            let lambda = ch.solve(&b);
+            u = self.displacements(&set, lambda.as_slice());
+            let mut changed = false;
+            let mut next = vec![false; ntop];
+            for (k, &t) in set.iter().enumerate() {
+                next[t] = lambda[k] > 0.0;
+                changed |= !next[t];
+            }
+            worst = 0.0;
+            for t in 0..ntop {
+                let over = u[t] - (self.contact.flat.gap[t] - delta);
+                if !active[t] && over > self.contact.gap_tolerance {
+                    next[t] = true;
+                    changed = true;
+                    worst = f64::max(worst, over);
+                }
+            }
+            if !changed {
+                self.contact.reaction = vec![0.0; ntop];
+                for (k, &t) in set.iter().enumerate() {
+                    self.contact.reaction[t] = lambda[k];
+                }
+                self.contact.active = active;
+                self.contact.mark_touching(delta, |t| u[t]);
+                return Ok(());
+            }
+            active = next;
+        }
+        Err(worst)
     }
 }
