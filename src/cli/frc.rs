@@ -42,8 +42,11 @@ pub struct FrcCmd {
     #[arg(long, value_enum, default_value_t = ModelArg::Force)]
     pub model: ModelArg,
     /// Exponent n of the contact law (> 0); a comma-separated list gives one comparison plot.
-    #[arg(long, value_delimiter = ',', required = true, allow_negative_numbers = true)]
+    /// Required unless --from-fit.
+    #[arg(long, value_delimiter = ',', required_unless_present = "from_fit", allow_negative_numbers = true)]
     pub exponent: Vec<f64>,
+    #[command(flatten)]
+    pub fit: super::FromFitArgs,
     /// Damping ratio ζ ≥ 0.
     #[arg(long, allow_negative_numbers = true)]
     pub damping: f64,
@@ -118,8 +121,12 @@ fn curve_json(n: f64, frc: &Frc) -> serde_json::Value {
     })
 }
 
-pub fn run(a: FrcCmd) -> Result<()> {
+pub fn run(mut a: FrcCmd) -> Result<()> {
     a.out.check()?;
+    let from_fit = a.fit.resolve()?;
+    if let Some(f) = &from_fit {
+        a.exponent = vec![f.law.n];
+    }
     let oscillators = a.exponent.iter().map(|&n| oscillator(&a, n)).collect::<Result<Vec<_>>>()?;
     let method = match a.method {
         MethodArg::Continuation => Method::Continuation,
@@ -203,12 +210,15 @@ pub fn run(a: FrcCmd) -> Result<()> {
     let mut value = curve_json(oscillators[0].exponent, &curves[0]);
     value["method"] = json!(method);
     value["seconds"] = json!(seconds);
+    if let Some(f) = &from_fit {
+        value["from_fit"] = f.json();
+    }
     if curves.len() > 1 {
         value["curves"] = json!(curves.iter().zip(&oscillators).map(|(f, o)| curve_json(o.exponent, f)).collect::<Vec<_>>());
     }
     dir.write("frc.json", serde_json::to_string_pretty(&value)?.as_bytes())?;
 
-    let mut human = String::new();
+    let mut human = from_fit.as_ref().map(|f| f.human()).unwrap_or_default();
     for (frc, osc) in curves.iter().zip(&oscillators) {
         human.push_str(&format!("n = {}: {} points", osc.exponent, frc.points.len()));
         if let Some(h) = frc.harmonics {

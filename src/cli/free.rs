@@ -9,9 +9,11 @@ use serde_json::json;
 
 #[derive(Args, Debug)]
 pub struct FreeCmd {
-    /// Exponent n > 0, or a comma list (one curve each, in one plot).
-    #[arg(long, required = true, value_delimiter = ',', allow_negative_numbers = true)]
+    /// Exponent n > 0, or a comma list (one curve each, in one plot). Required unless --from-fit.
+    #[arg(long, required_unless_present = "from_fit", value_delimiter = ',', allow_negative_numbers = true)]
     pub exponent: Vec<f64>,
+    #[command(flatten)]
+    pub fit: super::FromFitArgs,
     /// Initial displacements u₀ (at rest), comma list; default: a curve over -1 ≤ u₀ ≤ u_max.
     /// Values beyond u_max (or ≤ -1) give orbits with contact loss.
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
@@ -23,8 +25,12 @@ pub struct FreeCmd {
     pub out: super::OutputArgs,
 }
 
-pub fn run(a: FreeCmd) -> Result<()> {
+pub fn run(mut a: FreeCmd) -> Result<()> {
     a.out.check()?;
+    let from_fit = a.fit.resolve()?;
+    if let Some(f) = &from_fit {
+        a.exponent = vec![f.law.n];
+    }
     let mut orbits: Vec<Vec<FreeOrbit>> = Vec::new();
     for &n in &a.exponent {
         let u0s: Vec<f64> = match &a.u0 {
@@ -60,13 +66,17 @@ pub fn run(a: FreeCmd) -> Result<()> {
         .map(|o| json!({"exponent": o.exponent, "u0": o.u0, "omega0": o.omega0, "period": o.period, "contact_loss": o.contact_loss}))
         .collect();
     let (exponent, u_max_json) = if a.exponent.len() == 1 { (json!(a.exponent[0]), json!(u_maxes[0])) } else { (json!(a.exponent), json!(u_maxes)) };
-    let value = json!({
+    let mut value = json!({
         "exponent": exponent,
         "u_max": u_max_json,
         "points": points,
         "files": [csv.display().to_string(), svg.display().to_string()],
     });
     let mut human = String::new();
+    if let Some(f) = &from_fit {
+        value["from_fit"] = f.json();
+        human += &f.human();
+    }
     for (i, &n) in a.exponent.iter().enumerate() {
         let c = &orbits[i];
         let (lo, hi) = c.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), o| (l.min(o.omega0), h.max(o.omega0)));

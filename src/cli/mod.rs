@@ -177,3 +177,77 @@ impl SurfaceArgs {
         Ok(HeightMap::generate(&self.kind(), self.grid)?)
     }
 }
+
+/// `--from-fit FILE.json` and the static operating point, shared by `free`, `response`, `frc`.
+#[derive(Args, Debug, Clone)]
+pub struct FromFitArgs {
+    /// Take the exponent n from a fit report (fit.json of `roughcontact fit`): the law valid
+    /// at the static operating point (instead of --exponent).
+    #[arg(long, value_name = "FILE.json", conflicts_with = "exponent")]
+    pub from_fit: Option<PathBuf>,
+    /// Static operating point δ*_s = z_s/L (normalised static interference); default: the
+    /// geometric middle of the fit window.
+    #[arg(long, value_name = "DELTA_STAR", requires = "from_fit", conflicts_with = "static_load", allow_negative_numbers = true)]
+    pub operating_point: Option<f64>,
+    /// Static load W [N]: P*_s = W/(A0 E'), δ*_s by inverting the fitted law (needs --length, --area, --e-star).
+    #[arg(long, value_name = "W", requires_all = ["from_fit", "length", "area", "e_star"], allow_negative_numbers = true)]
+    pub static_load: Option<f64>,
+    /// Nominal length L [m] (with --static-load; gives z_s = δ*_s L).
+    #[arg(long, value_name = "L", requires = "static_load", allow_negative_numbers = true)]
+    pub length: Option<f64>,
+    /// Nominal contact area A0 [m²] (with --static-load).
+    #[arg(long, value_name = "A0", requires = "static_load", allow_negative_numbers = true)]
+    pub area: Option<f64>,
+    /// Effective modulus E' [Pa] (with --static-load).
+    #[arg(long = "e-star", value_name = "E", requires = "static_load", allow_negative_numbers = true)]
+    pub e_star: Option<f64>,
+}
+
+/// The law taken from a fit report, and the file it came from.
+pub struct FromFit {
+    pub file: PathBuf,
+    pub law: roughcontact::fit::operating::OperatingLaw,
+}
+
+impl FromFitArgs {
+    /// The law at the operating point, or `None` without `--from-fit`.
+    pub fn resolve(&self) -> Result<Option<FromFit>> {
+        use anyhow::Context;
+        use roughcontact::fit::operating::{operating_law, OperatingPoint};
+        let Some(file) = &self.from_fit else { return Ok(None) };
+        let report = roughcontact::fit::read_fit(file).with_context(|| format!("--from-fit {}", file.display()))?;
+        let point = match (self.operating_point, self.static_load) {
+            (Some(d), _) => OperatingPoint::DeltaStar(d),
+            (None, Some(load)) => OperatingPoint::Load {
+                load,
+                length: self.length.unwrap_or(f64::NAN),
+                area: self.area.unwrap_or(f64::NAN),
+                e_star: self.e_star.unwrap_or(f64::NAN),
+            },
+            (None, None) => OperatingPoint::WindowMiddle,
+        };
+        let law = operating_law(&report, point).with_context(|| format!("--from-fit {}", file.display()))?;
+        Ok(Some(FromFit { file: file.clone(), law }))
+    }
+
+    /// The exponent: from the fit when given, else `explicit` (clap makes one of them present).
+    pub fn exponent(&self, fit: &Option<FromFit>, explicit: Option<f64>) -> Result<f64> {
+        match (fit, explicit) {
+            (Some(f), _) => Ok(f.law.n),
+            (None, Some(n)) => Ok(n),
+            (None, None) => anyhow::bail!("give --exponent N or --from-fit FILE.json"),
+        }
+    }
+}
+
+impl FromFit {
+    /// The `from_fit` object of the JSON output.
+    pub fn json(&self) -> serde_json::Value {
+        let l = &self.law;
+        serde_json::json!({"file": self.file.display().to_string(), "delta_star": l.delta_star, "k": l.k, "n": l.n, "segment": l.segment, "z_s": l.z_s, "note": l.note})
+    }
+    /// The line of the human output.
+    pub fn human(&self) -> String {
+        format!("from fit {}: {}\n", self.file.display(), self.law.note)
+    }
+}

@@ -34,9 +34,11 @@ pub struct ResponseCmd {
     /// Excitation model.
     #[arg(long, value_enum, default_value_t = ModelArg::Force)]
     pub model: ModelArg,
-    /// Exponent n > 0.
-    #[arg(long, allow_negative_numbers = true)]
-    pub exponent: f64,
+    /// Exponent n > 0 (required unless --from-fit).
+    #[arg(long, required_unless_present = "from_fit", allow_negative_numbers = true)]
+    pub exponent: Option<f64>,
+    #[command(flatten)]
+    pub fit: super::FromFitArgs,
     /// Damping ratio ζ ≥ 0.
     #[arg(long, allow_negative_numbers = true)]
     pub damping: f64,
@@ -82,6 +84,8 @@ pub struct ResponseCmd {
 
 pub fn run(a: ResponseCmd) -> Result<()> {
     a.out.check()?;
+    let from_fit = a.fit.resolve()?;
+    let exponent = a.fit.exponent(&from_fit, a.exponent)?;
     let excitation = match (a.model, a.force, a.base) {
         (ModelArg::Force, Some(f), None) => Excitation::Force { amplitude: f },
         (ModelArg::Base, None, Some(z)) => Excitation::Base { amplitude: z },
@@ -93,7 +97,7 @@ pub fn run(a: ResponseCmd) -> Result<()> {
         RestoringArg::Exact => Restoring::Exact,
         RestoringArg::Taylor => Restoring::Taylor,
     };
-    let osc = Oscillator { exponent: a.exponent, damping_ratio: a.damping, excitation, restoring, omega: a.omega };
+    let osc = Oscillator { exponent, damping_ratio: a.damping, excitation, restoring, omega: a.omega };
     osc.validate()?;
     let opts = ResponseOptions {
         periods: a.periods,
@@ -109,7 +113,7 @@ pub fn run(a: ResponseCmd) -> Result<()> {
     let csv = dir.write_csv("response.csv", &["tau", "u", "v"], &rows)?;
     let prow: Vec<Vec<f64>> = th.poincare.iter().map(|p| p.to_vec()).collect();
     let pcsv = dir.write_csv("poincare.csv", &["tau", "u", "v"], &prow)?;
-    let label = format!("n = {}, ζ = {}, Ω = {}", a.exponent, a.damping, a.omega);
+    let label = format!("n = {}, ζ = {}, Ω = {}", exponent, a.damping, a.omega);
     let displacement = if a.model == ModelArg::Base { "relative displacement u" } else { "displacement u" };
     let time_plot = LinePlot::new("Time history", "time τ", displacement).with(&label, th.tau.iter().copied().zip(th.u.iter().copied()).collect(), Style::Solid, 0);
     let time_svg = dir.file("response.svg");
@@ -124,9 +128,9 @@ pub fn run(a: ResponseCmd) -> Result<()> {
         ModelArg::BaseThesis => "base-thesis",
     };
     let files: Vec<String> = [&csv, &pcsv, &time_svg, &phase_svg].iter().map(|p| p.display().to_string()).collect();
-    let value = json!({
+    let mut value = json!({
         "model": model,
-        "exponent": a.exponent,
+        "exponent": exponent,
         "damping": a.damping,
         "excitation_amplitude": excitation.amplitude(),
         "omega": a.omega,
@@ -142,7 +146,8 @@ pub fn run(a: ResponseCmd) -> Result<()> {
         "rhs_evaluations": th.stats.rhs_evaluations,
         "files": files,
     });
-    let human = format!(
+    let mut human = from_fit.as_ref().map(|f| f.human()).unwrap_or_default();
+    human += &format!(
         "{model} model, {label}: over the last period max = {:.8}, min = {:.8}, amplitude = {:.8}; contact loss: {}; periodic: {} (Poincaré mismatch {:.2e})\nwrote {}\n",
         th.max,
         th.min,
@@ -152,6 +157,9 @@ pub fn run(a: ResponseCmd) -> Result<()> {
         th.poincare_mismatch,
         files.join(", ")
     );
+    if let Some(f) = &from_fit {
+        value["from_fit"] = f.json();
+    }
     a.out.emit(&value, &human);
     Ok(())
 }

@@ -12,6 +12,7 @@
 
 pub mod local;
 pub mod nonlinear;
+pub mod operating;
 pub mod piecewise;
 pub mod report;
 
