@@ -158,3 +158,23 @@ fn bad_file_and_out_of_range_point_are_clear_errors() {
     let e = run_err(&["free", "-o", o]);
     assert!(e.contains("--exponent"), "{e}");
 }
+
+#[test]
+fn single_law_outside_its_window_is_used_with_a_warning() {
+    let tmp = tempfile::tempdir().unwrap();
+    let fit = fitted(tmp.path());
+    let curve = tmp.path().join("curve.csv");
+    let single = tmp.path().join("single");
+    // The automatic window of the single law lies in the upper segment (n = 3.2).
+    let r = run_json(&["fit", "--law", "single", curve.to_str().unwrap(), "-o", single.to_str().unwrap()]);
+    let n = r["n"].as_f64().unwrap();
+    assert!((n - N2).abs() < 1e-6, "single-law n {n}");
+    let single_fit = single.join("fit.json");
+    assert!(fit.exists() && single_fit.exists());
+    let o = tmp.path().join("free");
+    let r = run_json(&["free", "--from-fit", single_fit.to_str().unwrap(), "--operating-point", "0.002", "--points", "5", "-o", o.to_str().unwrap()]);
+    let f = &r["from_fit"];
+    assert!(f["segment"].is_null());
+    assert!((f["n"].as_f64().unwrap() - n).abs() < 1e-12);
+    assert!(f["note"].as_str().unwrap().contains("OUTSIDE the fit window"), "{f}");
+}
