@@ -49,3 +49,39 @@ fn n_tends_to_elastic_value_as_yield_grows() {
     let elastic = mean_n(Material::Elastic { young: 200e9, poisson: 0.3 });
     assert!(low < high && high < elastic, "n = {low} (Y = 250 MPa), {high} (1619 MPa), {elastic} (elastic)");
 }
+
+/// Elastic n of the D = 2.4 surface with roughness `g` and `seed`, pressed to δ_max (10 steps,
+/// whole-curve fit); `relative` makes δ_max that fraction of the surface's peak-to-valley height.
+fn elastic_n(g: f64, seed: u64, delta_max: f64, relative: bool) -> f64 {
+    let kind = SurfaceKind::Wm(WmParams { fractal_dimension: 2.4, roughness: g, length: 1e-6, cutoff: 1.5e-7, gamma: 1.5, ridges: 1, indexing: RidgeIndexing::FromOne, seed });
+    let surface = HeightMap::generate(&kind, 50).unwrap();
+    let st = surface.stats();
+    let delta_max = if relative { delta_max * (st.z_max - st.z_min) } else { delta_max };
+    let case = ContactCase { surface, space: Space::TwoD, mesh: MeshSpec { layers: 10, ..MeshSpec::default() }, material: Material::Elastic { young: 200e9, poisson: 0.3 }, delta_max, steps: 10 };
+    let curve = solve_on_mesh(&case_mesh(&case).unwrap(), &case, &mut |_| {}).unwrap();
+    roughcontact::fit::power_law(&curve.normalized()).unwrap().n
+}
+
+/// At D fixed, G only scales the heights (z ∝ G^(D-2)), so pressed to the same fraction of its
+/// peak-to-valley height (30 %) the linear elastic problem is similar and n cannot depend on G
+/// (fixtures/trends.md: 1.166 vs 1.167 over 8 seeds for G = 1.36e-10 and 1.36e-13 m). The
+/// thesis's "n rises with G" is therefore a δ_max-protocol effect, not a surface property.
+#[test]
+fn n_is_independent_of_roughness_at_a_fixed_fraction_of_peak_to_valley() {
+    for seed in [1, 2] {
+        let (rough, smooth) = (elastic_n(1.36e-10, seed, 0.3, true), elastic_n(1.36e-13, seed, 0.3, true));
+        assert!((rough - smooth).abs() < 0.01, "seed {seed}: n = {rough} (G = 1.36e-10), {smooth} (1.36e-13)");
+    }
+}
+
+/// At a fixed δ_max = 10 nm the roughest surface (peak-to-valley ≈ 67 nm) is barely pressed
+/// (few contacts, n near 1 in plane strain) while G = 1.36e-12 m (≈ 11 nm) is pressed to about
+/// its full height: n FALLS as G rises, against the thesis. Measured (fixtures/trends.md, 8 seeds,
+/// whole curve): 1.070 ± 0.040 vs 1.421 ± 0.142, difference 0.35 ≈ 7 standard errors.
+#[test]
+fn n_falls_with_roughness_at_fixed_delta_max() {
+    let seeds = [1, 2, 3, 4];
+    let mean = |g: f64| seeds.iter().map(|&s| elastic_n(g, s, 1e-8, false)).sum::<f64>() / seeds.len() as f64;
+    let (rough, smooth) = (mean(1.36e-10), mean(1.36e-12));
+    assert!(smooth > rough + 0.15, "n = {rough} (G = 1.36e-10), {smooth} (1.36e-12)");
+}
