@@ -2,14 +2,13 @@
 //! FreeFEM, CalculiX): mesh or geometry, script, `run.sh` with the exact command line and a
 //! README; it runs without roughcontact.
 
-use super::{OutputArgs, SurfaceArgs};
+use super::case_args::CaseArgs;
+use super::OutputArgs;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use roughcontact::external::{gmsh, CalculiX, Deck, FenicsX, FreeFem, Gmsh};
-use roughcontact::fe::case::{ContactCase, Material, MeshSpec, Mesher, Space};
-use roughcontact::surface::HeightMap;
+use roughcontact::fe::case::Mesher;
 use serde_json::json;
-use std::path::PathBuf;
 
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DeckSolver {
@@ -20,100 +19,6 @@ pub enum DeckSolver {
     Calculix,
 }
 
-#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SpaceArg {
-    /// Plane strain in the x-z plane (the section y = 0).
-    #[value(name = "2d")]
-    TwoD,
-    #[value(name = "3d")]
-    ThreeD,
-    /// 2D when the surface varies in x only, else 3D.
-    Auto,
-}
-
-#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MaterialArg {
-    Elastic,
-    /// Von Mises with bilinear isotropic hardening (--yield, --tangent).
-    Bilinear,
-}
-
-/// The contact-case flags (the same names as `roughcontact static`).
-#[derive(Args, Debug, Clone)]
-pub struct CaseArgs {
-    #[command(flatten)]
-    pub surface: SurfaceArgs,
-    /// Read the height map from a CSV file (columns x,y,z) instead of generating it.
-    #[arg(long = "surface", value_name = "FILE.csv")]
-    pub surface_file: Option<PathBuf>,
-    #[arg(long, value_enum, default_value_t = SpaceArg::Auto)]
-    pub space: SpaceArg,
-    #[arg(long, value_enum, default_value_t = MaterialArg::Elastic)]
-    pub material: MaterialArg,
-    /// Young's modulus E (Pa).
-    #[arg(long, default_value_t = 200e9, allow_negative_numbers = true)]
-    pub young: f64,
-    /// Poisson's ratio ν.
-    #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
-    pub poisson: f64,
-    /// Yield strength Y (Pa), bilinear material.
-    #[arg(long = "yield", default_value_t = 250e6, allow_negative_numbers = true)]
-    pub yield_strength: f64,
-    /// Tangent modulus E_t (Pa), bilinear material; 0 = perfectly plastic.
-    #[arg(long = "tangent", default_value_t = 10e9, allow_negative_numbers = true)]
-    pub tangent_modulus: f64,
-    /// Final interference δ_max of the flat (m).
-    #[arg(long, allow_negative_numbers = true)]
-    pub delta_max: f64,
-    /// Number of equal displacement steps.
-    #[arg(long, default_value_t = 20)]
-    pub steps: usize,
-    /// Subdivisions of each surface-grid cell (Gmsh: top mesh size = spacing / refine).
-    #[arg(long, default_value_t = 1)]
-    pub refine: usize,
-    /// Bottom / top mesh-size ratio (≥ 1).
-    #[arg(long, default_value_t = 8.0)]
-    pub grading: f64,
-    /// Element order, 1 or 2.
-    #[arg(long, default_value_t = 1)]
-    pub order: usize,
-}
-
-impl CaseArgs {
-    /// The case, on the Gmsh mesh.
-    pub fn case(&self) -> Result<ContactCase> {
-        let surface = match &self.surface_file {
-            Some(p) => HeightMap::read_csv(p).with_context(|| format!("reading --surface {}", p.display()))?,
-            None => self.surface.height_map()?,
-        };
-        let space = match self.space {
-            SpaceArg::TwoD => Space::TwoD,
-            SpaceArg::ThreeD => Space::ThreeD,
-            SpaceArg::Auto if surface.is_extruded_in_y() => Space::TwoD,
-            SpaceArg::Auto => Space::ThreeD,
-        };
-        let material = match self.material {
-            MaterialArg::Elastic => Material::Elastic { young: self.young, poisson: self.poisson },
-            MaterialArg::Bilinear => Material::Bilinear {
-                young: self.young,
-                poisson: self.poisson,
-                yield_strength: self.yield_strength,
-                tangent_modulus: self.tangent_modulus,
-            },
-        };
-        let case = ContactCase {
-            surface,
-            space,
-            mesh: MeshSpec { mesher: Mesher::Gmsh, refinement: self.refine, layers: 1, grading: self.grading, order: self.order },
-            material,
-            delta_max: self.delta_max,
-            steps: self.steps,
-        };
-        case.validate()?;
-        Ok(case)
-    }
-}
-
 #[derive(Args, Debug)]
 pub struct DeckCmd {
     /// The program the deck is for.
@@ -121,6 +26,9 @@ pub struct DeckCmd {
     pub solver: DeckSolver,
     #[command(flatten)]
     pub case: CaseArgs,
+    /// Element order, 1 or 2.
+    #[arg(long, default_value_t = 1)]
+    pub order: usize,
     /// FEniCSx: run under `mpirun -n RANKS` (≥ 2) instead of serially.
     #[arg(long)]
     pub ranks: Option<usize>,
@@ -130,7 +38,7 @@ pub struct DeckCmd {
 
 pub fn run(a: DeckCmd) -> Result<()> {
     a.out.check()?;
-    let case = a.case.case()?;
+    let (case, _) = a.case.case(Mesher::Gmsh, 1, a.order)?;
     let out = a.out.create()?;
     let dir = out.path().to_path_buf();
     let g = Gmsh::default();

@@ -1,6 +1,7 @@
 //! Subcommands and the flags they share.
 
 pub mod bench;
+pub mod case_args;
 pub mod compare;
 pub mod deck;
 pub mod fit;

@@ -2,33 +2,13 @@
 //! rigid flat, its power-law fit P* = k (δ*)^n over a stated window, force.csv and a log-log
 //! plot with the fit.
 
-use super::{OutputArgs, SurfaceArgs};
-use anyhow::{bail, Context, Result};
+use super::case_args::CaseArgs;
+use super::OutputArgs;
+use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
-use roughcontact::fe::{ContactCase, Material, MeshSpec, Mesher, Space};
+use roughcontact::fe::{Mesher, Space};
 use roughcontact::plot::{LinePlot, Style};
-use roughcontact::surface::HeightMap;
 use serde_json::json;
-use std::path::PathBuf;
-
-#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SpaceArg {
-    /// Plane strain in the x-z plane (forces for the full depth L).
-    #[value(name = "2d")]
-    TwoD,
-    /// Full 3D block.
-    #[value(name = "3d")]
-    ThreeD,
-    /// 2D when the surface varies in x only, else 3D.
-    Auto,
-}
-
-#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MaterialArg {
-    Elastic,
-    /// Von Mises with bilinear isotropic hardening (--yield, --tangent).
-    Bilinear,
-}
 
 /// Which contact solver runs the case.
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -52,44 +32,12 @@ pub enum MesherArg {
 #[derive(Args, Debug)]
 pub struct StaticCmd {
     #[command(flatten)]
-    pub surface: SurfaceArgs,
-    /// Read the height map from a CSV file (columns x,y,z) instead of generating it.
-    #[arg(long = "surface", value_name = "FILE.csv")]
-    pub surface_file: Option<PathBuf>,
-    /// Model space; auto picks plane strain when the surface varies in x only.
-    #[arg(long, value_enum, default_value_t = SpaceArg::Auto)]
-    pub space: SpaceArg,
-    #[arg(long, value_enum, default_value_t = MaterialArg::Elastic)]
-    pub material: MaterialArg,
-    /// Young's modulus E (Pa).
-    #[arg(long, default_value_t = 200e9, allow_negative_numbers = true)]
-    pub young: f64,
-    /// Poisson's ratio ν.
-    #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
-    pub poisson: f64,
-    /// Yield strength Y (Pa), bilinear material.
-    #[arg(long = "yield", default_value_t = 250e6, allow_negative_numbers = true)]
-    pub yield_strength: f64,
-    /// Tangent modulus E_t (Pa), bilinear material; 0 = perfectly plastic.
-    #[arg(long = "tangent", default_value_t = 10e9, allow_negative_numbers = true)]
-    pub tangent_modulus: f64,
-    /// Final interference δ_max of the flat (m).
-    #[arg(long, allow_negative_numbers = true)]
-    pub delta_max: f64,
-    /// Number of equal displacement steps.
-    #[arg(long, default_value_t = 20)]
-    pub steps: usize,
+    pub case: CaseArgs,
     #[arg(long, value_enum, default_value_t = SolverArg::Builtin)]
     pub solver: SolverArg,
-    /// Subdivisions of each surface-grid cell in x and y.
-    #[arg(long, default_value_t = 1)]
-    pub refine: usize,
     /// Element layers through the depth.
     #[arg(long, default_value_t = 12)]
     pub layers: usize,
-    /// Thickness ratio of the bottom layer to the top layer (≥ 1).
-    #[arg(long, default_value_t = 8.0)]
-    pub grading: f64,
     #[arg(long, value_enum, default_value_t = MesherArg::Builtin)]
     pub mesher: MesherArg,
     /// Fit window: lowest δ as a fraction of δ_max.
@@ -107,40 +55,11 @@ pub fn run(a: StaticCmd) -> Result<()> {
     if !(a.fit_from >= 0.0 && a.fit_from < a.fit_to && a.fit_to <= 1.0) {
         bail!("invalid fit window --fit-from {} --fit-to {}: need 0 <= from < to <= 1", a.fit_from, a.fit_to);
     }
-    let map = match &a.surface_file {
-        Some(p) => HeightMap::read_csv(p).with_context(|| format!("reading --surface {}", p.display()))?,
-        None => a.surface.height_map()?,
-    };
-    let (space, space_note) = match a.space {
-        SpaceArg::TwoD => (Space::TwoD, "plane strain (2D, --space 2d)".to_string()),
-        SpaceArg::ThreeD => (Space::ThreeD, "3D (--space 3d)".to_string()),
-        SpaceArg::Auto if map.is_extruded_in_y() => {
-            (Space::TwoD, "the surface varies in x only: plane strain (2D), forces for the full depth L".to_string())
-        }
-        SpaceArg::Auto => (Space::ThreeD, "the surface varies in x and y: 3D".to_string()),
-    };
-    let material = match a.material {
-        MaterialArg::Elastic => Material::Elastic { young: a.young, poisson: a.poisson },
-        MaterialArg::Bilinear => Material::Bilinear {
-            young: a.young,
-            poisson: a.poisson,
-            yield_strength: a.yield_strength,
-            tangent_modulus: a.tangent_modulus,
-        },
-    };
     let mesher = match a.mesher {
         MesherArg::Builtin => Mesher::Builtin,
         MesherArg::Gmsh => Mesher::Gmsh,
     };
-    let case = ContactCase {
-        surface: map,
-        space,
-        mesh: MeshSpec { mesher, refinement: a.refine, layers: a.layers, grading: a.grading, order: 1 },
-        material,
-        delta_max: a.delta_max,
-        steps: a.steps,
-    };
-    case.validate()?;
+    let (case, space_note) = a.case.case(mesher, a.layers, 1)?;
     let curve = match a.solver {
         SolverArg::Builtin if mesher == Mesher::Builtin => {
             let mesh = roughcontact::fe::solver::case_mesh(&case)?;
@@ -157,7 +76,7 @@ pub fn run(a: StaticCmd) -> Result<()> {
         }
     };
     let norm = curve.normalized();
-    let (lo, hi) = (a.fit_from * a.delta_max, a.fit_to * a.delta_max);
+    let (lo, hi) = (a.fit_from * case.delta_max, a.fit_to * case.delta_max);
     let window: Vec<(f64, f64)> = curve
         .points
         .iter()
@@ -198,7 +117,7 @@ pub fn run(a: StaticCmd) -> Result<()> {
         "dofs": curve.dofs,
         "seconds": curve.seconds,
         "solver": curve.solver,
-        "space": if space == Space::TwoD { "2d" } else { "3d" },
+        "space": if case.space == Space::TwoD { "2d" } else { "3d" },
         "space_note": space_note,
         "peak_memory_bytes": curve.peak_memory_bytes,
         "files": files,

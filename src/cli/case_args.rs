@@ -1,0 +1,104 @@
+//! The contact-case flags shared by `static` and `deck` (same names, same defaults).
+
+use super::SurfaceArgs;
+use anyhow::{Context, Result};
+use clap::{Args, ValueEnum};
+use roughcontact::fe::{ContactCase, Material, MeshSpec, Mesher, Space};
+use roughcontact::surface::HeightMap;
+use std::path::PathBuf;
+
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SpaceArg {
+    /// Plane strain in the x-z plane (forces for the full depth L).
+    #[value(name = "2d")]
+    TwoD,
+    /// Full 3D block.
+    #[value(name = "3d")]
+    ThreeD,
+    /// 2D when the surface varies in x only, else 3D.
+    Auto,
+}
+
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MaterialArg {
+    Elastic,
+    /// Von Mises with bilinear isotropic hardening (--yield, --tangent).
+    Bilinear,
+}
+
+/// Surface, model space, material, displacement schedule and mesh size of a contact case.
+#[derive(Args, Debug, Clone)]
+pub struct CaseArgs {
+    #[command(flatten)]
+    pub surface: SurfaceArgs,
+    /// Read the height map from a CSV file (columns x,y,z) instead of generating it.
+    #[arg(long = "surface", value_name = "FILE.csv")]
+    pub surface_file: Option<PathBuf>,
+    /// Model space; auto picks plane strain when the surface varies in x only.
+    #[arg(long, value_enum, default_value_t = SpaceArg::Auto)]
+    pub space: SpaceArg,
+    #[arg(long, value_enum, default_value_t = MaterialArg::Elastic)]
+    pub material: MaterialArg,
+    /// Young's modulus E (Pa).
+    #[arg(long, default_value_t = 200e9, allow_negative_numbers = true)]
+    pub young: f64,
+    /// Poisson's ratio ν.
+    #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
+    pub poisson: f64,
+    /// Yield strength Y (Pa), bilinear material.
+    #[arg(long = "yield", default_value_t = 250e6, allow_negative_numbers = true)]
+    pub yield_strength: f64,
+    /// Tangent modulus E_t (Pa), bilinear material; 0 = perfectly plastic.
+    #[arg(long = "tangent", default_value_t = 10e9, allow_negative_numbers = true)]
+    pub tangent_modulus: f64,
+    /// Final interference δ_max of the flat (m).
+    #[arg(long, allow_negative_numbers = true)]
+    pub delta_max: f64,
+    /// Number of equal displacement steps.
+    #[arg(long, default_value_t = 20)]
+    pub steps: usize,
+    /// Subdivisions of each surface-grid cell in x and y (Gmsh: top mesh size = spacing / refine).
+    #[arg(long, default_value_t = 1)]
+    pub refine: usize,
+    /// Thickness (mesh-size) ratio of the bottom to the top (≥ 1).
+    #[arg(long, default_value_t = 8.0)]
+    pub grading: f64,
+}
+
+impl CaseArgs {
+    /// The validated case for the given mesher, layers and element order, and a sentence
+    /// saying which model space was chosen and why.
+    pub fn case(&self, mesher: Mesher, layers: usize, order: usize) -> Result<(ContactCase, String)> {
+        let surface = match &self.surface_file {
+            Some(p) => HeightMap::read_csv(p).with_context(|| format!("reading --surface {}", p.display()))?,
+            None => self.surface.height_map()?,
+        };
+        let (space, note) = match self.space {
+            SpaceArg::TwoD => (Space::TwoD, "plane strain (2D, --space 2d)".to_string()),
+            SpaceArg::ThreeD => (Space::ThreeD, "3D (--space 3d)".to_string()),
+            SpaceArg::Auto if surface.is_extruded_in_y() => {
+                (Space::TwoD, "the surface varies in x only: plane strain (2D), forces for the full depth L".to_string())
+            }
+            SpaceArg::Auto => (Space::ThreeD, "the surface varies in x and y: 3D".to_string()),
+        };
+        let material = match self.material {
+            MaterialArg::Elastic => Material::Elastic { young: self.young, poisson: self.poisson },
+            MaterialArg::Bilinear => Material::Bilinear {
+                young: self.young,
+                poisson: self.poisson,
+                yield_strength: self.yield_strength,
+                tangent_modulus: self.tangent_modulus,
+            },
+        };
+        let case = ContactCase {
+            surface,
+            space,
+            mesh: MeshSpec { mesher, refinement: self.refine, layers, grading: self.grading, order },
+            material,
+            delta_max: self.delta_max,
+            steps: self.steps,
+        };
+        case.validate()?;
+        Ok((case, note))
+    }
+}
