@@ -1,30 +1,15 @@
 //! `roughcontact frc`: frequency-response curves of the contact oscillator (one or several
 //! exponents), with folds, jumps, stability and the free-vibration backbone.
 
+use super::oscillator_args::{ModelArg, RestoringArg};
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use roughcontact::dynamics::frc::{frequency_response, Frc, FrcSettings, Method};
 use roughcontact::dynamics::free;
-use roughcontact::dynamics::model::{Excitation, Oscillator, Restoring};
+use roughcontact::dynamics::model::Oscillator;
 use roughcontact::plot::{Arrow, LinePlot, Style};
 use serde_json::json;
 use std::time::Instant;
-
-#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ModelArg {
-    /// Model I: force excitation (F̂/n) cos Ωτ.
-    Force,
-    /// Model II, consistent relative-displacement form: Z Ω² cos Ωτ.
-    Base,
-    /// Model II as printed in the thesis (eq. 4.7).
-    BaseThesis,
-}
-
-#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum RestoringArg {
-    Exact,
-    Taylor,
-}
 
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MethodArg {
@@ -80,17 +65,8 @@ pub struct FrcCmd {
 }
 
 fn oscillator(a: &FrcCmd, n: f64) -> Result<Oscillator> {
-    let excitation = match (a.model, a.force, a.base) {
-        (ModelArg::Force, Some(f), None) => Excitation::Force { amplitude: f },
-        (ModelArg::Base, None, Some(z)) => Excitation::Base { amplitude: z },
-        (ModelArg::BaseThesis, None, Some(z)) => Excitation::BaseThesis { amplitude: z },
-        (ModelArg::Force, _, _) => bail!("--model force needs --force F (and no --base)"),
-        (_, _, _) => bail!("--model base / base-thesis needs --base Z (and no --force)"),
-    };
-    let restoring = match a.restoring {
-        RestoringArg::Exact => Restoring::Exact,
-        RestoringArg::Taylor => Restoring::Taylor,
-    };
+    let excitation = a.model.excitation(a.force, a.base)?;
+    let restoring = a.restoring.into();
     let osc = Oscillator { exponent: n, damping_ratio: a.damping, excitation, restoring, omega: a.omega_min };
     osc.validate()?;
     Ok(osc)

@@ -7,6 +7,7 @@ pub mod deck;
 pub mod fit;
 pub mod frc;
 pub mod free;
+pub mod oscillator_args;
 pub mod response;
 pub mod static_cmd;
 pub mod study;

@@ -2,31 +2,14 @@
 //! 3.24-3.27, 4.15-4.20): CSV, time-displacement plot, phase portrait, and a summary of the
 //! last forcing period.
 
-use anyhow::{bail, Context, Result};
-use clap::{ArgGroup, Args, ValueEnum};
-use roughcontact::dynamics::model::{Excitation, Oscillator, Restoring};
+use super::oscillator_args::{ModelArg, RestoringArg};
+use anyhow::{Context, Result};
+use clap::{ArgGroup, Args};
+use roughcontact::dynamics::model::{Oscillator, Restoring};
 use roughcontact::dynamics::ode::Options;
 use roughcontact::dynamics::response::{time_history, ResponseOptions};
 use roughcontact::plot::{LinePlot, Style};
 use serde_json::json;
-
-#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ModelArg {
-    /// Model I: force excitation (F̂/n) cos(Ωτ).
-    Force,
-    /// Model II, consistent relative-displacement form: forcing Z Ω² cos(Ωτ), u = relative displacement.
-    Base,
-    /// Model II as printed in the thesis (eq. 4.7), cos^n := sign(cos)|cos|^n.
-    BaseThesis,
-}
-
-#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum RestoringArg {
-    /// (1/n)[(1+u)_+^n - 1], with contact loss.
-    Exact,
-    /// Cubic Taylor form u + α₂u² + α₃u³.
-    Taylor,
-}
 
 #[derive(Args, Debug)]
 #[command(group(ArgGroup::new("excitation").required(true).args(["force", "base"])))]
@@ -86,17 +69,8 @@ pub fn run(a: ResponseCmd) -> Result<()> {
     a.out.check()?;
     let from_fit = a.fit.resolve()?;
     let exponent = a.fit.exponent(&from_fit, a.exponent)?;
-    let excitation = match (a.model, a.force, a.base) {
-        (ModelArg::Force, Some(f), None) => Excitation::Force { amplitude: f },
-        (ModelArg::Base, None, Some(z)) => Excitation::Base { amplitude: z },
-        (ModelArg::BaseThesis, None, Some(z)) => Excitation::BaseThesis { amplitude: z },
-        (ModelArg::Force, _, _) => bail!("--model force takes --force F (not --base)"),
-        _ => bail!("--model base and base-thesis take --base Z (not --force)"),
-    };
-    let restoring = match a.restoring {
-        RestoringArg::Exact => Restoring::Exact,
-        RestoringArg::Taylor => Restoring::Taylor,
-    };
+    let excitation = a.model.excitation(a.force, a.base)?;
+    let restoring = a.restoring.into();
     let osc = Oscillator { exponent, damping_ratio: a.damping, excitation, restoring, omega: a.omega };
     osc.validate()?;
     let opts = ResponseOptions {
