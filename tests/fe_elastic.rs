@@ -8,7 +8,7 @@ use roughcontact::fe::solver::{case_mesh, solve_with, Method, Options};
 use roughcontact::fe::sparse::Cholesky;
 use roughcontact::fe::{solve_on_mesh, ContactCase, Material, MeshSpec, Space};
 use roughcontact::mesh::{builder, CellKind, Mesh};
-use roughcontact::surface::{HeightMap, SurfaceKind, WmParams, RidgeIndexing};
+use roughcontact::surface::{HeightMap, SurfaceKind, WmParams};
 use std::collections::HashMap;
 
 const STEEL: Material = Material::Elastic { young: 200e9, poisson: 0.3 };
@@ -215,16 +215,7 @@ fn hertz_force_exponent_and_convergence() {
 }
 
 fn wm_case(space: Space, grid: usize, ridges: usize, delta_max: f64, steps: usize) -> ContactCase {
-    let kind = SurfaceKind::Wm(WmParams {
-        fractal_dimension: 2.4,
-        roughness: 1.36e-11,
-        length: 1e-6,
-        cutoff: 1.5e-7,
-        gamma: 1.5,
-        ridges,
-        indexing: RidgeIndexing::FromOne,
-        seed: 3,
-    });
+    let kind = SurfaceKind::Wm(WmParams { ridges, seed: 3, ..WmParams::default() /* thesis D, G, L, L_s, γ */ });
     let surface = HeightMap::generate(&kind, grid).unwrap();
     ContactCase { surface, space, mesh: MeshSpec { layers: 6, grading: 6.0, ..MeshSpec::default() }, material: STEEL, delta_max, steps }
 }

@@ -3,7 +3,7 @@
 use roughcontact::fe::samples::uniaxial_block;
 use roughcontact::fe::solver::{case_mesh, solve_detailed};
 use roughcontact::fe::{solve_on_mesh, ContactCase, Material, MeshSpec, Space};
-use roughcontact::surface::{HeightMap, RidgeIndexing, SurfaceKind, WmParams};
+use roughcontact::surface::{HeightMap, SurfaceKind, WmParams};
 
 /// Axial stress of J2 bilinear hardening in uniaxial strain ε (compression positive):
 /// σ = K ε + (2/3) q, q = 2 G ε up to q = Y, then dq/dε = 2 G H / (H + 3 G)
@@ -43,16 +43,7 @@ fn uniaxial_strain_follows_bilinear_law() {
 /// the curve approaches it monotonically as Y grows.
 #[test]
 fn elastic_limit_as_yield_grows() {
-    let kind = SurfaceKind::Wm(WmParams {
-        fractal_dimension: 2.4,
-        roughness: 1.36e-11,
-        length: 1e-6,
-        cutoff: 1.5e-7,
-        gamma: 1.5,
-        ridges: 1,
-        indexing: RidgeIndexing::FromOne,
-        seed: 2,
-    });
+    let kind = SurfaceKind::Wm(WmParams { ridges: 1, seed: 2, ..WmParams::default() /* thesis D, G, L, L_s, γ */ });
     let surface = HeightMap::generate(&kind, 20).unwrap();
     let base = ContactCase {
         surface,

@@ -13,7 +13,7 @@ use crate::error::Result;
 use crate::fe::samples::HertzSample;
 use crate::fe::solver::{case_mesh, solve_on_mesh};
 use crate::fe::{ContactCase, ForceCurve, Material, MeshSpec, Space};
-use crate::surface::{HeightMap, RidgeIndexing, SurfaceKind, WmParams};
+use crate::surface::{HeightMap, SurfaceKind, WmParams};
 
 pub fn run(quick: bool) -> Result<Vec<BenchRow>> {
     let mut rows = hertz(quick)?;
@@ -47,16 +47,7 @@ fn hertz(quick: bool) -> Result<Vec<BenchRow>> {
 
 /// The thesis-sized rough case with `grid` points per side and `steps` steps (thesis: 50, 20).
 pub fn thesis_case(grid: usize, steps: usize, material: Material) -> Result<ContactCase> {
-    let kind = SurfaceKind::Wm(WmParams {
-        fractal_dimension: 2.4,
-        roughness: 1.36e-11,
-        length: 1e-6,
-        cutoff: 1.5e-7,
-        gamma: 1.5,
-        ridges: 10,
-        indexing: RidgeIndexing::FromOne,
-        seed: 1,
-    });
+    let kind = SurfaceKind::Wm(WmParams { ridges: 10, seed: 1, ..WmParams::default() /* thesis D, G, L, L_s, γ */ });
     let surface = HeightMap::generate(&kind, grid)?;
     Ok(ContactCase { surface, space: Space::ThreeD, mesh: MeshSpec::default(), material, delta_max: 1e-8, steps })
 }
