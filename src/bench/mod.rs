@@ -54,6 +54,12 @@ pub fn peak_rss_bytes() -> Option<u64> {
     Some(kb * 1024)
 }
 
+/// Reset the peak resident set size (Linux `clear_refs` 5), so that [`peak_rss_bytes`]
+/// measures what runs next; false where that is not possible (the peak then stays process-wide).
+pub fn reset_peak_rss() -> bool {
+    std::fs::write("/proc/self/clear_refs", "5").is_ok()
+}
+
 /// Groups of rows with the same (case, method), in input order.
 pub fn groups(rows: &[BenchRow]) -> Vec<((String, String), Vec<&BenchRow>)> {
     let mut out: Vec<((String, String), Vec<&BenchRow>)> = Vec::new();

@@ -1,13 +1,14 @@
 //! Global assembly of the small-strain equilibrium residual and its consistent tangent:
 //! f_int(u) = Σ_e Σ_g w_g |J_g| Bᵀ σ(B u_e), K(u) = ∂f_int/∂u = Σ_e Σ_g w_g |J_g| Bᵀ D_alg B,
-//! with σ and D_alg = ∂σ/∂ε from `fe::material::stress_update` at each Gauss point.
+//! with σ and D_alg = ∂σ/∂ε from `fe::material::stress_update` at each Gauss point; K(u) is
+//! kept as K_e + Σ_yielding w |J| Bᵀ (D_alg - D_e) B.
 //!
 //! Unknowns: `dim` displacement components per node, DOF `node * dim + component`; the
 //! vertical component (z in 3D, the second coordinate in 2D) is component `dim - 1`. The
 //! matrix pattern (lower triangle) is built once from the cell connectivity.
 
 use super::elements::{b_block, Geometry};
-use super::material::{stress_update, MaterialState, Tangent, Voigt};
+use super::material::{elastic_tangent, stress_update, MaterialState, Tangent, Voigt};
 use super::sparse::LowerCsc;
 use crate::error::Result;
 use crate::fe::case::Material;
@@ -21,6 +22,8 @@ pub struct Assembler {
     /// The tangent (values overwritten by [`Assembler::assemble`]).
     pub matrix: LowerCsc,
     cells: Vec<Vec<usize>>,
+    /// The elastic stiffness K_e and the D_e it was assembled with.
+    elastic: Option<(Tangent, Vec<f64>)>,
 }
 
 /// What one assembly produced besides the matrix.
@@ -54,7 +57,7 @@ impl Assembler {
             }
         }
         let matrix = LowerCsc::from_columns(n * dim, columns);
-        Ok(Assembler { dim, dofs: n * dim, geometry, matrix, cells: mesh.cells.clone() })
+        Ok(Assembler { dim, dofs: n * dim, geometry, matrix, cells: mesh.cells.clone(), elastic: None })
     }
 
     /// Number of Gauss points (length of a material state vector).
@@ -64,34 +67,44 @@ impl Assembler {
 
     /// Assemble f_int(u) and, when `tangent`, K(u) into `self.matrix`, from the converged
     /// states `old`.
+    ///
+    /// The tangent is the elastic stiffness K_e (assembled once per material and kept) plus
+    /// Σ w |J| Bᵀ (D_alg - D_e) B over the yielding Gauss points only: a plastic zone of a few
+    /// cells costs a few cells, not a sweep over the mesh.
     pub fn assemble(&mut self, material: &Material, u: &[f64], old: &[MaterialState], tangent: bool) -> Assembled {
+        let elastic = elastic_tangent(material.young(), material.poisson());
+        if tangent {
+            let stale = self.elastic.as_ref().map(|(d, _)| *d != elastic).unwrap_or(true);
+            if stale {
+                self.matrix.values.iter_mut().for_each(|v| *v = 0.0);
+                for c in 0..self.cells.len() {
+                    let ke = self.cell_stiffness(c, |_| Some(&elastic));
+                    self.scatter(c, &ke);
+                }
+                self.elastic = Some((elastic, self.matrix.values.clone()));
+            }
+            let (_, values) = self.elastic.as_ref().expect("elastic stiffness");
+            self.matrix.values.copy_from_slice(values);
+        }
         let dim = self.dim;
         let nn = self.geometry.nodes_per_cell;
         let np = self.geometry.points_per_cell;
-        let nd = nn * dim;
-        if tangent {
-            self.matrix.values.iter_mut().for_each(|v| *v = 0.0);
-        }
         let mut internal = vec![0.0; self.dofs];
         let mut states = Vec::with_capacity(old.len());
         let mut plastic_points = 0;
-        let mut ke = vec![0.0; nd * nd];
-        let mut fe = vec![0.0; nd];
-        let mut blocks = vec![[[0.0; 3]; 6]; nn];
-        let mut db = vec![[[0.0; 3]; 6]; nn];
+        let mut corrections: Vec<Option<Tangent>> = vec![None; np];
         for c in 0..self.cells.len() {
-            ke.iter_mut().for_each(|v| *v = 0.0);
-            fe.iter_mut().for_each(|v| *v = 0.0);
             let cell = &self.cells[c];
-            for g in 0..np {
+            let mut yielding = false;
+            for (g, correction) in corrections.iter_mut().enumerate() {
                 let w = self.geometry.weight[c * np + g];
                 let grads = self.geometry.gradients(c, g);
                 let mut strain: Voigt = [0.0; 6];
                 for a in 0..nn {
-                    blocks[a] = b_block(&grads[a], dim);
+                    let block = b_block(&grads[a], dim);
                     for k in 0..6 {
                         for d in 0..dim {
-                            strain[k] += blocks[a][k][d] * u[cell[a] * dim + d];
+                            strain[k] += block[k][d] * u[cell[a] * dim + d];
                         }
                     }
                 }
@@ -99,50 +112,79 @@ impl Assembler {
                 states.push(up.state);
                 plastic_points += up.plastic as usize;
                 for a in 0..nn {
+                    let block = b_block(&grads[a], dim);
                     for d in 0..dim {
-                        fe[a * dim + d] += w * (0..6).map(|k| blocks[a][k][d] * up.stress[k]).sum::<f64>();
+                        internal[cell[a] * dim + d] += w * (0..6).map(|k| block[k][d] * up.stress[k]).sum::<f64>();
                     }
                 }
-                if tangent {
-                    let dmat: &Tangent = &up.tangent;
-                    for a in 0..nn {
-                        for k in 0..6 {
-                            for d in 0..dim {
-                                db[a][k][d] = (0..6).map(|m| dmat[k][m] * blocks[a][m][d]).sum();
-                            }
-                        }
-                    }
-                    for a in 0..nn {
-                        for b in 0..nn {
-                            for i in 0..dim {
-                                for j in 0..dim {
-                                    let v: f64 = (0..6).map(|k| blocks[a][k][i] * db[b][k][j]).sum();
-                                    ke[(a * dim + i) * nd + b * dim + j] += w * v;
-                                }
-                            }
-                        }
+                *correction = if up.plastic {
+                    yielding = true;
+                    Some(std::array::from_fn(|i| std::array::from_fn(|j| up.tangent[i][j] - elastic[i][j])))
+                } else {
+                    None
+                };
+            }
+            if tangent && yielding {
+                let ke = self.cell_stiffness(c, |g| corrections[g].as_ref());
+                self.scatter(c, &ke);
+            }
+        }
+        Assembled { internal, states, plastic_points }
+    }
+
+    /// Σ_g w_g |J_g| Bᵀ D_g B of cell `c` (row-major, `nodes × dim` square) over the points
+    /// where `d(g)` gives a matrix.
+    fn cell_stiffness<'a>(&self, c: usize, d: impl Fn(usize) -> Option<&'a Tangent>) -> Vec<f64> {
+        let dim = self.dim;
+        let nn = self.geometry.nodes_per_cell;
+        let nd = nn * dim;
+        let mut ke = vec![0.0; nd * nd];
+        let mut blocks = vec![[[0.0; 3]; 6]; nn];
+        let mut db = vec![[[0.0; 3]; 6]; nn];
+        for g in 0..self.geometry.points_per_cell {
+            let Some(dmat) = d(g) else { continue };
+            let w = self.geometry.weight[c * self.geometry.points_per_cell + g];
+            let grads = self.geometry.gradients(c, g);
+            for a in 0..nn {
+                blocks[a] = b_block(&grads[a], dim);
+                for k in 0..6 {
+                    for j in 0..dim {
+                        db[a][k][j] = (0..6).map(|m| dmat[k][m] * blocks[a][m][j]).sum();
                     }
                 }
             }
             for a in 0..nn {
-                for i in 0..dim {
-                    let r = cell[a] * dim + i;
-                    internal[r] += fe[a * dim + i];
-                    if !tangent {
-                        continue;
-                    }
-                    for b in 0..nn {
+                for b in 0..nn {
+                    for i in 0..dim {
                         for j in 0..dim {
-                            let s = cell[b] * dim + j;
-                            if r >= s {
-                                let p = self.matrix.position(r, s).expect("entry in the assembled pattern");
-                                self.matrix.values[p] += ke[(a * dim + i) * nd + b * dim + j];
-                            }
+                            let v: f64 = (0..6).map(|k| blocks[a][k][i] * db[b][k][j]).sum();
+                            ke[(a * dim + i) * nd + b * dim + j] += w * v;
                         }
                     }
                 }
             }
         }
-        Assembled { internal, states, plastic_points }
+        ke
+    }
+
+    /// Add the lower triangle of the cell matrix `ke` into `self.matrix`.
+    fn scatter(&mut self, c: usize, ke: &[f64]) {
+        let dim = self.dim;
+        let cell = &self.cells[c];
+        let nd = cell.len() * dim;
+        for (a, &na) in cell.iter().enumerate() {
+            for i in 0..dim {
+                let r = na * dim + i;
+                for (b, &nb) in cell.iter().enumerate() {
+                    for j in 0..dim {
+                        let s = nb * dim + j;
+                        if r >= s {
+                            let p = self.matrix.position(r, s).expect("entry in the assembled pattern");
+                            self.matrix.values[p] += ke[(a * dim + i) * nd + b * dim + j];
+                        }
+                    }
+                }
+            }
+        }
     }
 }

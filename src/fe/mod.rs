@@ -6,6 +6,7 @@ pub mod case;
 pub mod contact;
 pub mod elements;
 pub mod material;
+pub mod ordering;
 pub mod samples;
 pub mod solver;
 pub mod sparse;

@@ -7,7 +7,7 @@
 //! area. Method: Newton's method with the consistent tangent (`fe::material`), merged with
 //! the primal-dual active-set update of the contact nodes (semi-smooth Newton), constrained
 //! DOFs imposed by editing matrix values on a fixed pattern, a sparse LLᵀ whose symbolic
-//! analysis is done once (`fe::sparse`). A linear elastic block keeps one stiffness and
+//! analysis is done once (`fe::sparse`, nested-dissection order from `fe::ordering`). A linear elastic block keeps one stiffness and
 //! refactorises only when the set of constrained DOFs changes. A load step that does not
 //! converge is cut in half (by default up to [`MAX_CUTS`] times), then the solve fails with an error
 //! naming the step and the residual.
@@ -19,6 +19,7 @@ use super::assembly::Assembler;
 use super::case::{ContactCase, ContactSolver, ForceCurve, ForcePoint, Material, Mesher, Space, WorkDir};
 use super::contact::RigidFlat;
 use super::material::MaterialState;
+use super::ordering::nested_dissection;
 use super::sparse::{Cholesky, LowerCsc};
 use crate::error::{Error, Result};
 use crate::mesh::{builder, Mesh};
@@ -30,6 +31,13 @@ pub const MAX_CUTS: usize = 8;
 pub const MAX_ITERATIONS: usize = 30;
 /// Relative tolerance on the free residual.
 pub const RESIDUAL_TOLERANCE: f64 = 1e-8;
+/// Relative residual at which a preconditioned CG Newton step is accepted (an inexact Newton
+/// step; the Newton iteration itself still converges to [`RESIDUAL_TOLERANCE`]). Measured on
+/// the thesis case, 1e-3 needs fewer CG iterations than 1e-5 or 1e-7 for the same Newton
+/// iterations.
+const CG_TOLERANCE: f64 = 1e-3;
+/// Most CG iterations in place of one factorisation.
+const CG_ITERATIONS: usize = 25;
 
 /// The built-in solver behind [`ContactSolver`]: meshes the case with the built-in mesher and
 /// calls [`solve_on_mesh`].
@@ -64,6 +72,8 @@ pub struct StepInfo {
     pub increments: usize,
     /// Numeric factorisations done in the step.
     pub factorizations: usize,
+    /// Preconditioned CG iterations (one triangular solve each) in place of factorisations.
+    pub cg_iterations: usize,
     /// Gauss points yielding at the end of the step.
     pub plastic_points: usize,
     /// Peak contact pressure estimate max_i λ_i / A_i (Pa).
@@ -143,7 +153,7 @@ pub fn solve_with(mesh: &Mesh, case: &ContactCase, options: &Options, progress: 
     let mut infos = Vec::with_capacity(case.steps);
     let mut done = 0.0;
     for (k, &target) in case.deltas().iter().enumerate() {
-        let mut info = StepInfo { delta: target, iterations: 0, increments: 0, factorizations: 0, plastic_points: 0, max_pressure: 0.0 };
+        let mut info = StepInfo { delta: target, iterations: 0, increments: 0, factorizations: 0, cg_iterations: 0, plastic_points: 0, max_pressure: 0.0 };
         let mut increment = target - done;
         let mut cuts = 0;
         while done < target {
@@ -206,6 +216,11 @@ struct Model {
     chol: Cholesky,
     /// Constrained-DOF mask of the current factorisation (elastic reuse).
     factored: Option<Vec<bool>>,
+    /// CG iterations of the last preconditioned solve.
+    cg_last: usize,
+    timing: Timing,
+    /// The tangent at the last converged state (elastic-plastic only).
+    converged_tangent: Option<Vec<f64>>,
     contact: Contact,
     fixed: Vec<bool>,
     vertical: usize,
@@ -225,7 +240,7 @@ impl Model {
         if elastic {
             asm.assemble(&material, &u, &states, true);
         }
-        let chol = Cholesky::analyse(&asm.matrix)?;
+        let chol = Cholesky::analyse_best(&asm.matrix, &nested_dissection(mesh))?;
         let stiffness = asm.matrix.clone();
         let system = asm.matrix.clone();
         Ok(Model {
@@ -236,6 +251,9 @@ impl Model {
             system,
             chol,
             factored: None,
+            cg_last: 0,
+            timing: Timing { factor: 0.0, solve: 1.0 },
+            converged_tangent: None,
             contact: Contact::new(flat, delta_max),
             fixed,
             vertical: mesh.dim - 1,
@@ -267,8 +285,18 @@ impl Model {
         let mut active = self.contact.active.clone();
         let ntop = self.contact.flat.nodes.len();
         let mut last = f64::NAN;
+        let mut search: Option<LineSearch> = None;
+        let mut history: Vec<f64> = Vec::new();
         for it in 0..max_iterations {
             let (f, states, plastic) = self.residual(&u);
+            if it == 0 {
+                // At the converged state the trial update sees no strain increment and returns
+                // the elastic tangent at yielding points; the tangent of the converged state
+                // (its last iteration) predicts the new increment far better.
+                if let Some(tangent) = &self.converged_tangent {
+                    self.stiffness.values.copy_from_slice(tangent);
+                }
+            }
             info.iterations += 1;
             // Active-set update (the reactions of active nodes, the gaps of the others).
             let mut changed = false;
@@ -305,10 +333,35 @@ impl Model {
                 return Err(free);
             }
             let defect = target.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            // Backtracking: an equilibrium step (constraints already met, same active set) that
+            // raised the free residual is halved, down to 1/16 (plastic points that flip
+            // between iterations make the full Newton step cycle).
+            if let Some(line) = &mut search {
+                if !changed && line.defect <= self.contact.gap_tolerance && free > line.free && line.fraction > 1.0 / 16.0 {
+                    line.fraction *= 0.5;
+                    for ((ui, u0), di) in u.iter_mut().zip(&line.start).zip(&line.step) {
+                        *ui = u0 + line.fraction * di;
+                    }
+                    continue;
+                }
+            }
+            // Stagnation: no halving of the free residual over four iterations: cut the step.
+            if !changed && defect <= self.contact.gap_tolerance {
+                history.push(free);
+                let k = history.len();
+                if k > 4 && free > 0.5 * history[k - 5] {
+                    return Err(free);
+                }
+            } else {
+                history.clear();
+            }
             if !changed && it > 0 && free <= RESIDUAL_TOLERANCE * reference && defect <= self.contact.gap_tolerance {
                 self.u = u;
                 self.states = states;
                 self.plastic_points = plastic;
+                if !self.elastic {
+                    self.converged_tangent = Some(self.stiffness.values.clone());
+                }
                 self.contact.reaction = (0..ntop).map(|t| if active[t] { -f[self.dof(t)] } else { 0.0 }).collect();
                 self.contact.active = active;
                 let dofs: Vec<usize> = (0..ntop).map(|t| self.dof(t)).collect();
@@ -317,7 +370,6 @@ impl Model {
                 return Ok(());
             }
             // Newton step on the free DOFs with the imposed increments `target` on the others.
-            let refactor = !self.elastic || self.factored.as_ref() != Some(&constrained);
             let mut rhs: Vec<f64> = f.iter().map(|v| -v).collect();
             let k = &self.stiffness;
             for j in 0..k.n {
@@ -325,9 +377,7 @@ impl Model {
                     let i = k.row_idx[p];
                     let (ci, cj) = (constrained[i], constrained[j]);
                     let v = k.values[p];
-                    if refactor {
-                        self.system.values[p] = if i == j || !(ci || cj) { v } else { 0.0 };
-                    }
+                    self.system.values[p] = if i == j || !(ci || cj) { v } else { 0.0 };
                     if i != j {
                         if cj && !ci {
                             rhs[i] -= v * target[j];
@@ -342,20 +392,121 @@ impl Model {
                     rhs[i] = self.system.values[self.system.col_ptr[i]] * target[i];
                 }
             }
-            if refactor {
-                if self.chol.factorize(&self.system).is_err() {
-                    return Err(last);
-                }
-                info.factorizations += 1;
-                self.factored = Some(constrained);
-            }
-            self.chol.solve(&mut rhs);
-            for (ui, di) in u.iter_mut().zip(&rhs) {
+            let Some(step) = self.linear_solve(rhs, &constrained, info) else { return Err(last) };
+            let start = u.clone();
+            for (ui, di) in u.iter_mut().zip(&step) {
                 *ui += di;
             }
+            search = Some(LineSearch { start, step, fraction: 1.0, free, defect });
         }
         Err(last)
     }
+
+    /// Solve `system · x = rhs`. An exact factorisation (elastic, same constraints) is used
+    /// directly; otherwise the last factorisation preconditions conjugate gradients on the
+    /// current tangent (the tangent changes little between Newton iterations and load steps:
+    /// the yielding cells and a few contact nodes). CG gets the iterations that cost what one
+    /// factorisation costs (measured: t_factor / t_solve, at most [`CG_ITERATIONS`]); the
+    /// tangent is refactorised when there is no factor yet, when CG does not converge in that
+    /// budget, or when the previous CG solve used more than half of it. None when the
+    /// factorisation fails.
+    fn linear_solve(&mut self, rhs: Vec<f64>, constrained: &[bool], info: &mut StepInfo) -> Option<Vec<f64>> {
+        let exact = self.elastic && self.factored.as_deref() == Some(constrained);
+        if exact {
+            let mut x = rhs;
+            self.chol.solve(&mut x);
+            return Some(x);
+        }
+        let budget = ((self.timing.factor / self.timing.solve.max(1e-9)) as usize).clamp(2, CG_ITERATIONS);
+        if self.factored.is_some() && 2 * self.cg_last <= budget {
+            let start = Instant::now();
+            let outcome = preconditioned_cg(&self.system, &self.chol, &rhs, CG_TOLERANCE, budget);
+            let seconds = start.elapsed().as_secs_f64();
+            match outcome {
+                Some((x, iterations)) => {
+                    self.cg_last = iterations;
+                    info.cg_iterations += iterations;
+                    self.timing.solve = seconds / (iterations + 2) as f64;
+                    return Some(x);
+                }
+                None => info.cg_iterations += budget,
+            }
+        }
+        let start = Instant::now();
+        if self.chol.factorize(&self.system).is_err() {
+            self.factored = None;
+            return None;
+        }
+        let factored = Instant::now();
+        info.factorizations += 1;
+        self.factored = Some(constrained.to_vec());
+        self.cg_last = 0;
+        let mut x = rhs;
+        self.chol.solve(&mut x);
+        self.timing = Timing { factor: (factored - start).as_secs_f64(), solve: factored.elapsed().as_secs_f64() };
+        Some(x)
+    }
+}
+
+/// The last Newton step, for backtracking.
+struct LineSearch {
+    start: Vec<f64>,
+    step: Vec<f64>,
+    /// Fraction of `step` taken.
+    fraction: f64,
+    /// Free residual and constraint defect at `start`.
+    free: f64,
+    defect: f64,
+}
+
+/// Measured seconds of one numeric factorisation and of one solve with it.
+#[derive(Debug, Clone, Copy)]
+struct Timing {
+    factor: f64,
+    solve: f64,
+}
+
+/// Conjugate gradients on the SPD `a` preconditioned by the factorisation `m` of a nearby
+/// matrix, from x₀ = M⁻¹ b: Some((x, iterations)) once ‖b - A x‖ ≤ `tolerance` ‖b‖ within
+/// `max_iterations`, else None.
+fn preconditioned_cg(a: &LowerCsc, m: &Cholesky, b: &[f64], tolerance: f64, max_iterations: usize) -> Option<(Vec<f64>, usize)> {
+    let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(p, q)| p * q).sum::<f64>();
+    let goal = tolerance * dot(b, b).sqrt();
+    let mut x = b.to_vec();
+    m.solve(&mut x);
+    let ax = a.sym_matvec(&x);
+    let mut r: Vec<f64> = b.iter().zip(&ax).map(|(p, q)| p - q).collect();
+    if dot(&r, &r).sqrt() <= goal {
+        return Some((x, 0));
+    }
+    let mut z = r.clone();
+    m.solve(&mut z);
+    let mut p = z.clone();
+    let mut rz = dot(&r, &z);
+    for k in 1..=max_iterations {
+        let q = a.sym_matvec(&p);
+        let pq = dot(&p, &q);
+        if !(pq > 0.0) {
+            return None;
+        }
+        let alpha = rz / pq;
+        for i in 0..x.len() {
+            x[i] += alpha * p[i];
+            r[i] -= alpha * q[i];
+        }
+        if dot(&r, &r).sqrt() <= goal {
+            return Some((x, k));
+        }
+        z.copy_from_slice(&r);
+        m.solve(&mut z);
+        let rz_next = dot(&r, &z);
+        let beta = rz_next / rz;
+        rz = rz_next;
+        for i in 0..p.len() {
+            p[i] = z[i] + beta * p[i];
+        }
+    }
+    None
 }
 
 /// Constrained DOFs: every component on "bottom", one component on "fixed_x/y/z".
@@ -482,7 +633,7 @@ impl Condensed {
                 }
             }
         }
-        let mut chol = Cholesky::analyse(&k)?;
+        let mut chol = Cholesky::analyse_best(&k, &nested_dissection(mesh))?;
         chol.factorize(&k)?;
         let flat = RigidFlat::new(mesh, depth)?;
         let top_dof = flat.nodes.iter().map(|&n| n * mesh.dim + mesh.dim - 1).collect();

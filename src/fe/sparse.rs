@@ -7,10 +7,11 @@
 //! constrained unknowns are imposed by editing values, never the pattern.
 
 use crate::error::{Error, Result};
-use faer::prelude::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::perm::PermRef;
+use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{MatMut, Side};
+use faer::{get_global_parallelism, Conj, MatMut, Side};
 
 /// Lower triangle (row ≥ column) of a symmetric matrix, compressed sparse columns, sorted rows.
 #[derive(Debug, Clone)]
@@ -74,25 +75,76 @@ impl LowerCsc {
 
 /// A sparse LLᵀ factorisation whose symbolic part is computed once.
 pub struct Cholesky {
-    symbolic: SymbolicLlt<usize>,
-    factor: Option<Llt<usize, f64>>,
+    symbolic: SymbolicCholesky<usize>,
+    /// Values of L (empty until [`Cholesky::factorize`]).
+    factor: Vec<f64>,
 }
 
 impl Cholesky {
-    /// Symbolic analysis of the pattern of `a`.
+    /// Symbolic analysis of the pattern of `a` with faer's approximate minimum degree order.
     pub fn analyse(a: &LowerCsc) -> Result<Cholesky> {
-        let symbolic = SymbolicLlt::try_new(a.faer().symbolic(), Side::Lower)
-            .map_err(|e| Error::Numerical { context: "sparse Cholesky analysis".into(), detail: format!("{e:?}") })?;
-        Ok(Cholesky { symbolic, factor: None })
+        Self::analyse_with(a, SymmetricOrdering::Amd)
     }
 
-    /// Numeric factorisation of `a` (same pattern as analysed).
+    /// Symbolic analysis with a given fill-reducing order, `perm[new] = old` (e.g.
+    /// `fe::ordering::nested_dissection`).
+    pub fn analyse_ordered(a: &LowerCsc, perm: &[usize]) -> Result<Cholesky> {
+        let n = a.n;
+        if perm.len() != n {
+            return Err(Error::Numerical { context: "sparse Cholesky analysis".into(), detail: format!("ordering of length {} for {n} unknowns", perm.len()) });
+        }
+        let mut inverse = vec![usize::MAX; n];
+        for (new, &old) in perm.iter().enumerate() {
+            if old >= n || inverse[old] != usize::MAX {
+                return Err(Error::Numerical { context: "sparse Cholesky analysis".into(), detail: "the ordering is not a permutation".into() });
+            }
+            inverse[old] = new;
+        }
+        let perm = PermRef::new_checked(perm, &inverse, n);
+        Self::analyse_with(a, SymmetricOrdering::Custom(perm))
+    }
+
+    /// The analysis with the smaller factor of faer's AMD and the given order (`perm[new] =
+    /// old`); nested dissection wins on 3D meshes, AMD can win on small or thin ones.
+    pub fn analyse_best(a: &LowerCsc, perm: &[usize]) -> Result<Cholesky> {
+        let ordered = Self::analyse_ordered(a, perm)?;
+        let amd = Self::analyse(a)?;
+        Ok(if amd.factor_entries() < ordered.factor_entries() { amd } else { ordered })
+    }
+
+    fn analyse_with(a: &LowerCsc, ordering: SymmetricOrdering<'_, usize>) -> Result<Cholesky> {
+        let symbolic = factorize_symbolic_cholesky(a.faer().symbolic(), Side::Lower, ordering, Default::default())
+            .map_err(|e| Error::Numerical { context: "sparse Cholesky analysis".into(), detail: format!("{e:?}") })?;
+        Ok(Cholesky { symbolic, factor: Vec::new() })
+    }
+
+    /// Stored entries of the factor L.
+    pub fn factor_entries(&self) -> usize {
+        self.symbolic.len_val()
+    }
+
+    /// Numeric factorisation of `a` (same pattern as analysed), on all cores.
     pub fn factorize(&mut self, a: &LowerCsc) -> Result<()> {
-        let f = Llt::try_new_with_symbolic(self.symbolic.clone(), a.faer(), Side::Lower).map_err(|e| Error::Numerical {
-            context: "sparse Cholesky factorisation".into(),
-            detail: format!("{e:?} (the stiffness matrix is not positive definite: a rigid-body mode or a degenerate element)"),
-        })?;
-        self.factor = Some(f);
+        let par = get_global_parallelism();
+        self.factor.clear();
+        self.factor.resize(self.symbolic.len_val(), 0.0);
+        let mut scratch = MemBuffer::new(self.symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()));
+        let outcome = self.symbolic.factorize_numeric_llt(
+            &mut self.factor,
+            a.faer(),
+            Side::Lower,
+            Default::default(),
+            par,
+            MemStack::new(&mut scratch),
+            Default::default(),
+        );
+        if let Err(e) = outcome {
+            self.factor.clear();
+            return Err(Error::Numerical {
+                context: "sparse Cholesky factorisation".into(),
+                detail: format!("{e:?} (the stiffness matrix is not positive definite: a rigid-body mode or a degenerate element)"),
+            });
+        }
         Ok(())
     }
 
@@ -104,8 +156,15 @@ impl Cholesky {
 
     /// Solve K X = B in place for `ncols` right-hand sides stored column after column.
     pub fn solve_many(&self, b: &mut [f64], n: usize, ncols: usize) {
-        let f = self.factor.as_ref().expect("Cholesky::solve before factorize");
-        f.solve_in_place(MatMut::from_column_major_slice_mut(b, n, ncols));
+        assert!(!self.factor.is_empty(), "Cholesky::solve before a successful factorize");
+        let par = get_global_parallelism();
+        let mut scratch = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(ncols, par));
+        LltRef::new(&self.symbolic, &self.factor).solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(b, n, ncols),
+            par,
+            MemStack::new(&mut scratch),
+        );
     }
 }
 
