@@ -89,3 +89,26 @@ fn plastic_hertz_first_yield_near_1_6_y() {
     eprintln!("first yield between p0/Y = {before:.3} and {at:.3} (theory 1.60)");
     assert!(before < 1.6 * 1.1 && at > 1.6 * 0.9, "first yield between p0/Y = {before} and {at}, theory 1.60");
 }
+
+/// Reusing the last factorisation as a CG preconditioner changes the work, not the answer: on a
+/// rough 3D surface (WM, 12 × 12 grid, 10 steps, Y = 250 MPa) the forces agree with Newton that
+/// refactorises every iteration to 1e-6 (both converge the residual to 1e-8), with fewer
+/// factorisations.
+#[test]
+fn factor_reuse_gives_the_same_curve() {
+    use roughcontact::fe::solver::{solve_with, Options};
+    let surface = HeightMap::generate(&SurfaceKind::Wm(WmParams { ridges: 10, seed: 1, ..WmParams::default() }), 12).unwrap();
+    let material = Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 250e6, tangent_modulus: 10e9 };
+    let case = ContactCase { surface, space: Space::ThreeD, mesh: MeshSpec::default(), material, delta_max: 1e-8, steps: 10 };
+    let mesh = case_mesh(&case).unwrap();
+    let run = |reuse_factor| solve_with(&mesh, &case, &Options { reuse_factor, ..Options::default() }, &mut |_| {}).unwrap();
+    let (reused, reused_info) = run(true);
+    let (direct, direct_info) = run(false);
+    for (a, b) in reused.points.iter().zip(&direct.points) {
+        assert!((a.force / b.force - 1.0).abs() < 1e-6, "δ = {:e}: {} vs {}", a.delta, a.force, b.force);
+    }
+    let factorizations = |info: &[roughcontact::fe::solver::StepInfo]| info.iter().map(|i| i.factorizations).sum::<usize>();
+    assert!(reused_info.last().unwrap().plastic_points > 0);
+    assert!(factorizations(&reused_info) < factorizations(&direct_info), "{} vs {}", factorizations(&reused_info), factorizations(&direct_info));
+    assert!(reused_info.iter().map(|i| i.cg_iterations).sum::<usize>() > 0);
+}

@@ -14,6 +14,9 @@ pub struct BenchCmd {
     /// Reduced sizes and repetitions (about a minute; what CI runs).
     #[arg(long)]
     pub quick: bool,
+    /// Run only these sections (repeatable): surface, material, dynamics, frc, fe, external.
+    #[arg(long = "section", value_name = "NAME")]
+    pub sections: Vec<String>,
     #[command(flatten)]
     pub out: OutputArgs,
 }
@@ -34,7 +37,12 @@ fn sections() -> Vec<(&'static str, Section)> {
 
 pub fn run(a: BenchCmd) -> Result<()> {
     a.out.check()?;
-    let secs = sections();
+    let all = sections();
+    if let Some(unknown) = a.sections.iter().find(|n| !all.iter().any(|(name, _)| name == n)) {
+        let names: Vec<&str> = all.iter().map(|(n, _)| *n).collect();
+        bail!("--section {unknown}: no such benchmark section (sections: {})", names.join(", "));
+    }
+    let secs: Vec<_> = all.into_iter().filter(|(name, _)| a.sections.is_empty() || a.sections.iter().any(|n| n == name)).collect();
     let pb = a.out.progress(secs.len() as u64, "bench");
     let mut rows = Vec::new();
     for (name, f) in &secs {

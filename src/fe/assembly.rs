@@ -188,3 +188,49 @@ impl Assembler {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fe::{MeshSpec, Space};
+    use crate::mesh::builder;
+    use crate::surface::{HeightMap, SurfaceKind};
+
+    /// The assembled tangent K_e + Σ Bᵀ(D_alg - D_e)B equals the finite-difference derivative
+    /// of the assembled f_int at a state with yielding and elastic points (central differences,
+    /// step 1e-7 of the displacement scale; tolerance 1e-5 of the largest entry).
+    #[test]
+    fn assembled_tangent_matches_finite_differences() {
+        let surface = HeightMap::generate(&SurfaceKind::Flat { length: 1e-6 }, 3).unwrap();
+        let mesh = builder::block_mesh(&surface, Space::ThreeD, &MeshSpec { layers: 2, ..MeshSpec::default() }).unwrap();
+        let material = Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 250e6, tangent_modulus: 10e9 };
+        let mut asm = Assembler::new(&mesh).unwrap();
+        let old = vec![MaterialState::default(); asm.points()];
+        // A displacement field that yields the upper points only: u_z = -c s³ (strain ∝ s²).
+        let z0 = mesh.nodes.iter().map(|p| p[2]).fold(f64::INFINITY, f64::min);
+        let u: Vec<f64> = mesh.nodes.iter().flat_map(|p| {
+            let s = (p[2] - z0) / 1e-6;
+            [1e-10 * s * p[0] / 1e-6, 0.0, -1.67e-9 * s * s * s]
+        }).collect();
+        let a = asm.assemble(&material, &u, &old, true);
+        assert!(a.plastic_points > 0 && a.plastic_points < asm.points(), "plastic {} of {}", a.plastic_points, asm.points());
+        let k = asm.matrix.clone();
+        let scale = k.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let h = 1e-7 * 1.67e-9;
+        for j in (0..asm.dofs).step_by(5) {
+            let mut up = u.clone();
+            let mut down = u.clone();
+            up[j] += h;
+            down[j] -= h;
+            let fp = asm.assemble(&material, &up, &old, false).internal;
+            let fm = asm.assemble(&material, &down, &old, false).internal;
+            let mut e = vec![0.0; asm.dofs];
+            e[j] = 1.0;
+            let column = k.sym_matvec(&e);
+            for i in 0..asm.dofs {
+                let fd = (fp[i] - fm[i]) / (2.0 * h);
+                assert!((fd - column[i]).abs() <= 1e-5 * scale, "K[{i},{j}] = {} vs FD {fd}", column[i]);
+            }
+        }
+    }
+}

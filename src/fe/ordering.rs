@@ -92,4 +92,18 @@ mod tests {
             }
         }
     }
+
+    /// On a graded 3D block (the thesis's kind of mesh) nested dissection leaves less fill than
+    /// faer's AMD (measured 89.5M vs 137.7M entries of L at 50 × 50 × 12 cells).
+    #[test]
+    fn less_fill_than_amd_on_a_block() {
+        use crate::fe::assembly::Assembler;
+        use crate::fe::sparse::Cholesky;
+        let surface = HeightMap::generate(&SurfaceKind::Flat { length: 1e-6 }, 21).unwrap();
+        let mesh = builder::block_mesh(&surface, Space::ThreeD, &MeshSpec::default()).unwrap();
+        let asm = Assembler::new(&mesh).unwrap();
+        let nd = Cholesky::analyse_ordered(&asm.matrix, &nested_dissection(&mesh)).unwrap().factor_entries();
+        let amd = Cholesky::analyse(&asm.matrix).unwrap().factor_entries();
+        assert!((nd as f64) < 0.9 * amd as f64, "nested dissection {nd} vs AMD {amd}");
+    }
 }

@@ -111,11 +111,14 @@ pub struct Options {
     pub max_iterations: usize,
     /// Halvings of a load step before the solve fails.
     pub max_cuts: usize,
+    /// Newton: let the last factorisation precondition CG on later tangents instead of
+    /// refactorising every iteration (same converged answer; see `Model::linear_solve`).
+    pub reuse_factor: bool,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { method: Method::Auto, max_iterations: MAX_ITERATIONS, max_cuts: MAX_CUTS }
+        Options { method: Method::Auto, max_iterations: MAX_ITERATIONS, max_cuts: MAX_CUTS, reuse_factor: true }
     }
 }
 
@@ -148,7 +151,7 @@ pub fn solve_with(mesh: &Mesh, case: &ContactCase, options: &Options, progress: 
         }
         Method::Newton => false,
     };
-    let mut model = if condensed { Engine::Condensed(Condensed::new(mesh, &case.material, depth, case.delta_max)?) } else { Engine::Newton(Box::new(Model::new(mesh, case.material, depth, case.delta_max)?)) };
+    let mut model = if condensed { Engine::Condensed(Condensed::new(mesh, &case.material, depth, case.delta_max)?) } else { Engine::Newton(Box::new(Model::new(mesh, case.material, depth, case.delta_max, options.reuse_factor)?)) };
     let mut points = Vec::with_capacity(case.steps);
     let mut infos = Vec::with_capacity(case.steps);
     let mut done = 0.0;
@@ -216,6 +219,7 @@ struct Model {
     chol: Cholesky,
     /// Constrained-DOF mask of the current factorisation (elastic reuse).
     factored: Option<Vec<bool>>,
+    reuse_factor: bool,
     /// CG iterations of the last preconditioned solve.
     cg_last: usize,
     timing: Timing,
@@ -230,7 +234,7 @@ struct Model {
 }
 
 impl Model {
-    fn new(mesh: &Mesh, material: Material, depth: f64, delta_max: f64) -> Result<Model> {
+    fn new(mesh: &Mesh, material: Material, depth: f64, delta_max: f64, reuse_factor: bool) -> Result<Model> {
         let mut asm = Assembler::new(mesh)?;
         let flat = RigidFlat::new(mesh, depth)?;
         let fixed = fixed_dofs(mesh);
@@ -251,6 +255,7 @@ impl Model {
             system,
             chol,
             factored: None,
+            reuse_factor,
             cg_last: 0,
             timing: Timing { factor: 0.0, solve: 1.0 },
             converged_tangent: None,
@@ -418,7 +423,7 @@ impl Model {
             return Some(x);
         }
         let budget = ((self.timing.factor / self.timing.solve.max(1e-9)) as usize).clamp(2, CG_ITERATIONS);
-        if self.factored.is_some() && 2 * self.cg_last <= budget {
+        if self.reuse_factor && self.factored.is_some() && 2 * self.cg_last <= budget {
             let start = Instant::now();
             let outcome = preconditioned_cg(&self.system, &self.chol, &rhs, CG_TOLERANCE, budget);
             let seconds = start.elapsed().as_secs_f64();
