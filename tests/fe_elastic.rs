@@ -257,6 +257,6 @@ fn hard_cases() {
     assert!((last.contact_area.unwrap() / 1e-12 - 1.0).abs() < 1e-9);
 
     case.delta_max = 2e-9;
-    let err = solve_with(&mesh, &case, &Options { method: Method::Newton, max_iterations: 1, max_cuts: 2 }, &mut |_| {}).unwrap_err().to_string();
+    let err = solve_with(&mesh, &case, &Options { method: Method::Newton, max_iterations: 1, max_cuts: 2, ..Options::default() }, &mut |_| {}).unwrap_err().to_string();
     assert!(err.contains("load step 1 of 2") && err.contains("residual"), "{err}");
 }

@@ -63,7 +63,7 @@ pub fn profile_case(grid: usize, steps: usize, refinement: usize, material: Mate
 }
 
 fn plane_strain(quick: bool) -> Result<Vec<BenchRow>> {
-    let (levels, finest): (&[usize], usize) = if quick { (&[1, 2], 4) } else { (&[1, 2, 4, 8], 16) };
+    let (levels, finest): (&[usize], usize) = if quick { (&[1, 2], 4) } else { (&[1, 2, 4], 8) };
     let (grid, steps) = (50, if quick { 5 } else { 20 });
     let materials = [("elastic", steel()), ("bilinear", steel_bilinear())];
     let mut rows = Vec::new();
@@ -108,6 +108,7 @@ fn thesis(quick: bool) -> Result<Vec<BenchRow>> {
         let seconds = start.elapsed().as_secs_f64();
         let peak = peak_rss_bytes();
         drop(mesh);
+        eprintln!("bench fe: thesis {name} {grid}x{grid}: {} DOFs, {seconds:.1} s; reference refine=2 next", curve.dofs);
         let refined = ContactCase { mesh: MeshSpec { refinement: 2, ..case.mesh.clone() }, ..case.clone() };
         let reference = solve_case(&refined)?;
         let total = |f: fn(&StepInfo) -> usize| infos.iter().map(f).sum::<usize>();

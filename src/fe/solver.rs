@@ -7,10 +7,19 @@
 //! area. Method: Newton's method with the consistent tangent (`fe::material`), merged with
 //! the primal-dual active-set update of the contact nodes (semi-smooth Newton), constrained
 //! DOFs imposed by editing matrix values on a fixed pattern, a sparse LLᵀ whose symbolic
-//! analysis is done once (`fe::sparse`, nested-dissection order from `fe::ordering`). A linear elastic block keeps one stiffness and
-//! refactorises only when the set of constrained DOFs changes. A load step that does not
-//! converge is cut in half (by default up to [`MAX_CUTS`] times), then the solve fails with an error
-//! naming the step and the residual.
+//! analysis is done once (`fe::sparse`, nested-dissection order from `fe::ordering`).
+//!
+//! Cost control, elastic-plastic: the tangent is K_e plus corrections at the yielding Gauss
+//! points (`fe::assembly`); a Newton step is solved by conjugate gradients preconditioned with
+//! the last factorisation (the plastic zone and the contact set change little from one
+//! iteration to the next), and the tangent is refactorised only when CG would cost more than a
+//! factorisation (measured times). The first iteration of a load step uses the tangent of the
+//! converged state (the trial update at zero increment would give the elastic one). A step that
+//! raises the residual is halved (backtracking, to 1/16); four iterations without halving the
+//! residual cut the load step. Elastic: [`Method::Condensed`] (one factorisation, contact
+//! condensed on the top nodes). A load step that does not converge is cut in half (by default
+//! up to [`MAX_CUTS`] times), then the solve fails with an error naming the step and the
+//! residual.
 //!
 //! Convergence: ‖r_free‖ ≤ 1e-8 max(‖r_constrained‖, ...), imposed displacements met and the
 //! active set unchanged over the iteration.
@@ -36,6 +45,9 @@ pub const RESIDUAL_TOLERANCE: f64 = 1e-8;
 /// the thesis case, 1e-3 needs fewer CG iterations than 1e-5 or 1e-7 for the same Newton
 /// iterations.
 const CG_TOLERANCE: f64 = 1e-3;
+/// Newton iterations per increment during which the contact set may change at every
+/// iteration; later it changes only from an equilibrium of the current set.
+const SEMI_SMOOTH_ITERATIONS: usize = 3;
 /// Most CG iterations in place of one factorisation.
 const CG_ITERATIONS: usize = 25;
 
@@ -303,41 +315,33 @@ impl Model {
                 }
             }
             info.iterations += 1;
-            // Active-set update (the reactions of active nodes, the gaps of the others).
-            let mut changed = false;
-            let reaction_scale = (0..ntop).filter(|&t| active[t]).map(|t| f[self.dof(t)].abs()).fold(0.0, f64::max);
-            for t in 0..ntop {
-                let dof = self.dof(t);
-                let limit = self.contact.flat.gap[t] - delta;
-                if active[t] {
-                    if -f[dof] < -RESIDUAL_TOLERANCE * reaction_scale && it > 0 {
-                        active[t] = false;
-                        changed = true;
-                    }
-                } else if u[dof] > limit + self.contact.gap_tolerance {
-                    active[t] = true;
-                    changed = true;
+            let mut balance = self.balance(&f, &u, &active, delta);
+            if !balance.free.is_finite() {
+                return Err(balance.free);
+            }
+            let equilibrated = balance.free <= RESIDUAL_TOLERANCE * balance.reference && balance.defect <= self.contact.gap_tolerance;
+            // Active-set update: semi-smooth in the first iterations, then only from an
+            // equilibrium of the current set (with plasticity a node at the edge of the contact
+            // otherwise flips at every iteration and Newton never settles).
+            let changed = (it < SEMI_SMOOTH_ITERATIONS || equilibrated) && self.update_active(&mut active, &f, &u, delta, it > 0);
+            if changed {
+                balance = self.balance(&f, &u, &active, delta);
+            } else if equilibrated && it > 0 {
+                self.u = u;
+                self.states = states;
+                self.plastic_points = plastic;
+                if !self.elastic {
+                    self.converged_tangent = Some(self.stiffness.values.clone());
                 }
+                self.contact.reaction = (0..ntop).map(|t| if active[t] { -f[self.dof(t)] } else { 0.0 }).collect();
+                self.contact.active = active;
+                let dofs: Vec<usize> = (0..ntop).map(|t| self.dof(t)).collect();
+                let u = &self.u;
+                self.contact.mark_touching(delta, |t| u[dofs[t]]);
+                return Ok(());
             }
-            let mut constrained = self.fixed.clone();
-            let mut target = vec![0.0; self.asm.dofs];
-            for t in 0..ntop {
-                if active[t] {
-                    let dof = self.dof(t);
-                    constrained[dof] = true;
-                    target[dof] = self.contact.flat.gap[t] - delta - u[dof];
-                }
-            }
-            let (mut free2, mut cons2) = (0.0, 0.0);
-            for i in 0..self.asm.dofs {
-                if constrained[i] { cons2 += f[i] * f[i] } else { free2 += f[i] * f[i] }
-            }
-            let (free, reference) = (free2.sqrt(), cons2.sqrt());
+            let Balance { constrained, target, free, defect, .. } = balance;
             last = free;
-            if !free.is_finite() {
-                return Err(free);
-            }
-            let defect = target.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             // Backtracking: an equilibrium step (constraints already met, same active set) that
             // raised the free residual is halved, down to 1/16 (plastic points that flip
             // between iterations make the full Newton step cycle).
@@ -359,20 +363,6 @@ impl Model {
                 }
             } else {
                 history.clear();
-            }
-            if !changed && it > 0 && free <= RESIDUAL_TOLERANCE * reference && defect <= self.contact.gap_tolerance {
-                self.u = u;
-                self.states = states;
-                self.plastic_points = plastic;
-                if !self.elastic {
-                    self.converged_tangent = Some(self.stiffness.values.clone());
-                }
-                self.contact.reaction = (0..ntop).map(|t| if active[t] { -f[self.dof(t)] } else { 0.0 }).collect();
-                self.contact.active = active;
-                let dofs: Vec<usize> = (0..ntop).map(|t| self.dof(t)).collect();
-                let u = &self.u;
-                self.contact.mark_touching(delta, |t| u[dofs[t]]);
-                return Ok(());
             }
             // Newton step on the free DOFs with the imposed increments `target` on the others.
             let mut rhs: Vec<f64> = f.iter().map(|v| -v).collect();
@@ -405,6 +395,45 @@ impl Model {
             search = Some(LineSearch { start, step, fraction: 1.0, free, defect });
         }
         Err(last)
+    }
+
+    /// Constrained DOFs, imposed increments and residual norms at `u` for the active set
+    /// `active`.
+    fn balance(&self, f: &[f64], u: &[f64], active: &[bool], delta: f64) -> Balance {
+        let mut constrained = self.fixed.clone();
+        let mut target = vec![0.0; self.asm.dofs];
+        for (t, _) in active.iter().enumerate().filter(|(_, a)| **a) {
+            let dof = self.dof(t);
+            constrained[dof] = true;
+            target[dof] = self.contact.flat.gap[t] - delta - u[dof];
+        }
+        let (mut free2, mut reaction2) = (0.0, 0.0);
+        for (i, fi) in f.iter().enumerate() {
+            if constrained[i] { reaction2 += fi * fi } else { free2 += fi * fi }
+        }
+        let defect = target.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        Balance { constrained, target, free: free2.sqrt(), reference: reaction2.sqrt(), defect }
+    }
+
+    /// Primal-dual active-set update: release active nodes with a tensile reaction (when
+    /// `release`), activate inactive nodes that penetrate. True when the set changed.
+    fn update_active(&self, active: &mut [bool], f: &[f64], u: &[f64], delta: f64, release: bool) -> bool {
+        let ntop = active.len();
+        let reaction_scale = (0..ntop).filter(|&t| active[t]).map(|t| f[self.dof(t)].abs()).fold(0.0, f64::max);
+        let mut changed = false;
+        for t in 0..ntop {
+            let dof = self.dof(t);
+            if active[t] {
+                if release && -f[dof] < -RESIDUAL_TOLERANCE * reaction_scale {
+                    active[t] = false;
+                    changed = true;
+                }
+            } else if u[dof] > self.contact.flat.gap[t] - delta + self.contact.gap_tolerance {
+                active[t] = true;
+                changed = true;
+            }
+        }
+        changed
     }
 
     /// Solve `system · x = rhs`. An exact factorisation (elastic, same constraints) is used
@@ -451,6 +480,18 @@ impl Model {
         self.timing = Timing { factor: (factored - start).as_secs_f64(), solve: factored.elapsed().as_secs_f64() };
         Some(x)
     }
+}
+
+/// Constraints and residual norms at one Newton iterate.
+struct Balance {
+    constrained: Vec<bool>,
+    /// Imposed increments of the constrained DOFs.
+    target: Vec<f64>,
+    /// ‖f‖ over the free DOFs and over the constrained ones (the reactions).
+    free: f64,
+    reference: f64,
+    /// Largest imposed increment still to make.
+    defect: f64,
 }
 
 /// The last Newton step, for backtracking.
