@@ -112,3 +112,40 @@ fn factor_reuse_gives_the_same_curve() {
     assert!(factorizations(&reused_info) < factorizations(&direct_info), "{} vs {}", factorizations(&reused_info), factorizations(&direct_info));
     assert!(reused_info.iter().map(|i| i.cg_iterations).sum::<usize>() > 0);
 }
+
+/// Hard cases with perfect plasticity (E_t = 0) in plane strain: pressing a rough profile
+/// to three times its peak-to-valley (the whole top in contact), and a flat top with one
+/// spike 20 nm high (a spike that flattens plastically). Both converge (with step cutting where
+/// needed), the force rises with δ and stays below the elastic force at the same δ.
+#[test]
+fn perfect_plasticity_full_contact_and_single_spike() {
+    let perfect = Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 250e6, tangent_modulus: 0.0 };
+    let elastic = Material::Elastic { young: 200e9, poisson: 0.3 };
+    let rough = HeightMap::generate(&SurfaceKind::Wm(WmParams { ridges: 1, seed: 3, ..WmParams::default() }), 12).unwrap();
+    let st = rough.stats();
+    let mut spike = HeightMap::generate(&SurfaceKind::Flat { length: 1e-6 }, 17).unwrap();
+    for j in 0..spike.n {
+        spike.z[j * spike.n + 8] = 2e-8;
+    }
+    for (surface, delta_max, full_contact) in [(rough, 3.0 * (st.z_max - st.z_min), true), (spike, 1e-8, false)] {
+        let case = ContactCase { surface, space: Space::TwoD, mesh: MeshSpec { layers: 6, grading: 6.0, ..MeshSpec::default() }, material: perfect, delta_max, steps: 6 };
+        let mesh = case_mesh(&case).unwrap();
+        let plastic = solve_on_mesh(&mesh, &case, &mut |_| {}).unwrap();
+        let reference = solve_on_mesh(&mesh, &ContactCase { material: elastic, ..case.clone() }, &mut |_| {}).unwrap();
+        for (k, (p, e)) in plastic.points.iter().zip(&reference.points).enumerate() {
+            assert!(p.force.is_finite() && p.force > 0.0 && p.force <= e.force * (1.0 + 1e-9), "step {k}: P {} vs elastic {}", p.force, e.force);
+            if k > 0 {
+                assert!(p.force > plastic.points[k - 1].force, "step {k}: force must rise");
+            }
+        }
+        let last = plastic.points.last().unwrap();
+        if full_contact {
+            // Elastic: every node. Perfect plasticity flows material away under the pressed
+            // peaks, and the deepest valley may stay open: at least 90 % of the nodes.
+            assert_eq!(reference.points.last().unwrap().contact_nodes, Some(mesh.node_set("top").len()));
+            assert!(last.contact_nodes.unwrap() as f64 >= 0.9 * mesh.node_set("top").len() as f64, "{:?} of {}", last.contact_nodes, mesh.node_set("top").len());
+        } else {
+            assert!(last.force < 0.9 * reference.points.last().unwrap().force, "the spike yields: {} vs {}", last.force, reference.points.last().unwrap().force);
+        }
+    }
+}
