@@ -48,8 +48,9 @@ const CG_TOLERANCE: f64 = 1e-3;
 /// Newton iterations per increment during which the contact set may change at every
 /// iteration; later it changes only from an equilibrium of the current set.
 const SEMI_SMOOTH_ITERATIONS: usize = 3;
-/// Most CG iterations in place of one factorisation.
-const CG_ITERATIONS: usize = 25;
+/// CG iterations allowed in place of one factorisation: measured t_factor / t_solve is 8-14 on
+/// the thesis case (97.5k DOFs) and on a 20 × 20 grid (15.6k DOFs).
+const CG_ITERATIONS: usize = 10;
 
 /// The built-in solver behind [`ContactSolver`]: meshes the case with the built-in mesher and
 /// calls [`solve_on_mesh`].
@@ -234,7 +235,6 @@ struct Model {
     reuse_factor: bool,
     /// CG iterations of the last preconditioned solve.
     cg_last: usize,
-    timing: Timing,
     /// The tangent at the last converged state (elastic-plastic only).
     converged_tangent: Option<Vec<f64>>,
     contact: Contact,
@@ -269,7 +269,6 @@ impl Model {
             factored: None,
             reuse_factor,
             cg_last: 0,
-            timing: Timing { factor: 0.0, solve: 1.0 },
             converged_tangent: None,
             contact: Contact::new(flat, delta_max),
             fixed,
@@ -439,11 +438,11 @@ impl Model {
     /// Solve `system · x = rhs`. An exact factorisation (elastic, same constraints) is used
     /// directly; otherwise the last factorisation preconditions conjugate gradients on the
     /// current tangent (the tangent changes little between Newton iterations and load steps:
-    /// the yielding cells and a few contact nodes). CG gets the iterations that cost what one
-    /// factorisation costs (measured: t_factor / t_solve, at most [`CG_ITERATIONS`]); the
-    /// tangent is refactorised when there is no factor yet, when CG does not converge in that
-    /// budget, or when the previous CG solve used more than half of it. None when the
-    /// factorisation fails.
+    /// the yielding cells and a few contact nodes). CG gets [`CG_ITERATIONS`], about what one
+    /// factorisation costs; the tangent is refactorised when there is no factor yet, when CG
+    /// does not converge in that budget, or when the previous CG solve used more than half of
+    /// it. The budget is a constant, not a measured time, so that a run is reproducible. None
+    /// when the factorisation fails.
     fn linear_solve(&mut self, rhs: Vec<f64>, constrained: &[bool], info: &mut StepInfo) -> Option<Vec<f64>> {
         let exact = self.elastic && self.factored.as_deref() == Some(constrained);
         if exact {
@@ -451,33 +450,25 @@ impl Model {
             self.chol.solve(&mut x);
             return Some(x);
         }
-        let budget = ((self.timing.factor / self.timing.solve.max(1e-9)) as usize).clamp(2, CG_ITERATIONS);
-        if self.reuse_factor && self.factored.is_some() && 2 * self.cg_last <= budget {
-            let start = Instant::now();
-            let outcome = preconditioned_cg(&self.system, &self.chol, &rhs, CG_TOLERANCE, budget);
-            let seconds = start.elapsed().as_secs_f64();
-            match outcome {
+        if self.reuse_factor && self.factored.is_some() && 2 * self.cg_last <= CG_ITERATIONS {
+            match preconditioned_cg(&self.system, &self.chol, &rhs, CG_TOLERANCE, CG_ITERATIONS) {
                 Some((x, iterations)) => {
                     self.cg_last = iterations;
                     info.cg_iterations += iterations;
-                    self.timing.solve = seconds / (iterations + 2) as f64;
                     return Some(x);
                 }
-                None => info.cg_iterations += budget,
+                None => info.cg_iterations += CG_ITERATIONS,
             }
         }
-        let start = Instant::now();
         if self.chol.factorize(&self.system).is_err() {
             self.factored = None;
             return None;
         }
-        let factored = Instant::now();
         info.factorizations += 1;
         self.factored = Some(constrained.to_vec());
         self.cg_last = 0;
         let mut x = rhs;
         self.chol.solve(&mut x);
-        self.timing = Timing { factor: (factored - start).as_secs_f64(), solve: factored.elapsed().as_secs_f64() };
         Some(x)
     }
 }
@@ -505,12 +496,6 @@ struct LineSearch {
     defect: f64,
 }
 
-/// Measured seconds of one numeric factorisation and of one solve with it.
-#[derive(Debug, Clone, Copy)]
-struct Timing {
-    factor: f64,
-    solve: f64,
-}
 
 /// Conjugate gradients on the SPD `a` preconditioned by the factorisation `m` of a nearby
 /// matrix, from x₀ = M⁻¹ b: Some((x, iterations)) once ‖b - A x‖ ≤ `tolerance` ‖b‖ within
