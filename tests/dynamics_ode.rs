@@ -96,13 +96,7 @@ fn damped_linear_oscillator_matches_closed_form() {
     // n = 1, Model I: u'' + 2ζu' + u = F̂ cos(Ωτ); reference::oscillator::LinearOscillator.
     let s = linear_forced();
     let l = s.oscillator;
-    let osc = Oscillator {
-        exponent: 1.0,
-        damping_ratio: l.damping_ratio,
-        excitation: Excitation::Force { amplitude: l.forcing_amplitude },
-        restoring: Restoring::Exact,
-        omega: l.omega,
-    };
+    let osc = s.model();
     let stops: Vec<f64> = (1..=50).map(|k| k as f64 * s.t_end / 50.0).collect();
     let sol = Dopri5::new(Options { rtol: 1e-11, atol: 1e-13, ..Default::default() })
         .with_stop_times(stops)

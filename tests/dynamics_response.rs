@@ -8,8 +8,7 @@ use roughcontact::reference::samples::linear_forced;
 use std::process::Command;
 
 fn linear(excitation: Excitation) -> Oscillator {
-    let l = linear_forced().oscillator;
-    Oscillator { exponent: 1.0, damping_ratio: l.damping_ratio, excitation, restoring: Restoring::Exact, omega: l.omega }
+    Oscillator { excitation, ..linear_forced().model() }
 }
 
 #[test]

@@ -8,7 +8,6 @@
 
 use crate::bench::{time_it, BenchRow};
 use crate::dynamics::free::{natural_frequency, orbit, period_by_integration, u_max};
-use crate::dynamics::model::{Excitation, Oscillator, Restoring};
 use crate::dynamics::ode::{Dopri5, Options};
 use crate::reference::samples::linear_forced;
 
@@ -56,13 +55,7 @@ pub fn integrator_work_precision(quick: bool) -> Vec<BenchRow> {
     let mut rows = Vec::new();
     let s = linear_forced();
     let l = s.oscillator;
-    let osc = Oscillator {
-        exponent: 1.0,
-        damping_ratio: l.damping_ratio,
-        excitation: Excitation::Force { amplitude: l.forcing_amplitude },
-        restoring: Restoring::Exact,
-        omega: l.omega,
-    };
+    let osc = s.model();
     let (ue, ve) = l.solution(s.u0, s.v0, s.t_end);
     for &rtol in &rtols {
         let solver = Dopri5::new(Options { rtol, atol: rtol * 1e-2, ..Default::default() });

@@ -2,6 +2,7 @@
 //! tests, the integration tests (`tests/dynamics_*.rs`) and the benchmarks
 //! (`bench::dynamics`), so every check and every timing runs on the same numbers.
 
+use crate::dynamics::model::{Excitation, Oscillator, Restoring};
 use crate::reference::oscillator::LinearOscillator;
 
 /// Thesis Table 3.1: (n, u_max to 4 digits) for its seven surfaces.
@@ -26,6 +27,20 @@ pub struct LinearForced {
     pub u0: f64,
     pub v0: f64,
     pub t_end: f64,
+}
+
+impl LinearForced {
+    /// The same problem as a contact [`Oscillator`]: n = 1, exact law, Model I force excitation.
+    pub fn model(&self) -> Oscillator {
+        let l = &self.oscillator;
+        Oscillator {
+            exponent: 1.0,
+            damping_ratio: l.damping_ratio,
+            excitation: Excitation::Force { amplitude: l.forcing_amplitude },
+            restoring: Restoring::Exact,
+            omega: l.omega,
+        }
+    }
 }
 
 pub fn linear_forced() -> LinearForced {
