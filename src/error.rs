@@ -14,7 +14,12 @@ pub enum Error {
 
     /// Reading or writing a file failed.
     #[error("{action} {path}: {source}")]
-    Io { action: &'static str, path: PathBuf, #[source] source: std::io::Error },
+    Io {
+        action: &'static str,
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
 
     /// A file's content is malformed.
     #[error("{path}:{line}: {message}")]
@@ -50,5 +55,9 @@ impl Error {
 
 /// Check a condition on a parameter, returning [`Error::InvalidParameter`] when it fails.
 pub fn require(ok: bool, name: &str, value: impl std::fmt::Display, reason: &str) -> Result<()> {
-    if ok { Ok(()) } else { Err(Error::param(name, value, reason)) }
+    if ok {
+        Ok(())
+    } else {
+        Err(Error::param(name, value, reason))
+    }
 }

@@ -8,7 +8,13 @@ use roughcontact::fit::convergence_order;
 use roughcontact::reference::samples::linear_forced;
 
 fn free(n: f64) -> Oscillator {
-    Oscillator { exponent: n, damping_ratio: 0.0, excitation: Excitation::Force { amplitude: 0.0 }, restoring: Restoring::Exact, omega: 1.0 }
+    Oscillator {
+        exponent: n,
+        damping_ratio: 0.0,
+        excitation: Excitation::Force { amplitude: 0.0 },
+        restoring: Restoring::Exact,
+        omega: 1.0,
+    }
 }
 
 fn contact_event<'a>() -> Event<'a> {
@@ -32,7 +38,8 @@ fn energy_is_conserved_to_the_tolerance() {
                 .solve(&osc, 0.0, &[u0, 0.0], 20.0 * o.period)
                 .unwrap();
             let e0 = osc.potential(u0);
-            let drift = sol.stops.iter().map(|(_, y)| (0.5 * y[1] * y[1] + osc.potential(y[0]) - e0).abs()).fold(0.0, f64::max);
+            let drift =
+                sol.stops.iter().map(|(_, y)| (0.5 * y[1] * y[1] + osc.potential(y[0]) - e0).abs()).fold(0.0, f64::max);
             let bound = if o.contact_loss { 1000.0 } else { 100.0 } * rtol;
             assert!(drift / e0 < bound, "n = {n}, u0 = {u0}, rtol = {rtol:e}: relative drift {:e}", drift / e0);
             assert_eq!(sol.stops.len(), 400);
@@ -54,7 +61,10 @@ fn fixed_step_errors(n: f64, u0: f64, switching: bool) -> Vec<(f64, f64)> {
         .iter()
         .map(|&steps| {
             let h = t_end / steps as f64;
-            let sol = Dopri5::new(Options { fixed_step: Some(h), ..Default::default() }).with_event(ev()).solve(&osc, 0.0, &[u0, 0.0], t_end).unwrap();
+            let sol = Dopri5::new(Options { fixed_step: Some(h), ..Default::default() })
+                .with_event(ev())
+                .solve(&osc, 0.0, &[u0, 0.0], t_end)
+                .unwrap();
             (h, (sol.y[0] - reference.y[0]).abs().max((sol.y[1] - reference.y[1]).abs()))
         })
         .collect()
@@ -80,7 +90,10 @@ fn adaptive_steps_reach_tolerance_through_singular_contact_loss() {
     let (n, u0, t_end) = (0.6914, u_max(0.6914) + 0.3, 10.0);
     let osc = free(n);
     let run = |rtol: f64| {
-        Dopri5::new(Options { rtol, atol: rtol * 1e-2, ..Default::default() }).with_event(contact_event()).solve(&osc, 0.0, &[u0, 0.0], t_end).unwrap()
+        Dopri5::new(Options { rtol, atol: rtol * 1e-2, ..Default::default() })
+            .with_event(contact_event())
+            .solve(&osc, 0.0, &[u0, 0.0], t_end)
+            .unwrap()
     };
     let reference = run(1e-13);
     assert!(reference.events.len() >= 2, "contact loss and re-contact located");
@@ -120,7 +133,6 @@ fn hard_integration_inputs_error_cleanly() {
     let blow = |_t: f64, y: &[f64], dy: &mut [f64]| dy[0] = y[0] * y[0];
     assert!(Dopri5::new(Options { max_steps: 100_000, ..Default::default() }).solve(&blow, 0.0, &[1.0], 2.0).is_err());
 }
-
 
 #[test]
 fn contact_loss_located_and_restarted_exactly() {

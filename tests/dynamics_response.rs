@@ -17,7 +17,11 @@ fn linear_steady_state_amplitude_matches_closed_form() {
     // 150 periods: the transient has decayed by e^(-ζ·150·2π/Ω) ≈ 1e-23.
     let s = linear_forced();
     let l = s.oscillator;
-    let opts = ResponseOptions { periods: 150, ode: roughcontact::dynamics::ode::Options { rtol: 1e-11, atol: 1e-13, ..ResponseOptions::default().ode }, ..Default::default() };
+    let opts = ResponseOptions {
+        periods: 150,
+        ode: roughcontact::dynamics::ode::Options { rtol: 1e-11, atol: 1e-13, ..ResponseOptions::default().ode },
+        ..Default::default()
+    };
     let th = time_history(&linear(Excitation::Force { amplitude: l.forcing_amplitude }), 0.0, 0.0, &opts).unwrap();
     assert!((th.amplitude - l.steady_amplitude()).abs() < 1e-8, "{} vs {}", th.amplitude, l.steady_amplitude());
     assert!((th.max - l.steady_amplitude()).abs() < 1e-8 && (th.min + l.steady_amplitude()).abs() < 1e-8);
@@ -37,7 +41,13 @@ fn linear_steady_state_amplitude_matches_closed_form() {
 fn samples_follow_the_complete_linear_solution() {
     let s = linear_forced();
     let l: LinearOscillator = s.oscillator;
-    let opts = ResponseOptions { periods: 10, record_periods: 10, samples_per_period: 50, ode: roughcontact::dynamics::ode::Options { rtol: 1e-11, atol: 1e-13, ..Default::default() }, ..Default::default() };
+    let opts = ResponseOptions {
+        periods: 10,
+        record_periods: 10,
+        samples_per_period: 50,
+        ode: roughcontact::dynamics::ode::Options { rtol: 1e-11, atol: 1e-13, ..Default::default() },
+        ..Default::default()
+    };
     let th = time_history(&linear(Excitation::Force { amplitude: l.forcing_amplitude }), s.u0, s.v0, &opts).unwrap();
     assert_eq!(th.tau.len(), 501);
     assert_eq!(th.poincare.len(), 11);
@@ -49,7 +59,13 @@ fn samples_follow_the_complete_linear_solution() {
 
 #[test]
 fn hard_cases_error_or_answer() {
-    let base = Oscillator { exponent: 1.5372, damping_ratio: 0.05, excitation: Excitation::Force { amplitude: 0.1 }, restoring: Restoring::Exact, omega: 0.9 };
+    let base = Oscillator {
+        exponent: 1.5372,
+        damping_ratio: 0.05,
+        excitation: Excitation::Force { amplitude: 0.1 },
+        restoring: Restoring::Exact,
+        omega: 0.9,
+    };
     let opts = ResponseOptions { periods: 40, ..Default::default() };
     for (osc, field) in [
         (Oscillator { exponent: 0.0, ..base }, "exponent"),
@@ -68,11 +84,19 @@ fn hard_cases_error_or_answer() {
     // converged (two tolerances agree).
     let hard = Oscillator { exponent: 0.6, excitation: Excitation::Force { amplitude: 1.5 }, ..base };
     let coarse = time_history(&hard, 0.0, 0.0, &opts).unwrap();
-    let fine = time_history(&hard, 0.0, 0.0, &ResponseOptions { ode: roughcontact::dynamics::ode::Options { rtol: 1e-11, atol: 1e-13, ..opts.ode }, ..opts }).unwrap();
+    let fine = time_history(
+        &hard,
+        0.0,
+        0.0,
+        &ResponseOptions { ode: roughcontact::dynamics::ode::Options { rtol: 1e-11, atol: 1e-13, ..opts.ode }, ..opts },
+    )
+    .unwrap();
     assert!(coarse.contact_loss && coarse.contact_losses > 10 && coarse.min < -1.0);
     assert!(coarse.max.is_finite() && (coarse.max - fine.max).abs() < 1e-5, "{} vs {}", coarse.max, fine.max);
     // 10^6 forcing periods: more steps than the default max_steps, a clear error (no hang).
-    let e = time_history(&base, 0.0, 0.0, &ResponseOptions { periods: 1_000_000, ..Default::default() }).unwrap_err().to_string();
+    let e = time_history(&base, 0.0, 0.0, &ResponseOptions { periods: 1_000_000, ..Default::default() })
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("max_steps"), "{e}");
 }
 
@@ -116,7 +140,24 @@ fn cli_response_writes_history_and_json() {
     let s = linear_forced();
     let l = s.oscillator;
     let (ok, stdout, stderr) = run(&[
-        "response", "--model", "force", "--exponent", "1", "--damping", "0.05", "--force", "0.1", "--omega", "0.9", "--periods", "150", "--rtol", "1e-11", "-o", d, "--json",
+        "response",
+        "--model",
+        "force",
+        "--exponent",
+        "1",
+        "--damping",
+        "0.05",
+        "--force",
+        "0.1",
+        "--omega",
+        "0.9",
+        "--periods",
+        "150",
+        "--rtol",
+        "1e-11",
+        "-o",
+        d,
+        "--json",
     ]);
     assert!(ok, "{stderr}");
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
@@ -130,15 +171,65 @@ fn cli_response_writes_history_and_json() {
         assert!(dir.path().join(f).exists(), "{f}");
     }
     // Contact loss for n < 1 with the thesis's base form and the Taylor law both run.
-    let (ok, stdout, stderr) = run(&["response", "--model", "base-thesis", "--exponent", "0.6", "--damping", "0.05", "--base", "0.5", "--omega", "0.5", "--periods", "20", "-o", d, "--json"]);
+    let (ok, stdout, stderr) = run(&[
+        "response",
+        "--model",
+        "base-thesis",
+        "--exponent",
+        "0.6",
+        "--damping",
+        "0.05",
+        "--base",
+        "0.5",
+        "--omega",
+        "0.5",
+        "--periods",
+        "20",
+        "-o",
+        d,
+        "--json",
+    ]);
     assert!(ok, "{stderr}");
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     assert_eq!(v["contact_loss"], true);
-    let (ok, _, stderr) = run(&["response", "--model", "base", "--exponent", "1.5", "--damping", "0.05", "--base", "0.02", "--omega", "0.5", "--restoring", "taylor", "--periods", "20", "-o", d]);
+    let (ok, _, stderr) = run(&[
+        "response",
+        "--model",
+        "base",
+        "--exponent",
+        "1.5",
+        "--damping",
+        "0.05",
+        "--base",
+        "0.02",
+        "--omega",
+        "0.5",
+        "--restoring",
+        "taylor",
+        "--periods",
+        "20",
+        "-o",
+        d,
+    ]);
     assert!(ok, "{stderr}");
     // Mismatched excitation flag and a negative damping: clear errors.
-    let (ok, _, stderr) = run(&["response", "--model", "base", "--exponent", "1.5", "--damping", "0.05", "--force", "0.1", "--omega", "1", "-o", d]);
+    let (ok, _, stderr) = run(&[
+        "response",
+        "--model",
+        "base",
+        "--exponent",
+        "1.5",
+        "--damping",
+        "0.05",
+        "--force",
+        "0.1",
+        "--omega",
+        "1",
+        "-o",
+        d,
+    ]);
     assert!(!ok && stderr.contains("--base"), "{stderr}");
-    let (ok, _, stderr) = run(&["response", "--exponent", "1.5", "--damping", "-0.05", "--force", "0.1", "--omega", "1", "-o", d]);
+    let (ok, _, stderr) =
+        run(&["response", "--exponent", "1.5", "--damping", "-0.05", "--force", "0.1", "--omega", "1", "-o", d]);
     assert!(!ok && stderr.contains("damping"), "{stderr}");
 }

@@ -3,7 +3,9 @@
 //! dolfinx and mpirun (CI installs them; see shared notes EXTERNAL-SOLVERS.md).
 
 use roughcontact::error::Error;
-use roughcontact::external::{calculix, sample_rough_case, BuiltinOnGmsh, CalculiX, FenicsX, FreeFem, Gmsh, Invocation, MeshFormat, Program};
+use roughcontact::external::{
+    calculix, sample_rough_case, BuiltinOnGmsh, CalculiX, FenicsX, FreeFem, Gmsh, Invocation, MeshFormat, Program,
+};
 use roughcontact::fe::case::{ContactCase, ContactSolver, ForceCurve, Material, MeshSpec, Mesher, Space, WorkDir};
 use roughcontact::surface::{HeightMap, SurfaceKind, WmParams};
 use std::path::Path;
@@ -15,7 +17,14 @@ fn solve(s: &dyn ContactSolver, m: Material) -> ForceCurve {
     let case = sample_rough_case(m, 9).unwrap();
     let work = WorkDir::temporary().unwrap();
     let c = s.solve(&case, &work).unwrap_or_else(|e| panic!("{}: {e}", s.name()));
-    eprintln!("{}: {} dofs, {:.2} s, peak {:?} B, P = {:?}", c.solver, c.dofs, c.seconds, c.peak_memory_bytes, c.points.iter().map(|p| p.force).collect::<Vec<_>>());
+    eprintln!(
+        "{}: {} dofs, {:.2} s, peak {:?} B, P = {:?}",
+        c.solver,
+        c.dofs,
+        c.seconds,
+        c.peak_memory_bytes,
+        c.points.iter().map(|p| p.force).collect::<Vec<_>>()
+    );
     c
 }
 
@@ -60,7 +69,11 @@ fn fenicsx_under_mpirun_gives_the_serial_result() {
     // Elastic-plastic too (Newton, active set and line search decided on global reductions).
     let plastic = Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 1619e6, tangent_modulus: 10e9 };
     let (serial, parallel) = (solve(&FenicsX::default(), plastic), solve(&FenicsX::parallel(2), plastic));
-    assert!(max_rel_diff(&parallel, &serial) < 1e-6, "plastic mpirun -n 2 vs serial {}", max_rel_diff(&parallel, &serial));
+    assert!(
+        max_rel_diff(&parallel, &serial) < 1e-6,
+        "plastic mpirun -n 2 vs serial {}",
+        max_rel_diff(&parallel, &serial)
+    );
 }
 
 #[test]
@@ -75,7 +88,8 @@ fn the_gmsh_mesh_passes_through_every_height_map_point() {
     let tol = 1e-12 * hm.length;
     for i in 0..hm.n {
         for j in 0..hm.n {
-            let hit = top.iter().map(|&k| mesh.nodes[k]).find(|p| (p[0] - xs[i]).abs() < tol && (p[1] - xs[j]).abs() < tol);
+            let hit =
+                top.iter().map(|&k| mesh.nodes[k]).find(|p| (p[0] - xs[i]).abs() < tol && (p[1] - xs[j]).abs() < tol);
             let p = hit.unwrap_or_else(|| panic!("no top node at grid point ({i}, {j})"));
             assert!((p[2] - hm.at(i, j)).abs() <= 1e-15 * hm.length, "z at ({i}, {j}): {} vs {}", p[2], hm.at(i, j));
         }
@@ -97,7 +111,9 @@ fn calculix_and_fenicsx_elastic_plastic_agree_with_the_builtin_solver() {
         let plastic = Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: y, tangent_modulus: 10e9 };
         let mut case = sample_rough_case(plastic, 9).unwrap();
         case.steps = steps;
-        let run = |s: &dyn ContactSolver| s.solve(&case, &WorkDir::temporary().unwrap()).unwrap_or_else(|e| panic!("{}: {e}", s.name()));
+        let run = |s: &dyn ContactSolver| {
+            s.solve(&case, &WorkDir::temporary().unwrap()).unwrap_or_else(|e| panic!("{}: {e}", s.name()))
+        };
         let (builtin, cx, fx) = (run(&BuiltinOnGmsh::default()), run(&CalculiX::default()), run(&FenicsX::default()));
         let (p, e) = (builtin.points.last().unwrap().force, elastic.points.last().unwrap().force);
         assert!(p < 0.95 * e, "Y = {y}: plastic {p} vs elastic {e}");
@@ -144,7 +160,8 @@ fn flat_block_in_full_contact_lies_between_the_uniaxial_bounds() {
 /// The case `roughcontact deck --grid 9 --ridges 3 --seed 7 --delta-max 2e-9 --steps 3` builds.
 fn deck_case() -> ContactCase {
     ContactCase {
-        surface: HeightMap::generate(&SurfaceKind::Wm(WmParams { ridges: 3, seed: 7, ..WmParams::default() }), 9).unwrap(),
+        surface: HeightMap::generate(&SurfaceKind::Wm(WmParams { ridges: 3, seed: 7, ..WmParams::default() }), 9)
+            .unwrap(),
         space: Space::ThreeD,
         mesh: MeshSpec { mesher: Mesher::Gmsh, refinement: 1, layers: 1, grading: 8.0, order: 1 },
         material: STEEL,
@@ -161,10 +178,27 @@ fn csv_forces(path: &Path) -> Vec<f64> {
 #[test]
 fn a_deck_run_by_its_own_run_sh_gives_the_toolkit_curve() {
     let out = tempfile::tempdir().unwrap();
-    for (solver, csv) in [("freefem", "curve_freefem.csv"), ("fenicsx", "curve_fenicsx.csv"), ("calculix", "contact.dat")] {
+    for (solver, csv) in
+        [("freefem", "curve_freefem.csv"), ("fenicsx", "curve_fenicsx.csv"), ("calculix", "contact.dat")]
+    {
         let dir = out.path().join(solver);
         let st = std::process::Command::new(env!("CARGO_BIN_EXE_roughcontact"))
-            .args(["deck", "--solver", solver, "--grid", "9", "--ridges", "3", "--seed", "7", "--delta-max", "2e-9", "--steps", "3", "-o"])
+            .args([
+                "deck",
+                "--solver",
+                solver,
+                "--grid",
+                "9",
+                "--ridges",
+                "3",
+                "--seed",
+                "7",
+                "--delta-max",
+                "2e-9",
+                "--steps",
+                "3",
+                "-o",
+            ])
             .arg(&dir)
             .output()
             .unwrap();
@@ -311,7 +345,10 @@ fn fenicsx_plane_strain_agrees_with_the_builtin_solver() {
 
 fn static_json(dir: &Path, solver: &str) -> serde_json::Value {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_roughcontact"))
-        .args(["static", "--solver", solver, "--mesher", "gmsh", "--space", "3d", "--grid", "9", "--ridges", "3", "--seed", "7"])
+        .args([
+            "static", "--solver", solver, "--mesher", "gmsh", "--space", "3d", "--grid", "9", "--ridges", "3",
+            "--seed", "7",
+        ])
         .args(["--delta-max", "2e-9", "--steps", "3", "--json", "-o"])
         .arg(dir.join(solver))
         .output()
@@ -345,9 +382,18 @@ fn quadratic_elements_agree_across_solvers() {
     // Tet10 (Gmsh -order 2; FreeFEM: P2 on the linear mesh, the same straight-sided space).
     let mut case = sample_rough_case(STEEL, 5).unwrap();
     case.mesh.order = 2;
-    let run = |s: &dyn ContactSolver| s.solve(&case, &WorkDir::temporary().unwrap()).unwrap_or_else(|e| panic!("{}: {e}", s.name()));
-    let (builtin, fx, ff, cx) = (run(&BuiltinOnGmsh::default()), run(&FenicsX::default()), run(&FreeFem::default()), run(&CalculiX::default()));
-    eprintln!("order 2: {} dofs; fenicsx {:e}, freefem {:e}, calculix {:e} from builtin", builtin.dofs, max_rel_diff(&fx, &builtin), max_rel_diff(&ff, &builtin), max_rel_diff(&cx, &builtin));
+    let run = |s: &dyn ContactSolver| {
+        s.solve(&case, &WorkDir::temporary().unwrap()).unwrap_or_else(|e| panic!("{}: {e}", s.name()))
+    };
+    let (builtin, fx, ff, cx) =
+        (run(&BuiltinOnGmsh::default()), run(&FenicsX::default()), run(&FreeFem::default()), run(&CalculiX::default()));
+    eprintln!(
+        "order 2: {} dofs; fenicsx {:e}, freefem {:e}, calculix {:e} from builtin",
+        builtin.dofs,
+        max_rel_diff(&fx, &builtin),
+        max_rel_diff(&ff, &builtin),
+        max_rel_diff(&cx, &builtin)
+    );
     assert_eq!(fx.dofs, builtin.dofs);
     // Measured: FEniCSx 9e-14, FreeFEM 1.5e-12, CalculiX (penalty) 1.3e-4.
     assert!(max_rel_diff(&fx, &builtin) < 1e-6);

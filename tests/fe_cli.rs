@@ -8,7 +8,21 @@ use std::process::Command;
 fn static_auto_2d_json_and_files() {
     let dir = tempfile::tempdir().unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_roughcontact"))
-        .args(["static", "--ridges", "1", "--grid", "20", "--delta-max", "3e-9", "--steps", "6", "--layers", "6", "--json", "-o"])
+        .args([
+            "static",
+            "--ridges",
+            "1",
+            "--grid",
+            "20",
+            "--delta-max",
+            "3e-9",
+            "--steps",
+            "6",
+            "--layers",
+            "6",
+            "--json",
+            "-o",
+        ])
         .arg(dir.path())
         .output()
         .unwrap();

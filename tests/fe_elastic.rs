@@ -34,7 +34,9 @@ fn patch_mesh(kind: CellKind) -> Mesh {
         CellKind::Hex8 | CellKind::Quad4 => mesh,
         CellKind::Tet4 => split_hexes(mesh),
         CellKind::Tri3 => split_quads(mesh),
-        CellKind::Tet10 | CellKind::Tri6 => add_midside_nodes(if dim == 3 { split_hexes(mesh) } else { split_quads(mesh) }),
+        CellKind::Tet10 | CellKind::Tri6 => {
+            add_midside_nodes(if dim == 3 { split_hexes(mesh) } else { split_quads(mesh) })
+        }
         _ => unreachable!(),
     }
 }
@@ -89,7 +91,11 @@ fn split_quads(mesh: Mesh) -> Mesh {
 
 /// Tet4 → Tet10 / Tri3 → Tri6 with Gmsh's edge order.
 fn add_midside_nodes(mut mesh: Mesh) -> Mesh {
-    let edges: &[(usize, usize)] = if mesh.kind == CellKind::Tet4 { &[(0, 1), (1, 2), (2, 0), (3, 0), (3, 2), (3, 1)] } else { &[(0, 1), (1, 2), (2, 0)] };
+    let edges: &[(usize, usize)] = if mesh.kind == CellKind::Tet4 {
+        &[(0, 1), (1, 2), (2, 0), (3, 0), (3, 2), (3, 1)]
+    } else {
+        &[(0, 1), (1, 2), (2, 0)]
+    };
     let mut made: HashMap<(usize, usize), usize> = HashMap::new();
     let old = std::mem::take(&mut mesh.cells);
     for c in old {
@@ -117,14 +123,26 @@ fn patch_test_all_cell_kinds() {
     for kind in [CellKind::Quad4, CellKind::Tri3, CellKind::Tri6, CellKind::Hex8, CellKind::Tet4, CellKind::Tet10] {
         let mesh = patch_mesh(kind);
         let dim = mesh.dim;
-        let exact = |x: &[f64; 3], d: usize| 1e-3 * ([0.3, -0.7, 0.2][d] + [[1.0, 0.4, -0.3], [0.2, -0.8, 0.5], [0.6, 0.1, 0.9]][d].iter().zip(x).map(|(a, b)| a * b).sum::<f64>());
+        let exact = |x: &[f64; 3], d: usize| {
+            1e-3 * ([0.3, -0.7, 0.2][d]
+                + [[1.0, 0.4, -0.3], [0.2, -0.8, 0.5], [0.6, 0.1, 0.9]][d]
+                    .iter()
+                    .zip(x)
+                    .map(|(a, b)| a * b)
+                    .sum::<f64>())
+        };
         let mut asm = Assembler::new(&mesh).unwrap();
         let states = vec![MaterialState::default(); asm.points()];
         asm.assemble(&STEEL, &vec![0.0; asm.dofs], &states, true);
         let (lo, hi) = bounds(&mesh);
-        let boundary: Vec<bool> = mesh.nodes.iter().map(|x| (0..dim).any(|d| (x[d] - lo[d]).abs() < 1e-9 || (x[d] - hi[d]).abs() < 1e-9)).collect();
+        let boundary: Vec<bool> = mesh
+            .nodes
+            .iter()
+            .map(|x| (0..dim).any(|d| (x[d] - lo[d]).abs() < 1e-9 || (x[d] - hi[d]).abs() < 1e-9))
+            .collect();
         let constrained: Vec<bool> = (0..asm.dofs).map(|i| boundary[i / dim]).collect();
-        let target: Vec<f64> = (0..asm.dofs).map(|i| if constrained[i] { exact(&mesh.nodes[i / dim], i % dim) } else { 0.0 }).collect();
+        let target: Vec<f64> =
+            (0..asm.dofs).map(|i| if constrained[i] { exact(&mesh.nodes[i / dim], i % dim) } else { 0.0 }).collect();
         let mut k = asm.matrix.clone();
         let mut rhs = vec![0.0; asm.dofs];
         for j in 0..k.n {
@@ -170,7 +188,8 @@ fn uniaxial_strain_matches_closed_form() {
     let (e, nu) = (200e9, 0.3);
     for space in [Space::TwoD, Space::ThreeD] {
         for method in [Method::Condensed, Method::Newton] {
-            let (mesh, case) = uniaxial_block(space, 4, 3, Material::Elastic { young: e, poisson: nu }, 1e-9, 2).unwrap();
+            let (mesh, case) =
+                uniaxial_block(space, 4, 3, Material::Elastic { young: e, poisson: nu }, 1e-9, 2).unwrap();
             let (curve, _) = solve_with(&mesh, &case, &Options { method, ..Options::default() }, &mut |_| {}).unwrap();
             let l = case.surface.length;
             for p in &curve.points {
@@ -217,7 +236,14 @@ fn hertz_force_exponent_and_convergence() {
 fn wm_case(space: Space, grid: usize, ridges: usize, delta_max: f64, steps: usize) -> ContactCase {
     let kind = SurfaceKind::Wm(WmParams { ridges, seed: 3, ..WmParams::default() /* thesis D, G, L, L_s, γ */ });
     let surface = HeightMap::generate(&kind, grid).unwrap();
-    ContactCase { surface, space, mesh: MeshSpec { layers: 6, grading: 6.0, ..MeshSpec::default() }, material: STEEL, delta_max, steps }
+    ContactCase {
+        surface,
+        space,
+        mesh: MeshSpec { layers: 6, grading: 6.0, ..MeshSpec::default() },
+        material: STEEL,
+        delta_max,
+        steps,
+    }
 }
 
 /// On a rough surface the condensed solve (one factorisation) and Newton with the active set
@@ -245,7 +271,8 @@ fn condensed_matches_newton_on_rough_surface() {
 #[test]
 fn hard_cases() {
     let mut case = wm_case(Space::TwoD, 12, 1, 0.0, 2);
-    let err = solve_on_mesh(&case_mesh(&ContactCase { delta_max: 1e-9, ..case.clone() }).unwrap(), &case, &mut |_| {}).unwrap_err();
+    let err = solve_on_mesh(&case_mesh(&ContactCase { delta_max: 1e-9, ..case.clone() }).unwrap(), &case, &mut |_| {})
+        .unwrap_err();
     assert!(err.to_string().contains("delta-max"), "{err}");
 
     let st = case.surface.stats();
@@ -257,6 +284,13 @@ fn hard_cases() {
     assert!((last.contact_area.unwrap() / 1e-12 - 1.0).abs() < 1e-9);
 
     case.delta_max = 2e-9;
-    let err = solve_with(&mesh, &case, &Options { method: Method::Newton, max_iterations: 1, max_cuts: 2, ..Options::default() }, &mut |_| {}).unwrap_err().to_string();
+    let err = solve_with(
+        &mesh,
+        &case,
+        &Options { method: Method::Newton, max_iterations: 1, max_cuts: 2, ..Options::default() },
+        &mut |_| {},
+    )
+    .unwrap_err()
+    .to_string();
     assert!(err.contains("load step 1 of 2") && err.contains("residual"), "{err}");
 }

@@ -41,18 +41,36 @@ fn gmsh_simplex_meshes_uniaxial_stress() {
             let g = dir.path().join(format!("b{dim}.geo"));
             let m = dir.path().join(format!("b{dim}_{order}.msh"));
             std::fs::write(&g, geo(dim)).unwrap();
-            let out = Command::new(&gmsh).arg(format!("-{dim}")).arg(&g).args(["-format", "msh41", "-order", order, "-o"]).arg(&m).output().unwrap();
+            let out = Command::new(&gmsh)
+                .arg(format!("-{dim}"))
+                .arg(&g)
+                .args(["-format", "msh41", "-order", order, "-o"])
+                .arg(&m)
+                .output()
+                .unwrap();
             assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
             let mesh = read_msh(&m).unwrap();
             let surface = HeightMap::generate(&SurfaceKind::Flat { length: L }, 2).unwrap();
             let space = if dim == 2 { Space::TwoD } else { Space::ThreeD };
-            let case = ContactCase { surface, space, mesh: MeshSpec::default(), material: Material::Elastic { young: e, poisson: 0.0 }, delta_max: 1e-9, steps: 2 };
+            let case = ContactCase {
+                surface,
+                space,
+                mesh: MeshSpec::default(),
+                material: Material::Elastic { young: e, poisson: 0.0 },
+                delta_max: 1e-9,
+                steps: 2,
+            };
             let curve = solve_on_mesh(&mesh, &case, &mut |_| {}).unwrap();
             for p in &curve.points {
                 let exact = e * p.delta * L;
                 assert!((p.force / exact - 1.0).abs() < 1e-8, "{:?}: P = {} vs {exact}", mesh.kind, p.force);
                 assert_eq!(p.contact_nodes, Some(mesh.node_set("top").len()), "{:?}", mesh.kind);
-                assert!((p.contact_area.unwrap() / (L * L) - 1.0).abs() < 1e-9, "{:?}: area {:?}", mesh.kind, p.contact_area);
+                assert!(
+                    (p.contact_area.unwrap() / (L * L) - 1.0).abs() < 1e-9,
+                    "{:?}: area {:?}",
+                    mesh.kind,
+                    p.contact_area
+                );
             }
         }
     }

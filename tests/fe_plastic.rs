@@ -30,7 +30,13 @@ fn uniaxial_strain_follows_bilinear_law() {
             let l = case.surface.length;
             for p in &curve.points {
                 let exact = uniaxial_strain_stress(e, nu, y, et, p.delta / l) * l * l;
-                assert!((p.force / exact - 1.0).abs() < 1e-8, "E_t = {et}, {space:?}: δ = {:e}: P = {} vs {}", p.delta, p.force, exact);
+                assert!(
+                    (p.force / exact - 1.0).abs() < 1e-8,
+                    "E_t = {et}, {space:?}: δ = {:e}: P = {} vs {}",
+                    p.delta,
+                    p.force,
+                    exact
+                );
             }
             assert_eq!(info[0].plastic_points, 0, "step 1 (ε = 1e-3) is elastic");
             assert!(info[4].plastic_points > 0, "step 5 (ε = 5e-3) is plastic");
@@ -43,7 +49,8 @@ fn uniaxial_strain_follows_bilinear_law() {
 /// the curve approaches it monotonically as Y grows.
 #[test]
 fn elastic_limit_as_yield_grows() {
-    let kind = SurfaceKind::Wm(WmParams { ridges: 1, seed: 2, ..WmParams::default() /* thesis D, G, L, L_s, γ */ });
+    let kind =
+        SurfaceKind::Wm(WmParams { ridges: 1, seed: 2, ..WmParams::default() /* thesis D, G, L, L_s, γ */ });
     let surface = HeightMap::generate(&kind, 20).unwrap();
     let base = ContactCase {
         surface,
@@ -57,7 +64,10 @@ fn elastic_limit_as_yield_grows() {
     let elastic = solve_on_mesh(&mesh, &base, &mut |_| {}).unwrap();
     let mut last_gap = f64::INFINITY;
     for y in [250e6, 2.5e9, 1e15] {
-        let case = ContactCase { material: Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: y, tangent_modulus: 10e9 }, ..base.clone() };
+        let case = ContactCase {
+            material: Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: y, tangent_modulus: 10e9 },
+            ..base.clone()
+        };
         let plastic = solve_on_mesh(&mesh, &case, &mut |_| {}).unwrap();
         let p_el = elastic.points.last().unwrap().force;
         let p_pl = plastic.points.last().unwrap().force;
@@ -80,7 +90,9 @@ fn plastic_hertz_first_yield_near_1_6_y() {
     let e_star = s.young / (1.0 - s.poisson * s.poisson);
     let p0 = |delta: f64| 2.0 * e_star / std::f64::consts::PI * (delta / s.radius).sqrt();
     let y = 0.6 * p0(s.delta_max()) / 1.6;
-    let case = s.case(Material::Bilinear { young: s.young, poisson: s.poisson, yield_strength: y, tangent_modulus: 10e9 }).unwrap();
+    let case = s
+        .case(Material::Bilinear { young: s.young, poisson: s.poisson, yield_strength: y, tangent_modulus: 10e9 })
+        .unwrap();
     let mesh = s.mesh(6).unwrap();
     let (_, info) = solve_detailed(&mesh, &case, &mut |_| {}).unwrap();
     let first = info.iter().position(|i| i.plastic_points > 0).expect("the block yields");
@@ -97,19 +109,28 @@ fn plastic_hertz_first_yield_near_1_6_y() {
 #[test]
 fn factor_reuse_gives_the_same_curve() {
     use roughcontact::fe::solver::{solve_with, Options};
-    let surface = HeightMap::generate(&SurfaceKind::Wm(WmParams { ridges: 10, seed: 1, ..WmParams::default() }), 12).unwrap();
+    let surface =
+        HeightMap::generate(&SurfaceKind::Wm(WmParams { ridges: 10, seed: 1, ..WmParams::default() }), 12).unwrap();
     let material = Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 250e6, tangent_modulus: 10e9 };
-    let case = ContactCase { surface, space: Space::ThreeD, mesh: MeshSpec::default(), material, delta_max: 1e-8, steps: 10 };
+    let case =
+        ContactCase { surface, space: Space::ThreeD, mesh: MeshSpec::default(), material, delta_max: 1e-8, steps: 10 };
     let mesh = case_mesh(&case).unwrap();
-    let run = |reuse_factor| solve_with(&mesh, &case, &Options { reuse_factor, ..Options::default() }, &mut |_| {}).unwrap();
+    let run =
+        |reuse_factor| solve_with(&mesh, &case, &Options { reuse_factor, ..Options::default() }, &mut |_| {}).unwrap();
     let (reused, reused_info) = run(true);
     let (direct, direct_info) = run(false);
     for (a, b) in reused.points.iter().zip(&direct.points) {
         assert!((a.force / b.force - 1.0).abs() < 1e-6, "δ = {:e}: {} vs {}", a.delta, a.force, b.force);
     }
-    let factorizations = |info: &[roughcontact::fe::solver::StepInfo]| info.iter().map(|i| i.factorizations).sum::<usize>();
+    let factorizations =
+        |info: &[roughcontact::fe::solver::StepInfo]| info.iter().map(|i| i.factorizations).sum::<usize>();
     assert!(reused_info.last().unwrap().plastic_points > 0);
-    assert!(factorizations(&reused_info) < factorizations(&direct_info), "{} vs {}", factorizations(&reused_info), factorizations(&direct_info));
+    assert!(
+        factorizations(&reused_info) < factorizations(&direct_info),
+        "{} vs {}",
+        factorizations(&reused_info),
+        factorizations(&direct_info)
+    );
     assert!(reused_info.iter().map(|i| i.cg_iterations).sum::<usize>() > 0);
 }
 
@@ -121,19 +142,32 @@ fn factor_reuse_gives_the_same_curve() {
 fn perfect_plasticity_full_contact_and_single_spike() {
     let perfect = Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 250e6, tangent_modulus: 0.0 };
     let elastic = Material::Elastic { young: 200e9, poisson: 0.3 };
-    let rough = HeightMap::generate(&SurfaceKind::Wm(WmParams { ridges: 1, seed: 3, ..WmParams::default() }), 12).unwrap();
+    let rough =
+        HeightMap::generate(&SurfaceKind::Wm(WmParams { ridges: 1, seed: 3, ..WmParams::default() }), 12).unwrap();
     let st = rough.stats();
     let mut spike = HeightMap::generate(&SurfaceKind::Flat { length: 1e-6 }, 17).unwrap();
     for j in 0..spike.n {
         spike.z[j * spike.n + 8] = 2e-8;
     }
     for (surface, delta_max, full_contact) in [(rough, 3.0 * (st.z_max - st.z_min), true), (spike, 1e-8, false)] {
-        let case = ContactCase { surface, space: Space::TwoD, mesh: MeshSpec { layers: 6, grading: 6.0, ..MeshSpec::default() }, material: perfect, delta_max, steps: 6 };
+        let case = ContactCase {
+            surface,
+            space: Space::TwoD,
+            mesh: MeshSpec { layers: 6, grading: 6.0, ..MeshSpec::default() },
+            material: perfect,
+            delta_max,
+            steps: 6,
+        };
         let mesh = case_mesh(&case).unwrap();
         let plastic = solve_on_mesh(&mesh, &case, &mut |_| {}).unwrap();
         let reference = solve_on_mesh(&mesh, &ContactCase { material: elastic, ..case.clone() }, &mut |_| {}).unwrap();
         for (k, (p, e)) in plastic.points.iter().zip(&reference.points).enumerate() {
-            assert!(p.force.is_finite() && p.force > 0.0 && p.force <= e.force * (1.0 + 1e-9), "step {k}: P {} vs elastic {}", p.force, e.force);
+            assert!(
+                p.force.is_finite() && p.force > 0.0 && p.force <= e.force * (1.0 + 1e-9),
+                "step {k}: P {} vs elastic {}",
+                p.force,
+                e.force
+            );
             if k > 0 {
                 assert!(p.force > plastic.points[k - 1].force, "step {k}: force must rise");
             }
@@ -143,9 +177,19 @@ fn perfect_plasticity_full_contact_and_single_spike() {
             // Elastic: every node. Perfect plasticity flows material away under the pressed
             // peaks, and the deepest valley may stay open: at least 90 % of the nodes.
             assert_eq!(reference.points.last().unwrap().contact_nodes, Some(mesh.node_set("top").len()));
-            assert!(last.contact_nodes.unwrap() as f64 >= 0.9 * mesh.node_set("top").len() as f64, "{:?} of {}", last.contact_nodes, mesh.node_set("top").len());
+            assert!(
+                last.contact_nodes.unwrap() as f64 >= 0.9 * mesh.node_set("top").len() as f64,
+                "{:?} of {}",
+                last.contact_nodes,
+                mesh.node_set("top").len()
+            );
         } else {
-            assert!(last.force < 0.9 * reference.points.last().unwrap().force, "the spike yields: {} vs {}", last.force, reference.points.last().unwrap().force);
+            assert!(
+                last.force < 0.9 * reference.points.last().unwrap().force,
+                "the spike yields: {} vs {}",
+                last.force,
+                reference.points.last().unwrap().force
+            );
         }
     }
 }

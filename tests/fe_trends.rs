@@ -18,9 +18,25 @@ const SEEDS: [u64; 2] = [1, 2];
 fn mean_n(material: Material) -> f64 {
     let mut sum = 0.0;
     for seed in SEEDS {
-        let kind = SurfaceKind::Wm(WmParams { fractal_dimension: 2.4, roughness: 1.36e-11, length: 1e-6, cutoff: 1.5e-7, gamma: 1.5, ridges: 1, indexing: RidgeIndexing::FromOne, seed });
+        let kind = SurfaceKind::Wm(WmParams {
+            fractal_dimension: 2.4,
+            roughness: 1.36e-11,
+            length: 1e-6,
+            cutoff: 1.5e-7,
+            gamma: 1.5,
+            ridges: 1,
+            indexing: RidgeIndexing::FromOne,
+            seed,
+        });
         let surface = HeightMap::generate(&kind, 50).unwrap();
-        let case = ContactCase { surface, space: Space::TwoD, mesh: MeshSpec { layers: 10, ..MeshSpec::default() }, material, delta_max: 1e-8, steps: 10 };
+        let case = ContactCase {
+            surface,
+            space: Space::TwoD,
+            mesh: MeshSpec { layers: 10, ..MeshSpec::default() },
+            material,
+            delta_max: 1e-8,
+            steps: 10,
+        };
         let curve = solve_on_mesh(&case_mesh(&case).unwrap(), &case, &mut |_| {}).unwrap();
         let pts: Vec<(f64, f64)> = curve.normalized().into_iter().skip(1).collect();
         sum += roughcontact::fit::power_law(&pts).unwrap().n;
@@ -53,11 +69,27 @@ fn n_tends_to_elastic_value_as_yield_grows() {
 /// Elastic n of the D = 2.4 surface with roughness `g` and `seed`, pressed to δ_max (10 steps,
 /// whole-curve fit); `relative` makes δ_max that fraction of the surface's peak-to-valley height.
 fn elastic_n(g: f64, seed: u64, delta_max: f64, relative: bool) -> f64 {
-    let kind = SurfaceKind::Wm(WmParams { fractal_dimension: 2.4, roughness: g, length: 1e-6, cutoff: 1.5e-7, gamma: 1.5, ridges: 1, indexing: RidgeIndexing::FromOne, seed });
+    let kind = SurfaceKind::Wm(WmParams {
+        fractal_dimension: 2.4,
+        roughness: g,
+        length: 1e-6,
+        cutoff: 1.5e-7,
+        gamma: 1.5,
+        ridges: 1,
+        indexing: RidgeIndexing::FromOne,
+        seed,
+    });
     let surface = HeightMap::generate(&kind, 50).unwrap();
     let st = surface.stats();
     let delta_max = if relative { delta_max * (st.z_max - st.z_min) } else { delta_max };
-    let case = ContactCase { surface, space: Space::TwoD, mesh: MeshSpec { layers: 10, ..MeshSpec::default() }, material: Material::Elastic { young: 200e9, poisson: 0.3 }, delta_max, steps: 10 };
+    let case = ContactCase {
+        surface,
+        space: Space::TwoD,
+        mesh: MeshSpec { layers: 10, ..MeshSpec::default() },
+        material: Material::Elastic { young: 200e9, poisson: 0.3 },
+        delta_max,
+        steps: 10,
+    };
     let curve = solve_on_mesh(&case_mesh(&case).unwrap(), &case, &mut |_| {}).unwrap();
     roughcontact::fit::power_law(&curve.normalized()).unwrap().n
 }

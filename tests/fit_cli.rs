@@ -16,7 +16,15 @@ fn write_force_csv(dir: &std::path::Path) -> std::path::PathBuf {
     for i in 1..=20 {
         let x = 5e-4 * i as f64;
         let y = if x <= 4.6e-3 { 0.8 * x.powf(1.4) } else { 0.8 * 4.6e-3f64.powf(1.4) * (x / 4.6e-3).powf(3.5) };
-        s.push_str(&format!("{:e},{:e},{:e},{:e},{},{:e}\n", x * 1e-6, y * 1e-12 * e_star, x, y, 3 * i, i as f64 * 1e-15));
+        s.push_str(&format!(
+            "{:e},{:e},{:e},{:e},{},{:e}\n",
+            x * 1e-6,
+            y * 1e-12 * e_star,
+            x,
+            y,
+            3 * i,
+            i as f64 * 1e-15
+        ));
     }
     let p = dir.join("force.csv");
     std::fs::write(&p, s).unwrap();
@@ -28,7 +36,10 @@ fn fit_json_has_the_contract_keys_and_reads_back() {
     let dir = tempfile::tempdir().unwrap();
     let csv = write_force_csv(dir.path());
     let out = dir.path().join("out");
-    let o = bin().args(["fit", csv.to_str().unwrap(), "--law", "piecewise", "-o", out.to_str().unwrap(), "--json"]).output().unwrap();
+    let o = bin()
+        .args(["fit", csv.to_str().unwrap(), "--law", "piecewise", "-o", out.to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     for key in ["k", "n", "k_ci", "n_ci", "r2", "window", "local_exponent", "segments", "warnings"] {

@@ -16,13 +16,34 @@ fn window_local_exponent_and_piecewise_fit_of_a_rough_fe_curve() {
     let dir = tempfile::tempdir().unwrap();
     let st = dir.path().join("static");
     let o = bin()
-        .args(["static", "--ridges", "1", "--grid", "30", "--delta-max", "2e-8", "--steps", "20", "--json", "-o", st.to_str().unwrap()])
+        .args([
+            "static",
+            "--ridges",
+            "1",
+            "--grid",
+            "30",
+            "--delta-max",
+            "2e-8",
+            "--steps",
+            "20",
+            "--json",
+            "-o",
+            st.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let fitdir = dir.path().join("fit");
     let o = bin()
-        .args(["fit", st.join("force.csv").to_str().unwrap(), "--law", "piecewise", "--json", "-o", fitdir.to_str().unwrap()])
+        .args([
+            "fit",
+            st.join("force.csv").to_str().unwrap(),
+            "--law",
+            "piecewise",
+            "--json",
+            "-o",
+            fitdir.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

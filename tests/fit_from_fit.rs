@@ -17,7 +17,11 @@ fn k2() -> f64 {
 }
 
 fn exact(d: f64) -> f64 {
-    if d <= BREAK { K1 * d.powf(N1) } else { k2() * d.powf(N2) }
+    if d <= BREAK {
+        K1 * d.powf(N1)
+    } else {
+        k2() * d.powf(N2)
+    }
 }
 
 fn bin() -> Command {
@@ -63,7 +67,8 @@ fn free_frc_response_take_the_segment_exponent() {
     // One point inside each segment.
     for (x, n, seg) in [("0.002", N1, 1), ("0.008", N2, 2)] {
         let o = tmp.path().join(format!("free{seg}"));
-        let r = run_json(&["free", "--from-fit", fit, "--operating-point", x, "--points", "5", "-o", o.to_str().unwrap()]);
+        let r =
+            run_json(&["free", "--from-fit", fit, "--operating-point", x, "--points", "5", "-o", o.to_str().unwrap()]);
         let f = &r["from_fit"];
         assert!((f["n"].as_f64().unwrap() - n).abs() < 1e-6, "{f}");
         assert_eq!(f["segment"].as_u64().unwrap(), seg);
@@ -75,8 +80,23 @@ fn free_frc_response_take_the_segment_exponent() {
 
         let o = tmp.path().join(format!("frc{seg}"));
         let r = run_json(&[
-            "frc", "--from-fit", fit, "--operating-point", x, "--damping", "0.05", "--force", "0.01", "--omega-min", "0.8",
-            "--omega-max", "1.2", "--method", "hbm", "-o", o.to_str().unwrap(),
+            "frc",
+            "--from-fit",
+            fit,
+            "--operating-point",
+            x,
+            "--damping",
+            "0.05",
+            "--force",
+            "0.01",
+            "--omega-min",
+            "0.8",
+            "--omega-max",
+            "1.2",
+            "--method",
+            "hbm",
+            "-o",
+            o.to_str().unwrap(),
         ]);
         assert!((r["from_fit"]["n"].as_f64().unwrap() - n).abs() < 1e-6);
         assert!((r["exponent"].as_f64().unwrap() - n).abs() < 1e-6);
@@ -84,8 +104,23 @@ fn free_frc_response_take_the_segment_exponent() {
 
         let o = tmp.path().join(format!("resp{seg}"));
         let r = run_json(&[
-            "response", "--from-fit", fit, "--operating-point", x, "--damping", "0.05", "--force", "0.01", "--omega", "1",
-            "--periods", "10", "--record-periods", "2", "-o", o.to_str().unwrap(),
+            "response",
+            "--from-fit",
+            fit,
+            "--operating-point",
+            x,
+            "--damping",
+            "0.05",
+            "--force",
+            "0.01",
+            "--omega",
+            "1",
+            "--periods",
+            "10",
+            "--record-periods",
+            "2",
+            "-o",
+            o.to_str().unwrap(),
         ]);
         assert!((r["from_fit"]["n"].as_f64().unwrap() - n).abs() < 1e-6);
         assert!((r["exponent"].as_f64().unwrap() - n).abs() < 1e-6);
@@ -102,7 +137,10 @@ fn default_point_is_the_window_middle_and_human_text_says_so() {
     let o = tmp.path().join("free");
     let r = run_json(&["free", "--from-fit", fit.to_str().unwrap(), "--points", "5", "-o", o.to_str().unwrap()]);
     assert!((r["from_fit"]["delta_star"].as_f64().unwrap() - mid).abs() < 1e-12 * mid);
-    let out = bin().args(["free", "--from-fit", fit.to_str().unwrap(), "--points", "5", "-o", o.to_str().unwrap()]).output().unwrap();
+    let out = bin()
+        .args(["free", "--from-fit", fit.to_str().unwrap(), "--points", "5", "-o", o.to_str().unwrap()])
+        .output()
+        .unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("geometric middle of the fit window"), "{text}");
     assert!(text.contains("from fit"), "{text}");
@@ -121,8 +159,21 @@ fn dimensional_route_inverts_the_law() {
         let by_hand = (p / k).powf(1.0 / n);
         let o = tmp.path().join("free");
         let r = run_json(&[
-            "free", "--from-fit", fit.to_str().unwrap(), "--static-load", &format!("{load:e}"), "--length", &format!("{length:e}"),
-            "--area", &format!("{area:e}"), "--e-star", &format!("{e_star:e}"), "--points", "5", "-o", o.to_str().unwrap(),
+            "free",
+            "--from-fit",
+            fit.to_str().unwrap(),
+            "--static-load",
+            &format!("{load:e}"),
+            "--length",
+            &format!("{length:e}"),
+            "--area",
+            &format!("{area:e}"),
+            "--e-star",
+            &format!("{e_star:e}"),
+            "--points",
+            "5",
+            "-o",
+            o.to_str().unwrap(),
         ]);
         let f = &r["from_fit"];
         let d = f["delta_star"].as_f64().unwrap();
@@ -142,7 +193,19 @@ fn bad_file_and_out_of_range_point_are_clear_errors() {
     assert!(e.contains("missing.json"), "{e}");
     let garbled = tmp.path().join("garbled.json");
     std::fs::write(&garbled, "{\"law\": 3").unwrap();
-    let e = run_err(&["response", "--from-fit", garbled.to_str().unwrap(), "--damping", "0.05", "--force", "0.01", "--omega", "1", "-o", o]);
+    let e = run_err(&[
+        "response",
+        "--from-fit",
+        garbled.to_str().unwrap(),
+        "--damping",
+        "0.05",
+        "--force",
+        "0.01",
+        "--omega",
+        "1",
+        "-o",
+        o,
+    ]);
     assert!(e.contains("garbled.json") && e.contains("not a fit report"), "{e}");
 
     let fit = fitted(tmp.path());
@@ -150,7 +213,19 @@ fn bad_file_and_out_of_range_point_are_clear_errors() {
     // The curve spans δ* in [2.5e-4, 1e-2].
     let e = run_err(&["free", "--from-fit", fit, "--operating-point", "0.02", "-o", o]);
     assert!(e.contains("2.000000e-2") && e.contains("2.500000e-4") && e.contains("1.000000e-2"), "{e}");
-    let e = run_err(&["frc", "--from-fit", fit, "--operating-point", "1e-5", "--damping", "0.05", "--force", "0.01", "-o", o]);
+    let e = run_err(&[
+        "frc",
+        "--from-fit",
+        fit,
+        "--operating-point",
+        "1e-5",
+        "--damping",
+        "0.05",
+        "--force",
+        "0.01",
+        "-o",
+        o,
+    ]);
     assert!(e.contains("outside the fitted curve"), "{e}");
     // --exponent and --from-fit exclude each other; one of them is required.
     let e = run_err(&["free", "--from-fit", fit, "--exponent", "2", "-o", o]);
@@ -172,7 +247,17 @@ fn single_law_outside_its_window_is_used_with_a_warning() {
     let single_fit = single.join("fit.json");
     assert!(fit.exists() && single_fit.exists());
     let o = tmp.path().join("free");
-    let r = run_json(&["free", "--from-fit", single_fit.to_str().unwrap(), "--operating-point", "0.002", "--points", "5", "-o", o.to_str().unwrap()]);
+    let r = run_json(&[
+        "free",
+        "--from-fit",
+        single_fit.to_str().unwrap(),
+        "--operating-point",
+        "0.002",
+        "--points",
+        "5",
+        "-o",
+        o.to_str().unwrap(),
+    ]);
     let f = &r["from_fit"];
     assert!(f["segment"].is_null());
     assert!((f["n"].as_f64().unwrap() - n).abs() < 1e-12);

@@ -3,7 +3,9 @@
 
 use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng, SeedableRng};
-use roughcontact::fit::{analyse, local_exponent, piecewise_power_law, power_law_nonlinear, FitOptions, Law, Method, WindowChoice};
+use roughcontact::fit::{
+    analyse, local_exponent, piecewise_power_law, power_law_nonlinear, FitOptions, Law, Method, WindowChoice,
+};
 
 /// Thesis Table 2.1, D = 2.4, G = 1.36e-11 m, elastic: k = 2.7927, n = 1.5372.
 const K: f64 = 2.7927;
@@ -23,7 +25,11 @@ fn gauss(rng: &mut ChaCha8Rng) -> f64 {
 /// Two-segment continuous law in log-log: n1 below the break δ*_b, n2 above (issue 9's
 /// measured values 1.4 and 3.5), meeting at δ*_b.
 fn two_segment(x: f64, k1: f64, n1: f64, n2: f64, xb: f64) -> f64 {
-    if x <= xb { k1 * x.powf(n1) } else { k1 * xb.powf(n1) * (x / xb).powf(n2) }
+    if x <= xb {
+        k1 * x.powf(n1)
+    } else {
+        k1 * xb.powf(n1) * (x / xb).powf(n2)
+    }
 }
 
 #[test]
@@ -115,7 +121,11 @@ fn three_segment_law_is_recovered() {
     for (s, n) in p.segments.iter().zip([1.2, 2.0, 3.0]) {
         assert!((s.n - n).abs() < 1e-6, "segments {:?}", p.segments);
     }
-    assert!((p.breakpoints[0] / b1 - 1.0).abs() < 1e-6 && (p.breakpoints[1] / b2 - 1.0).abs() < 1e-6, "{:?}", p.breakpoints);
+    assert!(
+        (p.breakpoints[0] / b1 - 1.0).abs() < 1e-6 && (p.breakpoints[1] / b2 - 1.0).abs() < 1e-6,
+        "{:?}",
+        p.breakpoints
+    );
 }
 
 /// Coverage of a 95 % interval over 400 seeds must lie in [0.90, 0.99] (binomial standard

@@ -12,7 +12,27 @@ fn frc_json_csv_and_plot() {
     let out = dir.path().join("out");
     let o = out.to_str().unwrap();
     // The fold case of tests/frc_curves.rs on a narrow window around its folds.
-    let r = run(&["--model", "force", "--exponent", "1.5372", "--damping", "0.05", "--force", "0.16", "--omega-min", "0.85", "--omega-max", "0.97", "--method", "continuation", "--restoring", "exact", "-o", o, "--json"]);
+    let r = run(&[
+        "--model",
+        "force",
+        "--exponent",
+        "1.5372",
+        "--damping",
+        "0.05",
+        "--force",
+        "0.16",
+        "--omega-min",
+        "0.85",
+        "--omega-max",
+        "0.97",
+        "--method",
+        "continuation",
+        "--restoring",
+        "exact",
+        "-o",
+        o,
+        "--json",
+    ]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let v: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap();
     assert_eq!(v["method"], "continuation");
@@ -46,7 +66,19 @@ fn frc_json_csv_and_plot() {
 fn frc_several_exponents_one_plot() {
     let dir = tempfile::tempdir().unwrap();
     let o = dir.path().to_str().unwrap();
-    let r = run(&["--exponent", "1.2,1.5372,2.1", "--damping", "0.05", "--force", "0.1", "--method", "hbm", "-o", o, "--json"]);
+    let r = run(&[
+        "--exponent",
+        "1.2,1.5372,2.1",
+        "--damping",
+        "0.05",
+        "--force",
+        "0.1",
+        "--method",
+        "hbm",
+        "-o",
+        o,
+        "--json",
+    ]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let v: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap();
     let curves = v["curves"].as_array().unwrap();

@@ -1,17 +1,23 @@
 //! Frequency-response curves: closed forms, cross-checks between the three methods, folds,
 //! jumps, stability and hard cases (issue 4, "What it must show").
 
+use nalgebra::DVector;
 use roughcontact::dynamics::continuation::Problem;
 use roughcontact::dynamics::frc::{frequency_response, shooting_at, Frc, FrcPoint, FrcSettings, Method};
 use roughcontact::dynamics::hbm::HarmonicBalance;
 use roughcontact::dynamics::model::{Excitation, Oscillator, Restoring};
 use roughcontact::dynamics::ode::{Dopri5, Options};
 use roughcontact::dynamics::shooting::Shooting;
-use nalgebra::DVector;
 use std::f64::consts::PI;
 
 fn force(n: f64, zeta: f64, f: f64) -> Oscillator {
-    Oscillator { exponent: n, damping_ratio: zeta, excitation: Excitation::Force { amplitude: f }, restoring: Restoring::Exact, omega: 1.0 }
+    Oscillator {
+        exponent: n,
+        damping_ratio: zeta,
+        excitation: Excitation::Force { amplitude: f },
+        restoring: Restoring::Exact,
+        omega: 1.0,
+    }
 }
 
 fn settings(method: Method, a: f64, b: f64) -> FrcSettings {
@@ -84,7 +90,13 @@ fn sweep_matches_continuation_and_jumps_at_folds() {
         let c = nearest_stable(&cont.points, p.omega, p.amplitude).expect("a stable branch at the sweep's Ω");
         let (orbit, stable) = shooting_at(&osc, p.omega, &c.unknowns, &s).unwrap();
         assert!(stable, "Ω = {}", p.omega);
-        assert!((orbit.amplitude - p.amplitude).abs() < 1e-6, "Ω = {}: continuation {} vs sweep {}", p.omega, orbit.amplitude, p.amplitude);
+        assert!(
+            (orbit.amplitude - p.amplitude).abs() < 1e-6,
+            "Ω = {}: continuation {} vs sweep {}",
+            p.omega,
+            orbit.amplitude,
+            p.amplitude
+        );
     }
     // Softening: the jump up (sweeping up) at the fold of the lower branch (larger Ω),
     // the jump down (sweeping down) at the fold of the upper branch.
@@ -130,7 +142,13 @@ fn floquet_unstable_branch_leaves() {
     let start = [p.unknowns[0] + 1e-9, p.unknowns[1]];
     let sol = Dopri5::new(Options { rtol: 1e-12, atol: 1e-14, h_max: period / 16.0, ..Options::default() })
         .with_stop_times(stops)
-        .with_event(roughcontact::dynamics::ode::Event::new(|_, y: &[f64]| y[0] + 1.0, roughcontact::dynamics::ode::Direction::Both).switching())
+        .with_event(
+            roughcontact::dynamics::ode::Event::new(
+                |_, y: &[f64]| y[0] + 1.0,
+                roughcontact::dynamics::ode::Direction::Both,
+            )
+            .switching(),
+        )
         .solve(&o, 0.0, &start, 200.0 * period)
         .unwrap();
     let dist: Vec<f64> = sol.stops.iter().map(|(_, y)| (y[0] - p.unknowns[0]).hypot(y[1] - p.unknowns[1])).collect();
@@ -150,7 +168,11 @@ fn floquet_unstable_branch_leaves() {
 fn shooting_matches_harmonic_balance_when_smooth() {
     let cases = [
         force(1.5372, 0.05, 0.1),
-        Oscillator { excitation: Excitation::Base { amplitude: 0.08 }, restoring: Restoring::Taylor, ..force(1.5372, 0.05, 0.0) },
+        Oscillator {
+            excitation: Excitation::Base { amplitude: 0.08 },
+            restoring: Restoring::Taylor,
+            ..force(1.5372, 0.05, 0.0)
+        },
     ];
     for osc in cases {
         let s = settings(Method::Hbm, 0.3, 1.5);
@@ -163,7 +185,13 @@ fn shooting_matches_harmonic_balance_when_smooth() {
             let u0: f64 = c[0] + (1..=h).map(|k| c[2 * k - 1]).sum::<f64>();
             let v0: f64 = p.omega * (1..=h).map(|k| k as f64 * c[2 * k]).sum::<f64>();
             let (orbit, stable) = shooting_at(&osc, p.omega, &[u0, v0], &s).unwrap();
-            assert!((orbit.amplitude - p.amplitude).abs() < 1e-6, "Ω = {}: shooting {} vs HBM {}", p.omega, orbit.amplitude, p.amplitude);
+            assert!(
+                (orbit.amplitude - p.amplitude).abs() < 1e-6,
+                "Ω = {}: shooting {} vs HBM {}",
+                p.omega,
+                orbit.amplitude,
+                p.amplitude
+            );
             assert!((orbit.first_harmonic - p.first_harmonic).abs() < 1e-6);
             assert_eq!(stable, p.stable, "stability at Ω = {}", p.omega);
         }
@@ -183,7 +211,8 @@ fn superharmonic_resonances_resolved() {
     let pts = &frc.points;
     for k in 2..=4usize {
         let ck: Vec<f64> = pts.iter().map(|p| p.unknowns[2 * k - 1].hypot(p.unknowns[2 * k])).collect();
-        let peaks: Vec<f64> = (1..pts.len() - 1).filter(|&i| ck[i] > ck[i - 1] && ck[i] > ck[i + 1]).map(|i| pts[i].omega).collect();
+        let peaks: Vec<f64> =
+            (1..pts.len() - 1).filter(|&i| ck[i] > ck[i - 1] && ck[i] > ck[i + 1]).map(|i| pts[i].omega).collect();
         let near = peaks.iter().find(|&&w| (w * k as f64 - 1.0).abs() < 0.05);
         let w = *near.unwrap_or_else(|| panic!("no peak of harmonic {k} near 1/{k}: {peaks:?}"));
         let count = pts.iter().filter(|p| (p.omega - w).abs() < 0.02).count();
@@ -205,7 +234,8 @@ fn hard_cases_answer_or_clear_error() {
     for (name, osc, a, b) in cases {
         // All four are answered (an error would also be acceptable by the issue, but these
         // are within reach and guarded against regressions).
-        let frc = frequency_response(&osc, &settings(Method::Continuation, a, b)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let frc =
+            frequency_response(&osc, &settings(Method::Continuation, a, b)).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_finite(&frc);
         assert!(frc.points.len() > 5, "{name}");
         for f in &frc.folds {
@@ -233,11 +263,14 @@ fn hill_matches_shooting_multipliers() {
     let sh = Shooting::new(osc).unwrap();
     for w in [0.5, 0.85, 1.2] {
         let s = FrcSettings::default();
-        let p = roughcontact::dynamics::continuation::correct_at(&hb, &hb.linear_guess(w).unwrap(), w, &s.continuation).unwrap();
+        let p = roughcontact::dynamics::continuation::correct_at(&hb, &hb.linear_guess(w).unwrap(), w, &s.continuation)
+            .unwrap();
         let c = &p.x;
         let u0: f64 = c[0] + (1..=16).map(|k| c[2 * k - 1]).sum::<f64>();
         let v0: f64 = w * (1..=16).map(|k| k as f64 * c[2 * k]).sum::<f64>();
-        let q = roughcontact::dynamics::continuation::correct_at(&sh, &DVector::from_vec(vec![u0, v0]), w, &s.continuation).unwrap();
+        let q =
+            roughcontact::dynamics::continuation::correct_at(&sh, &DVector::from_vec(vec![u0, v0]), w, &s.continuation)
+                .unwrap();
         let mut a: Vec<_> = p.multipliers.clone();
         let mut b: Vec<_> = q.multipliers.clone();
         a.sort_by(|x, y| x.im.total_cmp(&y.im));
@@ -276,7 +309,11 @@ fn softening_hardening_and_backbone() {
         let (mut lo, mut hi) = (0.1, 1.2 * a_peak + 0.2);
         for _ in 0..60 {
             let mid = 0.5 * (lo + hi);
-            if amp(mid) < a_peak { lo = mid } else { hi = mid }
+            if amp(mid) < a_peak {
+                lo = mid
+            } else {
+                hi = mid
+            }
         }
         let w0 = roughcontact::dynamics::free::orbit(n, 0.5 * (lo + hi)).unwrap().omega0;
         assert!((w_peak - w0).abs() < 3.0 * zeta * zeta, "n = {n}: peak {w_peak} vs backbone {w0}");
@@ -300,6 +337,14 @@ fn light_damping_curve_in_two_pieces() {
     assert_eq!(frc.jump_up, Some(fold.omega));
     assert!(frc.jump_down.is_none());
     let jump = frc.jumps[0];
-    let upper = frc.points.iter().filter(|p| p.piece == 1 && p.stable && (p.omega - fold.omega).abs() < 0.01).map(|p| p.amplitude).fold(0.0, f64::max);
-    assert!(jump.to_amplitude > 1.5 * jump.from_amplitude && upper >= jump.to_amplitude * 0.9, "{jump:?} upper {upper}");
+    let upper = frc
+        .points
+        .iter()
+        .filter(|p| p.piece == 1 && p.stable && (p.omega - fold.omega).abs() < 0.01)
+        .map(|p| p.amplitude)
+        .fold(0.0, f64::max);
+    assert!(
+        jump.to_amplitude > 1.5 * jump.from_amplitude && upper >= jump.to_amplitude * 0.9,
+        "{jump:?} upper {upper}"
+    );
 }

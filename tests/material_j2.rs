@@ -2,8 +2,8 @@
 //! uniaxial-stress and uniaxial-strain responses, the consistent tangent against central finite
 //! differences, and the yield condition after every update.
 
-use roughcontact::fe::material::{elastic_tangent, stress_update, von_mises, MaterialState, Tangent, Update, Voigt};
 use roughcontact::bench::material::{uniaxial_strain_exact, uniaxial_strain_path};
+use roughcontact::fe::material::{elastic_tangent, stress_update, von_mises, MaterialState, Tangent, Update, Voigt};
 use roughcontact::fe::Material;
 
 const E: f64 = 200e9;
@@ -101,8 +101,13 @@ fn uniaxial_strain_matches_closed_form() {
             state = u.state;
             let (sxx, syy, ep) = uniaxial_strain_exact(&m, eps);
             let tol = 1e-10 * Y;
-            assert!((u.stress[0] - sxx).abs() <= tol && (u.stress[1] - syy).abs() <= tol && (u.stress[2] - syy).abs() <= tol,
-                "eps={eps}: {:?} vs ({sxx}, {syy})", u.stress);
+            assert!(
+                (u.stress[0] - sxx).abs() <= tol
+                    && (u.stress[1] - syy).abs() <= tol
+                    && (u.stress[2] - syy).abs() <= tol,
+                "eps={eps}: {:?} vs ({sxx}, {syy})",
+                u.stress
+            );
             assert!((state.equivalent_plastic_strain - ep).abs() <= 1e-12);
             assert_eq!(u.plastic, ep > 0.0);
         }

@@ -135,7 +135,8 @@ fn check_measure(m: &Mesh, exact: f64) {
 /// Each named set equals the nodes on its faces, found by coordinates.
 fn check_sets(m: &Mesh) {
     let vertical = if m.dim == 3 { 2 } else { 1 };
-    let on = |f: &dyn Fn(&[f64; 3]) -> bool| -> BTreeSet<usize> { (0..m.nodes.len()).filter(|&i| f(&m.nodes[i])).collect() };
+    let on =
+        |f: &dyn Fn(&[f64; 3]) -> bool| -> BTreeSet<usize> { (0..m.nodes.len()).filter(|&i| f(&m.nodes[i])).collect() };
     let eq = |a: f64, b: f64| (a - b).abs() <= 1e-12;
     let bottom = on(&|p| eq(p[vertical], 0.0));
     let top = on(&|p| eq(p[vertical], LZ));
@@ -168,7 +169,11 @@ fn check_midside(m: &Mesh) {
         for (k, &(a, b)) in edges.iter().enumerate() {
             let (pa, pb, pm) = (m.nodes[c[a]], m.nodes[c[b]], m.nodes[c[first + k]]);
             for d in 0..3 {
-                assert!((0.5 * (pa[d] + pb[d]) - pm[d]).abs() <= 1e-12, "cell {c:?} edge ({a},{b}): {pa:?} {pb:?} {pm:?} {:?}", c.iter().map(|&i| m.nodes[i]).collect::<Vec<_>>());
+                assert!(
+                    (0.5 * (pa[d] + pb[d]) - pm[d]).abs() <= 1e-12,
+                    "cell {c:?} edge ({a},{b}): {pa:?} {pb:?} {pm:?} {:?}",
+                    c.iter().map(|&i| m.nodes[i]).collect::<Vec<_>>()
+                );
             }
         }
     }
@@ -209,7 +214,8 @@ fn unstructured_tet_box_orders_1_and_2_ascii_and_binary() {
     let mut linear: Option<Mesh> = None;
     for order in ["1", "2"] {
         let a = read_msh(mesh_with_gmsh(&gmsh, dir.path(), &format!("a{order}"), &geo, 3, &["-order", order])).unwrap();
-        let b = read_msh(mesh_with_gmsh(&gmsh, dir.path(), &format!("b{order}"), &geo, 3, &["-order", order, "-bin"])).unwrap();
+        let b = read_msh(mesh_with_gmsh(&gmsh, dir.path(), &format!("b{order}"), &geo, 3, &["-order", order, "-bin"]))
+            .unwrap();
         assert_eq!(a.kind, if order == "1" { CellKind::Tet4 } else { CellKind::Tet10 });
         assert!(a.cells.len() > 100, "an unstructured mesh of h = 0.3: {}", a.cells.len());
         check_measure(&a, LX * LY * LZ);
@@ -245,7 +251,8 @@ fn plane_strain_sections() {
     for xy in [true, false] {
         for order in ["1", "2"] {
             let name = format!("tri{order}{xy}");
-            let m = read_msh(mesh_with_gmsh(&gmsh, dir.path(), &name, &rect_geo(xy, false), 2, &["-order", order])).unwrap();
+            let m = read_msh(mesh_with_gmsh(&gmsh, dir.path(), &name, &rect_geo(xy, false), 2, &["-order", order]))
+                .unwrap();
             assert_eq!(m.kind, if order == "1" { CellKind::Tri3 } else { CellKind::Tri6 });
             check_measure(&m, LX * LZ);
             check_sets(&m);
@@ -263,7 +270,9 @@ fn malformed_files_are_parse_errors_naming_the_file() {
     // A node coordinate replaced by garbage, on a known line.
     let lines: Vec<&str> = text.lines().collect();
     let nodes_at = lines.iter().position(|l| *l == "$Nodes").unwrap();
-    let bad_line = (nodes_at + 1..lines.len()).find(|&i| lines[i].split_whitespace().count() == 3 && lines[i].contains('.')).unwrap();
+    let bad_line = (nodes_at + 1..lines.len())
+        .find(|&i| lines[i].split_whitespace().count() == 3 && lines[i].contains('.'))
+        .unwrap();
     let mut garbled = lines.clone();
     garbled[bad_line] = "0.5 abc 0.25";
     let bad = dir.path().join("garbled.msh");

@@ -28,7 +28,17 @@ fn compare(case: &str, solvers: &str, tolerance: &str) -> (bool, serde_json::Val
     let p = dir.path().join("case.toml");
     std::fs::write(&p, case).unwrap();
     let o = Command::new(env!("CARGO_BIN_EXE_roughcontact"))
-        .args(["compare", p.to_str().unwrap(), "--solvers", solvers, "--tolerance", tolerance, "-o", dir.path().join("out").to_str().unwrap(), "--json"])
+        .args([
+            "compare",
+            p.to_str().unwrap(),
+            "--solvers",
+            solvers,
+            "--tolerance",
+            tolerance,
+            "-o",
+            dir.path().join("out").to_str().unwrap(),
+            "--json",
+        ])
         .output()
         .unwrap();
     let v = serde_json::from_slice(&o.stdout).unwrap_or(serde_json::Value::Null);

@@ -77,7 +77,10 @@ fn the_thesis_fixture_parses() {
 
 #[test]
 fn unknown_key_is_named_with_its_line() {
-    let text = GOOD.replace("roughness = 1.36e-11\ngrid = 16\n\n[[surface]]", "roughness = 1.36e-11\ngrid = 16\nroughnes = 3\n\n[[surface]]");
+    let text = GOOD.replace(
+        "roughness = 1.36e-11\ngrid = 16\n\n[[surface]]",
+        "roughness = 1.36e-11\ngrid = 16\nroughnes = 3\n\n[[surface]]",
+    );
     let e = error_of(&text);
     assert!(e.contains("roughnes") && e.contains(&format!("bad.toml:{}", line_of(&text, "roughnes = 3"))), "{e}");
 }
@@ -105,7 +108,12 @@ fn missing_values_are_named_with_their_line() {
 fn out_of_range_parameters_are_named_with_their_line() {
     let text = GOOD.replace("dimension = 2.6", "dimension = 3.6");
     let e = error_of(&text);
-    assert!(e.contains("surface[1].dimension") && e.contains("3.6") && e.contains(&format!("bad.toml:{}", line_of(&text, "3.6"))), "{e}");
+    assert!(
+        e.contains("surface[1].dimension")
+            && e.contains("3.6")
+            && e.contains(&format!("bad.toml:{}", line_of(&text, "3.6"))),
+        "{e}"
+    );
     let text = GOOD.replace("poisson = 0.3", "poisson = 0.7");
     let e = error_of(&text);
     assert!(e.contains("material[0].poisson") && e.contains(&format!("bad.toml:{}", line_of(&text, "0.7"))), "{e}");
@@ -145,10 +153,22 @@ fn a_small_study_runs_and_resumes() {
         assert!(c["n_std"].as_f64().unwrap() >= 0.0);
     }
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
-    for needle in ["Table 2.1", "Table 3.1", "thesis n", "1.5372", "figures/nloc_2_1.svg", "figures/contact_2_1.svg", "fit.svg"] {
+    for needle in
+        ["Table 2.1", "Table 3.1", "thesis n", "1.5372", "figures/nloc_2_1.svg", "figures/contact_2_1.svg", "fit.svg"]
+    {
         assert!(report.contains(needle), "report.md lacks {needle}");
     }
-    for f in ["tables/table_2_1.csv", "tables/table_2_1.md", "tables/table_3_1.csv", "tables/fits.csv", "figures/force_2_1.svg", "figures/nloc_2_1.svg", "figures/contact_2_1.svg", "cases/D2.4-r0-fit.json", "cases/D2.4-r1-fit.json"] {
+    for f in [
+        "tables/table_2_1.csv",
+        "tables/table_2_1.md",
+        "tables/table_3_1.csv",
+        "tables/fits.csv",
+        "figures/force_2_1.svg",
+        "figures/nloc_2_1.svg",
+        "figures/contact_2_1.svg",
+        "cases/D2.4-r0-fit.json",
+        "cases/D2.4-r1-fit.json",
+    ] {
         assert!(out.join(f).is_file(), "{f} not written");
     }
     // Table 3.1's "u_max from thesis n" reproduces the thesis's own column: (1.5372+1)^(1/1.5372) - 1 = 0.8325.

@@ -9,7 +9,10 @@ fn quick_thesis_study_writes_tables_and_figures() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
     let fixture = concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/thesis.toml");
-    let o = Command::new(env!("CARGO_BIN_EXE_roughcontact")).args(["study", fixture, "--quick", "-o", out.to_str().unwrap(), "--json"]).output().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_roughcontact"))
+        .args(["study", fixture, "--quick", "-o", out.to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["cases"].as_array().unwrap().len(), 14);
@@ -21,7 +24,18 @@ fn quick_thesis_study_writes_tables_and_figures() {
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     // Thesis values printed beside ours: Table 2.1 (D = 2.4: n = 1.5372), Table 2.2 (E_t = 10 GPa,
     // Y = 250 MPa: k = 0.06957), Table 3.1 (u_max = 0.8325).
-    for needle in ["Table 2.1", "Table 2.2", "Table 3.1", "1.5372", "0.06957", "0.8325", "Model I", "Model II", "Phase portraits", "n_loc"] {
+    for needle in [
+        "Table 2.1",
+        "Table 2.2",
+        "Table 3.1",
+        "1.5372",
+        "0.06957",
+        "0.8325",
+        "Model I",
+        "Model II",
+        "Phase portraits",
+        "n_loc",
+    ] {
         assert!(report.contains(needle), "report.md lacks '{needle}'");
     }
     // Every linked figure and table exists.
@@ -34,7 +48,8 @@ fn quick_thesis_study_writes_tables_and_figures() {
     assert!(links > 30, "only {links} links");
     // Issue 9 on a built-in FE curve of a rough surface: the fit JSON carries the window, n_loc,
     // the piecewise law and the warnings, and the figure shows n_loc beside the log-log fit.
-    let fit: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("cases/D2.4-r0-fit.json")).unwrap()).unwrap();
+    let fit: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("cases/D2.4-r0-fit.json")).unwrap()).unwrap();
     for key in ["window", "local_exponent", "segments", "warnings", "k", "n", "k_ci", "n_ci", "r2"] {
         assert!(fit.get(key).is_some(), "fit.json lacks {key}");
     }
@@ -42,7 +57,14 @@ fn quick_thesis_study_writes_tables_and_figures() {
     assert!(fit["local_exponent"].as_array().unwrap().len() >= fit["residuals"].as_array().unwrap().len());
     assert_eq!(fit["segments"].as_array().unwrap().len(), 2);
     assert!(std::fs::read_to_string(out.join("cases/D2.4-r0-fit.svg")).unwrap().contains("local exponent"));
-    for f in ["figures/nloc_2_1.svg", "figures/contact_2_2.svg", "figures/free_2_1.svg", "figures/phase.svg", "tables/table_2_2.csv", "tables/frc_model1.csv"] {
+    for f in [
+        "figures/nloc_2_1.svg",
+        "figures/contact_2_2.svg",
+        "figures/free_2_1.svg",
+        "figures/phase.svg",
+        "tables/table_2_2.csv",
+        "tables/frc_model1.csv",
+    ] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
 }

@@ -18,8 +18,25 @@ pub fn run(quick: bool) -> Vec<BenchRow> {
     rows
 }
 
-fn row(case: &str, method: &str, parameter: String, error: f64, seconds: f64, spread: f64, evaluations: Option<u64>) -> BenchRow {
-    BenchRow { case: case.into(), method: method.into(), parameter, error, seconds, seconds_spread: spread, evaluations, peak_memory_bytes: None }
+fn row(
+    case: &str,
+    method: &str,
+    parameter: String,
+    error: f64,
+    seconds: f64,
+    spread: f64,
+    evaluations: Option<u64>,
+) -> BenchRow {
+    BenchRow {
+        case: case.into(),
+        method: method.into(),
+        parameter,
+        error,
+        seconds,
+        seconds_spread: spread,
+        evaluations,
+        peak_memory_bytes: None,
+    }
 }
 
 /// Ω₀ at 1000 u₀ spread over (-1, u_max).
@@ -29,7 +46,8 @@ pub fn free_frequency(quick: bool) -> Vec<BenchRow> {
     for n in [1.0, 1.5372] {
         let um = u_max(n);
         let u0s: Vec<f64> = (0..1000).map(|i| -1.0 + (um + 1.0) * (i as f64 + 0.5) / 1000.0).collect();
-        let (sec, spread, omegas) = time_it(reps, || u0s.iter().map(|&u| natural_frequency(n, u).unwrap_or(f64::NAN)).collect::<Vec<f64>>());
+        let (sec, spread, omegas) =
+            time_it(reps, || u0s.iter().map(|&u| natural_frequency(n, u).unwrap_or(f64::NAN)).collect::<Vec<f64>>());
         let error = if n == 1.0 {
             omegas.iter().map(|w| (w - 1.0).abs()).fold(0.0, f64::max)
         } else {
@@ -42,7 +60,11 @@ pub fn free_frequency(quick: bool) -> Vec<BenchRow> {
                 })
                 .fold(0.0, f64::max)
         };
-        let case = if n == 1.0 { "Ω₀ at 1000 u₀, n = 1 (exact: 1)" } else { "Ω₀ at 1000 u₀, n = 1.5372 (vs integrator period, rtol 1e-12)" };
+        let case = if n == 1.0 {
+            "Ω₀ at 1000 u₀, n = 1 (exact: 1)"
+        } else {
+            "Ω₀ at 1000 u₀, n = 1.5372 (vs integrator period, rtol 1e-12)"
+        };
         rows.push(row(case, "Gauss-Kronrod 7/15, sine substitution", "tol=1e-13".into(), error, sec, spread, None));
     }
     rows
@@ -62,7 +84,15 @@ pub fn integrator_work_precision(quick: bool) -> Vec<BenchRow> {
         let (sec, spread, sol) = time_it(reps, || solver.solve(&osc, 0.0, &[s.u0, s.v0], s.t_end));
         if let Ok(sol) = sol {
             let error = (sol.y[0] - ue).abs().max((sol.y[1] - ve).abs());
-            rows.push(row("damped forced linear, 10 periods (closed form)", "dopri5", format!("rtol={rtol:e}"), error, sec, spread, Some(sol.stats.rhs_evaluations)));
+            rows.push(row(
+                "damped forced linear, 10 periods (closed form)",
+                "dopri5",
+                format!("rtol={rtol:e}"),
+                error,
+                sec,
+                spread,
+                Some(sol.stats.rhs_evaluations),
+            ));
         }
     }
     let (n, u0) = (0.6914, u_max(0.6914) + 0.3);
@@ -91,7 +121,10 @@ mod tests {
     fn quick_bench_rows_have_small_errors() {
         let rows = super::run(true);
         for r in &rows {
-            eprintln!("{} | {} | {} | err {:.2e} | {:.3e} s | evals {:?}", r.case, r.method, r.parameter, r.error, r.seconds, r.evaluations);
+            eprintln!(
+                "{} | {} | {} | err {:.2e} | {:.3e} s | evals {:?}",
+                r.case, r.method, r.parameter, r.error, r.seconds, r.evaluations
+            );
         }
         assert_eq!(rows.len(), 2 + 3 + 3);
         assert!(rows[0].error < 1e-12 && rows[1].error < 1e-9);

@@ -17,8 +17,12 @@ pub fn external_solvers(quick: bool) -> Vec<BenchRow> {
     let Ok(case) = sample_rough_case(material, grid) else { return Vec::new() };
     let run = |s: &dyn ContactSolver| -> Option<ForceCurve> { s.solve(&case, &WorkDir::temporary().ok()?).ok() };
     let Some(reference) = run(&BuiltinOnGmsh::default()) else { return Vec::new() };
-    let solvers: Vec<Box<dyn ContactSolver>> =
-        vec![Box::new(FenicsX::default()), Box::new(FenicsX::parallel(2)), Box::new(FreeFem::default()), Box::new(CalculiX::default())];
+    let solvers: Vec<Box<dyn ContactSolver>> = vec![
+        Box::new(FenicsX::default()),
+        Box::new(FenicsX::parallel(2)),
+        Box::new(FreeFem::default()),
+        Box::new(CalculiX::default()),
+    ];
     let mut curves = vec![reference.clone()];
     curves.extend(solvers.iter().filter_map(|s| run(s.as_ref())));
     curves

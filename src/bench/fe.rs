@@ -91,7 +91,8 @@ fn plane_strain(quick: bool) -> Result<Vec<BenchRow>> {
 
 /// The thesis-sized rough case with `grid` points per side and `steps` steps (thesis: 50, 20).
 pub fn thesis_case(grid: usize, steps: usize, material: Material) -> Result<ContactCase> {
-    let kind = SurfaceKind::Wm(WmParams { ridges: 10, seed: 1, ..WmParams::default() /* thesis D, G, L, L_s, γ */ });
+    let kind =
+        SurfaceKind::Wm(WmParams { ridges: 10, seed: 1, ..WmParams::default() /* thesis D, G, L, L_s, γ */ });
     let surface = HeightMap::generate(&kind, grid)?;
     Ok(ContactCase { surface, space: Space::ThreeD, mesh: MeshSpec::default(), material, delta_max: 1e-8, steps })
 }
@@ -108,7 +109,10 @@ fn thesis(quick: bool) -> Result<Vec<BenchRow>> {
         let seconds = start.elapsed().as_secs_f64();
         let peak = peak_rss_bytes();
         drop(mesh);
-        eprintln!("bench fe: thesis {name} {grid}x{grid}: {} DOFs, {seconds:.1} s; reference refine=2 next", curve.dofs);
+        eprintln!(
+            "bench fe: thesis {name} {grid}x{grid}: {} DOFs, {seconds:.1} s; reference refine=2 next",
+            curve.dofs
+        );
         let refined = ContactCase { mesh: MeshSpec { refinement: 2, ..case.mesh.clone() }, ..case.clone() };
         let reference = solve_case(&refined)?;
         let total = |f: fn(&StepInfo) -> usize| infos.iter().map(f).sum::<usize>();

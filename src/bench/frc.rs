@@ -16,7 +16,13 @@ use nalgebra::DVector;
 
 /// The benchmark oscillator.
 pub fn fold_case() -> Oscillator {
-    Oscillator { exponent: 1.5372, damping_ratio: 0.05, excitation: Excitation::Force { amplitude: 0.16 }, restoring: Restoring::Exact, omega: 1.0 }
+    Oscillator {
+        exponent: 1.5372,
+        damping_ratio: 0.05,
+        excitation: Excitation::Force { amplitude: 0.16 },
+        restoring: Restoring::Exact,
+        omega: 1.0,
+    }
 }
 
 fn reference_settings() -> FrcSettings {
@@ -31,7 +37,9 @@ fn error_of(frc: &Frc, osc: &Oscillator, reference: &Frc, rs: &FrcSettings) -> f
     let mut err: f64 = 0.0;
     for p in frc.points.iter().step_by(stride) {
         let guess = match frc.harmonics {
-            Some(h) => HarmonicBalance::new(*osc, h).map(|hb| hb.initial_state(&DVector::from_vec(p.unknowns.clone()), p.omega)).unwrap_or([0.0, 0.0]),
+            Some(h) => HarmonicBalance::new(*osc, h)
+                .map(|hb| hb.initial_state(&DVector::from_vec(p.unknowns.clone()), p.omega))
+                .unwrap_or([0.0, 0.0]),
             None => [p.unknowns[0], p.unknowns[1]],
         };
         err = err.max(match shooting_at(osc, p.omega, &guess, rs) {
@@ -68,7 +76,10 @@ pub fn rows(quick: bool) -> Vec<BenchRow> {
     }
     let hs: &[usize] = if quick { &[16] } else { &[8, 16, 32] };
     for &h in hs {
-        runs.push((format!("hbm H={h}"), FrcSettings { method: Method::Hbm, harmonics: Some(h), ..Default::default() }));
+        runs.push((
+            format!("hbm H={h}"),
+            FrcSettings { method: Method::Hbm, harmonics: Some(h), ..Default::default() },
+        ));
     }
     let counts: &[usize] = if quick { &[61] } else { &[61, 121, 241] };
     for &m in counts {

@@ -28,7 +28,10 @@ pub fn surface_generation(quick: bool) -> Vec<BenchRow> {
                 }
             }
             BenchRow {
-                case: format!("WM surface M=10 f_max={} (error: max abs(separable - direct) / height range)", p.f_max()),
+                case: format!(
+                    "WM surface M=10 f_max={} (error: max abs(separable - direct) / height range)",
+                    p.f_max()
+                ),
                 method: "separable plane waves".into(),
                 parameter: format!("grid={n}"),
                 error: err,

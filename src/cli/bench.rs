@@ -42,7 +42,8 @@ pub fn run(a: BenchCmd) -> Result<()> {
         let names: Vec<&str> = all.iter().map(|(n, _)| *n).collect();
         bail!("--section {unknown}: no such benchmark section (sections: {})", names.join(", "));
     }
-    let secs: Vec<_> = all.into_iter().filter(|(name, _)| a.sections.is_empty() || a.sections.iter().any(|n| n == name)).collect();
+    let secs: Vec<_> =
+        all.into_iter().filter(|(name, _)| a.sections.is_empty() || a.sections.iter().any(|n| n == name)).collect();
     let pb = a.out.progress(secs.len() as u64, "bench");
     let mut rows = Vec::new();
     for (name, f) in &secs {
@@ -61,7 +62,14 @@ pub fn run(a: BenchCmd) -> Result<()> {
     for r in &rows {
         csv.push_str(&format!(
             "\"{}\",\"{}\",\"{}\",{:e},{:e},{:e},{},{}\n",
-            r.case, r.method, r.parameter, r.error, r.seconds, r.seconds_spread, fmt_opt(r.evaluations), fmt_opt(r.peak_memory_bytes)
+            r.case,
+            r.method,
+            r.parameter,
+            r.error,
+            r.seconds,
+            r.seconds_spread,
+            fmt_opt(r.evaluations),
+            fmt_opt(r.peak_memory_bytes)
         ));
     }
     let csv_path = dir.write("bench.csv", csv.as_bytes())?;
@@ -84,7 +92,10 @@ pub fn run(a: BenchCmd) -> Result<()> {
         "# roughcontact benchmark\n\nMachine: {cores} cores. Mode: {}. Times: median over repetitions after one warm-up; spread = max - min.\n\n",
         if a.quick { "quick" } else { "full" }
     );
-    md.push_str(&markdown_table(&["case", "method", "parameter", "error", "seconds", "spread", "evaluations", "peak MiB"], &table));
+    md.push_str(&markdown_table(
+        &["case", "method", "parameter", "error", "seconds", "spread", "evaluations", "peak MiB"],
+        &table,
+    ));
     let mut plots = Vec::new();
     let mut by_case: Vec<(String, Vec<(String, Vec<(f64, f64)>)>)> = Vec::new();
     for ((case, method), g) in bench::groups(&rows) {

@@ -76,9 +76,10 @@ impl CaseArgs {
         let (space, note) = match self.space {
             SpaceArg::TwoD => (Space::TwoD, "plane strain (2D, --space 2d)".to_string()),
             SpaceArg::ThreeD => (Space::ThreeD, "3D (--space 3d)".to_string()),
-            SpaceArg::Auto if surface.is_extruded_in_y() => {
-                (Space::TwoD, "the surface varies in x only: plane strain (2D), forces for the full depth L".to_string())
-            }
+            SpaceArg::Auto if surface.is_extruded_in_y() => (
+                Space::TwoD,
+                "the surface varies in x only: plane strain (2D), forces for the full depth L".to_string(),
+            ),
             SpaceArg::Auto => (Space::ThreeD, "the surface varies in x and y: 3D".to_string()),
         };
         let material = match self.material {

@@ -33,7 +33,11 @@ pub fn run(a: CompareCmd) -> Result<()> {
     let file = CaseFile::read(&a.case)?;
     let case = file.contact_case()?;
     let fit = roughcontact::study::config::FitSpec::options(&file.fit)?;
-    let solvers = a.solvers.iter().map(|s| solver_by_name(s.trim(), case.mesh.mesher)).collect::<roughcontact::Result<Vec<_>>>()?;
+    let solvers = a
+        .solvers
+        .iter()
+        .map(|s| solver_by_name(s.trim(), case.mesh.mesher))
+        .collect::<roughcontact::Result<Vec<_>>>()?;
     let out = a.out.create()?;
     let bar = a.out.progress(solvers.len() as u64, "solvers");
     let rows = compare(&case, &solvers, &fit, &mut |name| {
@@ -74,8 +78,10 @@ pub fn run(a: CompareCmd) -> Result<()> {
     }
     plot.save(&out.file("compare.svg"))?;
 
-    let exceeded: Vec<&str> = rows.iter().filter(|r| r.max_rel_diff.is_some_and(|d| d > a.tolerance)).map(|r| r.name.as_str()).collect();
-    let files: Vec<String> = ["compare.md", "compare.csv", "compare.svg"].iter().map(|n| out.file(n).display().to_string()).collect();
+    let exceeded: Vec<&str> =
+        rows.iter().filter(|r| r.max_rel_diff.is_some_and(|d| d > a.tolerance)).map(|r| r.name.as_str()).collect();
+    let files: Vec<String> =
+        ["compare.md", "compare.csv", "compare.svg"].iter().map(|n| out.file(n).display().to_string()).collect();
     let json = serde_json::json!({
         "case": a.case.display().to_string(),
         "reference": rows.iter().find(|r| r.status == "ok").map(|r| r.name.clone()),

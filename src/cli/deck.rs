@@ -46,8 +46,15 @@ pub fn run(a: DeckCmd) -> Result<()> {
         DeckSolver::Gmsh => {
             out.write(gmsh::GEO_FILE, gmsh::geo(&case)?.as_bytes())?;
             let inv = g.invocation(&case, gmsh::MeshFormat::Msh41, case.mesh.order);
-            let text = format!("#!/bin/sh\n# Gmsh 4.8.4: mesh the rough block.\nset -e\ncd \"$(dirname \"$0\")\"\n{}\n", inv.command_line());
-            (text, "Gmsh geometry of the block with the rough top (physical groups bottom 1, top 2, sides 3, block 10).", gmsh::MeshFormat::Msh41.file_name())
+            let text = format!(
+                "#!/bin/sh\n# Gmsh 4.8.4: mesh the rough block.\nset -e\ncd \"$(dirname \"$0\")\"\n{}\n",
+                inv.command_line()
+            );
+            (
+                text,
+                "Gmsh geometry of the block with the rough top (physical groups bottom 1, top 2, sides 3, block 10).",
+                gmsh::MeshFormat::Msh41.file_name(),
+            )
         }
         DeckSolver::Fenicsx => deck_parts(FenicsX { ranks: a.ranks, ..FenicsX::default() }.prepare(&case, &dir)?),
         DeckSolver::Freefem => deck_parts(FreeFem::default().prepare(&case, &dir)?),
@@ -55,7 +62,8 @@ pub fn run(a: DeckCmd) -> Result<()> {
     };
     let run_path = out.write("run.sh", run_sh.as_bytes())?;
     use std::os::unix::fs::PermissionsExt;
-    std::fs::set_permissions(&run_path, std::fs::Permissions::from_mode(0o755)).with_context(|| format!("chmod {}", run_path.display()))?;
+    std::fs::set_permissions(&run_path, std::fs::Permissions::from_mode(0o755))
+        .with_context(|| format!("chmod {}", run_path.display()))?;
     let readme = format!(
         "# roughcontact deck ({solver:?})\n\n{what}\n\nCase (SPEC.md §2): block L × L × L (L = {l:e} m; 2D: its section y = 0 in plane strain), \
 bottom fixed, top = the height map ({n} × {n} grid), a rigid frictionless flat starting at the highest point and moving down \
@@ -71,7 +79,10 @@ Logs: `*.stdout.log`, `*.stderr.log` when run by roughcontact; run.sh prints to 
     );
     out.write("README.md", readme.as_bytes())?;
     let v = json!({"solver": format!("{:?}", a.solver).to_lowercase(), "dir": dir.display().to_string(), "run": run_path.display().to_string(), "output": output});
-    a.out.emit(&v, &format!("deck for {:?} written to {}; run it with sh {}\n", a.solver, dir.display(), run_path.display()));
+    a.out.emit(
+        &v,
+        &format!("deck for {:?} written to {}; run it with sh {}\n", a.solver, dir.display(), run_path.display()),
+    );
     Ok(())
 }
 

@@ -82,7 +82,15 @@ pub fn run(a: FitCmd) -> Result<()> {
     for (i, s) in report.segments.iter().enumerate() {
         human.push_str(&format!(
             "  piecewise segment {}: δ* in [{:.4e}, {:.4e}], k = {:.5} [{:.5}, {:.5}], n = {:.4} [{:.4}, {:.4}]\n",
-            i + 1, s.delta_star[0], s.delta_star[1], s.k, s.k_ci[0], s.k_ci[1], s.n, s.n_ci[0], s.n_ci[1]
+            i + 1,
+            s.delta_star[0],
+            s.delta_star[1],
+            s.k,
+            s.k_ci[0],
+            s.k_ci[1],
+            s.n,
+            s.n_ci[0],
+            s.n_ci[1]
         ));
     }
     for w in &report.warnings {

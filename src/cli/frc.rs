@@ -139,7 +139,17 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
     for (c, (frc, osc)) in curves.iter().zip(&oscillators).enumerate() {
         let n = osc.exponent;
         for p in &frc.points {
-            rows.push(vec![n, p.omega, p.amplitude, p.max, p.min, p.first_harmonic, p.stable as u8 as f64, p.branch as f64, p.contact_loss as u8 as f64]);
+            rows.push(vec![
+                n,
+                p.omega,
+                p.amplitude,
+                p.max,
+                p.min,
+                p.first_harmonic,
+                p.stable as u8 as f64,
+                p.branch as f64,
+                p.contact_loss as u8 as f64,
+            ]);
         }
         // One series per stretch (branch) of constant stability, sharing the end points.
         let mut first = true;
@@ -190,7 +200,8 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
         value["from_fit"] = f.json();
     }
     if curves.len() > 1 {
-        value["curves"] = json!(curves.iter().zip(&oscillators).map(|(f, o)| curve_json(o.exponent, f)).collect::<Vec<_>>());
+        value["curves"] =
+            json!(curves.iter().zip(&oscillators).map(|(f, o)| curve_json(o.exponent, f)).collect::<Vec<_>>());
     }
     dir.write("frc.json", serde_json::to_string_pretty(&value)?.as_bytes())?;
 

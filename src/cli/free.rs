@@ -40,7 +40,10 @@ pub fn run(mut a: FreeCmd) -> Result<()> {
                 (0..a.points).map(|i| -1.0 + (um + 1.0) * i as f64 / (a.points - 1) as f64).collect()
             }
         };
-        let curve = u0s.iter().map(|&u0| orbit(n, u0).with_context(|| format!("free vibration n = {n}, u0 = {u0}"))).collect::<Result<Vec<_>>>()?;
+        let curve = u0s
+            .iter()
+            .map(|&u0| orbit(n, u0).with_context(|| format!("free vibration n = {n}, u0 = {u0}")))
+            .collect::<Result<Vec<_>>>()?;
         orbits.push(curve);
     }
 
@@ -48,11 +51,21 @@ pub fn run(mut a: FreeCmd) -> Result<()> {
     let rows: Vec<Vec<f64>> = orbits
         .iter()
         .flatten()
-        .map(|o| vec![o.exponent, o.u0, o.omega0, o.period, o.contact_loss as u8 as f64, o.u_low, o.u_high, o.flight_time])
+        .map(|o| {
+            vec![o.exponent, o.u0, o.omega0, o.period, o.contact_loss as u8 as f64, o.u_low, o.u_high, o.flight_time]
+        })
         .collect();
-    let csv = dir.write_csv("free.csv", &["exponent", "u0", "omega0", "period", "contact_loss", "u_low", "u_high", "flight_time"], &rows)?;
+    let csv = dir.write_csv(
+        "free.csv",
+        &["exponent", "u0", "omega0", "period", "contact_loss", "u_low", "u_high", "flight_time"],
+        &rows,
+    )?;
     let style = if a.u0.is_some() { Style::LinePoints } else { Style::Solid };
-    let mut plot = LinePlot::new("Natural frequency of the free contact oscillator", "initial displacement u0", "natural frequency Ω0");
+    let mut plot = LinePlot::new(
+        "Natural frequency of the free contact oscillator",
+        "initial displacement u0",
+        "natural frequency Ω0",
+    );
     for (i, curve) in orbits.iter().enumerate() {
         plot.add(&format!("n = {}", a.exponent[i]), curve.iter().map(|o| (o.u0, o.omega0)).collect(), style, i);
     }
@@ -65,7 +78,11 @@ pub fn run(mut a: FreeCmd) -> Result<()> {
         .flatten()
         .map(|o| json!({"exponent": o.exponent, "u0": o.u0, "omega0": o.omega0, "period": o.period, "contact_loss": o.contact_loss}))
         .collect();
-    let (exponent, u_max_json) = if a.exponent.len() == 1 { (json!(a.exponent[0]), json!(u_maxes[0])) } else { (json!(a.exponent), json!(u_maxes)) };
+    let (exponent, u_max_json) = if a.exponent.len() == 1 {
+        (json!(a.exponent[0]), json!(u_maxes[0]))
+    } else {
+        (json!(a.exponent), json!(u_maxes))
+    };
     let mut value = json!({
         "exponent": exponent,
         "u_max": u_max_json,
@@ -79,7 +96,8 @@ pub fn run(mut a: FreeCmd) -> Result<()> {
     }
     for (i, &n) in a.exponent.iter().enumerate() {
         let c = &orbits[i];
-        let (lo, hi) = c.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), o| (l.min(o.omega0), h.max(o.omega0)));
+        let (lo, hi) =
+            c.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), o| (l.min(o.omega0), h.max(o.omega0)));
         human += &format!("n = {n}: u_max = {:.6}, Ω0 in [{lo:.6}, {hi:.6}] over {} points\n", u_maxes[i], c.len());
     }
     human += &format!("wrote {} and {}\n", csv.display(), svg.display());

@@ -20,7 +20,11 @@ use roughcontact::surface::{HeightMap, RidgeIndexing, SurfaceKind, WmParams};
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
-#[command(name = "roughcontact", version, about = "Dynamics of rough fractal contacts: surfaces, static contact, power-law fits, contact oscillators")]
+#[command(
+    name = "roughcontact",
+    version,
+    about = "Dynamics of rough fractal contacts: surfaces, static contact, power-law fits, contact oscillators"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -189,7 +193,13 @@ pub struct FromFitArgs {
     pub from_fit: Option<PathBuf>,
     /// Static operating point δ*_s = z_s/L (normalised static interference); default: the
     /// geometric middle of the fit window.
-    #[arg(long, value_name = "DELTA_STAR", requires = "from_fit", conflicts_with = "static_load", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "DELTA_STAR",
+        requires = "from_fit",
+        conflicts_with = "static_load",
+        allow_negative_numbers = true
+    )]
     pub operating_point: Option<f64>,
     /// Static load W [N]: P*_s = W/(A0 E'), δ*_s by inverting the fitted law (needs --length, --area, --e-star).
     #[arg(long, value_name = "W", requires_all = ["from_fit", "length", "area", "e_star"], allow_negative_numbers = true)]

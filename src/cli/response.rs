@@ -89,10 +89,20 @@ pub fn run(a: ResponseCmd) -> Result<()> {
     let pcsv = dir.write_csv("poincare.csv", &["tau", "u", "v"], &prow)?;
     let label = format!("n = {}, ζ = {}, Ω = {}", exponent, a.damping, a.omega);
     let displacement = if a.model == ModelArg::Base { "relative displacement u" } else { "displacement u" };
-    let time_plot = LinePlot::new("Time history", "time τ", displacement).with(&label, th.tau.iter().copied().zip(th.u.iter().copied()).collect(), Style::Solid, 0);
+    let time_plot = LinePlot::new("Time history", "time τ", displacement).with(
+        &label,
+        th.tau.iter().copied().zip(th.u.iter().copied()).collect(),
+        Style::Solid,
+        0,
+    );
     let time_svg = dir.file("response.svg");
     time_plot.save(&time_svg)?;
-    let phase_plot = LinePlot::new("Phase portrait", displacement, "velocity u'").with(&label, th.u.iter().copied().zip(th.v.iter().copied()).collect(), Style::Solid, 0);
+    let phase_plot = LinePlot::new("Phase portrait", displacement, "velocity u'").with(
+        &label,
+        th.u.iter().copied().zip(th.v.iter().copied()).collect(),
+        Style::Solid,
+        0,
+    );
     let phase_svg = dir.file("phase.svg");
     phase_plot.save(&phase_svg)?;
 

@@ -90,11 +90,18 @@ pub fn run(a: StaticCmd) -> Result<()> {
         .points
         .iter()
         .zip(&norm)
-        .map(|(p, n)| vec![p.delta, p.force, n.0, n.1, p.contact_nodes.unwrap_or(0) as f64, p.contact_area.unwrap_or(0.0)])
+        .map(|(p, n)| {
+            vec![p.delta, p.force, n.0, n.1, p.contact_nodes.unwrap_or(0) as f64, p.contact_area.unwrap_or(0.0)]
+        })
         .collect();
-    let csv = dir.write_csv("force.csv", &["delta", "force", "delta_star", "force_star", "contact_nodes", "contact_area"], &rows)?;
+    let csv = dir.write_csv(
+        "force.csv",
+        &["delta", "force", "delta_star", "force_star", "contact_nodes", "contact_area"],
+        &rows,
+    )?;
     let positive: Vec<(f64, f64)> = norm.iter().cloned().filter(|p| p.0 > 0.0 && p.1 > 0.0).collect();
-    let mut plot = LinePlot::new(&format!("P*(δ*), {} solver", curve.solver), "δ* = δ / L", "P* = P / (A₀ E')").log_log();
+    let mut plot =
+        LinePlot::new(&format!("P*(δ*), {} solver", curve.solver), "δ* = δ / L", "P* = P / (A₀ E')").log_log();
     plot.add("FE", positive, Style::Points, 0);
     if let Some(f) = &fit {
         let fitted: Vec<(f64, f64)> = window.iter().map(|p| (p.0, f.eval(p.0))).collect();
@@ -108,7 +115,8 @@ pub fn run(a: StaticCmd) -> Result<()> {
         .zip(&norm)
         .map(|(p, n)| json!({"delta": p.delta, "force": p.force, "delta_star": n.0, "force_star": n.1, "contact_nodes": p.contact_nodes, "contact_area": p.contact_area}))
         .collect();
-    let fit_json = fit.map(|f| json!({"k": f.k, "n": f.n, "r2": f.r2, "k_ci": f.k_ci, "n_ci": f.n_ci, "points": f.points}));
+    let fit_json =
+        fit.map(|f| json!({"k": f.k, "n": f.n, "r2": f.r2, "k_ci": f.k_ci, "n_ci": f.n_ci, "points": f.points}));
     let files = [csv.display().to_string(), svg.display().to_string()];
     let v = json!({
         "curve": curve_json,
@@ -124,7 +132,10 @@ pub fn run(a: StaticCmd) -> Result<()> {
     });
     let last = curve.points.last().expect("at least one step");
     let fit_text = match fit {
-        Some(f) => format!("P* = {:.6} (δ*)^{:.6}  (R² = {:.6}, n 95% CI [{:.4}, {:.4}], {} points)", f.k, f.n, f.r2, f.n_ci[0], f.n_ci[1], f.points),
+        Some(f) => format!(
+            "P* = {:.6} (δ*)^{:.6}  (R² = {:.6}, n 95% CI [{:.4}, {:.4}], {} points)",
+            f.k, f.n, f.r2, f.n_ci[0], f.n_ci[1], f.points
+        ),
         None => "no fit: fewer than 2 points with P > 0 in the window".to_string(),
     };
     let human = format!(

@@ -55,7 +55,8 @@ pub fn run(a: StudyCmd) -> Result<()> {
     if a.seeds == Some(0) {
         anyhow::bail!("invalid parameter seeds = 0: need >= 1");
     }
-    let text = std::fs::read_to_string(&a.config).map_err(|e| anyhow::anyhow!("cannot read study file {}: {e}", a.config.display()))?;
+    let text = std::fs::read_to_string(&a.config)
+        .map_err(|e| anyhow::anyhow!("cannot read study file {}: {e}", a.config.display()))?;
     let cfg = StudyConfig::parse(&text, &a.config)?;
     let solver = solver_by_name(a.solver.as_deref().unwrap_or(&cfg.statics.solver), cfg.statics.mesh.mesher)?;
     let out = a.out.create()?;
@@ -86,7 +87,14 @@ pub fn run(a: StudyCmd) -> Result<()> {
         "stages_reused": res.reused + dynamics.as_ref().map_or(0, |d| d.reused),
         "cases": cases, "report": report.display().to_string(),
     });
-    let mut human = format!("study '{}' ({} cases, solver {}, {} seed(s){})\n", res.name, cfg.case.len(), res.solver, res.seeds, if res.quick { ", quick" } else { "" });
+    let mut human = format!(
+        "study '{}' ({} cases, solver {}, {} seed(s){})\n",
+        res.name,
+        cfg.case.len(),
+        res.solver,
+        res.seeds,
+        if res.quick { ", quick" } else { "" }
+    );
     for (c, spec) in cfg.case.iter().enumerate() {
         let f = &res.runs[c][0].fit;
         human.push_str(&format!(
@@ -99,7 +107,12 @@ pub fn run(a: StudyCmd) -> Result<()> {
         ));
     }
     let (dc, dr) = dynamics.as_ref().map_or((0, 0), |d| (d.computed, d.reused));
-    human.push_str(&format!("stages computed {}, reused {}\nwrote {}\n", res.computed + dc, res.reused + dr, report.display()));
+    human.push_str(&format!(
+        "stages computed {}, reused {}\nwrote {}\n",
+        res.computed + dc,
+        res.reused + dr,
+        report.display()
+    ));
     a.out.emit(&json, &human);
     Ok(())
 }

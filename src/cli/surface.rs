@@ -30,7 +30,10 @@ pub fn run(a: SurfaceCmd) -> Result<()> {
     let xs = map.coords();
     let rows: Vec<Vec<f64>> = (0..map.n).map(|i| (0..map.n).map(|j| map.at(i, j)).collect()).collect();
     let title = match a.surface.kind {
-        super::KindArg::Wm => format!("WM surface D = {}, G = {:e} m, M = {}, seed {}", a.surface.dimension, a.surface.roughness, a.surface.ridges, a.surface.seed),
+        super::KindArg::Wm => format!(
+            "WM surface D = {}, G = {:e} m, M = {}, seed {}",
+            a.surface.dimension, a.surface.roughness, a.surface.ridges, a.surface.seed
+        ),
         super::KindArg::Paraboloid => format!("paraboloid R = {:e} m", a.surface.radius),
         super::KindArg::Flat => "flat surface".to_string(),
     };

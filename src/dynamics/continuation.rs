@@ -127,7 +127,10 @@ pub fn correct_at<P: Problem + ?Sized>(problem: &P, x: &DVector<f64>, lambda: f6
             return finish(problem, x, lambda, &lin, None);
         }
     }
-    Err(Error::NotConverged { method: "Newton at fixed λ".into(), detail: format!("λ = {lambda}, {} iterations", s.max_newton) })
+    Err(Error::NotConverged {
+        method: "Newton at fixed λ".into(),
+        detail: format!("λ = {lambda}, {} iterations", s.max_newton),
+    })
 }
 
 /// Unit tangent of the curve at a converged point, oriented along `previous` (or along +λ).
@@ -147,7 +150,10 @@ fn tangent(lin: &Linearisation, previous: Option<&DVector<f64>>) -> Result<DVect
     })?;
     let norm = t.norm();
     if !(norm.is_finite() && norm > 0.0) {
-        return Err(Error::Numerical { context: "continuation tangent".into(), detail: "tangent is not finite".into() });
+        return Err(Error::Numerical {
+            context: "continuation tangent".into(),
+            detail: "tangent is not finite".into(),
+        });
     }
     t /= norm;
     if t.dot(&orient) < 0.0 {
@@ -167,7 +173,13 @@ fn bordered(lin: &Linearisation, border: &DVector<f64>) -> DMatrix<f64> {
     a
 }
 
-fn finish<P: Problem + ?Sized>(problem: &P, x: DVector<f64>, lambda: f64, lin: &Linearisation, previous: Option<&DVector<f64>>) -> Result<Point> {
+fn finish<P: Problem + ?Sized>(
+    problem: &P,
+    x: DVector<f64>,
+    lambda: f64,
+    lin: &Linearisation,
+    previous: Option<&DVector<f64>>,
+) -> Result<Point> {
     let tangent = tangent(lin, previous)?;
     let multipliers = problem.multipliers(&x, lambda, lin)?;
     let stable = multipliers.iter().all(|m| m.norm() < 1.0);
@@ -215,7 +227,10 @@ fn step<P: Problem + ?Sized>(problem: &P, from: &Point, h: f64, s: &Settings) ->
             return Ok((finish(problem, x, lambda, &lin, Some(&from.tangent))?, it));
         }
     }
-    Err(Error::NotConverged { method: "pseudo-arclength corrector".into(), detail: format!("from λ = {}, step {h}", from.lambda) })
+    Err(Error::NotConverged {
+        method: "pseudo-arclength corrector".into(),
+        detail: format!("from λ = {}, step {h}", from.lambda),
+    })
 }
 
 /// Period-doubling test function: Re Π (μᵢ + 1) (a complex pair contributes |μ + 1|² > 0).
@@ -229,7 +244,14 @@ fn fold_test(p: &Point) -> f64 {
 
 /// Locate the zero of `test` between `a` (at step 0) and the point reached by step `h`
 /// from `a` (value `fb`), by Illinois regula falsi on the step length.
-fn locate<P: Problem + ?Sized>(problem: &P, a: &Point, h: f64, fb: f64, test: fn(&Point) -> f64, s: &Settings) -> Result<Point> {
+fn locate<P: Problem + ?Sized>(
+    problem: &P,
+    a: &Point,
+    h: f64,
+    fb: f64,
+    test: fn(&Point) -> f64,
+    s: &Settings,
+) -> Result<Point> {
     let (mut lo, mut hi) = (0.0, h);
     let (mut flo, mut fhi) = (test(a), fb);
     let mut side = 0;
@@ -265,7 +287,13 @@ fn locate<P: Problem + ?Sized>(problem: &P, a: &Point, h: f64, fb: f64, test: fn
 
 /// Trace the curve from the guess `x0` at `lambda0` in the direction `direction` (+1: λ
 /// increasing at the start, −1: decreasing) until λ leaves `s.lambda_range`.
-pub fn trace<P: Problem + ?Sized>(problem: &P, x0: &DVector<f64>, lambda0: f64, direction: f64, s: &Settings) -> Result<Curve> {
+pub fn trace<P: Problem + ?Sized>(
+    problem: &P,
+    x0: &DVector<f64>,
+    lambda0: f64,
+    direction: f64,
+    s: &Settings,
+) -> Result<Curve> {
     let mut first = correct_at(problem, x0, lambda0, s)?;
     if (fold_test(&first) > 0.0) != (direction > 0.0) {
         first.tangent = -first.tangent;
@@ -302,7 +330,10 @@ pub fn trace<P: Problem + ?Sized>(problem: &P, x0: &DVector<f64>, lambda0: f64, 
             found.push((BifurcationKind::Fold, locate(problem, &prev, h, fold_test(&p), fold_test, s)?));
         }
         if period_doubling_test(&prev).signum() != period_doubling_test(&p).signum() {
-            found.push((BifurcationKind::PeriodDoubling, locate(problem, &prev, h, period_doubling_test(&p), period_doubling_test, s)?));
+            found.push((
+                BifurcationKind::PeriodDoubling,
+                locate(problem, &prev, h, period_doubling_test(&p), period_doubling_test, s)?,
+            ));
         }
         let dist = |q: &Point| (join(&q.x, q.lambda) - join(&prev.x, prev.lambda)).norm();
         found.sort_by(|a, b| dist(&a.1).total_cmp(&dist(&b.1)));
@@ -324,7 +355,13 @@ pub fn trace<P: Problem + ?Sized>(problem: &P, x0: &DVector<f64>, lambda0: f64, 
             return Ok(Curve { points, bifurcations });
         }
         points.push(p);
-        h = if iterations <= 3 { (1.5 * h).min(s.max_step) } else if iterations > 6 { 0.6 * h } else { h };
+        h = if iterations <= 3 {
+            (1.5 * h).min(s.max_step)
+        } else if iterations > 6 {
+            0.6 * h
+        } else {
+            h
+        };
     }
     Err(Error::NotConverged {
         method: "pseudo-arclength continuation".into(),
@@ -357,7 +394,8 @@ mod tests {
     fn cubic_folds_located() {
         let s = Settings { lambda_range: (-1.0, 1.0), max_step: 0.1, ..Default::default() };
         let c = trace(&Cubic, &DVector::from_element(1, 1.3), -1.0, 1.0, &s).unwrap();
-        let folds: Vec<&Point> = c.bifurcations.iter().filter(|b| b.kind == BifurcationKind::Fold).map(|b| &c.points[b.point]).collect();
+        let folds: Vec<&Point> =
+            c.bifurcations.iter().filter(|b| b.kind == BifurcationKind::Fold).map(|b| &c.points[b.point]).collect();
         assert_eq!(folds.len(), 2);
         let lf = 2.0 / (3.0 * 3f64.sqrt());
         // exact: fold at λ = 2/(3√3), x = 1/√3 first (x decreasing from +1.3), then λ = -2/(3√3).
@@ -365,7 +403,12 @@ mod tests {
         assert!((folds[1].lambda + lf).abs() < 1e-10, "{}", folds[1].lambda);
         assert!((folds[0].x[0] - 1.0 / 3f64.sqrt()).abs() < 1e-5);
         assert!((c.points.last().unwrap().lambda - 1.0).abs() < 1e-14);
-        let pds: Vec<&Point> = c.bifurcations.iter().filter(|b| b.kind == BifurcationKind::PeriodDoubling).map(|b| &c.points[b.point]).collect();
+        let pds: Vec<&Point> = c
+            .bifurcations
+            .iter()
+            .filter(|b| b.kind == BifurcationKind::PeriodDoubling)
+            .map(|b| &c.points[b.point])
+            .collect();
         assert_eq!(pds.len(), 2);
         assert!(pds[0].lambda.abs() < 1e-10 && (pds[0].x[0] - 1.0).abs() < 1e-9, "{:?}", pds[0].x);
         assert!(pds[1].lambda.abs() < 1e-10 && (pds[1].x[0] + 1.0).abs() < 1e-9, "{:?}", pds[1].x);

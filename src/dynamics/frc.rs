@@ -129,7 +129,12 @@ pub struct Frc {
 pub fn frequency_response(osc: &Oscillator, s: &FrcSettings) -> Result<Frc> {
     osc.validate()?;
     require(s.omega_min.is_finite() && s.omega_min > 0.0, "omega_min", s.omega_min, "must be finite and > 0")?;
-    require(s.omega_max.is_finite() && s.omega_max > s.omega_min, "omega_max", s.omega_max, "must be finite and > omega_min")?;
+    require(
+        s.omega_max.is_finite() && s.omega_max > s.omega_min,
+        "omega_max",
+        s.omega_max,
+        "must be finite and > omega_min",
+    )?;
     let mut cs = s.continuation.clone();
     cs.lambda_range = (s.omega_min, s.omega_max);
     // A starting orbit for Newton: the steady state from rest, or where 300 periods lead
@@ -137,7 +142,9 @@ pub fn frequency_response(osc: &Oscillator, s: &FrcSettings) -> Result<Frc> {
     let steady = |omega: f64| {
         let o = Oscillator { omega, ..*osc };
         let budget = SweepSettings { max_periods: s.sweep.max_periods.min(300), ..s.sweep.clone() };
-        sweep::steady_state(&o, [0.0, 0.0], &budget).map(|(x, _)| x).or_else(|_| sweep::advance(&o, [0.0, 0.0], 300, s.sweep.options))
+        sweep::steady_state(&o, [0.0, 0.0], &budget)
+            .map(|(x, _)| x)
+            .or_else(|_| sweep::advance(&o, [0.0, 0.0], 300, s.sweep.options))
     };
     match s.method {
         Method::Sweep => by_sweep(osc, s),
@@ -147,7 +154,10 @@ pub fn frequency_response(osc: &Oscillator, s: &FrcSettings) -> Result<Frc> {
             cs.tolerance = cs.tolerance.max(100.0 * s.shooting.rtol);
             let mut notes = vec![];
             let pieces = trace_pieces(&sh, |w| Ok(DVector::from_vec(steady(w)?.to_vec())), &cs, &mut notes)?;
-            let summaries = pieces.iter().map(|c| c.points.iter().map(|p| sh.summary(p.x.as_slice(), p.lambda)).collect::<Result<Vec<_>>>()).collect::<Result<Vec<_>>>()?;
+            let summaries = pieces
+                .iter()
+                .map(|c| c.points.iter().map(|p| sh.summary(p.x.as_slice(), p.lambda)).collect::<Result<Vec<_>>>())
+                .collect::<Result<Vec<_>>>()?;
             if osc.restoring == crate::dynamics::model::Restoring::Exact && osc.exponent < 1.0 {
                 notes.push("n < 1: g'(u) is unbounded at u = -1, so the monodromy and R_Ω are central differences of the period map (multipliers to about 1e-6)".to_string());
             }
@@ -163,7 +173,8 @@ pub fn frequency_response(osc: &Oscillator, s: &FrcSettings) -> Result<Frc> {
                 };
                 let mut notes = vec![];
                 let pieces = trace_pieces(&hb, guess, &cs, &mut notes)?;
-                let summaries: Vec<Vec<OrbitSummary>> = pieces.iter().map(|c| c.points.iter().map(|p| hbm_summary(&hb, &p.x)).collect()).collect();
+                let summaries: Vec<Vec<OrbitSummary>> =
+                    pieces.iter().map(|c| c.points.iter().map(|p| hbm_summary(&hb, &p.x)).collect()).collect();
                 let amax = summaries.iter().flatten().map(|q| q.amplitude).fold(0.0, f64::max);
                 let tail = pieces.iter().flat_map(|c| c.points.iter()).map(|p| hb.tail(&p.x)).fold(0.0, f64::max);
                 let converged = tail <= s.harmonic_tolerance * amax.max(1e-300);
@@ -175,7 +186,10 @@ pub fn frequency_response(osc: &Oscillator, s: &FrcSettings) -> Result<Frc> {
                             "contact is lost at {lost} of {total} points: g(u) is not smooth at u = -1, the harmonic coefficients decay algebraically (last harmonic {tail:.1e} of {amax:.3}) and harmonic balance is not accurate there; use --method continuation (shooting)"
                         ));
                     } else if !converged {
-                        notes.push(format!("last harmonic {tail:.1e} above the tolerance {:.1e} × {amax:.3} with H = {h}", s.harmonic_tolerance));
+                        notes.push(format!(
+                            "last harmonic {tail:.1e} above the tolerance {:.1e} × {amax:.3} with H = {h}",
+                            s.harmonic_tolerance
+                        ));
                     }
                     return Ok(from_curves(Method::Hbm, &pieces, &summaries, Some(h), notes));
                 }
@@ -188,7 +202,12 @@ pub fn frequency_response(osc: &Oscillator, s: &FrcSettings) -> Result<Frc> {
 /// Trace from Ω_min upwards; if the curve turns back and leaves through Ω_min (folds whose
 /// other branch lies beyond the range), trace a second piece from Ω_max downwards. If that
 /// second piece cannot be started or traced, the first is returned with a note.
-fn trace_pieces<P: Problem>(problem: &P, guess: impl Fn(f64) -> Result<DVector<f64>>, cs: &continuation::Settings, notes: &mut Vec<String>) -> Result<Vec<Curve>> {
+fn trace_pieces<P: Problem>(
+    problem: &P,
+    guess: impl Fn(f64) -> Result<DVector<f64>>,
+    cs: &continuation::Settings,
+    notes: &mut Vec<String>,
+) -> Result<Vec<Curve>> {
     let (a, b) = cs.lambda_range;
     let first = continuation::trace(problem, &guess(a)?, a, 1.0, cs)?;
     let reached = first.points.last().is_some_and(|p| (p.lambda - b).abs() <= 1e-12 * b);
@@ -223,7 +242,13 @@ fn point(omega: f64, q: &OrbitSummary, stable: bool, branch: usize, unknowns: &[
     }
 }
 
-fn from_curves(method: Method, pieces: &[Curve], summaries: &[Vec<OrbitSummary>], harmonics: Option<usize>, notes: Vec<String>) -> Frc {
+fn from_curves(
+    method: Method,
+    pieces: &[Curve],
+    summaries: &[Vec<OrbitSummary>],
+    harmonics: Option<usize>,
+    notes: Vec<String>,
+) -> Frc {
     let mut points: Vec<FrcPoint> = Vec::new();
     let (mut folds, mut period_doublings, mut fold_index) = (vec![], vec![], vec![]);
     let mut branch = 0;
@@ -283,7 +308,9 @@ fn main_jumps(jumps: &[JumpAt]) -> (Option<f64>, Option<f64>) {
         jumps
             .iter()
             .filter(|j| (j.to_amplitude > j.from_amplitude) == up)
-            .max_by(|a, b| (a.to_amplitude - a.from_amplitude).abs().total_cmp(&(b.to_amplitude - b.from_amplitude).abs()))
+            .max_by(|a, b| {
+                (a.to_amplitude - a.from_amplitude).abs().total_cmp(&(b.to_amplitude - b.from_amplitude).abs())
+            })
             .map(|j| j.omega)
     };
     (largest(true), largest(false))
@@ -292,13 +319,28 @@ fn main_jumps(jumps: &[JumpAt]) -> (Option<f64>, Option<f64>) {
 fn by_sweep(osc: &Oscillator, s: &FrcSettings) -> Result<Frc> {
     require(s.sweep_points >= 2, "sweep_points", s.sweep_points, "a sweep needs at least 2 frequencies")?;
     let m = s.sweep_points;
-    let omegas: Vec<f64> = (0..m).map(|i| s.omega_min + (s.omega_max - s.omega_min) * i as f64 / (m - 1) as f64).collect();
+    let omegas: Vec<f64> =
+        (0..m).map(|i| s.omega_min + (s.omega_max - s.omega_min) * i as f64 / (m - 1) as f64).collect();
     let sw = sweep::sweep(osc, &omegas, &s.sweep)?;
     let mut points: Vec<FrcPoint> = sw.up.iter().map(|p| point(p.omega, &p.summary, true, 0, &p.state)).collect();
     points.extend(sw.down.iter().map(|p| point(p.omega, &p.summary, true, 1, &p.state)));
-    let jumps: Vec<JumpAt> = sw.jumps.iter().map(|j| JumpAt { omega: j.omega, from_amplitude: j.from_amplitude, to_amplitude: j.to_amplitude }).collect();
+    let jumps: Vec<JumpAt> = sw
+        .jumps
+        .iter()
+        .map(|j| JumpAt { omega: j.omega, from_amplitude: j.from_amplitude, to_amplitude: j.to_amplitude })
+        .collect();
     let (jump_up, jump_down) = main_jumps(&jumps);
-    Ok(Frc { method: Method::Sweep, points, folds: vec![], period_doublings: vec![], jumps, jump_up, jump_down, harmonics: None, notes: vec![] })
+    Ok(Frc {
+        method: Method::Sweep,
+        points,
+        folds: vec![],
+        period_doublings: vec![],
+        jumps,
+        jump_up,
+        jump_down,
+        harmonics: None,
+        notes: vec![],
+    })
 }
 
 /// The periodic orbit at Ω by shooting, Newton from the Poincaré point `guess` (e.g. a

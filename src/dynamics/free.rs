@@ -148,7 +148,10 @@ pub fn orbit(n: f64, u0: f64) -> Result<FreeOrbit> {
         while gap(x) <= 0.0 {
             x *= 2.0;
             if x > 1e150 {
-                return Err(Error::Numerical { context: "free::orbit".into(), detail: format!("no upper turning point for u0 = {u0}") });
+                return Err(Error::Numerical {
+                    context: "free::orbit".into(),
+                    detail: format!("no upper turning point for u0 = {u0}"),
+                });
             }
         }
         (u0, brent(gap, 0.0, x, -e, gap(x), 0.0))
@@ -296,11 +299,17 @@ pub fn integrate(f: impl Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> Result<f64
     while let Some((lo, hi)) = stack.pop() {
         pieces += 1;
         if pieces > 20_000 {
-            return Err(Error::NotConverged { method: "adaptive Gauss-Kronrod".into(), detail: format!("more than 20000 pieces on [{a}, {b}]") });
+            return Err(Error::NotConverged {
+                method: "adaptive Gauss-Kronrod".into(),
+                detail: format!("more than 20000 pieces on [{a}, {b}]"),
+            });
         }
         let (k, err) = gk15(&f, lo, hi);
         if !k.is_finite() {
-            return Err(Error::Numerical { context: "Gauss-Kronrod quadrature".into(), detail: format!("non-finite integrand on [{lo}, {hi}]") });
+            return Err(Error::Numerical {
+                context: "Gauss-Kronrod quadrature".into(),
+                detail: format!("non-finite integrand on [{lo}, {hi}]"),
+            });
         }
         if err <= tol * (hi - lo) / width || err <= 100.0 * f64::EPSILON * k.abs() {
             total += k;
@@ -319,7 +328,13 @@ pub fn integrate(f: impl Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> Result<f64
 pub fn period_by_integration(n: f64, u0: f64, rtol: f64) -> Result<(f64, u64)> {
     check_exponent(n)?;
     require(u0.is_finite() && u0 != 0.0, "u0", u0, "must be finite and non-zero")?;
-    let osc = Oscillator { exponent: n, damping_ratio: 0.0, excitation: Excitation::Force { amplitude: 0.0 }, restoring: Restoring::Exact, omega: 1.0 };
+    let osc = Oscillator {
+        exponent: n,
+        damping_ratio: 0.0,
+        excitation: Excitation::Force { amplitude: 0.0 },
+        restoring: Restoring::Exact,
+        omega: 1.0,
+    };
     // Back at u₀ (a maximum if u₀ > 0, a minimum if u₀ < 0) u' changes sign the way it does at τ = 0⁺.
     let back = if u0 > 0.0 { Direction::Falling } else { Direction::Rising };
     let solver = Dopri5::new(Options { rtol, atol: rtol * 1e-2, ..Default::default() })
@@ -329,7 +344,10 @@ pub fn period_by_integration(n: f64, u0: f64, rtol: f64) -> Result<(f64, u64)> {
     let t_max = 10.0 * orbit(n, u0)?.period + 10.0;
     let sol = solver.solve(&osc, 0.0, &[u0, 0.0], t_max)?;
     if sol.terminated_by != Some(0) {
-        return Err(Error::NotConverged { method: "period_by_integration".into(), detail: format!("no return to u0 = {u0} before τ = {t_max}") });
+        return Err(Error::NotConverged {
+            method: "period_by_integration".into(),
+            detail: format!("no return to u0 = {u0} before τ = {t_max}"),
+        });
     }
     Ok((sol.t, sol.stats.rhs_evaluations))
 }

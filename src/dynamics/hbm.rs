@@ -49,7 +49,12 @@ pub struct HarmonicBalance {
 impl HarmonicBalance {
     pub fn new(oscillator: Oscillator, harmonics: usize) -> Result<HarmonicBalance> {
         oscillator.validate()?;
-        require(harmonics >= 1 && harmonics <= 512, "harmonics", harmonics, "the number of harmonics H must be in 1..=512")?;
+        require(
+            harmonics >= 1 && harmonics <= 512,
+            "harmonics",
+            harmonics,
+            "the number of harmonics H must be in 1..=512",
+        )?;
         let m = 2 * harmonics + 1;
         let samples = (8 * harmonics).max(64);
         let mut synthesis = DMatrix::zeros(samples, m);
@@ -137,7 +142,13 @@ impl HarmonicBalance {
         let mut a = DMatrix::zeros(self.dim(), self.dim());
         // basis functions: index 0 → 1, 2k−1 → cos kθ, 2k → sin kθ; rows are projections
         // with weight 1 (row 0) or 2 (rows k ≥ 1).
-        let func = |i: usize| -> (isize, bool) { if i == 0 { (0, true) } else { (((i + 1) / 2) as isize, i % 2 == 1) } };
+        let func = |i: usize| -> (isize, bool) {
+            if i == 0 {
+                (0, true)
+            } else {
+                (((i + 1) / 2) as isize, i % 2 == 1)
+            }
+        };
         for i in 0..self.dim() {
             let (k, kc) = func(i);
             let weight = if i == 0 { 1.0 } else { 2.0 };
@@ -172,7 +183,9 @@ impl HarmonicBalance {
         let osc = self.at(omega);
         let times: Vec<f64> = self.thetas().map(|t| t / omega).collect();
         let o = Options { rtol: 1e-10, atol: 1e-12, h_max: osc.forcing_period() / 16.0, ..Options::default() };
-        let solver = Dopri5::new(o).with_sample_times(times).with_event(Event::new(|_, y: &[f64]| y[0] + 1.0, Direction::Both).switching());
+        let solver = Dopri5::new(o)
+            .with_sample_times(times)
+            .with_event(Event::new(|_, y: &[f64]| y[0] + 1.0, Direction::Both).switching());
         let sol = solver.solve(&osc, 0.0, &y0, osc.forcing_period())?;
         let u = DVector::from_iterator(sol.samples.len(), sol.samples.iter().map(|(_, y)| y[0]));
         Ok(&self.projection * u)
@@ -268,7 +281,10 @@ impl Problem for HarmonicBalance {
         a.view_mut((m, m), (m, m)).copy_from(&damping);
         let mut sigma: Vec<Complex<f64>> = a.complex_eigenvalues().iter().cloned().collect();
         if sigma.iter().any(|s| !(s.re.is_finite() && s.im.is_finite())) {
-            return Err(crate::error::Error::Numerical { context: "Hill's method".into(), detail: format!("eigenvalues not finite at Ω = {omega}") });
+            return Err(crate::error::Error::Numerical {
+                context: "Hill's method".into(),
+                detail: format!("eigenvalues not finite at Ω = {omega}"),
+            });
         }
         sigma.sort_by(|p, q| p.im.abs().total_cmp(&q.im.abs()));
         Ok(sigma[..2].iter().map(|s| (s * (2.0 * PI)).exp()).collect())
@@ -281,14 +297,25 @@ mod tests {
     use crate::dynamics::model::{Excitation, Restoring};
 
     fn duffing_like(n: f64, restoring: Restoring) -> Oscillator {
-        Oscillator { exponent: n, damping_ratio: 0.05, excitation: Excitation::Force { amplitude: 0.1 }, restoring, omega: 0.8 }
+        Oscillator {
+            exponent: n,
+            damping_ratio: 0.05,
+            excitation: Excitation::Force { amplitude: 0.1 },
+            restoring,
+            omega: 0.8,
+        }
     }
 
     /// R_x and R_Ω against central differences (DESIGN.md convention 6).
     #[test]
     fn jacobian_matches_finite_differences() {
-        for exc in [Excitation::Force { amplitude: 0.1 }, Excitation::Base { amplitude: 0.05 }, Excitation::BaseThesis { amplitude: 0.05 }] {
-            let hb = HarmonicBalance::new(Oscillator { excitation: exc, ..duffing_like(1.5372, Restoring::Exact) }, 5).unwrap();
+        for exc in [
+            Excitation::Force { amplitude: 0.1 },
+            Excitation::Base { amplitude: 0.05 },
+            Excitation::BaseThesis { amplitude: 0.05 },
+        ] {
+            let hb = HarmonicBalance::new(Oscillator { excitation: exc, ..duffing_like(1.5372, Restoring::Exact) }, 5)
+                .unwrap();
             let x = DVector::from_fn(11, |i, _| 0.05 / (1.0 + i as f64) * if i % 2 == 0 { 1.0 } else { -1.0 });
             let w = 0.8;
             let lin = hb.evaluate(&x, w).unwrap();

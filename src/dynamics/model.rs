@@ -299,7 +299,10 @@ impl DimensionalOscillator {
         let s = Scales { contact_stiffness: k_d, static_load: w, static_compression: z_s, natural_frequency: omega_s };
         for (name, v) in [("contact_stiffness", k_d), ("static_compression", z_s), ("natural_frequency", omega_s)] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(Error::Numerical { context: format!("scales: {name}"), detail: format!("{v} (over/underflow)") });
+                return Err(Error::Numerical {
+                    context: format!("scales: {name}"),
+                    detail: format!("{v} (over/underflow)"),
+                });
             }
         }
         Ok(s)
@@ -310,7 +313,9 @@ impl DimensionalOscillator {
         let s = self.scales()?;
         let excitation = match self.excitation {
             DimensionalExcitation::Force { amplitude } => Excitation::Force { amplitude: amplitude / s.static_load },
-            DimensionalExcitation::Base { amplitude } => Excitation::Base { amplitude: amplitude / s.static_compression },
+            DimensionalExcitation::Base { amplitude } => {
+                Excitation::Base { amplitude: amplitude / s.static_compression }
+            }
             DimensionalExcitation::BaseThesis { amplitude } => {
                 Excitation::BaseThesis { amplitude: amplitude / s.static_compression }
             }
@@ -340,7 +345,9 @@ impl DimensionalOscillator {
         let s = self.scales()?;
         let excitation = match osc.excitation {
             Excitation::Force { amplitude } => DimensionalExcitation::Force { amplitude: amplitude * s.static_load },
-            Excitation::Base { amplitude } => DimensionalExcitation::Base { amplitude: amplitude * s.static_compression },
+            Excitation::Base { amplitude } => {
+                DimensionalExcitation::Base { amplitude: amplitude * s.static_compression }
+            }
             Excitation::BaseThesis { amplitude } => {
                 DimensionalExcitation::BaseThesis { amplitude: amplitude * s.static_compression }
             }
@@ -406,7 +413,8 @@ mod tests {
         let osc = d.normalise().unwrap();
         let (u, v, tau) = (0.3, -0.2, 1.7);
         let (z, zdot, t) = (s.displacement(u), v * s.static_compression * s.natural_frequency, s.time(tau));
-        let zdd = (2e-4 * (d.frequency * t).cos() - d.damping * zdot
+        let zdd = (2e-4 * (d.frequency * t).cos()
+            - d.damping * zdot
             - s.contact_stiffness * (z + s.static_compression).powf(d.exponent)
             + s.static_load)
             / d.mass;
@@ -433,7 +441,13 @@ mod tests {
     fn restoring_force_and_stiffness_consistent() {
         for restoring in [Restoring::Exact, Restoring::Taylor] {
             for n in [0.6914, 1.0, 1.5372, 2.1092] {
-                let osc = Oscillator { exponent: n, damping_ratio: 0.0, excitation: Excitation::Force { amplitude: 0.0 }, restoring, omega: 1.0 };
+                let osc = Oscillator {
+                    exponent: n,
+                    damping_ratio: 0.0,
+                    excitation: Excitation::Force { amplitude: 0.0 },
+                    restoring,
+                    omega: 1.0,
+                };
                 for u in [-0.7, -0.2, 0.0, 0.4, 1.3] {
                     let h = 1e-6;
                     let fd = (osc.restoring_force(u + h) - osc.restoring_force(u - h)) / (2.0 * h);
@@ -443,14 +457,26 @@ mod tests {
                 }
             }
         }
-        let osc = Oscillator { exponent: 0.6, damping_ratio: 0.0, excitation: Excitation::Force { amplitude: 0.0 }, restoring: Restoring::Exact, omega: 1.0 };
+        let osc = Oscillator {
+            exponent: 0.6,
+            damping_ratio: 0.0,
+            excitation: Excitation::Force { amplitude: 0.0 },
+            restoring: Restoring::Exact,
+            omega: 1.0,
+        };
         assert_eq!(osc.restoring_force(-1.5), -1.0 / 0.6);
         assert_eq!(osc.restoring_stiffness(-1.5), 0.0);
     }
 
     #[test]
     fn forcing_of_each_model() {
-        let osc = Oscillator { exponent: 1.5, damping_ratio: 0.1, excitation: Excitation::Force { amplitude: 0.3 }, restoring: Restoring::Exact, omega: 2.0 };
+        let osc = Oscillator {
+            exponent: 1.5,
+            damping_ratio: 0.1,
+            excitation: Excitation::Force { amplitude: 0.3 },
+            restoring: Restoring::Exact,
+            omega: 2.0,
+        };
         let tau = 1.3; // Ωτ = 2.6 rad: cos < 0, sin > 0
         let (s, c) = (2.6f64).sin_cos();
         assert!((osc.forcing(tau) - 0.3 / 1.5 * c).abs() < 1e-15);

@@ -178,7 +178,8 @@ const A: [[f64; 6]; 7] = [
     [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
 ];
 /// b - b̂: the 5th-order weights (row 7 of A) minus the embedded 4th-order ones.
-const E: [f64; 7] = [71.0 / 57600.0, 0.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0];
+const E: [f64; 7] =
+    [71.0 / 57600.0, 0.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0];
 /// Dense output coefficients (HNW I §II.6, DOPRI5 `d1..d7`).
 const D: [f64; 7] = [
     -12715105075.0 / 11282082432.0,
@@ -234,7 +235,16 @@ impl<'a> Dopri5<'a> {
     }
 
     /// One trial step from (t, y) with f0 = f(t, y), written into `st` (buffers reused).
-    fn step<S: System + ?Sized>(&self, sys: &S, t: f64, y: &[f64], f0: &[f64], h: f64, k: &mut [Vec<f64>; 7], st: &mut Step) {
+    fn step<S: System + ?Sized>(
+        &self,
+        sys: &S,
+        t: f64,
+        y: &[f64],
+        f0: &[f64],
+        h: f64,
+        k: &mut [Vec<f64>; 7],
+        st: &mut Step,
+    ) {
         let d = y.len();
         k[0].copy_from_slice(f0);
         let ys = &mut st.y1;
@@ -312,7 +322,8 @@ impl<'a> Dopri5<'a> {
         stats.rhs_evaluations += 1;
         check_finite(&f, t, "f(t0, y0)")?;
 
-        let mut sol = Solution { t, y: y.clone(), terminated_by: None, events: vec![], stops: vec![], samples: vec![], stats };
+        let mut sol =
+            Solution { t, y: y.clone(), terminated_by: None, events: vec![], stops: vec![], samples: vec![], stats };
         let mut next_sample = self.sample_times.iter().position(|&s| s >= t0).unwrap_or(self.sample_times.len());
         while next_sample < self.sample_times.len() && self.sample_times[next_sample] == t0 {
             sol.samples.push((t0, y.clone()));
@@ -329,7 +340,14 @@ impl<'a> Dopri5<'a> {
             _ => self.initial_step(sys, t, &y, &f, &mut stats),
         };
         let mut k: [Vec<f64>; 7] = std::array::from_fn(|_| vec![0.0; d]);
-        let mut st = Step { t0: t, h: 0.0, y1: vec![0.0; d], f1: vec![0.0; d], err: 0.0, r: std::array::from_fn(|_| vec![0.0; d]) };
+        let mut st = Step {
+            t0: t,
+            h: 0.0,
+            y1: vec![0.0; d],
+            f1: vec![0.0; d],
+            err: 0.0,
+            r: std::array::from_fn(|_| vec![0.0; d]),
+        };
         let mut g_end = vec![0.0; self.events.len()];
         let mut steps = 0u64;
         let mut last_rejected = false;
@@ -453,11 +471,19 @@ impl<'a> Dopri5<'a> {
             }
             let t_stop = terminal.map_or(st.t1(), |x| x.0);
             // Sample times equal to t_end up to rounding belong to the last step.
-            let t_stop = if terminal.is_none() && hits_target && target == t_end { t_end + 4.0 * f64::EPSILON * t_end.abs() } else { t_stop };
+            let t_stop = if terminal.is_none() && hits_target && target == t_end {
+                t_end + 4.0 * f64::EPSILON * t_end.abs()
+            } else {
+                t_stop
+            };
             while next_sample < self.sample_times.len() && self.sample_times[next_sample] <= t_stop {
                 let ts = self.sample_times[next_sample];
                 let mut ys = vec![0.0; d];
-                if ts == st.t1() { ys.copy_from_slice(&st.y1) } else { st.dense(ts, &mut ys) };
+                if ts == st.t1() {
+                    ys.copy_from_slice(&st.y1)
+                } else {
+                    st.dense(ts, &mut ys)
+                };
                 sol.samples.push((ts, ys));
                 next_sample += 1;
             }
@@ -476,7 +502,8 @@ impl<'a> Dopri5<'a> {
             f.copy_from_slice(&st.f1);
             for i in 0..self.events.len() {
                 g_start[i] = g_end[i];
-                sign_start[i] = Some(if landed.map(|l| l.0) == Some(i) { sign_start[i] == Some(false) } else { g_end[i] >= 0.0 });
+                sign_start[i] =
+                    Some(if landed.map(|l| l.0) == Some(i) { sign_start[i] == Some(false) } else { g_end[i] >= 0.0 });
             }
             if hits_target && next_stop < self.stop_times.len() && target == self.stop_times[next_stop] {
                 sol.stops.push((t, y.clone()));
@@ -488,7 +515,9 @@ impl<'a> Dopri5<'a> {
             h = landed.map_or(h_next, |l| l.1.max(h_next));
             if t >= t_end {
                 // Stop times equal to t_end up to rounding.
-                while next_stop < self.stop_times.len() && self.stop_times[next_stop] - t <= 4.0 * f64::EPSILON * t.abs().max(1.0) {
+                while next_stop < self.stop_times.len()
+                    && self.stop_times[next_stop] - t <= 4.0 * f64::EPSILON * t.abs().max(1.0)
+                {
                     sol.stops.push((self.stop_times[next_stop], y.clone()));
                     next_stop += 1;
                 }
@@ -504,7 +533,13 @@ impl<'a> Dopri5<'a> {
     /// `sign_start`) and the step end.
     fn locate(&self, e: &Event, st: &Step, g0: f64, sign_start: bool, g1: f64, buf: &mut [f64]) -> f64 {
         // After a restart on this surface g0 may be a rounding-level value of the wrong sign.
-        let g0 = if (g0 >= 0.0) == sign_start { g0 } else if sign_start { f64::MIN_POSITIVE } else { -f64::MIN_POSITIVE };
+        let g0 = if (g0 >= 0.0) == sign_start {
+            g0
+        } else if sign_start {
+            f64::MIN_POSITIVE
+        } else {
+            -f64::MIN_POSITIVE
+        };
         let g = |tt: f64, buf: &mut [f64]| {
             st.dense(tt, buf);
             (e.function)(tt, buf)
@@ -521,7 +556,10 @@ fn check_finite(v: &[f64], t: f64, what: &str) -> Result<()> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
-        Err(Error::Numerical { context: "Dormand-Prince 5(4)".into(), detail: format!("{what} is not finite at t = {t}: {v:?}") })
+        Err(Error::Numerical {
+            context: "Dormand-Prince 5(4)".into(),
+            detail: format!("{what} is not finite at t = {t}: {v:?}"),
+        })
     }
 }
 
@@ -606,7 +644,9 @@ mod tests {
     #[test]
     fn exponential_decay_to_tolerance() {
         let sys = |_t: f64, y: &[f64], dy: &mut [f64]| dy[0] = -y[0];
-        let sol = Dopri5::new(Options { rtol: 1e-10, atol: 1e-14, ..Default::default() }).solve(&sys, 0.0, &[1.0], 5.0).unwrap();
+        let sol = Dopri5::new(Options { rtol: 1e-10, atol: 1e-14, ..Default::default() })
+            .solve(&sys, 0.0, &[1.0], 5.0)
+            .unwrap();
         assert_eq!(sol.t, 5.0);
         assert!((sol.y[0] - (-5f64).exp()).abs() < 1e-11, "{}", sol.y[0] - (-5f64).exp());
     }

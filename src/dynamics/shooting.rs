@@ -88,7 +88,8 @@ impl Shooting {
     }
 
     fn contact_event(&self) -> Option<Event<'static>> {
-        (self.oscillator.restoring == Restoring::Exact).then(|| Event::new(|_, y: &[f64]| y[0] + 1.0, Direction::Both).switching())
+        (self.oscillator.restoring == Restoring::Exact)
+            .then(|| Event::new(|_, y: &[f64]| y[0] + 1.0, Direction::Both).switching())
     }
 
     /// An integrator for one period: at most T/16 per step so no switching crossing is missed.
@@ -149,7 +150,8 @@ pub fn orbit_summary(osc: &Oscillator, x: &[f64], options: Options) -> Result<Or
     let times: Vec<f64> = (0..samples).map(|j| period * j as f64 / samples as f64).collect();
     let mut o = options;
     o.h_max = o.h_max.min(period / 16.0);
-    let mut solver = Dopri5::new(o).with_event(Event::new(|_, y: &[f64]| y[1], Direction::Both)).with_sample_times(times);
+    let mut solver =
+        Dopri5::new(o).with_event(Event::new(|_, y: &[f64]| y[1], Direction::Both)).with_sample_times(times);
     if osc.restoring == Restoring::Exact {
         solver = solver.with_event(Event::new(|_, y: &[f64]| y[0] + 1.0, Direction::Both).switching());
     }
@@ -181,7 +183,12 @@ pub fn eigenvalues_2x2(m: &DMatrix<f64>) -> Vec<Complex<f64>> {
 
 impl Problem for Shooting {
     fn evaluate(&self, x: &DVector<f64>, omega: f64) -> Result<Linearisation> {
-        crate::error::require(omega.is_finite() && omega > 0.0, "omega", omega, "the frequency Ω must be finite and > 0")?;
+        crate::error::require(
+            omega.is_finite() && omega > 0.0,
+            "omega",
+            omega,
+            "the frequency Ω must be finite and > 0",
+        )?;
         if self.needs_difference_jacobian() {
             return self.linearise_by_differences(x, omega);
         }
@@ -213,7 +220,13 @@ mod tests {
     /// (DESIGN.md convention 6), with contact loss during the period (n = 1.5372, F̂ = 0.5).
     #[test]
     fn jacobian_matches_finite_differences() {
-        let osc = Oscillator { exponent: 1.5372, damping_ratio: 0.05, excitation: Excitation::Force { amplitude: 0.5 }, restoring: Restoring::Exact, omega: 0.9 };
+        let osc = Oscillator {
+            exponent: 1.5372,
+            damping_ratio: 0.05,
+            excitation: Excitation::Force { amplitude: 0.5 },
+            restoring: Restoring::Exact,
+            omega: 0.9,
+        };
         let sh = Shooting::new(osc).unwrap();
         let x = DVector::from_vec(vec![1.4, 0.0]);
         let lin = sh.evaluate(&x, 0.9).unwrap();

@@ -30,7 +30,11 @@ pub struct SweepSettings {
 
 impl Default for SweepSettings {
     fn default() -> Self {
-        SweepSettings { tolerance: 1e-10, max_periods: 20_000, options: Options { rtol: 1e-11, atol: 1e-13, ..Options::default() } }
+        SweepSettings {
+            tolerance: 1e-10,
+            max_periods: 20_000,
+            options: Options { rtol: 1e-11, atol: 1e-13, ..Options::default() },
+        }
     }
 }
 
@@ -94,7 +98,10 @@ pub fn steady_state(osc: &Oscillator, x: [f64; 2], s: &SweepSettings) -> Result<
     }
     Err(Error::NotConverged {
         method: "time-domain steady state".into(),
-        detail: format!("no periodic steady state within {} periods at Ω = {} (ζ = {}: transients decay like e^(-ζτ))", s.max_periods, osc.omega, osc.damping_ratio),
+        detail: format!(
+            "no periodic steady state within {} periods at Ω = {} (ζ = {}: transients decay like e^(-ζτ))",
+            s.max_periods, osc.omega, osc.damping_ratio
+        ),
     })
 }
 
@@ -111,7 +118,12 @@ pub fn advance(osc: &Oscillator, x: [f64; 2], periods: usize, options: Options) 
     Ok([sol.y[0], sol.y[1]])
 }
 
-fn one_way(osc: &Oscillator, omegas: impl Iterator<Item = f64>, mut x: [f64; 2], s: &SweepSettings) -> Result<Vec<SweepPoint>> {
+fn one_way(
+    osc: &Oscillator,
+    omegas: impl Iterator<Item = f64>,
+    mut x: [f64; 2],
+    s: &SweepSettings,
+) -> Result<Vec<SweepPoint>> {
     let mut out = Vec::new();
     for omega in omegas {
         let o = Oscillator { omega, ..*osc };

@@ -56,7 +56,8 @@ struct GmshInp {
 
 fn parse_gmsh_inp(path: &Path) -> Result<GmshInp> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io("cannot read", path, e))?;
-    let bad = |line: usize, msg: &str| Error::Parse { path: path.to_path_buf(), line: line + 1, message: msg.to_string() };
+    let bad =
+        |line: usize, msg: &str| Error::Parse { path: path.to_path_buf(), line: line + 1, message: msg.to_string() };
     enum Block {
         Node,
         Volume,
@@ -95,7 +96,8 @@ fn parse_gmsh_inp(path: &Path) -> Result<GmshInp> {
                 m.nodes.insert(v[0] as usize, [v[1], v[2], v[3]]);
             }
             Block::Volume => {
-                let id: usize = fields.first().and_then(|s| s.parse().ok()).ok_or_else(|| bad(i, "bad element line"))?;
+                let id: usize =
+                    fields.first().and_then(|s| s.parse().ok()).ok_or_else(|| bad(i, "bad element line"))?;
                 m.max_element = m.max_element.max(id);
                 m.elements.push_str(l);
                 m.elements.push('\n');
@@ -160,7 +162,11 @@ impl CalculiX {
         let first_node = m.nodes.keys().last().copied().unwrap_or(0) + 1;
         let (mut flat, mut gaps) = (String::new(), String::new());
         for (k, &id) in m.sets["TOP"].iter().enumerate() {
-            let x = m.nodes.get(&id).ok_or_else(|| Error::Parse { path: gmsh_inp.to_path_buf(), line: 0, message: format!("top node {id} has no coordinates") })?;
+            let x = m.nodes.get(&id).ok_or_else(|| Error::Parse {
+                path: gmsh_inp.to_path_buf(),
+                line: 0,
+                message: format!("top node {id} has no coordinates"),
+            })?;
             let (fnode, elem) = (first_node + k, m.max_element + 1 + k);
             let _ = writeln!(flat, "{fnode}, {}, {}, {}", num(x[0] * SCALE), num(x[1] * SCALE), num(z0 * SCALE));
             let clearance = ((z0 - x[2]) * SCALE).max(0.0);
@@ -236,7 +242,10 @@ pub fn parse_dat_totals(text: &str, set: &str) -> Vec<(f64, Option<f64>)> {
         let Some(rest) = line.trim().strip_prefix(&key) else { continue };
         let Ok(t) = rest.trim().parse::<f64>() else { continue };
         let values = lines.by_ref().map(str::trim).find(|l| !l.is_empty());
-        let fz = values.and_then(|l| l.split_whitespace().nth(2)).and_then(|s| s.parse::<f64>().ok()).filter(|v| v.is_finite());
+        let fz = values
+            .and_then(|l| l.split_whitespace().nth(2))
+            .and_then(|s| s.parse::<f64>().ok())
+            .filter(|v| v.is_finite());
         out.push((t, fz));
     }
     out
@@ -263,7 +272,8 @@ impl ContactSolver for CalculiX {
         let (deck, dofs) = self.prepare(case, dir)?;
         let run = deck.run.run(dir)?;
         let dat = dir.join(deck.output);
-        let text = std::fs::read_to_string(&dat).map_err(|e| deck.run.failure(dir, &format!("output {} missing ({e})", dat.display())))?;
+        let text = std::fs::read_to_string(&dat)
+            .map_err(|e| deck.run.failure(dir, &format!("output {} missing ({e})", dat.display())))?;
         let stdout = std::fs::read_to_string(&run.stdout_log).unwrap_or_default();
         if stdout.contains("*ERROR") {
             return Err(deck.run.failure(dir, "CalculiX reported *ERROR"));
@@ -272,7 +282,11 @@ impl ContactSolver for CalculiX {
         let deltas = case.deltas();
         let bad = |msg: String| Error::Parse { path: dat.clone(), line: 0, message: msg };
         if totals.len() != deltas.len() {
-            return Err(bad(format!("{} time points of set FLAT in the output, expected {}", totals.len(), deltas.len())));
+            return Err(bad(format!(
+                "{} time points of set FLAT in the output, expected {}",
+                totals.len(),
+                deltas.len()
+            )));
         }
         let mut points = Vec::with_capacity(deltas.len());
         for (k, ((t, fz), delta)) in totals.into_iter().zip(deltas).enumerate() {

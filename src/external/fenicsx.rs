@@ -58,7 +58,11 @@ impl FenicsX {
             Material::Elastic { .. } => ("False", 0.0, 0.0),
             Material::Bilinear { yield_strength, .. } => {
                 if case.space != Space::ThreeD || case.mesh.order != 1 {
-                    return Err(Error::param("material", "bilinear", "the FEniCSx plasticity is for 3D linear tetrahedra only (--space 3d --order 1)"));
+                    return Err(Error::param(
+                        "material",
+                        "bilinear",
+                        "the FEniCSx plasticity is for 3D linear tetrahedra only (--space 3d --order 1)",
+                    ));
                 }
                 ("True", yield_strength, case.material.hardening_modulus().unwrap_or(0.0))
             }
@@ -88,7 +92,12 @@ impl FenicsX {
         let base = match self.ranks.filter(|&n| n >= 2) {
             Some(n) => {
                 let n = n.to_string();
-                Invocation::new(self.mpirun.clone(), &["-n", &n, "--oversubscribe", &self.python.name, SCRIPT], "fenicsx", self.timeout)
+                Invocation::new(
+                    self.mpirun.clone(),
+                    &["-n", &n, "--oversubscribe", &self.python.name, SCRIPT],
+                    "fenicsx",
+                    self.timeout,
+                )
             }
             None => Invocation::new(self.python.clone(), &[SCRIPT], "fenicsx", self.timeout),
         };
@@ -112,7 +121,11 @@ impl FenicsX {
 
 impl ContactSolver for FenicsX {
     fn name(&self) -> &str {
-        if self.ranks.is_some_and(|n| n >= 2) { "fenicsx-mpi" } else { "fenicsx" }
+        if self.ranks.is_some_and(|n| n >= 2) {
+            "fenicsx-mpi"
+        } else {
+            "fenicsx"
+        }
     }
     fn solve(&self, case: &ContactCase, work: &WorkDir) -> Result<ForceCurve> {
         let dir = work.path();

@@ -45,7 +45,11 @@ impl FreeFem {
     pub fn script(case: &ContactCase, mesh_file: &str) -> Result<String> {
         case.validate()?;
         if let Material::Bilinear { .. } = case.material {
-            return Err(Error::param("material", "bilinear", "the FreeFEM script is linear elastic only (use calculix for plasticity)"));
+            return Err(Error::param(
+                "material",
+                "bilinear",
+                "the FreeFEM script is linear elastic only (use calculix for plasticity)",
+            ));
         }
         if case.space == Space::TwoD {
             return Err(Error::param("space", "2d", "the FreeFEM script is 3D only (use fenicsx for plane strain)"));
@@ -66,7 +70,8 @@ impl FreeFem {
     }
 
     fn invocation(&self) -> Invocation {
-        Invocation::new(self.program.clone(), &["-nw", SCRIPT], "freefem", self.timeout).with_env("FF_LOADPATH", &self.load_path)
+        Invocation::new(self.program.clone(), &["-nw", SCRIPT], "freefem", self.timeout)
+            .with_env("FF_LOADPATH", &self.load_path)
     }
 
     /// Mesh with Gmsh (MSH 2.2, linear) and write the script into `dir`.

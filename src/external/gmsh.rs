@@ -102,7 +102,13 @@ impl Gmsh {
 
     /// Write `block.geo` into `dir` and mesh it; returns the mesh path and the run.
     /// `order` overrides the case's element order (FreeFEM takes a linear mesh and P2).
-    pub fn mesh(&self, case: &ContactCase, dir: &Path, format: MeshFormat, order: usize) -> Result<(PathBuf, RunOutcome)> {
+    pub fn mesh(
+        &self,
+        case: &ContactCase,
+        dir: &Path,
+        format: MeshFormat,
+        order: usize,
+    ) -> Result<(PathBuf, RunOutcome)> {
         write_file(dir, GEO_FILE, &geo(case)?)?;
         let inv = self.invocation(case, format, order);
         let run = inv.run(dir)?;

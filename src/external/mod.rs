@@ -90,7 +90,12 @@ pub fn number_list(values: &[f64]) -> String {
 /// Parse the CSV written by the FEniCSx and FreeFEM scripts
 /// (`step,delta,force,contact_nodes,iterations,dofs`) into force points and the DOF count,
 /// checking that every step of `case` is there with its δ.
-pub fn parse_curve_csv(path: &Path, case: &ContactCase, invocation: &Invocation, workdir: &Path) -> Result<(Vec<ForcePoint>, usize)> {
+pub fn parse_curve_csv(
+    path: &Path,
+    case: &ContactCase,
+    invocation: &Invocation,
+    workdir: &Path,
+) -> Result<(Vec<ForcePoint>, usize)> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| invocation.failure(workdir, &format!("output {} missing ({e})", path.display())))?;
     let bad = |line: usize, msg: &str| Error::Parse { path: path.to_path_buf(), line, message: msg.to_string() };
@@ -111,17 +116,31 @@ pub fn parse_curve_csv(path: &Path, case: &ContactCase, invocation: &Invocation,
             return Err(bad(i + 1, "expected 6 comma-separated fields"));
         }
         let num = |k: usize| f[k].parse::<f64>().ok().filter(|v| v.is_finite());
-        let (Some(delta), Some(force)) = (num(1), num(2)) else { return Err(bad(i + 1, "delta or force is not a finite number")) };
-        let (Ok(nc), Ok(n)) = (f[3].parse::<usize>(), f[5].parse::<usize>()) else { return Err(bad(i + 1, "contact_nodes or dofs is not an integer")) };
+        let (Some(delta), Some(force)) = (num(1), num(2)) else {
+            return Err(bad(i + 1, "delta or force is not a finite number"));
+        };
+        let (Ok(nc), Ok(n)) = (f[3].parse::<usize>(), f[5].parse::<usize>()) else {
+            return Err(bad(i + 1, "contact_nodes or dofs is not an integer"));
+        };
         let k = points.len();
         if k >= deltas.len() || (delta - deltas[k]).abs() > 1e-9 * case.delta_max {
-            return Err(bad(i + 1, &format!("step {} has delta {delta:e}, expected {:e}", k + 1, deltas.get(k).copied().unwrap_or(f64::NAN))));
+            return Err(bad(
+                i + 1,
+                &format!(
+                    "step {} has delta {delta:e}, expected {:e}",
+                    k + 1,
+                    deltas.get(k).copied().unwrap_or(f64::NAN)
+                ),
+            ));
         }
         dofs = n;
         points.push(ForcePoint { delta, force, contact_nodes: Some(nc), contact_area: None });
     }
     if points.len() != deltas.len() {
-        return Err(bad(text.lines().count(), &format!("{} steps in the output, expected {}", points.len(), deltas.len())));
+        return Err(bad(
+            text.lines().count(),
+            &format!("{} steps in the output, expected {}", points.len(), deltas.len()),
+        ));
     }
     Ok((points, dofs))
 }

@@ -123,7 +123,9 @@ impl Invocation {
                 kill_tree(pid);
                 let _ = child.kill();
                 let _ = child.wait();
-                return Err(self.failure(workdir, &format!("killed at the timeout of {:.1} s", self.timeout.as_secs_f64())));
+                return Err(
+                    self.failure(workdir, &format!("killed at the timeout of {:.1} s", self.timeout.as_secs_f64()))
+                );
             }
             std::thread::sleep(Duration::from_millis(50));
         };
@@ -171,7 +173,8 @@ fn kill_tree(root: u32) {
     pids.sort_unstable();
     pids.dedup();
     for pid in pids.into_iter().filter(|&p| p > 1) {
-        let _ = Command::new("kill").arg("-KILL").arg(pid.to_string()).stdout(Stdio::null()).stderr(Stdio::null()).status();
+        let _ =
+            Command::new("kill").arg("-KILL").arg(pid.to_string()).stdout(Stdio::null()).stderr(Stdio::null()).status();
     }
 }
 
@@ -183,7 +186,10 @@ fn process_tree(root: u32) -> Vec<u32> {
             let Some(pid) = entry.file_name().to_str().and_then(|s| s.parse::<u32>().ok()) else { continue };
             let Ok(stat) = std::fs::read_to_string(format!("/proc/{pid}/stat")) else { continue };
             // Fields after the parenthesised command: state ppid ...
-            let ppid = stat.rsplit_once(')').and_then(|(_, r)| r.split_whitespace().nth(1)).and_then(|s| s.parse::<u32>().ok());
+            let ppid = stat
+                .rsplit_once(')')
+                .and_then(|(_, r)| r.split_whitespace().nth(1))
+                .and_then(|s| s.parse::<u32>().ok());
             if let Some(ppid) = ppid {
                 parent.insert(pid, ppid);
             }
@@ -256,7 +262,8 @@ mod tests {
 
     #[test]
     fn command_line_quotes_what_a_shell_would_split() {
-        let inv = Invocation::new(Program::new("prog", "pkg"), &["-i", "a b", "x'y"], "log", Duration::from_secs(1)).with_env("K", "v 1");
+        let inv = Invocation::new(Program::new("prog", "pkg"), &["-i", "a b", "x'y"], "log", Duration::from_secs(1))
+            .with_env("K", "v 1");
         assert_eq!(inv.command_line(), "K='v 1' prog -i 'a b' 'x'\\''y'");
     }
 

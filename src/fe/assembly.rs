@@ -202,18 +202,28 @@ mod tests {
     #[test]
     fn assembled_tangent_matches_finite_differences() {
         let surface = HeightMap::generate(&SurfaceKind::Flat { length: 1e-6 }, 3).unwrap();
-        let mesh = builder::block_mesh(&surface, Space::ThreeD, &MeshSpec { layers: 2, ..MeshSpec::default() }).unwrap();
+        let mesh =
+            builder::block_mesh(&surface, Space::ThreeD, &MeshSpec { layers: 2, ..MeshSpec::default() }).unwrap();
         let material = Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 250e6, tangent_modulus: 10e9 };
         let mut asm = Assembler::new(&mesh).unwrap();
         let old = vec![MaterialState::default(); asm.points()];
         // A displacement field that yields the upper points only: u_z = -c s³ (strain ∝ s²).
         let z0 = mesh.nodes.iter().map(|p| p[2]).fold(f64::INFINITY, f64::min);
-        let u: Vec<f64> = mesh.nodes.iter().flat_map(|p| {
-            let s = (p[2] - z0) / 1e-6;
-            [1e-10 * s * p[0] / 1e-6, 0.0, -1.67e-9 * s * s * s]
-        }).collect();
+        let u: Vec<f64> = mesh
+            .nodes
+            .iter()
+            .flat_map(|p| {
+                let s = (p[2] - z0) / 1e-6;
+                [1e-10 * s * p[0] / 1e-6, 0.0, -1.67e-9 * s * s * s]
+            })
+            .collect();
         let a = asm.assemble(&material, &u, &old, true);
-        assert!(a.plastic_points > 0 && a.plastic_points < asm.points(), "plastic {} of {}", a.plastic_points, asm.points());
+        assert!(
+            a.plastic_points > 0 && a.plastic_points < asm.points(),
+            "plastic {} of {}",
+            a.plastic_points,
+            asm.points()
+        );
         let k = asm.matrix.clone();
         let scale = k.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let h = 1e-7 * 1.67e-9;

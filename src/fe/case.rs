@@ -55,7 +55,9 @@ impl Material {
     pub fn hardening_modulus(&self) -> Option<f64> {
         match *self {
             Material::Elastic { .. } => None,
-            Material::Bilinear { young, tangent_modulus, .. } => Some(young * tangent_modulus / (young - tangent_modulus)),
+            Material::Bilinear { young, tangent_modulus, .. } => {
+                Some(young * tangent_modulus / (young - tangent_modulus))
+            }
         }
     }
     pub fn validate(&self) -> Result<()> {
@@ -63,7 +65,12 @@ impl Material {
         require(e.is_finite() && e > 0.0, "young", e, "Young's modulus must be > 0 (Pa)")?;
         require(nu > -1.0 && nu < 0.5, "poisson", nu, "Poisson's ratio must be in (-1, 0.5)")?;
         if let Material::Bilinear { yield_strength, tangent_modulus, .. } = *self {
-            require(yield_strength.is_finite() && yield_strength > 0.0, "yield", yield_strength, "yield strength must be > 0 (Pa)")?;
+            require(
+                yield_strength.is_finite() && yield_strength > 0.0,
+                "yield",
+                yield_strength,
+                "yield strength must be > 0 (Pa)",
+            )?;
             require(
                 tangent_modulus >= 0.0 && tangent_modulus < e,
                 "tangent",
@@ -134,7 +141,12 @@ impl ContactCase {
         require(self.mesh.refinement >= 1, "refinement", self.mesh.refinement, "must be >= 1")?;
         require(self.mesh.layers >= 1, "layers", self.mesh.layers, "must be >= 1")?;
         require(self.mesh.grading >= 1.0, "grading", self.mesh.grading, "must be >= 1")?;
-        require(self.mesh.order == 1 || self.mesh.order == 2, "order", self.mesh.order, "element order must be 1 or 2")?;
+        require(
+            self.mesh.order == 1 || self.mesh.order == 2,
+            "order",
+            self.mesh.order,
+            "element order must be 1 or 2",
+        )?;
         Ok(())
     }
     /// The δ schedule: δ_i = i δ_max / steps, i = 1..steps.

@@ -79,7 +79,12 @@ fn pieces(kind: CellKind, f: &[usize]) -> Vec<(Vec<usize>, f64)> {
     match kind {
         CellKind::Tet10 => {
             let (a, b, c, ab, bc, ca) = (f[0], f[1], f[2], f[3], f[4], f[5]);
-            vec![(vec![a, ab, ca], 1.0 / 3.0), (vec![ab, b, bc], 1.0 / 3.0), (vec![ca, bc, c], 1.0 / 3.0), (vec![ab, bc, ca], 1.0 / 3.0)]
+            vec![
+                (vec![a, ab, ca], 1.0 / 3.0),
+                (vec![ab, b, bc], 1.0 / 3.0),
+                (vec![ca, bc, c], 1.0 / 3.0),
+                (vec![ab, bc, ca], 1.0 / 3.0),
+            ]
         }
         CellKind::Tri6 => vec![(vec![f[0], f[2]], 0.5), (vec![f[2], f[1]], 0.5)],
         _ => vec![(f.to_vec(), 1.0 / f.len() as f64)],

@@ -160,7 +160,12 @@ impl Geometry {
                 }
                 let (det, inv) = invert(&jac, dim);
                 if !(det > 0.0) {
-                    return Err(Error::Numerical { context: "element geometry".into(), detail: format!("cell {c} has non-positive Jacobian determinant {det:e} (inverted or degenerate element)") });
+                    return Err(Error::Numerical {
+                        context: "element geometry".into(),
+                        detail: format!(
+                            "cell {c} has non-positive Jacobian determinant {det:e} (inverted or degenerate element)"
+                        ),
+                    });
                 }
                 weight.push(w * det);
                 for a in 0..nn {
@@ -243,8 +248,16 @@ mod tests {
             }
         }
         let tet10_nodes = [
-            [0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0],
-            [0.5, 0.0, 0.0], [0.5, 0.5, 0.0], [0.0, 0.5, 0.0], [0.0, 0.0, 0.5], [0.0, 0.5, 0.5], [0.5, 0.0, 0.5],
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [0.5, 0.0, 0.0],
+            [0.5, 0.5, 0.0],
+            [0.0, 0.5, 0.0],
+            [0.0, 0.0, 0.5],
+            [0.0, 0.5, 0.5],
+            [0.5, 0.0, 0.5],
         ];
         let (mut n, mut dn) = (vec![0.0; 10], vec![[0.0; 3]; 10]);
         for (b, p) in tet10_nodes.iter().enumerate() {

@@ -95,7 +95,14 @@ pub fn von_mises(stress: &Voigt) -> f64 {
 /// elastic trial, then if f_trial = |s_tr| - sqrt(2/3)(Y + H ε̄_p) > 0 the return
 /// Δγ = f_trial / (2μ + 2H/3), σ = σ_tr - 2μ Δγ n̂, and the consistent tangent
 /// C = K 1⊗1 + 2μθ (I - 1⊗1/3) - 2μθ̄ n̂⊗n̂, θ = 1 - 2μΔγ/|s_tr|, θ̄ = 1/(1 + H/(3μ)) - (1 - θ).
-fn radial_return(young: f64, poisson: f64, yield_strength: f64, hardening: f64, strain: &Voigt, old: &MaterialState) -> Update {
+fn radial_return(
+    young: f64,
+    poisson: f64,
+    yield_strength: f64,
+    hardening: f64,
+    strain: &Voigt,
+    old: &MaterialState,
+) -> Update {
     let d = elastic_tangent(young, poisson);
     let mu = young / (2.0 * (1.0 + poisson));
     let elastic_strain: Voigt = std::array::from_fn(|i| strain[i] - old.plastic_strain[i]);
@@ -127,7 +134,13 @@ fn radial_return(young: f64, poisson: f64, yield_strength: f64, hardening: f64, 
             // Stress per engineering strain: the deviatoric projector has 1/2 on the shear diagonal.
             let volumetric = if i < 3 && j < 3 { bulk } else { 0.0 };
             let projector = match (i < 3, j < 3) {
-                (true, true) => if i == j { 2.0 / 3.0 } else { -1.0 / 3.0 },
+                (true, true) => {
+                    if i == j {
+                        2.0 / 3.0
+                    } else {
+                        -1.0 / 3.0
+                    }
+                }
                 (false, false) if i == j => 0.5,
                 _ => 0.0,
             };

@@ -53,14 +53,21 @@ fn dissect(set: Vec<usize>, coords: &[[f64; 3]], neighbours: &[Vec<usize>], side
 }
 
 /// (separator, lower half without it, upper half) of the median cut of `set` along `axis`.
-fn bisect(set: &[usize], axis: usize, coords: &[[f64; 3]], neighbours: &[Vec<usize>], side: &mut [u8]) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
+fn bisect(
+    set: &[usize],
+    axis: usize,
+    coords: &[[f64; 3]],
+    neighbours: &[Vec<usize>],
+    side: &mut [u8],
+) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
     let mut sorted = set.to_vec();
     sorted.sort_by(|&a, &b| coords[a][axis].total_cmp(&coords[b][axis]));
     let upper = sorted.split_off(sorted.len() / 2);
     for &a in &upper {
         side[a] = 2;
     }
-    let (separator, lower): (Vec<usize>, Vec<usize>) = sorted.iter().partition(|&&a| neighbours[a].iter().any(|&b| side[b] == 2));
+    let (separator, lower): (Vec<usize>, Vec<usize>) =
+        sorted.iter().partition(|&&a| neighbours[a].iter().any(|&b| side[b] == 2));
     for &a in &upper {
         side[a] = 0;
     }
@@ -70,16 +77,17 @@ fn bisect(set: &[usize], axis: usize, coords: &[[f64; 3]], neighbours: &[Vec<usi
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mesh::builder;
     use crate::fe::MeshSpec;
     use crate::fe::Space;
+    use crate::mesh::builder;
     use crate::surface::{HeightMap, SurfaceKind};
 
     /// The order is a permutation of all DOFs and keeps each node's components together.
     #[test]
     fn is_a_node_blocked_permutation() {
         let surface = HeightMap::generate(&SurfaceKind::Flat { length: 1e-6 }, 9).unwrap();
-        let mesh = builder::block_mesh(&surface, Space::ThreeD, &MeshSpec { layers: 6, ..MeshSpec::default() }).unwrap();
+        let mesh =
+            builder::block_mesh(&surface, Space::ThreeD, &MeshSpec { layers: 6, ..MeshSpec::default() }).unwrap();
         let perm = nested_dissection(&mesh);
         let n = mesh.nodes.len() * 3;
         assert_eq!(perm.len(), n);

@@ -43,7 +43,14 @@ impl HertzSample {
 
     pub fn case(&self, material: Material) -> Result<ContactCase> {
         let surface = HeightMap::generate(&SurfaceKind::Paraboloid { radius: self.radius, length: self.length }, 3)?;
-        Ok(ContactCase { surface, space: Space::ThreeD, mesh: MeshSpec::default(), material, delta_max: self.delta_max(), steps: self.steps })
+        Ok(ContactCase {
+            surface,
+            space: Space::ThreeD,
+            mesh: MeshSpec::default(),
+            material,
+            delta_max: self.delta_max(),
+            steps: self.steps,
+        })
     }
 
     pub fn elastic_case(&self) -> Result<ContactCase> {
@@ -84,7 +91,11 @@ impl HertzSample {
     /// Largest relative deviation |P - P_Hertz| / P_Hertz over the curve.
     pub fn max_error(&self, curve: &ForceCurve) -> f64 {
         let e_star = self.young / (1.0 - self.poisson * self.poisson);
-        curve.points.iter().map(|p| (p.force / hertz_force(e_star, self.radius, p.delta) - 1.0).abs()).fold(0.0, f64::max)
+        curve
+            .points
+            .iter()
+            .map(|p| (p.force / hertz_force(e_star, self.radius, p.delta) - 1.0).abs())
+            .fold(0.0, f64::max)
     }
 }
 
@@ -99,7 +110,11 @@ fn grading_for(depth: f64, h: f64, layers: usize) -> f64 {
     let (mut lo, mut hi) = (1.0, 10.0);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if total(mid) < depth { lo = mid } else { hi = mid }
+        if total(mid) < depth {
+            lo = mid
+        } else {
+            hi = mid
+        }
     }
     (0.5 * (lo + hi)).powi(m - 1)
 }
@@ -110,7 +125,14 @@ pub fn constrained_modulus(young: f64, poisson: f64) -> f64 {
 }
 
 /// A flat-topped block (built-in mesher) with rollers on its sides: uniaxial strain.
-pub fn uniaxial_block(space: Space, cells: usize, layers: usize, material: Material, delta_max: f64, steps: usize) -> Result<(Mesh, ContactCase)> {
+pub fn uniaxial_block(
+    space: Space,
+    cells: usize,
+    layers: usize,
+    material: Material,
+    delta_max: f64,
+    steps: usize,
+) -> Result<(Mesh, ContactCase)> {
     let surface = HeightMap::generate(&SurfaceKind::Flat { length: 1e-6 }, cells + 1)?;
     let spec = MeshSpec { layers, grading: 3.0, ..MeshSpec::default() };
     let case = ContactCase { surface, space, mesh: spec.clone(), material, delta_max, steps };
@@ -119,7 +141,8 @@ pub fn uniaxial_block(space: Space, cells: usize, layers: usize, material: Mater
     let on = |v: f64, at: f64| (v - at).abs() <= 1e-9 * l;
     let horizontal = if mesh.dim == 3 { 2 } else { 1 };
     for (d, name) in ["fixed_x", "fixed_y"].iter().enumerate().take(horizontal) {
-        let set: Vec<usize> = (0..mesh.nodes.len()).filter(|&n| on(mesh.nodes[n][d], 0.0) || on(mesh.nodes[n][d], l)).collect();
+        let set: Vec<usize> =
+            (0..mesh.nodes.len()).filter(|&n| on(mesh.nodes[n][d], 0.0) || on(mesh.nodes[n][d], l)).collect();
         mesh.node_sets.insert(name.to_string(), set);
     }
     Ok((mesh, case))

@@ -70,7 +70,11 @@ impl ContactSolver for BuiltinSolver {
 pub fn case_mesh(case: &ContactCase) -> Result<Mesh> {
     case.validate()?;
     if case.mesh.mesher != Mesher::Builtin {
-        return Err(Error::param("mesher", "gmsh", "the built-in solver meshes with the built-in mesher; pass a Gmsh mesh to fe::solver::solve_on_mesh"));
+        return Err(Error::param(
+            "mesher",
+            "gmsh",
+            "the built-in solver meshes with the built-in mesher; pass a Gmsh mesh to fe::solver::solve_on_mesh",
+        ));
     }
     builder::block_mesh(&case.surface, case.space, &case.mesh)
 }
@@ -136,12 +140,21 @@ impl Default for Options {
 }
 
 /// As [`solve_on_mesh`], also returning per-step details (default [`Options`]).
-pub fn solve_detailed(mesh: &Mesh, case: &ContactCase, progress: &mut dyn FnMut(&ForcePoint)) -> Result<(ForceCurve, Vec<StepInfo>)> {
+pub fn solve_detailed(
+    mesh: &Mesh,
+    case: &ContactCase,
+    progress: &mut dyn FnMut(&ForcePoint),
+) -> Result<(ForceCurve, Vec<StepInfo>)> {
     solve_with(mesh, case, &Options::default(), progress)
 }
 
 /// As [`solve_detailed`] with chosen [`Options`].
-pub fn solve_with(mesh: &Mesh, case: &ContactCase, options: &Options, progress: &mut dyn FnMut(&ForcePoint)) -> Result<(ForceCurve, Vec<StepInfo>)> {
+pub fn solve_with(
+    mesh: &Mesh,
+    case: &ContactCase,
+    options: &Options,
+    progress: &mut dyn FnMut(&ForcePoint),
+) -> Result<(ForceCurve, Vec<StepInfo>)> {
     let method = options.method;
     case.validate()?;
     let start = Instant::now();
@@ -158,18 +171,34 @@ pub fn solve_with(mesh: &Mesh, case: &ContactCase, options: &Options, progress: 
         Method::Auto => matches!(case.material, Material::Elastic { .. }),
         Method::Condensed => {
             if !matches!(case.material, Material::Elastic { .. }) {
-                return Err(Error::param("method", "condensed", "the condensed contact solve needs a linear elastic material"));
+                return Err(Error::param(
+                    "method",
+                    "condensed",
+                    "the condensed contact solve needs a linear elastic material",
+                ));
             }
             true
         }
         Method::Newton => false,
     };
-    let mut model = if condensed { Engine::Condensed(Condensed::new(mesh, &case.material, depth, case.delta_max)?) } else { Engine::Newton(Box::new(Model::new(mesh, case.material, depth, case.delta_max, options.reuse_factor)?)) };
+    let mut model = if condensed {
+        Engine::Condensed(Condensed::new(mesh, &case.material, depth, case.delta_max)?)
+    } else {
+        Engine::Newton(Box::new(Model::new(mesh, case.material, depth, case.delta_max, options.reuse_factor)?))
+    };
     let mut points = Vec::with_capacity(case.steps);
     let mut infos = Vec::with_capacity(case.steps);
     let mut done = 0.0;
     for (k, &target) in case.deltas().iter().enumerate() {
-        let mut info = StepInfo { delta: target, iterations: 0, increments: 0, factorizations: 0, cg_iterations: 0, plastic_points: 0, max_pressure: 0.0 };
+        let mut info = StepInfo {
+            delta: target,
+            iterations: 0,
+            increments: 0,
+            factorizations: 0,
+            cg_iterations: 0,
+            plastic_points: 0,
+            max_pressure: 0.0,
+        };
         let mut increment = target - done;
         let mut cuts = 0;
         while done < target {
@@ -202,7 +231,8 @@ pub fn solve_with(mesh: &Mesh, case: &ContactCase, options: &Options, progress: 
         let (force, nodes, area, max_pressure) = model.contact().summary(depth);
         info.max_pressure = max_pressure;
         info.plastic_points = model.plastic_points();
-        let p = ForcePoint { delta: target, force: force * depth, contact_nodes: Some(nodes), contact_area: Some(area) };
+        let p =
+            ForcePoint { delta: target, force: force * depth, contact_nodes: Some(nodes), contact_area: Some(area) };
         progress(&p);
         points.push(p);
         infos.push(info);
@@ -318,11 +348,13 @@ impl Model {
             if !balance.free.is_finite() {
                 return Err(balance.free);
             }
-            let equilibrated = balance.free <= RESIDUAL_TOLERANCE * balance.reference && balance.defect <= self.contact.gap_tolerance;
+            let equilibrated =
+                balance.free <= RESIDUAL_TOLERANCE * balance.reference && balance.defect <= self.contact.gap_tolerance;
             // Active-set update: semi-smooth in the first iterations, then only from an
             // equilibrium of the current set (with plasticity a node at the edge of the contact
             // otherwise flips at every iteration and Newton never settles).
-            let changed = (it < SEMI_SMOOTH_ITERATIONS || equilibrated) && self.update_active(&mut active, &f, &u, delta, it > 0);
+            let changed =
+                (it < SEMI_SMOOTH_ITERATIONS || equilibrated) && self.update_active(&mut active, &f, &u, delta, it > 0);
             if changed {
                 balance = self.balance(&f, &u, &active, delta);
             } else if equilibrated && it > 0 {
@@ -345,7 +377,11 @@ impl Model {
             // raised the free residual is halved, down to 1/16 (plastic points that flip
             // between iterations make the full Newton step cycle).
             if let Some(line) = &mut search {
-                if !changed && line.defect <= self.contact.gap_tolerance && free > line.free && line.fraction > 1.0 / 16.0 {
+                if !changed
+                    && line.defect <= self.contact.gap_tolerance
+                    && free > line.free
+                    && line.fraction > 1.0 / 16.0
+                {
                     line.fraction *= 0.5;
                     for ((ui, u0), di) in u.iter_mut().zip(&line.start).zip(&line.step) {
                         *ui = u0 + line.fraction * di;
@@ -408,7 +444,11 @@ impl Model {
         }
         let (mut free2, mut reaction2) = (0.0, 0.0);
         for (i, fi) in f.iter().enumerate() {
-            if constrained[i] { reaction2 += fi * fi } else { free2 += fi * fi }
+            if constrained[i] {
+                reaction2 += fi * fi
+            } else {
+                free2 += fi * fi
+            }
         }
         let defect = target.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         Balance { constrained, target, free: free2.sqrt(), reference: reaction2.sqrt(), defect }
@@ -496,11 +536,16 @@ struct LineSearch {
     defect: f64,
 }
 
-
 /// Conjugate gradients on the SPD `a` preconditioned by the factorisation `m` of a nearby
 /// matrix, from x₀ = M⁻¹ b: Some((x, iterations)) once ‖b - A x‖ ≤ `tolerance` ‖b‖ within
 /// `max_iterations`, else None.
-fn preconditioned_cg(a: &LowerCsc, m: &Cholesky, b: &[f64], tolerance: f64, max_iterations: usize) -> Option<(Vec<f64>, usize)> {
+fn preconditioned_cg(
+    a: &LowerCsc,
+    m: &Cholesky,
+    b: &[f64],
+    tolerance: f64,
+    max_iterations: usize,
+) -> Option<(Vec<f64>, usize)> {
     let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(p, q)| p * q).sum::<f64>();
     let goal = tolerance * dot(b, b).sqrt();
     let mut x = b.to_vec();
@@ -573,7 +618,13 @@ struct Contact {
 impl Contact {
     fn new(flat: RigidFlat, delta_max: f64) -> Contact {
         let n = flat.nodes.len();
-        Contact { flat, active: vec![false; n], touching: vec![false; n], reaction: vec![0.0; n], gap_tolerance: 1e-9 * delta_max }
+        Contact {
+            flat,
+            active: vec![false; n],
+            touching: vec![false; n],
+            reaction: vec![0.0; n],
+            gap_tolerance: 1e-9 * delta_max,
+        }
     }
 
     /// Mark the touching nodes given the vertical displacements `u_top` of the top nodes.
@@ -610,10 +661,19 @@ enum Engine {
 }
 
 impl Engine {
-    fn increment(&mut self, delta: f64, max_iterations: usize, info: &mut StepInfo) -> std::result::Result<(), (f64, &'static str)> {
+    fn increment(
+        &mut self,
+        delta: f64,
+        max_iterations: usize,
+        info: &mut StepInfo,
+    ) -> std::result::Result<(), (f64, &'static str)> {
         match self {
-            Engine::Newton(m) => m.increment(delta, max_iterations, info).map_err(|r| (r, "N (norm of the free residual)")),
-            Engine::Condensed(c) => c.increment(delta, max_iterations, info).map_err(|r| (r, "m (largest penetration)")),
+            Engine::Newton(m) => {
+                m.increment(delta, max_iterations, info).map_err(|r| (r, "N (norm of the free residual)"))
+            }
+            Engine::Condensed(c) => {
+                c.increment(delta, max_iterations, info).map_err(|r| (r, "m (largest penetration)"))
+            }
         }
     }
     fn contact(&self) -> &Contact {

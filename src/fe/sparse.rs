@@ -91,12 +91,18 @@ impl Cholesky {
     pub fn analyse_ordered(a: &LowerCsc, perm: &[usize]) -> Result<Cholesky> {
         let n = a.n;
         if perm.len() != n {
-            return Err(Error::Numerical { context: "sparse Cholesky analysis".into(), detail: format!("ordering of length {} for {n} unknowns", perm.len()) });
+            return Err(Error::Numerical {
+                context: "sparse Cholesky analysis".into(),
+                detail: format!("ordering of length {} for {n} unknowns", perm.len()),
+            });
         }
         let mut inverse = vec![usize::MAX; n];
         for (new, &old) in perm.iter().enumerate() {
             if old >= n || inverse[old] != usize::MAX {
-                return Err(Error::Numerical { context: "sparse Cholesky analysis".into(), detail: "the ordering is not a permutation".into() });
+                return Err(Error::Numerical {
+                    context: "sparse Cholesky analysis".into(),
+                    detail: "the ordering is not a permutation".into(),
+                });
             }
             inverse[old] = new;
         }
@@ -142,7 +148,9 @@ impl Cholesky {
             self.factor.clear();
             return Err(Error::Numerical {
                 context: "sparse Cholesky factorisation".into(),
-                detail: format!("{e:?} (the stiffness matrix is not positive definite: a rigid-body mode or a degenerate element)"),
+                detail: format!(
+                    "{e:?} (the stiffness matrix is not positive definite: a rigid-body mode or a degenerate element)"
+                ),
             });
         }
         Ok(())

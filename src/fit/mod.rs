@@ -19,7 +19,10 @@ pub mod report;
 pub use local::{local_exponent, LocalExponent};
 pub use nonlinear::{power_law_nonlinear, NonlinearFit};
 pub use piecewise::{piecewise_power_law, PiecewiseFit, Segment};
-pub use report::{analyse, read_curve_csv, read_fit, FitOptions, FitReport, FitWindow, Law, Method, OperatingLaw, Residual, WindowChoice};
+pub use report::{
+    analyse, read_curve_csv, read_fit, FitOptions, FitReport, FitWindow, Law, Method, OperatingLaw, Residual,
+    WindowChoice,
+};
 
 use serde::{Deserialize, Serialize};
 
@@ -94,7 +97,8 @@ impl PowerLaw {
 
 /// Fit y = k x^n by least squares on (ln x, ln y); points with x ≤ 0 or y ≤ 0 are skipped.
 pub fn power_law(points: &[(f64, f64)]) -> Option<PowerLaw> {
-    let logs: Vec<(f64, f64)> = points.iter().filter(|p| p.0 > 0.0 && p.1 > 0.0).map(|p| (p.0.ln(), p.1.ln())).collect();
+    let logs: Vec<(f64, f64)> =
+        points.iter().filter(|p| p.0 > 0.0 && p.1 > 0.0).map(|p| (p.0.ln(), p.1.ln())).collect();
     let f = line(&logs)?;
     let dn = f.slope_ci95();
     let da = f.intercept_ci95();
@@ -223,10 +227,12 @@ mod tests {
 
     #[test]
     fn exact_power_law_is_recovered() {
-        let pts: Vec<(f64, f64)> = (1..=20).map(|i| {
-            let x = 1e-3 * i as f64;
-            (x, 2.7927 * x.powf(1.5372))
-        }).collect();
+        let pts: Vec<(f64, f64)> = (1..=20)
+            .map(|i| {
+                let x = 1e-3 * i as f64;
+                (x, 2.7927 * x.powf(1.5372))
+            })
+            .collect();
         let f = power_law(&pts).unwrap();
         assert!((f.k - 2.7927).abs() < 1e-9 * 2.7927);
         assert!((f.n - 1.5372).abs() < 1e-10);

@@ -67,7 +67,8 @@ fn solve2(a: [[f64; 2]; 2], b: [f64; 2]) -> Option<[f64; 2]> {
 /// skipped (as in [`power_law`], which gives the start). `None` for fewer than 2 usable points
 /// or a degenerate (all x equal) set.
 pub fn power_law_nonlinear(points: &[(f64, f64)]) -> Option<NonlinearFit> {
-    let pts: Vec<(f64, f64)> = points.iter().copied().filter(|p| p.0 > 0.0 && p.1 > 0.0 && p.0.is_finite() && p.1.is_finite()).collect();
+    let pts: Vec<(f64, f64)> =
+        points.iter().copied().filter(|p| p.0 > 0.0 && p.1 > 0.0 && p.0.is_finite() && p.1.is_finite()).collect();
     let start = power_law(&pts)?;
     let (mut k, mut n) = (start.k, start.n);
     let mut lambda = 1e-3;
@@ -100,7 +101,8 @@ pub fn power_law_nonlinear(points: &[(f64, f64)]) -> Option<NonlinearFit> {
     let dof = m.saturating_sub(2);
     let s2 = if dof > 0 { sse / dof as f64 } else { 0.0 };
     let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
-    let (var_k, var_n) = if det.abs() > 0.0 { (s2 * a[1][1] / det, s2 * a[0][0] / det) } else { (f64::INFINITY, f64::INFINITY) };
+    let (var_k, var_n) =
+        if det.abs() > 0.0 { (s2 * a[1][1] / det, s2 * a[0][0] / det) } else { (f64::INFINITY, f64::INFINITY) };
     let t = t_quantile_975(dof);
     let (dk, dn) = (t * var_k.max(0.0).sqrt(), t * var_n.max(0.0).sqrt());
     let ym = pts.iter().map(|p| p.1).sum::<f64>() / m as f64;

@@ -71,12 +71,23 @@ pub fn operating_law(report: &FitReport, point: OperatingPoint) -> Result<Operat
     let (lo, hi) = curve_range(report);
     let tol = 1e-9;
     if !(delta_star >= lo * (1.0 - tol) && delta_star <= hi * (1.0 + tol)) {
-        return Err(Error::param("operating-point", format!("delta*_s = {delta_star:.6e}"), &format!("lies outside the fitted curve, delta* in [{lo:.6e}, {hi:.6e}]")));
+        return Err(Error::param(
+            "operating-point",
+            format!("delta*_s = {delta_star:.6e}"),
+            &format!("lies outside the fitted curve, delta* in [{lo:.6e}, {hi:.6e}]"),
+        ));
     }
     let law = report.law_at(delta_star);
     let segment = piecewise.then(|| report.breakpoints.iter().filter(|&&c| delta_star > c).count() + 1);
     let why = if piecewise { "the segment that contains the operating point" } else { "the single fitted law" };
-    Ok(OperatingLaw { k: law.k, n: law.n, delta_star, segment, z_s, note: format!("{how}; using {why}: {}; n = {:.6}, k = {:.6e}", law.source, law.n, law.k) })
+    Ok(OperatingLaw {
+        k: law.k,
+        n: law.n,
+        delta_star,
+        segment,
+        z_s,
+        note: format!("{how}; using {why}: {}; n = {:.6}, k = {:.6e}", law.source, law.n, law.k),
+    })
 }
 
 /// δ* where the fitted law reaches P*: the segment whose range contains (P*/k_j)^(1/n_j),
@@ -93,13 +104,23 @@ fn invert(report: &FitReport, p: f64, piecewise: bool) -> f64 {
         .zip(segs)
         .find(|(d, s)| *d >= s.delta_star[0] * (1.0 - tol) && *d <= s.delta_star[1] * (1.0 + tol))
         .map(|(d, _)| d)
-        .unwrap_or_else(|| if p < segs[0].k * segs[0].delta_star[0].powf(segs[0].n) { d_of(0) } else { d_of(segs.len() - 1) })
+        .unwrap_or_else(|| {
+            if p < segs[0].k * segs[0].delta_star[0].powf(segs[0].n) {
+                d_of(0)
+            } else {
+                d_of(segs.len() - 1)
+            }
+        })
 }
 
 /// δ* range of the fitted curve: every point the report knows of (window, residuals,
 /// local exponents, segments).
 fn curve_range(report: &FitReport) -> (f64, f64) {
-    let all = report.window.delta_star.iter().copied()
+    let all = report
+        .window
+        .delta_star
+        .iter()
+        .copied()
         .chain(report.residuals.iter().map(|r| r.delta_star))
         .chain(report.local_exponent.iter().map(|l| l.delta_star))
         .chain(report.segments.iter().flat_map(|s| s.delta_star));

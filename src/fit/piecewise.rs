@@ -137,7 +137,11 @@ pub fn piecewise_power_law(points: &[(f64, f64)], segments: usize) -> Option<Pie
         c if c < 2 + nk => (u[r] - knots[c - 2]).max(0.0),
         c => {
             let l = c - 2 - nk;
-            if u[r] > knots[l] { -coef[2 + l] } else { 0.0 }
+            if u[r] > knots[l] {
+                -coef[2 + l]
+            } else {
+                0.0
+            }
         }
     });
     let dof = m - 2 * s;
@@ -155,11 +159,19 @@ pub fn piecewise_power_law(points: &[(f64, f64)], segments: usize) -> Option<Pie
     let t = t_quantile_975(dof);
     let var = |g: &DVector<f64>| -> f64 {
         let v = (g.transpose() * &cov * g)[(0, 0)];
-        if v.is_finite() { v.max(0.0) } else { f64::INFINITY }
+        if v.is_finite() {
+            v.max(0.0)
+        } else {
+            f64::INFINITY
+        }
     };
     let ci = |value: f64, variance: f64| -> [f64; 2] {
         let h = t * variance.sqrt();
-        if h.is_finite() { [value - h, value + h] } else { [f64::MIN, f64::MAX] }
+        if h.is_finite() {
+            [value - h, value + h]
+        } else {
+            [f64::MIN, f64::MAX]
+        }
     };
 
     let total_ss: f64 = {
@@ -215,7 +227,14 @@ pub fn piecewise_power_law(points: &[(f64, f64)], segments: usize) -> Option<Pie
 
 /// Exhaustive search over breakpoint indices (each breakpoint at a data abscissa, consecutive
 /// breakpoints and the ends at least `gap` indices apart).
-fn search(u: &[f64], v: &[f64], remaining: usize, gap: usize, idx: &mut Vec<usize>, best: &mut Option<(Vec<usize>, f64)>) {
+fn search(
+    u: &[f64],
+    v: &[f64],
+    remaining: usize,
+    gap: usize,
+    idx: &mut Vec<usize>,
+    best: &mut Option<(Vec<usize>, f64)>,
+) {
     let m = u.len();
     if remaining == 0 {
         let knots: Vec<f64> = idx.iter().map(|&i| u[i]).collect();
@@ -261,5 +280,9 @@ fn golden_min(f: impl Fn(f64) -> f64, lo: f64, hi: f64, start: f64) -> f64 {
         }
     }
     let (x, fx) = if f1 <= f2 { (x1, f1) } else { (x2, f2) };
-    if fx <= f(start) { x } else { start }
+    if fx <= f(start) {
+        x
+    } else {
+        start
+    }
 }

@@ -102,7 +102,14 @@ pub struct FitOptions {
 
 impl Default for FitOptions {
     fn default() -> Self {
-        FitOptions { law: Law::Single, method: Method::Loglog, window: WindowChoice::Auto, tolerance: 0.1, smoothing: 2, segments: 2 }
+        FitOptions {
+            law: Law::Single,
+            method: Method::Loglog,
+            window: WindowChoice::Auto,
+            tolerance: 0.1,
+            smoothing: 2,
+            segments: 2,
+        }
     }
 }
 
@@ -220,7 +227,12 @@ pub fn analyse(curve: &[(f64, f64)], opts: &FitOptions) -> Result<FitReport> {
     require(opts.smoothing >= 1, "smoothing", opts.smoothing, "must be >= 1")?;
     require(opts.segments >= 2, "segments", opts.segments, "a piecewise law needs >= 2 segments")?;
     for (i, p) in curve.iter().enumerate() {
-        require(p.0.is_finite() && p.1.is_finite(), "curve", format!("row {}: ({}, {})", i + 1, p.0, p.1), "values must be finite")?;
+        require(
+            p.0.is_finite() && p.1.is_finite(),
+            "curve",
+            format!("row {}: ({}, {})", i + 1, p.0, p.1),
+            "values must be finite",
+        )?;
     }
     let mut warnings = Vec::new();
     // (step, δ*, P*) of the usable rows.
@@ -232,7 +244,12 @@ pub fn analyse(curve: &[(f64, f64)], opts: &FitOptions) -> Result<FitReport> {
     }
     require(rows.len() >= 3, "curve", rows.len(), "need at least 3 points with delta* > 0 and P* > 0")?;
     for w in rows.windows(2) {
-        require(w[1].1 > w[0].1, "curve", format!("step {}: delta* = {}", w[1].0, w[1].1), "delta* must increase from step to step")?;
+        require(
+            w[1].1 > w[0].1,
+            "curve",
+            format!("step {}: delta* = {}", w[1].0, w[1].1),
+            "delta* must increase from step to step",
+        )?;
     }
     let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.1, r.2)).collect();
     let m = pts.len();
@@ -254,11 +271,14 @@ pub fn analyse(curve: &[(f64, f64)], opts: &FitOptions) -> Result<FitReport> {
         }
     };
     let wpts = &pts[lo..=hi];
-    let loglog = power_law(wpts).ok_or_else(|| Error::Numerical { context: "log-log fit".into(), detail: "degenerate window".into() })?;
+    let loglog = power_law(wpts)
+        .ok_or_else(|| Error::Numerical { context: "log-log fit".into(), detail: "degenerate window".into() })?;
     let nonlinear = power_law_nonlinear(wpts);
     let (k, n, k_ci, n_ci, r2) = match (opts.method, nonlinear) {
         (Method::Nonlinear, Some(f)) => (f.k, f.n, f.k_ci, f.n_ci, f.r2),
-        (Method::Nonlinear, None) => return Err(Error::NotConverged { method: "Levenberg-Marquardt".into(), detail: "no fit".into() }),
+        (Method::Nonlinear, None) => {
+            return Err(Error::NotConverged { method: "Levenberg-Marquardt".into(), detail: "no fit".into() })
+        }
         (Method::Loglog, _) => (loglog.k, loglog.n, loglog.k_ci, loglog.n_ci, loglog.r2),
     };
     let window = FitWindow {
@@ -297,7 +317,10 @@ pub fn analyse(curve: &[(f64, f64)], opts: &FitOptions) -> Result<FitReport> {
         }
     }
     if opts.window == WindowChoice::Auto && window.points < MIN_WINDOW_POINTS {
-        warnings.push(format!("no run of {MIN_WINDOW_POINTS} points follows one power law within the tolerance; window has {} points", window.points));
+        warnings.push(format!(
+            "no run of {MIN_WINDOW_POINTS} points follows one power law within the tolerance; window has {} points",
+            window.points
+        ));
     }
     let piecewise = piecewise_power_law(&pts, opts.segments);
     if piecewise.is_none() {
@@ -375,7 +398,9 @@ pub fn read_curve_csv(path: &Path) -> Result<Vec<(f64, f64)>> {
     let (hline, header) = lines.next().ok_or_else(|| perr(1, "empty file".into()))?;
     let cols: Vec<String> = header.split(',').map(|c| c.trim().to_lowercase()).collect();
     let find = |name: &str| {
-        cols.iter().position(|c| c == name).ok_or_else(|| perr(hline + 1, format!("missing column '{name}' in header '{header}'")))
+        cols.iter()
+            .position(|c| c == name)
+            .ok_or_else(|| perr(hline + 1, format!("missing column '{name}' in header '{header}'")))
     };
     let (ix, iy) = (find("delta_star")?, find("force_star")?);
     let mut rows = Vec::new();
@@ -386,8 +411,13 @@ pub fn read_curve_csv(path: &Path) -> Result<Vec<(f64, f64)>> {
         }
         let get = |c: usize| -> Result<f64> {
             let s = f[c].trim();
-            let v: f64 = s.parse().map_err(|_| perr(k + 1, format!("'{s}' in column '{}' is not a number", cols[c])))?;
-            if v.is_finite() { Ok(v) } else { Err(perr(k + 1, format!("non-finite value '{s}' in column '{}'", cols[c]))) }
+            let v: f64 =
+                s.parse().map_err(|_| perr(k + 1, format!("'{s}' in column '{}' is not a number", cols[c])))?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(perr(k + 1, format!("non-finite value '{s}' in column '{}'", cols[c])))
+            }
         };
         rows.push((get(ix)?, get(iy)?));
     }
@@ -401,5 +431,9 @@ pub fn read_curve_csv(path: &Path) -> Result<Vec<(f64, f64)>> {
 pub fn read_fit(path: impl AsRef<Path>) -> Result<FitReport> {
     let path = path.as_ref();
     let text = std::fs::read_to_string(path).map_err(|e| Error::io("cannot read fit file", path, e))?;
-    serde_json::from_str(&text).map_err(|e| Error::Parse { path: path.to_path_buf(), line: e.line(), message: format!("not a fit report: {e}") })
+    serde_json::from_str(&text).map_err(|e| Error::Parse {
+        path: path.to_path_buf(),
+        line: e.line(),
+        message: format!("not a fit report: {e}"),
+    })
 }

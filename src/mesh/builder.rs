@@ -55,7 +55,11 @@ pub fn centred_lines(length: f64, fine_width: f64, fine_cells: usize, coarse_cel
         require(sum(hi) > side, "coarse_cells", coarse_cells, "too few cells to reach the block edge")?;
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
-            if sum(mid) < side { lo = mid } else { hi = mid }
+            if sum(mid) < side {
+                lo = mid
+            } else {
+                hi = mid
+            }
         }
         let r = 0.5 * (lo + hi);
         let mut acc = 0.0;
@@ -122,7 +126,12 @@ pub fn block_mesh(map: &HeightMap, space: Space, spec: &MeshSpec) -> Result<Mesh
 /// The block mesh with plan node lines `xs`, `ys` (increasing, from 0 to L; `ys` unused in 2D)
 /// and depth fractions `fractions` (increasing from 0 = base to 1 = surface).
 pub fn block_mesh_on_lines(map: &HeightMap, space: Space, xs: &[f64], ys: &[f64], fractions: &[f64]) -> Result<Mesh> {
-    require(xs.len() >= 2 && ys.len() >= 2, "lines", xs.len().min(ys.len()), "need at least 2 node lines per direction")?;
+    require(
+        xs.len() >= 2 && ys.len() >= 2,
+        "lines",
+        xs.len().min(ys.len()),
+        "need at least 2 node lines per direction",
+    )?;
     require(fractions.len() >= 2, "layers", fractions.len().saturating_sub(1), "need at least one layer")?;
     let stats = map.stats();
     let base = stats.mean - map.length;

@@ -69,7 +69,8 @@ pub fn parse_msh(bytes: &[u8], path: &Path) -> Result<Mesh> {
     }
 
     // Cells: the element blocks of the highest dimension, all of one supported kind.
-    let dim = elements.element_blocks.iter().map(|b| b.entity_dim).max().ok_or_else(|| fail(0, "no elements".into()))?;
+    let dim =
+        elements.element_blocks.iter().map(|b| b.entity_dim).max().ok_or_else(|| fail(0, "no elements".into()))?;
     if dim != 2 && dim != 3 {
         return Err(fail(0, format!("the highest element dimension is {dim}; a 2D or 3D mesh is needed")));
     }
@@ -81,7 +82,10 @@ pub fn parse_msh(bytes: &[u8], path: &Path) -> Result<Mesh> {
                 block.element_type, block.element_type as u32))
         })?;
         if *kind.get_or_insert(k) != k {
-            return Err(fail(0, format!("mixed cell kinds {:?} and {k:?}: one kind per mesh is supported", kind.unwrap())));
+            return Err(fail(
+                0,
+                format!("mixed cell kinds {:?} and {k:?}: one kind per mesh is supported", kind.unwrap()),
+            ));
         }
         cell_tags.extend(block.elements.iter().map(|e| e.nodes.as_slice()));
     }
@@ -94,7 +98,9 @@ pub fn parse_msh(bytes: &[u8], path: &Path) -> Result<Mesh> {
     let mut index: HashMap<u64, usize> = HashMap::with_capacity(used.len());
     let mut points = Vec::with_capacity(used.len());
     for &tag in &used {
-        let p = coords.get(&tag).ok_or_else(|| fail(0, format!("an element references node tag {tag}, which is not in $Nodes")))?;
+        let p = coords
+            .get(&tag)
+            .ok_or_else(|| fail(0, format!("an element references node tag {tag}, which is not in $Nodes")))?;
         if !p.iter().all(|x| x.is_finite()) {
             return Err(fail(0, format!("node {tag} has a non-finite coordinate {p:?}")));
         }
@@ -104,10 +110,8 @@ pub fn parse_msh(bytes: &[u8], path: &Path) -> Result<Mesh> {
     if dim == 2 {
         to_section_plane(&mut points).map_err(|m| fail(0, m))?;
     }
-    let cells: Vec<Vec<usize>> = cell_tags
-        .iter()
-        .map(|c| oriented(kind, c.iter().map(|t| index[t]).collect(), &points))
-        .collect();
+    let cells: Vec<Vec<usize>> =
+        cell_tags.iter().map(|c| oriented(kind, c.iter().map(|t| index[t]).collect(), &points)).collect();
 
     // Boundary node sets from the physical groups of dimension dim - 1.
     let names = physical_names(bytes);
@@ -194,7 +198,8 @@ fn find(haystack: &[u8], needle: &[u8]) -> Option<usize> {
 /// Map a planar 2D mesh to the section plane: coordinates [x, z, 0] (see the module doc).
 fn to_section_plane(points: &mut [[f64; 3]]) -> std::result::Result<(), String> {
     let span = |k: usize| {
-        let (lo, hi) = points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p[k]), hi.max(p[k])));
+        let (lo, hi) =
+            points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p[k]), hi.max(p[k])));
         hi - lo
     };
     let vertical = if span(2) == 0.0 {
@@ -202,7 +207,9 @@ fn to_section_plane(points: &mut [[f64; 3]]) -> std::result::Result<(), String> 
     } else if span(1) == 0.0 {
         2
     } else {
-        return Err("a 2D mesh must lie in the plane z = const (file y is vertical) or y = const (file z is vertical)".into());
+        return Err(
+            "a 2D mesh must lie in the plane z = const (file y is vertical) or y = const (file z is vertical)".into()
+        );
     };
     for p in points.iter_mut() {
         *p = [p[0], p[vertical], 0.0];
@@ -244,14 +251,14 @@ fn orientation(kind: CellKind, c: &[usize], p: &[[f64; 3]]) -> f64 {
     match kind {
         CellKind::Tri3 | CellKind::Tri6 | CellKind::Quad4 => {
             let n = if kind == CellKind::Quad4 { 4 } else { 3 };
-            (0..n).map(|i| {
-                let (a, b) = (p[c[i]], p[c[(i + 1) % n]]);
-                a[0] * b[1] - b[0] * a[1]
-            }).sum()
+            (0..n)
+                .map(|i| {
+                    let (a, b) = (p[c[i]], p[c[(i + 1) % n]]);
+                    a[0] * b[1] - b[0] * a[1]
+                })
+                .sum()
         }
-        CellKind::Tet4 | CellKind::Tet10 => {
-            triple(sub(p[c[1]], p[c[0]]), sub(p[c[2]], p[c[0]]), sub(p[c[3]], p[c[0]]))
-        }
+        CellKind::Tet4 | CellKind::Tet10 => triple(sub(p[c[1]], p[c[0]]), sub(p[c[2]], p[c[0]]), sub(p[c[3]], p[c[0]])),
         CellKind::Hex8 => triple(
             sub(centroid([1, 2, 6, 5]), centroid([0, 3, 7, 4])),
             sub(centroid([3, 2, 6, 7]), centroid([0, 1, 5, 4])),
@@ -296,8 +303,14 @@ mod tests {
             (
                 CellKind::Hex8,
                 vec![
-                    [0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0],
-                    [0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0],
+                    [0.0, 0.0, 0.0],
+                    [1.0, 0.0, 0.0],
+                    [1.0, 1.0, 0.0],
+                    [0.0, 1.0, 0.0],
+                    [0.0, 0.0, 1.0],
+                    [1.0, 0.0, 1.0],
+                    [1.0, 1.0, 1.0],
+                    [0.0, 1.0, 1.0],
                 ],
             ),
         ];

@@ -96,7 +96,8 @@ impl LinePlot {
     }
 
     fn range(&self, pick: impl Fn(&(f64, f64)) -> f64, log: bool) -> (f64, f64) {
-        let vals: Vec<f64> = self.series.iter().flat_map(|s| s.points.iter()).filter(|p| self.usable(p)).map(&pick).collect();
+        let vals: Vec<f64> =
+            self.series.iter().flat_map(|s| s.points.iter()).filter(|p| self.usable(p)).map(&pick).collect();
         let (mut lo, mut hi) = vals.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
         if !lo.is_finite() {
             return if log { (1e-3, 1.0) } else { (0.0, 1.0) };
@@ -136,18 +137,41 @@ impl LinePlot {
                     self.draw_series(&mut chart)?;
                 }
                 (true, true) => {
-                    let mut chart = builder.build_cartesian_2d((xr.0..xr.1).log_scale(), (yr.0..yr.1).log_scale()).map_err(plot_err)?;
-                    chart.configure_mesh().x_desc(&self.x_label).y_desc(&self.y_label).x_label_formatter(&|v| format!("{v:.1e}")).y_label_formatter(&|v| format!("{v:.1e}")).draw().map_err(plot_err)?;
+                    let mut chart = builder
+                        .build_cartesian_2d((xr.0..xr.1).log_scale(), (yr.0..yr.1).log_scale())
+                        .map_err(plot_err)?;
+                    chart
+                        .configure_mesh()
+                        .x_desc(&self.x_label)
+                        .y_desc(&self.y_label)
+                        .x_label_formatter(&|v| format!("{v:.1e}"))
+                        .y_label_formatter(&|v| format!("{v:.1e}"))
+                        .draw()
+                        .map_err(plot_err)?;
                     self.draw_series(&mut chart)?;
                 }
                 (true, false) => {
-                    let mut chart = builder.build_cartesian_2d((xr.0..xr.1).log_scale(), yr.0..yr.1).map_err(plot_err)?;
-                    chart.configure_mesh().x_desc(&self.x_label).y_desc(&self.y_label).x_label_formatter(&|v| format!("{v:.1e}")).draw().map_err(plot_err)?;
+                    let mut chart =
+                        builder.build_cartesian_2d((xr.0..xr.1).log_scale(), yr.0..yr.1).map_err(plot_err)?;
+                    chart
+                        .configure_mesh()
+                        .x_desc(&self.x_label)
+                        .y_desc(&self.y_label)
+                        .x_label_formatter(&|v| format!("{v:.1e}"))
+                        .draw()
+                        .map_err(plot_err)?;
                     self.draw_series(&mut chart)?;
                 }
                 (false, true) => {
-                    let mut chart = builder.build_cartesian_2d(xr.0..xr.1, (yr.0..yr.1).log_scale()).map_err(plot_err)?;
-                    chart.configure_mesh().x_desc(&self.x_label).y_desc(&self.y_label).y_label_formatter(&|v| format!("{v:.1e}")).draw().map_err(plot_err)?;
+                    let mut chart =
+                        builder.build_cartesian_2d(xr.0..xr.1, (yr.0..yr.1).log_scale()).map_err(plot_err)?;
+                    chart
+                        .configure_mesh()
+                        .x_desc(&self.x_label)
+                        .y_desc(&self.y_label)
+                        .y_label_formatter(&|v| format!("{v:.1e}"))
+                        .draw()
+                        .map_err(plot_err)?;
                     self.draw_series(&mut chart)?;
                 }
             }
@@ -179,7 +203,11 @@ impl LinePlot {
                 let anno = if line {
                     Some(chart.draw_series(LineSeries::new(seg.clone(), c.stroke_width(2))).map_err(plot_err)?)
                 } else if s.style == Style::Dashed {
-                    Some(chart.draw_series(DashedLineSeries::new(seg.clone(), 8, 5, c.stroke_width(2))).map_err(plot_err)?)
+                    Some(
+                        chart
+                            .draw_series(DashedLineSeries::new(seg.clone(), 8, 5, c.stroke_width(2)))
+                            .map_err(plot_err)?,
+                    )
                 } else {
                     None
                 };
@@ -191,7 +219,8 @@ impl LinePlot {
                 if first && !s.label.is_empty() {
                     if let Some(a) = anno {
                         any_label = true;
-                        a.label(s.label.clone()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                        a.label(s.label.clone())
+                            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
                     }
                 }
                 first = false;
@@ -199,11 +228,18 @@ impl LinePlot {
         }
         for a in &self.arrows {
             let c = colour(a.colour);
-            chart.draw_series(std::iter::once(PathElement::new(vec![a.from, a.to], c.stroke_width(2)))).map_err(plot_err)?;
+            chart
+                .draw_series(std::iter::once(PathElement::new(vec![a.from, a.to], c.stroke_width(2))))
+                .map_err(plot_err)?;
             chart.draw_series(std::iter::once(TriangleMarker::new(a.to, 6, c.filled()))).map_err(plot_err)?;
         }
         if any_label {
-            chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(plot_err)?;
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .draw()
+                .map_err(plot_err)?;
         }
         Ok(())
     }
@@ -264,7 +300,13 @@ pub fn heatmap(path: &Path, title: &str, x: &[f64], y: &[f64], z: &[Vec<f64>]) -
             .caption("z (nm)", ("sans-serif", 16))
             .build_cartesian_2d(0.0..1.0, zmin * 1e9..(zmin + span) * 1e9)
             .map_err(plot_err)?;
-        cb.configure_mesh().disable_mesh().disable_x_axis().y_label_style(("sans-serif", 14)).y_label_formatter(&|v| format!("{v:.2}")).draw().map_err(plot_err)?;
+        cb.configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_label_style(("sans-serif", 14))
+            .y_label_formatter(&|v| format!("{v:.2}"))
+            .draw()
+            .map_err(plot_err)?;
         let steps = 100;
         cb.draw_series((0..steps).map(|k| {
             let a = zmin + span * k as f64 / steps as f64;

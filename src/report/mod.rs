@@ -31,7 +31,11 @@ impl OutputDir {
         while let Some(a) = anc {
             if a.exists() {
                 if !a.is_dir() {
-                    return Err(Error::io("output path is not a directory", a, std::io::Error::other("not a directory")));
+                    return Err(Error::io(
+                        "output path is not a directory",
+                        a,
+                        std::io::Error::other("not a directory"),
+                    ));
                 }
                 return tempfile::NamedTempFile::new_in(a)
                     .map(|_| ())

@@ -58,7 +58,8 @@ pub fn cached<T: Serialize + DeserializeOwned>(
     }
     let value = compute()?;
     let stored = Stored { stage: stage.to_string(), input_hash: hash, value };
-    let json = serde_json::to_string(&stored).map_err(|e| Error::Other(format!("cannot serialise stage {stage}: {e}")))?;
+    let json =
+        serde_json::to_string(&stored).map_err(|e| Error::Other(format!("cannot serialise stage {stage}: {e}")))?;
     if let Some(parent) = path.parent() {
         std::fs::create_dir_all(parent).map_err(|e| Error::io("cannot create directory", parent, e))?;
     }

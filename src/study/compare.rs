@@ -56,7 +56,12 @@ pub fn max_rel_diff(curve: &ForceCurve, reference: &ForceCurve) -> Result<f64> {
 }
 
 /// Solve `case` with every solver (the first is the reference); `progress` is told each name.
-pub fn compare(case: &ContactCase, solvers: &[Box<dyn ContactSolver>], fit: &FitOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<SolverRow>> {
+pub fn compare(
+    case: &ContactCase,
+    solvers: &[Box<dyn ContactSolver>],
+    fit: &FitOptions,
+    progress: &mut dyn FnMut(&str),
+) -> Result<Vec<SolverRow>> {
     case.validate()?;
     let mut rows: Vec<SolverRow> = Vec::new();
     for s in solvers {

@@ -215,7 +215,14 @@ impl FitSpec {
 impl Default for FitSpec {
     fn default() -> Self {
         let d = FitOptions::default();
-        FitSpec { window: "auto".into(), tolerance: d.tolerance, smoothing: d.smoothing, law: d.law, method: d.method, segments: d.segments }
+        FitSpec {
+            window: "auto".into(),
+            tolerance: d.tolerance,
+            smoothing: d.smoothing,
+            law: d.law,
+            method: d.method,
+            segments: d.segments,
+        }
     }
 }
 
@@ -307,7 +314,16 @@ pub struct QuickSpec {
 
 impl Default for QuickSpec {
     fn default() -> Self {
-        QuickSpec { grid: 12, steps: 12, layers: 4, u0_points: 11, omega_points: 30, dynamics_cases: None, forcing_levels: 1, model2_runs: 1 }
+        QuickSpec {
+            grid: 12,
+            steps: 12,
+            layers: 4,
+            u0_points: 11,
+            omega_points: 30,
+            dynamics_cases: None,
+            forcing_levels: 1,
+            model2_runs: 1,
+        }
     }
 }
 
@@ -330,7 +346,11 @@ impl SurfaceSpec {
                 cutoff: self.cutoff.unwrap_or(d.cutoff),
                 gamma: self.gamma.unwrap_or(d.gamma),
                 ridges: self.ridges.unwrap_or(d.ridges),
-                indexing: if self.ridge_start.unwrap_or(d.ridge_start) == 0 { RidgeIndexing::FromZero } else { RidgeIndexing::FromOne },
+                indexing: if self.ridge_start.unwrap_or(d.ridge_start) == 0 {
+                    RidgeIndexing::FromZero
+                } else {
+                    RidgeIndexing::FromOne
+                },
                 seed: self.seed.unwrap_or(d.seed) + r as u64,
             }),
             SurfaceKindName::Paraboloid => SurfaceKind::Paraboloid { radius: self.radius.unwrap_or(f64::NAN), length },
@@ -340,7 +360,13 @@ impl SurfaceSpec {
 
     /// Check the values the kind requires and their ranges; errors name keys under `table[i]`
     /// (`table` alone for i = usize::MAX).
-    fn check(&self, d: &SurfaceDefaults, table: &str, i: usize, err: &dyn Fn(Vec<KeyPart>, &str) -> Error) -> Result<()> {
+    fn check(
+        &self,
+        d: &SurfaceDefaults,
+        table: &str,
+        i: usize,
+        err: &dyn Fn(Vec<KeyPart>, &str) -> Error,
+    ) -> Result<()> {
         let here = || if i == usize::MAX { key(&[table]) } else { vec![KeyPart::Key(table.into()), KeyPart::Index(i)] };
         let field = |f: &str| {
             let mut p = here();
@@ -433,7 +459,10 @@ impl StaticSpec {
             ("order", m.order == 1 || m.order == 2, m.order.to_string()),
         ] {
             if !ok {
-                return Err(err(key(&["static", "mesh", f]), &format!("{v}: out of range (refinement, layers >= 1; grading >= 1; order 1 or 2)")));
+                return Err(err(
+                    key(&["static", "mesh", f]),
+                    &format!("{v}: out of range (refinement, layers >= 1; grading >= 1; order 1 or 2)"),
+                ));
             }
         }
         Ok(())
@@ -543,10 +572,12 @@ fn locate(text: &str, path: &[KeyPart]) -> usize {
     let mut array: Option<&toml::de::DeArray> = None;
     for part in path {
         let next = match (part, array) {
-            (KeyPart::Key(k), None) => table.iter().find(|(key, _)| key.get_ref().as_ref() == k.as_str()).map(|(key, v)| {
-                line = line_of(text, key.span().start);
-                v
-            }),
+            (KeyPart::Key(k), None) => {
+                table.iter().find(|(key, _)| key.get_ref().as_ref() == k.as_str()).map(|(key, v)| {
+                    line = line_of(text, key.span().start);
+                    v
+                })
+            }
             (KeyPart::Index(i), Some(a)) => a.get(*i).inspect(|v| line = line_of(text, v.span().start)),
             _ => None,
         };
@@ -563,7 +594,11 @@ fn locate(text: &str, path: &[KeyPart]) -> usize {
 
 /// An error in the study file at `path`, located to its line.
 fn config_error(file: &Path, text: &str, path: &[KeyPart], message: &str) -> Error {
-    Error::Parse { path: file.to_path_buf(), line: locate(text, path), message: format!("key `{}`: {message}", path_string(path)) }
+    Error::Parse {
+        path: file.to_path_buf(),
+        line: locate(text, path),
+        message: format!("key `{}`: {message}", path_string(path)),
+    }
 }
 
 impl StudyConfig {
@@ -611,7 +646,10 @@ impl StudyConfig {
                 return Err(err(at("case", i, "name"), &format!("duplicate case name '{}'", c.name)));
             }
             if !c.name.chars().all(|ch| ch.is_ascii_alphanumeric() || "-_.".contains(ch)) {
-                return Err(err(at("case", i, "name"), &format!("'{}': use letters, digits, '-', '_', '.' only (it names files)", c.name)));
+                return Err(err(
+                    at("case", i, "name"),
+                    &format!("'{}': use letters, digits, '-', '_', '.' only (it names files)", c.name),
+                ));
             }
             if !self.surface.iter().any(|s| s.name == c.surface) {
                 return Err(err(at("case", i, "surface"), &format!("no [[surface]] named '{}'", c.surface)));
@@ -628,7 +666,10 @@ impl StudyConfig {
             return Err(err(key(&["fit", "tolerance"]), &format!("{}: must be > 0", self.fit.tolerance)));
         }
         if self.fit.smoothing < 1 || self.fit.segments < 2 {
-            return Err(err(key(&["fit", if self.fit.smoothing < 1 { "smoothing" } else { "segments" }]), "smoothing >= 1, segments >= 2"));
+            return Err(err(
+                key(&["fit", if self.fit.smoothing < 1 { "smoothing" } else { "segments" }]),
+                "smoothing >= 1, segments >= 2",
+            ));
         }
         if let Some(c) = self.quick.dynamics_cases.iter().flatten().find(|c| !self.case.iter().any(|k| &k.name == *c)) {
             return Err(err(key(&["quick", "dynamics_cases"]), &format!("no [[case]] named '{c}'")));
@@ -654,7 +695,15 @@ impl StudyConfig {
                     return Err(err(key(&["dynamics", "model2", "omega"]), "need 0 < omega[0] < omega[1]"));
                 }
                 for (i, r) in m2.run.iter().enumerate() {
-                    let p = |f: &str| vec![KeyPart::Key("dynamics".into()), KeyPart::Key("model2".into()), KeyPart::Key("run".into()), KeyPart::Index(i), KeyPart::Key(f.into())];
+                    let p = |f: &str| {
+                        vec![
+                            KeyPart::Key("dynamics".into()),
+                            KeyPart::Key("model2".into()),
+                            KeyPart::Key("run".into()),
+                            KeyPart::Index(i),
+                            KeyPart::Key(f.into()),
+                        ]
+                    };
                     if !(r.z > 0.0) {
                         return Err(err(p("z"), &format!("{}: Z must be > 0", r.z)));
                     }
@@ -680,7 +729,11 @@ impl StudyConfig {
     /// Grid points per side of surface `i` (reduced under `quick`).
     pub fn grid(&self, i: usize, quick: bool) -> usize {
         let g = self.surface[i].grid.unwrap_or(self.surface_defaults.grid);
-        if quick { g.min(self.quick.grid) } else { g }
+        if quick {
+            g.min(self.quick.grid)
+        } else {
+            g
+        }
     }
 
     pub fn material_of(&self, i: usize) -> Material {

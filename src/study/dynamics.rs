@@ -80,14 +80,24 @@ pub struct DynamicsResults {
 }
 
 fn frc(osc: &Oscillator, model: &str, label: String, level: f64, omega: [f64; 2], points: usize) -> Result<FrcCurve> {
-    let mut s = FrcSettings { method: Method::Continuation, omega_min: omega[0], omega_max: omega[1], ..Default::default() };
+    let mut s =
+        FrcSettings { method: Method::Continuation, omega_min: omega[0], omega_max: omega[1], ..Default::default() };
     // At most `points` continuation steps' worth of resolution over the range.
     s.continuation.max_step = s.continuation.max_step.max((omega[1] - omega[0]) / points.max(2) as f64);
     let f = match frequency_response(osc, &s) {
         Ok(f) => f,
         // A failed curve is reported (its note), not fatal to the study.
         Err(e) => {
-            return Ok(FrcCurve { model: model.into(), label, n: osc.exponent, level, points: vec![], jump_up: None, jump_down: None, notes: vec![format!("FRC failed: {e}")] })
+            return Ok(FrcCurve {
+                model: model.into(),
+                label,
+                n: osc.exponent,
+                level,
+                points: vec![],
+                jump_up: None,
+                jump_down: None,
+                notes: vec![format!("FRC failed: {e}")],
+            })
         }
     };
     Ok(FrcCurve {
@@ -95,7 +105,17 @@ fn frc(osc: &Oscillator, model: &str, label: String, level: f64, omega: [f64; 2]
         label,
         n: osc.exponent,
         level,
-        points: f.points.iter().map(|p| FrcSample { omega: p.omega, amplitude: p.amplitude, stable: p.stable, branch: p.branch, contact_loss: p.contact_loss }).collect(),
+        points: f
+            .points
+            .iter()
+            .map(|p| FrcSample {
+                omega: p.omega,
+                amplitude: p.amplitude,
+                stable: p.stable,
+                branch: p.branch,
+                contact_loss: p.contact_loss,
+            })
+            .collect(),
         jump_up: f.jump_up,
         jump_down: f.jump_down,
         notes: f.notes,
@@ -103,7 +123,14 @@ fn frc(osc: &Oscillator, model: &str, label: String, level: f64, omega: [f64; 2]
 }
 
 /// Run every dynamics stage of `spec` on the fitted exponents of `res`.
-pub fn run_dynamics(cfg: &StudyConfig, spec: &DynamicsSpec, res: &StudyResults, out: &OutputDir, quick: bool, progress: &mut dyn Progress) -> Result<DynamicsResults> {
+pub fn run_dynamics(
+    cfg: &StudyConfig,
+    spec: &DynamicsSpec,
+    res: &StudyResults,
+    out: &OutputDir,
+    quick: bool,
+    progress: &mut dyn Progress,
+) -> Result<DynamicsResults> {
     let mut d = DynamicsResults { damping_ratio: spec.damping_ratio, ..Default::default() };
     let count = |o: Outcome, d: &mut DynamicsResults| match o {
         Outcome::Computed => d.computed += 1,
@@ -121,7 +148,9 @@ pub fn run_dynamics(cfg: &StudyConfig, spec: &DynamicsSpec, res: &StudyResults, 
             let um = u_max(n);
             let (lo, hi) = (-0.99, 0.99 * um);
             let (mut points, mut failures) = (Vec::new(), Vec::new());
-            for u0 in (0..u0_points).map(|i| lo + (hi - lo) * i as f64 / (u0_points - 1) as f64).filter(|u0| u0.abs() > 1e-9) {
+            for u0 in
+                (0..u0_points).map(|i| lo + (hi - lo) * i as f64 / (u0_points - 1) as f64).filter(|u0| u0.abs() > 1e-9)
+            {
                 match natural_frequency(n, u0) {
                     Ok(w) => points.push((u0, w)),
                     Err(e) => failures.push(format!("u0 = {u0}: {e}")),
@@ -137,18 +166,27 @@ pub fn run_dynamics(cfg: &StudyConfig, spec: &DynamicsSpec, res: &StudyResults, 
 
     if let Some(m1) = &spec.model1 {
         let points = if quick { m1.points.min(cfg.quick.omega_points) } else { m1.points };
-        let levels = if quick { &m1.forcing[..m1.forcing.len().min(cfg.quick.forcing_levels)] } else { &m1.forcing[..] };
-        let cases: Vec<usize> = (0..cfg.case.len()).filter(|&c| !quick || cfg.quick.runs_dynamics(&cfg.case[c].name)).collect();
+        let levels =
+            if quick { &m1.forcing[..m1.forcing.len().min(cfg.quick.forcing_levels)] } else { &m1.forcing[..] };
+        let cases: Vec<usize> =
+            (0..cfg.case.len()).filter(|&c| !quick || cfg.quick.runs_dynamics(&cfg.case[c].name)).collect();
         progress.start("Model I FRCs", cases.len() * levels.len());
         for &c in &cases {
             let case = &cfg.case[c];
             let n = case_n(c);
             for &f in levels {
-                let osc = Oscillator { exponent: n, damping_ratio: zeta, excitation: Excitation::Force { amplitude: f }, restoring: Restoring::Exact, omega: m1.omega[0] };
+                let osc = Oscillator {
+                    exponent: n,
+                    damping_ratio: zeta,
+                    excitation: Excitation::Force { amplitude: f },
+                    restoring: Restoring::Exact,
+                    omega: m1.omega[0],
+                };
                 let key = (n, zeta, f, m1.omega, points);
-                let (curve, o) = cached(out, &format!("stages/frc1-{}-F{f}.json", case.name), "frc-model1", &key, || {
-                    frc(&osc, "I", format!("{} F̂={f}", case.name), f, m1.omega, points)
-                })?;
+                let (curve, o) =
+                    cached(out, &format!("stages/frc1-{}-F{f}.json", case.name), "frc-model1", &key, || {
+                        frc(&osc, "I", format!("{} F̂={f}", case.name), f, m1.omega, points)
+                    })?;
                 count(o, &mut d);
                 progress.item(&case.name, o == Outcome::Reused);
                 d.model1.push(curve);
@@ -163,18 +201,30 @@ pub fn run_dynamics(cfg: &StudyConfig, spec: &DynamicsSpec, res: &StudyResults, 
         let total: usize = runs.iter().map(|r| r.cases.len() + r.exponents.len()).sum();
         progress.start("Model II FRCs", total);
         for r in runs {
-            let mut items: Vec<(String, f64)> = r.cases.iter().filter(|c| !quick || cfg.quick.runs_dynamics(c)).map(|c| (c.clone(), case_n(cfg.case.iter().position(|k| &k.name == c).expect("validated")))).collect();
+            let mut items: Vec<(String, f64)> = r
+                .cases
+                .iter()
+                .filter(|c| !quick || cfg.quick.runs_dynamics(c))
+                .map(|c| (c.clone(), case_n(cfg.case.iter().position(|k| &k.name == c).expect("validated"))))
+                .collect();
             items.extend(r.exponents.iter().map(|&n| (format!("n={n}"), n)));
             for (label, n) in items {
                 let excitation = match m2.form {
                     BaseForm::Thesis => Excitation::BaseThesis { amplitude: r.z },
                     BaseForm::Consistent => Excitation::Base { amplitude: r.z },
                 };
-                let osc = Oscillator { exponent: n, damping_ratio: zeta, excitation, restoring: Restoring::Exact, omega: m2.omega[0] };
+                let osc = Oscillator {
+                    exponent: n,
+                    damping_ratio: zeta,
+                    excitation,
+                    restoring: Restoring::Exact,
+                    omega: m2.omega[0],
+                };
                 let key = (n, zeta, r.z, m2.form, m2.omega, points);
-                let (curve, o) = cached(out, &format!("stages/frc2-{label}-Z{}.json", r.z), "frc-model2", &key, || {
-                    frc(&osc, "II", format!("{label} Z={}", r.z), r.z, m2.omega, points)
-                })?;
+                let (curve, o) =
+                    cached(out, &format!("stages/frc2-{label}-Z{}.json", r.z), "frc-model2", &key, || {
+                        frc(&osc, "II", format!("{label} Z={}", r.z), r.z, m2.omega, points)
+                    })?;
                 count(o, &mut d);
                 progress.item(&label, o == Outcome::Reused);
                 d.model2.push(curve);
@@ -190,8 +240,19 @@ pub fn run_dynamics(cfg: &StudyConfig, spec: &DynamicsSpec, res: &StudyResults, 
                 let (curve, o) = cached(out, &format!("stages/phase-n{n}-u{u0}.json"), "phase", &(n, u0), || {
                     // One natural period: a forcing of zero amplitude at Ω = Ω₀ sets the period.
                     let w0 = natural_frequency(n, u0)?;
-                    let osc = Oscillator { exponent: n, damping_ratio: 0.0, excitation: Excitation::Force { amplitude: 0.0 }, restoring: Restoring::Exact, omega: w0 };
-                    let opts = ResponseOptions { periods: 1, record_periods: 1, samples_per_period: 400, ..Default::default() };
+                    let osc = Oscillator {
+                        exponent: n,
+                        damping_ratio: 0.0,
+                        excitation: Excitation::Force { amplitude: 0.0 },
+                        restoring: Restoring::Exact,
+                        omega: w0,
+                    };
+                    let opts = ResponseOptions {
+                        periods: 1,
+                        record_periods: 1,
+                        samples_per_period: 400,
+                        ..Default::default()
+                    };
                     let h = time_history(&osc, u0, 0.0, &opts)?;
                     Ok(PhaseCurve { n, u0, points: h.u.iter().zip(&h.v).map(|(&u, &v)| (u, v)).collect() })
                 })?;

@@ -11,7 +11,13 @@ use std::path::PathBuf;
 
 /// Write fit.json, fit_points.csv and fit.svg under `prefix` (e.g. "" or "cases/d2.4-") in
 /// `out`; `curve` is the (δ*, P*) input of the fit. Returns the paths written.
-pub fn write_fit_files(out: &OutputDir, prefix: &str, curve: &[(f64, f64)], report: &FitReport, title: &str) -> Result<Vec<PathBuf>> {
+pub fn write_fit_files(
+    out: &OutputDir,
+    prefix: &str,
+    curve: &[(f64, f64)],
+    report: &FitReport,
+    title: &str,
+) -> Result<Vec<PathBuf>> {
     let json = serde_json::to_string_pretty(report).expect("fit report serialises");
     let mut files = vec![out.write(&format!("{prefix}fit.json"), json.as_bytes())?];
     files.push(out.write_csv(&format!("{prefix}fit_points.csv"), &POINT_HEADER, &point_rows(curve, report))?);
@@ -19,7 +25,8 @@ pub fn write_fit_files(out: &OutputDir, prefix: &str, curve: &[(f64, f64)], repo
     Ok(files)
 }
 
-const POINT_HEADER: [&str; 7] = ["step", "delta_star", "force_star", "n_loc", "fitted_single", "fitted_piecewise", "in_window"];
+const POINT_HEADER: [&str; 7] =
+    ["step", "delta_star", "force_star", "n_loc", "fitted_single", "fitted_piecewise", "in_window"];
 
 /// One row per usable point of the curve (δ*, P* > 0).
 fn point_rows(curve: &[(f64, f64)], r: &FitReport) -> Vec<Vec<f64>> {

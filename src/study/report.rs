@@ -29,7 +29,8 @@ impl Table {
         let mut csv = self.header.join(",");
         csv.push('\n');
         for r in &self.rows {
-            let cells: Vec<String> = r.iter().map(|c| if c.contains(',') { format!("\"{c}\"") } else { c.clone() }).collect();
+            let cells: Vec<String> =
+                r.iter().map(|c| if c.contains(',') { format!("\"{c}\"") } else { c.clone() }).collect();
             csv.push_str(&cells.join(","));
             csv.push('\n');
         }
@@ -42,7 +43,13 @@ impl Table {
 }
 
 /// Write every table, figure and `report.md`; returns the report's Markdown.
-pub fn write_report(cfg: &StudyConfig, config_text: &str, res: &StudyResults, dynamics: Option<&DynamicsResults>, out: &OutputDir) -> Result<String> {
+pub fn write_report(
+    cfg: &StudyConfig,
+    config_text: &str,
+    res: &StudyResults,
+    dynamics: Option<&DynamicsResults>,
+    out: &OutputDir,
+) -> Result<String> {
     for sub in ["tables", "figures", "cases"] {
         let d = out.file(sub);
         std::fs::create_dir_all(&d).map_err(|e| crate::error::Error::io("cannot create directory", &d, e))?;
@@ -58,14 +65,22 @@ pub fn write_report(cfg: &StudyConfig, config_text: &str, res: &StudyResults, dy
     ));
     if let Some(spec) = cfg.case.first() {
         let grid = cfg.grid(cfg.surface_index(&spec.surface), res.quick);
-        let flat = crate::surface::HeightMap { length: cfg.surface_defaults.length, n: grid, z: vec![0.0; grid * grid], source: None };
+        let flat = crate::surface::HeightMap {
+            length: cfg.surface_defaults.length,
+            n: grid,
+            z: vec![0.0; grid * grid],
+            source: None,
+        };
         let c = cfg.contact_case(0, flat, res.quick);
         md.push_str(&format!(
             "Resolution used: grid {grid} × {grid}, {} steps to δ_max = {:e} m, {:?}, mesh {:?}.\n\n",
             c.steps, c.delta_max, c.space, c.mesh
         ));
     }
-    md.push_str(&format!("Stages computed in this run: {}; reused from a previous run: {}.\n\n", res.computed, res.reused));
+    md.push_str(&format!(
+        "Stages computed in this run: {}; reused from a previous run: {}.\n\n",
+        res.computed, res.reused
+    ));
 
     md.push_str("## Tables\n\nThe thesis's values (its own random surfaces, ANSYS) are printed beside ours; a different realisation gives different numbers, the trends are what carries over (SPEC.md §2).\n\n");
     for t in tables(cfg, res) {
@@ -84,8 +99,18 @@ pub fn write_report(cfg: &StudyConfig, config_text: &str, res: &StudyResults, dy
         for (colour, &c) in members.iter().enumerate() {
             let run = &res.runs[c][0];
             let name = &cfg.case[c].name;
-            force.add(name, run.curve.normalized().into_iter().filter(|p| p.1 > 0.0).collect(), Style::LinePoints, colour);
-            nloc.add(name, run.fit.local_exponent.iter().map(|e| (e.delta_star, e.n_loc)).collect(), Style::LinePoints, colour);
+            force.add(
+                name,
+                run.curve.normalized().into_iter().filter(|p| p.1 > 0.0).collect(),
+                Style::LinePoints,
+                colour,
+            );
+            nloc.add(
+                name,
+                run.fit.local_exponent.iter().map(|e| (e.delta_star, e.n_loc)).collect(),
+                Style::LinePoints,
+                colour,
+            );
             contact.add(name, run.contact_fraction(), Style::LinePoints, colour);
         }
         for (kind, plot) in [("force", &force), ("nloc", &nloc), ("contact", &contact)] {
@@ -123,7 +148,10 @@ pub fn write_report(cfg: &StudyConfig, config_text: &str, res: &StudyResults, dy
         let file = format!("figures/surface_{}.svg", s.name);
         heatmap(&out.file(&file), &format!("surface {}", s.name), &xs, &xs, &z)?;
         let st = map.stats();
-        md.push_str(&format!("- {}: Rq = {:.3e} m, peak = {:.3e} m, rms slope = {:.3} ([figure]({file}))\n", s.name, st.rq, st.peak, st.rms_slope));
+        md.push_str(&format!(
+            "- {}: Rq = {:.3e} m, peak = {:.3e} m, rms slope = {:.3} ([figure]({file}))\n",
+            s.name, st.rq, st.peak, st.rms_slope
+        ));
     }
     md.push_str(&format!("\n## Study file\n\n```toml\n{}\n```\n", config_text.trim_end()));
     out.write("report.md", md.as_bytes())?;
@@ -135,8 +163,10 @@ fn groups(cfg: &StudyConfig) -> Vec<(String, Vec<usize>)> {
     let mut tags: Vec<String> = cfg.case.iter().flat_map(|c| c.tables.iter().cloned()).filter(|t| t != "3.1").collect();
     tags.sort();
     tags.dedup();
-    let mut g: Vec<(String, Vec<usize>)> =
-        tags.into_iter().map(|t| (t.clone(), (0..cfg.case.len()).filter(|&c| cfg.case[c].tables.contains(&t)).collect())).collect();
+    let mut g: Vec<(String, Vec<usize>)> = tags
+        .into_iter()
+        .map(|t| (t.clone(), (0..cfg.case.len()).filter(|&c| cfg.case[c].tables.contains(&t)).collect()))
+        .collect();
     let untagged: Vec<usize> = (0..cfg.case.len()).filter(|&c| cfg.case[c].tables.iter().all(|t| t == "3.1")).collect();
     if g.is_empty() || !untagged.is_empty() {
         g.push(("all".into(), if g.is_empty() { (0..cfg.case.len()).collect() } else { untagged }));
@@ -146,7 +176,9 @@ fn groups(cfg: &StudyConfig) -> Vec<(String, Vec<usize>)> {
 
 /// Tables 2.1, 2.2, 3.1 (for cases tagged with them) and the per-case fit summary.
 fn tables(cfg: &StudyConfig, res: &StudyResults) -> Vec<Table> {
-    let tagged = |t: &str| -> Vec<usize> { (0..cfg.case.len()).filter(|&c| cfg.case[c].tables.iter().any(|x| x == t)).collect() };
+    let tagged = |t: &str| -> Vec<usize> {
+        (0..cfg.case.len()).filter(|&c| cfg.case[c].tables.iter().any(|x| x == t)).collect()
+    };
     let seeds = res.seeds > 1;
     let ours = |c: usize| -> Vec<String> {
         let f = &res.runs[c][0].fit;
@@ -187,7 +219,12 @@ fn tables(cfg: &StudyConfig, res: &StudyResults) -> Vec<Table> {
                 r
             })
             .collect();
-        out.push(Table { name: "table_2_1".into(), title: "Table 2.1: k and n against D and G (elastic)".into(), header, rows });
+        out.push(Table {
+            name: "table_2_1".into(),
+            title: "Table 2.1: k and n against D and G (elastic)".into(),
+            header,
+            rows,
+        });
     }
     let t22 = tagged("2.2");
     if !t22.is_empty() {
@@ -208,11 +245,18 @@ fn tables(cfg: &StudyConfig, res: &StudyResults) -> Vec<Table> {
                 r
             })
             .collect();
-        out.push(Table { name: "table_2_2".into(), title: "Table 2.2: k and n against E_t and Y (D = 2.4, G = 1.36e-11 m)".into(), header, rows });
+        out.push(Table {
+            name: "table_2_2".into(),
+            title: "Table 2.2: k and n against E_t and Y (D = 2.4, G = 1.36e-11 m)".into(),
+            header,
+            rows,
+        });
     }
     let t31 = tagged("3.1");
     if !t31.is_empty() {
-        let header = ["case", "G (m)", "D", "n", "u_max", "thesis n", "thesis u_max", "u_max from thesis n"].map(String::from).to_vec();
+        let header = ["case", "G (m)", "D", "n", "u_max", "thesis n", "thesis u_max", "u_max from thesis n"]
+            .map(String::from)
+            .to_vec();
         let rows = t31
             .iter()
             .map(|&c| {
@@ -230,11 +274,26 @@ fn tables(cfg: &StudyConfig, res: &StudyResults) -> Vec<Table> {
                 ]
             })
             .collect();
-        out.push(Table { name: "table_3_1".into(), title: "Table 3.1: u_max = (n+1)^(1/n) - 1 before contact loss".into(), header, rows });
+        out.push(Table {
+            name: "table_3_1".into(),
+            title: "Table 3.1: u_max = (n+1)^(1/n) - 1 before contact loss".into(),
+            header,
+            rows,
+        });
     }
-    let header = ["case", "window (steps)", "n (window)", "n_loc min", "n_loc max", "piecewise n", "breakpoints δ*", "final A_c/A_0", "warnings"]
-        .map(String::from)
-        .to_vec();
+    let header = [
+        "case",
+        "window (steps)",
+        "n (window)",
+        "n_loc min",
+        "n_loc max",
+        "piecewise n",
+        "breakpoints δ*",
+        "final A_c/A_0",
+        "warnings",
+    ]
+    .map(String::from)
+    .to_vec();
     let rows = (0..cfg.case.len())
         .map(|c| {
             let run = &res.runs[c][0];
@@ -300,7 +359,8 @@ fn dynamics_section(cfg: &StudyConfig, d: &DynamicsResults, out: &OutputDir) -> 
     for f in d.free.iter().filter(|f| !f.failures.is_empty()) {
         md.push_str(&format!("- {} (n = {:.4}): Ω₀ not computed at {}\n", f.label, f.n, f.failures.join("; ")));
     }
-    let free_rows: Vec<Vec<f64>> = d.free.iter().flat_map(|f| f.points.iter().map(move |&(u, w)| vec![f.n, u, w])).collect();
+    let free_rows: Vec<Vec<f64>> =
+        d.free.iter().flat_map(|f| f.points.iter().map(move |&(u, w)| vec![f.n, u, w])).collect();
     out.write_csv("tables/free.csv", &["n", "u0", "omega0"], &free_rows)?;
     for (model, curves, what) in [("I", &d.model1, "F̂"), ("II", &d.model2, "Z")] {
         if curves.is_empty() {
@@ -315,7 +375,15 @@ fn dynamics_section(cfg: &StudyConfig, d: &DynamicsResults, out: &OutputDir) -> 
             let mut p = LinePlot::new(&format!("Model {model}, {what} = {level}"), "Ω", "amplitude");
             for (colour, c) in curves.iter().filter(|c| c.level == level).enumerate() {
                 add_frc(&mut p, c, colour);
-                rows.push(vec![c.label.clone(), format!("{:.4}", c.n), format!("{level}"), c.jump_up.map_or("–".into(), |v| format!("{v:.4}")), c.jump_down.map_or("–".into(), |v| format!("{v:.4}")), c.points.iter().any(|p| p.contact_loss).to_string(), c.notes.join("; ")]);
+                rows.push(vec![
+                    c.label.clone(),
+                    format!("{:.4}", c.n),
+                    format!("{level}"),
+                    c.jump_up.map_or("–".into(), |v| format!("{v:.4}")),
+                    c.jump_down.map_or("–".into(), |v| format!("{v:.4}")),
+                    c.points.iter().any(|p| p.contact_loss).to_string(),
+                    c.notes.join("; "),
+                ]);
             }
             let file = format!("figures/frc{}_{}.svg", model.len(), format!("{level}").replace('.', "_"));
             p.save(&out.file(&file))?;
@@ -324,7 +392,9 @@ fn dynamics_section(cfg: &StudyConfig, d: &DynamicsResults, out: &OutputDir) -> 
         let t = Table {
             name: format!("frc_model{}", model.len()),
             title: format!("Model {model}: jumps"),
-            header: ["curve", "n", what, "jump up Ω", "jump down Ω", "contact loss", "notes"].map(String::from).to_vec(),
+            header: ["curve", "n", what, "jump up Ω", "jump down Ω", "contact loss", "notes"]
+                .map(String::from)
+                .to_vec(),
             rows,
         };
         md.push_str(&t.write(out)?);
@@ -335,7 +405,12 @@ fn dynamics_section(cfg: &StudyConfig, d: &DynamicsResults, out: &OutputDir) -> 
         ns.dedup();
         for c in &d.phase {
             let colour = ns.iter().position(|&n| n == c.n).unwrap_or(0);
-            p.add(&format!("n = {}, u₀ = {}", c.n, c.u0), c.points.clone(), if c.u0 > 0.0 { Style::Solid } else { Style::Dashed }, colour);
+            p.add(
+                &format!("n = {}, u₀ = {}", c.n, c.u0),
+                c.points.clone(),
+                if c.u0 > 0.0 { Style::Solid } else { Style::Dashed },
+                colour,
+            );
         }
         p.save(&out.file("figures/phase.svg"))?;
         md.push_str("### Phase portraits\n\n![phase portraits](figures/phase.svg)\n\n");

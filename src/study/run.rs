@@ -69,7 +69,8 @@ impl Spread {
     pub fn of(values: &[f64]) -> Spread {
         let m = values.len();
         let mean = values.iter().sum::<f64>() / m as f64;
-        let std = if m > 1 { (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (m - 1) as f64).sqrt() } else { 0.0 };
+        let std =
+            if m > 1 { (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (m - 1) as f64).sqrt() } else { 0.0 };
         Spread { mean, std, count: m }
     }
 }
@@ -108,7 +109,13 @@ pub fn solver_by_name(name: &str, mesher: Mesher) -> Result<Box<dyn ContactSolve
 }
 
 /// Run the static and fit stages of `cfg`, storing results in `out`.
-pub fn run_static(cfg: &StudyConfig, out: &OutputDir, opts: RunOptions, solver: &dyn ContactSolver, progress: &mut dyn Progress) -> Result<StudyResults> {
+pub fn run_static(
+    cfg: &StudyConfig,
+    out: &OutputDir,
+    opts: RunOptions,
+    solver: &dyn ContactSolver,
+    progress: &mut dyn Progress,
+) -> Result<StudyResults> {
     let seeds = cfg.seeds(opts.seeds);
     let (mut computed, mut reused) = (0, 0);
     let mut count = |o: Outcome| match o {
@@ -124,7 +131,10 @@ pub fn run_static(cfg: &StudyConfig, out: &OutputDir, opts: RunOptions, solver: 
         for r in 0..seeds {
             let kind = cfg.surface_kind(i, r);
             let grid = cfg.grid(i, opts.quick);
-            let (map, o) = cached(out, &format!("stages/surface-{}-r{r}.json", s.name), "surface", &(&kind, grid), || HeightMap::generate(&kind, grid))?;
+            let (map, o) =
+                cached(out, &format!("stages/surface-{}-r{r}.json", s.name), "surface", &(&kind, grid), || {
+                    HeightMap::generate(&kind, grid)
+                })?;
             count(o);
             progress.item(&s.name, o == Outcome::Reused);
             per.push(map);
@@ -154,11 +164,20 @@ pub fn run_static(cfg: &StudyConfig, out: &OutputDir, opts: RunOptions, solver: 
             count(o);
             progress.item(&spec.name, o == Outcome::Reused);
             let pts = curve.normalized();
-            let fit = analyse(&pts, &fit_opts).map_err(|e| Error::Other(format!("case {} (realisation {r}): {e}", spec.name)))?;
+            let fit = analyse(&pts, &fit_opts)
+                .map_err(|e| Error::Other(format!("case {} (realisation {r}): {e}", spec.name)))?;
             per.push(CaseRun { case: spec.name.clone(), realisation: r, curve, fit });
         }
         runs.push(per);
     }
     progress.finish();
-    Ok(StudyResults { name: cfg.study.name.clone(), quick: opts.quick, seeds, solver: solver.name().to_string(), runs, computed, reused })
+    Ok(StudyResults {
+        name: cfg.study.name.clone(),
+        quick: opts.quick,
+        seeds,
+        solver: solver.name().to_string(),
+        runs,
+        computed,
+        reused,
+    })
 }

@@ -33,7 +33,9 @@ impl ContactSolver for WinklerSolver {
         let w = |i: usize| if i == 0 || i + 1 == n { 0.5 * h } else { h };
         // (gap, area weight) per grid point.
         let cols: Vec<(f64, f64)> = match case.space {
-            Space::ThreeD => (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| (s.at(i, j), w(i) * w(j))).collect(),
+            Space::ThreeD => {
+                (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| (s.at(i, j), w(i) * w(j))).collect()
+            }
             Space::TwoD => (0..n).map(|i| (s.at(i, 0), w(i) * l)).collect(),
         };
         let zmax = cols.iter().map(|c| c.0).fold(f64::NEG_INFINITY, f64::max);

@@ -49,15 +49,25 @@ impl HeightMap {
         let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
         let (_, header) = lines.next().ok_or_else(|| perr(1, "empty file".into()))?;
         let cols: Vec<String> = header.split(',').map(|c| c.trim().to_lowercase()).collect();
-        let find = |name: &str| cols.iter().position(|c| c == name).ok_or_else(|| perr(1, format!("missing column '{name}' in header '{header}'")));
+        let find = |name: &str| {
+            cols.iter()
+                .position(|c| c == name)
+                .ok_or_else(|| perr(1, format!("missing column '{name}' in header '{header}'")))
+        };
         let (ix, iy, iz) = (find("x")?, find("y")?, find("z")?);
         let mut pts = Vec::new();
         for (k, l) in lines {
             let f: Vec<&str> = l.split(',').collect();
             let get = |c: usize| -> Result<f64> {
-                let s = f.get(c).ok_or_else(|| perr(k + 1, format!("expected {} columns, found {}", cols.len(), f.len())))?;
+                let s = f
+                    .get(c)
+                    .ok_or_else(|| perr(k + 1, format!("expected {} columns, found {}", cols.len(), f.len())))?;
                 let v: f64 = s.trim().parse().map_err(|_| perr(k + 1, format!("'{}' is not a number", s.trim())))?;
-                if v.is_finite() { Ok(v) } else { Err(perr(k + 1, format!("non-finite value '{}'", s.trim()))) }
+                if v.is_finite() {
+                    Ok(v)
+                } else {
+                    Err(perr(k + 1, format!("non-finite value '{}'", s.trim())))
+                }
             };
             pts.push((get(ix)?, get(iy)?, get(iz)?));
         }
@@ -80,7 +90,13 @@ impl HeightMap {
             let fi = (p.0 - x0) / h;
             let fj = (p.1 - x0) / h;
             let (i, j) = (fi.round(), fj.round());
-            if (fi - i).abs() > 1e-6 || (fj - j).abs() > 1e-6 || i < 0.0 || j < 0.0 || i as usize >= n || j as usize >= n {
+            if (fi - i).abs() > 1e-6
+                || (fj - j).abs() > 1e-6
+                || i < 0.0
+                || j < 0.0
+                || i as usize >= n
+                || j as usize >= n
+            {
                 return Err(perr(k + 2, format!("point ({:e}, {:e}) is not on the regular grid", p.0, p.1)));
             }
             z[i as usize * n + j as usize] = p.2;

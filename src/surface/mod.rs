@@ -43,7 +43,9 @@ impl SurfaceKind {
                 require(radius.is_finite() && *radius > 0.0, "radius", radius, "paraboloid radius must be > 0 (m)")?;
                 require(length.is_finite() && *length > 0.0, "length", length, "L must be > 0 (m)")
             }
-            SurfaceKind::Flat { length } => require(length.is_finite() && *length > 0.0, "length", length, "L must be > 0 (m)"),
+            SurfaceKind::Flat { length } => {
+                require(length.is_finite() && *length > 0.0, "length", length, "L must be > 0 (m)")
+            }
         }
     }
 }
@@ -153,7 +155,11 @@ impl HeightMap {
             let lo = row.iter().cloned().fold(f64::INFINITY, f64::min);
             worst = worst.max(hi - lo);
         }
-        if range > 0.0 { worst / range } else { 0.0 }
+        if range > 0.0 {
+            worst / range
+        } else {
+            0.0
+        }
     }
 
     /// True when the surface varies in x only, to a relative tolerance of 1e-12 of its range
