@@ -7,6 +7,7 @@
 //! Normalisation (SPEC.md §2): P* = P / (A_0 E'), δ* = δ / L, A_0 = L², E' = E / (1 - ν²).
 
 use crate::error::{require, Result};
+pub use crate::mesh::spec::{MeshSpec, Mesher, Space};
 use crate::surface::HeightMap;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -79,44 +80,6 @@ impl Material {
             )?;
         }
         Ok(())
-    }
-}
-
-/// Spatial model: plane strain (a section y = const of an extruded surface) or full 3D.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Space {
-    /// Plane strain in the x-z plane. Forces are reported for the block's full depth L
-    /// (force per unit depth × L) so that 2D and 3D curves compare directly.
-    TwoD,
-    ThreeD,
-}
-
-/// Which mesher makes the mesh.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Mesher {
-    Builtin,
-    Gmsh,
-}
-
-/// How the block is meshed.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct MeshSpec {
-    pub mesher: Mesher,
-    /// Subdivisions of each surface-grid cell in x and y (1 = the grid itself), ≥ 1.
-    pub refinement: usize,
-    /// Number of element layers through the depth (builtin mesher), ≥ 1.
-    pub layers: usize,
-    /// Geometric grading ratio of layer thickness, bottom / top (≥ 1; 1 = uniform).
-    pub grading: f64,
-    /// Element order: 1 (linear) or 2 (quadratic).
-    pub order: usize,
-}
-
-impl Default for MeshSpec {
-    fn default() -> Self {
-        MeshSpec { mesher: Mesher::Builtin, refinement: 1, layers: 12, grading: 8.0, order: 1 }
     }
 }
 

@@ -18,7 +18,7 @@
 
 use super::{CellKind, Mesh};
 use crate::error::{require, Result};
-use crate::fe::case::{MeshSpec, Space};
+use super::spec::{MeshSpec, Space};
 use crate::surface::{HeightMap, SurfaceKind};
 use std::collections::BTreeMap;
 

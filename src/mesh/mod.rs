@@ -3,6 +3,9 @@
 
 pub mod builder;
 pub mod msh;
+pub mod spec;
+
+pub use spec::{MeshSpec, Mesher, Space};
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
