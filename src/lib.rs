@@ -3,7 +3,7 @@
 //! Pipeline (see DESIGN.md): `surface` (WM fractal height maps) → `fe` / `external` (static
 //! contact P(δ) of the rough block pressed by a rigid flat) → `fit` (P* = k δ*^n) →
 //! `dynamics` (the nonlinear contact oscillator: free vibration, time histories, FRCs).
-//! Equations and symbols: `shared/spec/SPEC.md`.
+//! Equations and symbols: `docs/theory.md`.
 
 pub mod bench;
 pub mod dynamics;

@@ -37,7 +37,6 @@ fn patch_mesh(kind: CellKind) -> Mesh {
         CellKind::Tet10 | CellKind::Tri6 => {
             add_midside_nodes(if dim == 3 { split_hexes(mesh) } else { split_quads(mesh) })
         }
-        _ => unreachable!(),
     }
 }
 

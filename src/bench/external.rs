@@ -1,6 +1,6 @@
 //! Wall time and peak memory of each external solver beside the built-in one, on the same
 //! Gmsh mesh and δ schedule: the sample rough block of the external tests
-//! ([`crate::external::sample_rough_case`], SPEC.md §2, linear elastic). The error column is
+//! ([`crate::external::sample_rough_case`], docs/theory.md §2 static contact, linear elastic). The error column is
 //! the largest relative force difference from the built-in solver on that mesh. A solver
 //! that is not installed is skipped (its row is missing). Each solver runs once (external
 //! runs take seconds; their spread is not measured).

@@ -5,7 +5,7 @@
 //! - Plane strain (2D, exact for a surface that varies in x only): the thesis's WM surface with
 //!   M = 1, refined in plan and depth together, against the finest mesh: the 2D rows show what
 //!   modelling only what the scene needs costs.
-//! - The thesis-sized rough case (SPEC.md §2: WM D = 2.4, G = 1.36e-11 m, L = 1 µm, 50 × 50
+//! - The thesis-sized rough case (docs/theory.md §2 static contact: WM D = 2.4, G = 1.36e-11 m, L = 1 µm, 50 × 50
 //!   grid, 3D, 20 steps), elastic and bilinear (Y = 250 MPa, E_t = 10 GPa): DOFs, time per
 //!   step, Newton iterations, factorisations, peak memory, and the error of the final force
 //!   against the same case on a mesh refined twice in plan (same layers). `quick` shrinks the

@@ -46,7 +46,7 @@ pub fn uniaxial_strain_path(material: &Material, yield_strength: f64, steps: usi
     err / yield_strength
 }
 
-/// Time per update for elastic and bilinear (E_t = 10 GPa and E_t = 0) steel of SPEC.md §2
+/// Time per update for elastic and bilinear (E_t = 10 GPa and E_t = 0) steel of docs/theory.md §2 static contact
 /// (E = 200 GPa, ν = 0.3, Y = 250 MPa). `seconds` is for all `evaluations` updates of the path.
 pub fn rows(quick: bool) -> Vec<BenchRow> {
     let (young, poisson, y) = (200e9, 0.3, 250e6);

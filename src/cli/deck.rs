@@ -65,7 +65,7 @@ pub fn run(a: DeckCmd) -> Result<()> {
     std::fs::set_permissions(&run_path, std::fs::Permissions::from_mode(0o755))
         .with_context(|| format!("chmod {}", run_path.display()))?;
     let readme = format!(
-        "# roughcontact deck ({solver:?})\n\n{what}\n\nCase (SPEC.md §2): block L × L × L (L = {l:e} m; 2D: its section y = 0 in plane strain), \
+        "# roughcontact deck ({solver:?})\n\n{what}\n\nCase (docs/theory.md §2 static contact): block L × L × L (L = {l:e} m; 2D: its section y = 0 in plane strain), \
 bottom fixed, top = the height map ({n} × {n} grid), a rigid frictionless flat starting at the highest point and moving down \
 by δ in {steps} equal steps to δ_max = {dmax:e} m. Material: {mat:?}.\nP(δ) = total normal reaction (N), positive in compression.\n\n\
 Run: `sh run.sh` (needs the program installed; nothing from roughcontact). Output: `{output}`.\n\

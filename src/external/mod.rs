@@ -1,6 +1,6 @@
 //! External solvers (Gmsh, FEniCSx, FreeFEM, CalculiX): write a deck from a template in
 //! `templates/`, run the program in a work dir, parse its reaction forces into a
-//! [`ForceCurve`]. Every solver solves the same [`ContactCase`] as the built-in one (SPEC.md §2:
+//! [`ForceCurve`]. Every solver solves the same [`ContactCase`] as the built-in one (docs/theory.md §2 static contact:
 //! block L × L × L, bottom fixed, rigid frictionless flat starting at the highest top node and
 //! moving down by δ_i = i δ_max / steps; P(δ) = total normal reaction, positive in
 //! compression) on the same Gmsh mesh (`gmsh::mesh`).
@@ -195,7 +195,7 @@ impl Deck {
 }
 
 /// The small rough-block case of the external tests and benchmark: a Weierstrass-Mandelbrot
-/// surface (SPEC.md §1 values, 3 ridges, seed 7) on a `grid` × `grid` height map, Gmsh
+/// surface (docs/theory.md §1 surface values, 3 ridges, seed 7) on a `grid` × `grid` height map, Gmsh
 /// mesh of linear tetrahedra (refinement 1, grading 4), δ_max = 0.3 (z_max - z_min) in 4 steps.
 pub fn sample_rough_case(material: crate::fe::case::Material, grid: usize) -> Result<ContactCase> {
     use crate::fe::case::{MeshSpec, Mesher};

@@ -3,8 +3,8 @@
 //! A [`ContactCase`] is a deformable block L × L × L (or its plane-strain section L × L) whose
 //! top face is a [`HeightMap`], bottom face fixed, pressed by a rigid frictionless flat that
 //! starts touching the highest point and moves down by δ in equal steps to `delta_max`
-//! (SPEC.md §2). A solver returns a [`ForceCurve`]: the total normal reaction P(δ) per step.
-//! Normalisation (SPEC.md §2): P* = P / (A_0 E'), δ* = δ / L, A_0 = L², E' = E / (1 - ν²).
+//! (docs/theory.md §2 static contact). A solver returns a [`ForceCurve`]: the total normal reaction P(δ) per step.
+//! Normalisation (docs/theory.md §2 static contact): P* = P / (A_0 E'), δ* = δ / L, A_0 = L², E' = E / (1 - ν²).
 
 use crate::error::{require, Result};
 pub use crate::mesh::spec::{MeshSpec, Mesher, Space};

@@ -2,7 +2,7 @@
 //!
 //! The flat starts at the height z_max of the highest top node and moves down by δ. With the
 //! initial gap g_i = z_max - z_i of top node i, non-penetration, compression and
-//! complementarity read (SPEC.md §2; Wriggers 2006, §4.1, node-to-rigid-surface)
+//! complementarity read (docs/theory.md §2 static contact; Wriggers 2006, §4.1, node-to-rigid-surface)
 //!
 //!   u_z,i ≤ g_i - δ,   λ_i = -f_int,z,i ≥ 0,   λ_i (u_z,i - g_i + δ) = 0,
 //!
@@ -70,7 +70,6 @@ fn faces(kind: CellKind) -> &'static [&'static [usize]] {
         CellKind::Quad4 => &[&[0, 1], &[1, 2], &[2, 3], &[3, 0]],
         CellKind::Tri3 => &[&[0, 1], &[1, 2], &[2, 0]],
         CellKind::Tri6 => &[&[0, 1, 3], &[1, 2, 4], &[2, 0, 5]],
-        CellKind::Quad8 | CellKind::Hex20 => &[],
     }
 }
 

@@ -65,7 +65,6 @@ fn shape(kind: CellKind, p: [f64; 3], n: &mut [f64], dn: &mut [[f64; 3]]) {
             let dl = [[-1.0, -1.0, -1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
             quadratic_simplex(&l, &dl, &[(0, 1), (1, 2), (2, 0), (3, 0), (3, 2), (3, 1)], n, dn);
         }
-        CellKind::Quad8 | CellKind::Hex20 => unreachable!("rejected by Geometry::new"),
     }
 }
 
@@ -113,7 +112,6 @@ fn quadrature(kind: CellKind) -> Vec<([f64; 3], f64)> {
             let (a, b) = (0.585_410_196_624_968_5, 0.138_196_601_125_010_5);
             vec![([b, b, b], 1.0 / 24.0), ([a, b, b], 1.0 / 24.0), ([b, a, b], 1.0 / 24.0), ([b, b, a], 1.0 / 24.0)]
         }
-        CellKind::Quad8 | CellKind::Hex20 => unreachable!("rejected by Geometry::new"),
     }
 }
 
@@ -131,7 +129,7 @@ pub struct Geometry {
 impl Geometry {
     pub fn new(mesh: &Mesh) -> Result<Geometry> {
         let kind = mesh.kind;
-        if matches!(kind, CellKind::Quad8 | CellKind::Hex20) || kind.dim() != mesh.dim {
+        if kind.dim() != mesh.dim {
             return Err(Error::Other(format!("the built-in solver supports Tri3, Tri6, Quad4 (2D) and Tet4, Tet10, Hex8 (3D) cells, not {kind:?} in {}D", mesh.dim)));
         }
         let dim = mesh.dim;

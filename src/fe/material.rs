@@ -1,7 +1,7 @@
 //! Small-strain constitutive update at one integration point.
 //!
 //! Linear elasticity: σ = D ε with D from E, ν (Lamé λ = Eν/((1+ν)(1-2ν)), μ = E/(2(1+ν))).
-//! Von Mises plasticity with bilinear isotropic hardening (SPEC.md §2): yield function
+//! Von Mises plasticity with bilinear isotropic hardening (docs/theory.md §2 static contact): yield function
 //! f = sqrt(3/2) |s| - (Y + H ε̄_p), H = E E_t / (E - E_t), radial return with the
 //! consistent (algorithmic) tangent (Simo & Hughes 1998, Box 3.2 and eq. 3.3.13).
 //!

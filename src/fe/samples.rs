@@ -1,6 +1,6 @@
 //! Sample problems with known answers, shared by the FE tests and `bench::fe`.
 //!
-//! - Hertz (SPEC.md §2; Johnson 1985, eq. 4.23): a paraboloid z = -r²/(2R) on an elastic
+//! - Hertz (docs/theory.md §2 static contact; Johnson 1985, eq. 4.23): a paraboloid z = -r²/(2R) on an elastic
 //!   half-space pressed by a rigid flat, P = (4/3) E' R^(1/2) δ^(3/2), contact radius
 //!   a = (R δ)^(1/2). Modelled as a quarter of the block (symmetry planes x = L/2, y = L/2),
 //!   plan mesh refined around the apex, so that a ≪ L at a modest cost; the quarter's force

@@ -1,6 +1,6 @@
 //! The load-stepping driver of the built-in FE contact solver.
 //!
-//! Solves, for each δ_k of the case's schedule (SPEC.md §2), the static equilibrium
+//! Solves, for each δ_k of the case's schedule (docs/theory.md §2 static contact), the static equilibrium
 //! f_int(u) = 0 on the free DOFs with u = 0 on the base ("bottom") and the rigid-flat
 //! contact conditions of [`super::contact`] at the "top" nodes, and reports the total reaction
 //! P(δ_k) = Σ_i λ_i (per unit depth × L in 2D), the number of nodes in contact and the contact

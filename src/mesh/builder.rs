@@ -1,5 +1,5 @@
 //! The built-in mesher: the block [0, L] × [0, L] × [z_b, z(x, y)] whose top face is a
-//! [`HeightMap`] z(x, y) and whose flat base lies at z_b = mean(z) - L (SPEC.md §2: a block
+//! [`HeightMap`] z(x, y) and whose flat base lies at z_b = mean(z) - L (docs/theory.md §2 static contact: a block
 //! L × L × L with the rough surface on top).
 //!
 //! Given the height map, the model space and the mesh spec (refinement r, layers m, grading g),

@@ -16,11 +16,9 @@ pub enum CellKind {
     Tri3,
     Tri6,
     Quad4,
-    Quad8,
     Tet4,
     Tet10,
     Hex8,
-    Hex20,
 }
 
 impl CellKind {
@@ -29,16 +27,14 @@ impl CellKind {
             CellKind::Tri3 => 3,
             CellKind::Tri6 => 6,
             CellKind::Quad4 => 4,
-            CellKind::Quad8 => 8,
             CellKind::Tet4 => 4,
             CellKind::Tet10 => 10,
             CellKind::Hex8 => 8,
-            CellKind::Hex20 => 20,
         }
     }
     pub fn dim(self) -> usize {
         match self {
-            CellKind::Tri3 | CellKind::Tri6 | CellKind::Quad4 | CellKind::Quad8 => 2,
+            CellKind::Tri3 | CellKind::Tri6 | CellKind::Quad4 => 2,
             _ => 3,
         }
     }

@@ -228,7 +228,6 @@ fn reversal(kind: CellKind) -> &'static [usize] {
         // Mid-edge nodes 4: (0,1), 5: (1,2), 6: (2,0), 7: (3,0), 8: (3,2), 9: (3,1).
         CellKind::Tet10 => &[0, 2, 1, 3, 6, 5, 4, 7, 9, 8],
         CellKind::Hex8 => &[0, 3, 2, 1, 4, 7, 6, 5],
-        CellKind::Quad8 | CellKind::Hex20 => unreachable!("not read from MSH"),
     }
 }
 
@@ -264,7 +263,6 @@ fn orientation(kind: CellKind, c: &[usize], p: &[[f64; 3]]) -> f64 {
             sub(centroid([3, 2, 6, 7]), centroid([0, 1, 5, 4])),
             sub(centroid([4, 5, 6, 7]), centroid([0, 1, 2, 3])),
         ),
-        CellKind::Quad8 | CellKind::Hex20 => unreachable!("not read from MSH"),
     }
 }
 
