@@ -4,9 +4,10 @@
 
 use roughcontact::error::Error;
 use roughcontact::external::{
-    calculix, sample_rough_case, BuiltinOnGmsh, CalculiX, FenicsX, FreeFem, Gmsh, Invocation, MeshFormat, Program,
+    calculix, sample_rough_case, CalculiX, FenicsX, FreeFem, Gmsh, Invocation, MeshFormat, Program,
 };
 use roughcontact::fe::case::{ContactCase, ContactSolver, ForceCurve, Material, MeshSpec, Mesher, Space, WorkDir};
+use roughcontact::solvers::BuiltinOnGmsh;
 use roughcontact::surface::{HeightMap, SurfaceKind, WmParams};
 use std::path::Path;
 use std::time::{Duration, Instant};

@@ -6,7 +6,8 @@
 //! runs take seconds; their spread is not measured).
 
 use super::BenchRow;
-use crate::external::{sample_rough_case, BuiltinOnGmsh, CalculiX, FenicsX, FreeFem};
+use crate::external::{sample_rough_case, CalculiX, FenicsX, FreeFem};
+use crate::solvers::BuiltinOnGmsh;
 use crate::fe::case::{ContactSolver, ForceCurve, Material, WorkDir};
 
 /// Rows for builtin-gmsh, fenicsx, fenicsx under mpirun -n 2, freefem and calculix.

@@ -8,7 +8,7 @@ use roughcontact::plot::{LinePlot, Style};
 use roughcontact::report::markdown_table;
 use roughcontact::study::compare::{compare, MIN_LOAD_FRACTION};
 use roughcontact::study::config::CaseFile;
-use roughcontact::study::solver_by_name;
+use roughcontact::solvers::solver_by_name;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]

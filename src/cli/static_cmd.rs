@@ -72,7 +72,7 @@ pub fn run(a: StaticCmd) -> Result<()> {
         other => {
             let name = format!("{other:?}").to_lowercase();
             let work = roughcontact::fe::WorkDir::at(a.out.output.join(format!("work-{name}")))?;
-            roughcontact::external::solver_by_name(&name, mesher)?.solve(&case, &work)?
+            roughcontact::solvers::solver_by_name(&name, mesher)?.solve(&case, &work)?
         }
     };
     let norm = curve.normalized();

@@ -5,7 +5,8 @@ use anyhow::Result;
 use clap::Args;
 use roughcontact::study::dynamics::run_dynamics;
 use roughcontact::study::report::write_report;
-use roughcontact::study::{run_static, solver_by_name, Progress, RunOptions, StudyConfig};
+use roughcontact::solvers::solver_by_name;
+use roughcontact::study::{run_static, Progress, RunOptions, StudyConfig};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]

@@ -10,6 +10,9 @@
 //! unilateral gap elements (GAPUNI) from every top node to the flat, a penalty of stiffness
 //! `calculix::PENALTY_FACTOR` · E · h per node (h = top mesh size), which reproduces the active
 //! set to ~5e-5 relative. Any failure is an [`Error::External`]; no partial curve is returned.
+//!
+//! The registry of solvers by name, and the built-in solver on the Gmsh mesh, are in
+//! `crate::solvers`.
 
 pub mod calculix;
 pub mod fenicsx;
@@ -18,7 +21,7 @@ pub mod gmsh;
 pub mod process;
 
 use crate::error::{Error, Result};
-use crate::fe::case::{ContactCase, ContactSolver, ForceCurve, ForcePoint, Mesher, Space, WorkDir};
+use crate::fe::case::{ContactCase, ForceCurve, ForcePoint, Space};
 use std::path::Path;
 use std::time::Duration;
 
@@ -30,42 +33,6 @@ pub use process::{Invocation, Program, RunOutcome};
 
 /// Default wall-clock limit of one external run.
 pub const DEFAULT_TIMEOUT: Duration = Duration::from_secs(1800);
-
-/// The solver called `name` with default settings: "fenicsx", "freefem", "calculix" (always
-/// on the Gmsh mesh), or "builtin" on the mesh of `case.mesh.mesher` (the built-in mesher, or
-/// exactly the Gmsh mesh the external solvers get).
-pub fn solver_by_name(name: &str, mesher: Mesher) -> Result<Box<dyn ContactSolver>> {
-    match (name, mesher) {
-        ("builtin", Mesher::Builtin) => Ok(Box::new(crate::fe::solver::BuiltinSolver)),
-        ("builtin", Mesher::Gmsh) => Ok(Box::new(BuiltinOnGmsh::default())),
-        ("fenicsx", _) => Ok(Box::new(FenicsX::default())),
-        ("freefem", _) => Ok(Box::new(FreeFem::default())),
-        ("calculix", _) => Ok(Box::new(CalculiX::default())),
-        _ => Err(Error::param("solver", name, "solvers are builtin, fenicsx, freefem, calculix")),
-    }
-}
-
-/// The built-in FE solver on the Gmsh mesh (MSH 4.1, read by `mesh::msh`) that the external
-/// solvers get, so that comparisons are on identical discretisations.
-#[derive(Debug, Clone, Default)]
-pub struct BuiltinOnGmsh {
-    pub gmsh: Gmsh,
-}
-
-impl ContactSolver for BuiltinOnGmsh {
-    fn name(&self) -> &str {
-        "builtin-gmsh"
-    }
-    fn solve(&self, case: &ContactCase, work: &WorkDir) -> Result<ForceCurve> {
-        let (path, mesh_run) = self.gmsh.mesh(case, work.path(), MeshFormat::Msh41, case.mesh.order)?;
-        let mesh = crate::mesh::msh::read_msh(&path)?;
-        let mut c = crate::fe::solver::solve_on_mesh(&mesh, case, &mut |_| {})?;
-        c.solver = self.name().to_string();
-        // Like the external solvers' times, include the Gmsh run.
-        c.seconds += mesh_run.seconds;
-        Ok(c)
-    }
-}
 
 /// The flat's starting height Z0: the highest point of the top (3D: the whole height map;
 /// 2D: the section y = 0, i.e. `z(x_i, y_0)`).

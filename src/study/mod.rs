@@ -1,7 +1,8 @@
 //! End-to-end studies from a TOML configuration: [`config`] (the study file, strict parsing
 //! with errors naming key and line), [`run`] (the stages: surfaces, static contact, fits, ...),
 //! [`cache`] (resumable stages by input hash), [`report`] (tables, figures, report.md),
-//! [`fit_output`] (the files of one fit), [`winkler`] (a cheap elastic-foundation solver).
+//! [`fit_output`] (the files of one fit).
+//! Solvers are built by name with `crate::solvers::solver_by_name`.
 
 pub mod cache;
 pub mod compare;
@@ -10,7 +11,6 @@ pub mod dynamics;
 pub mod fit_output;
 pub mod report;
 pub mod run;
-pub mod winkler;
 
 pub use config::StudyConfig;
-pub use run::{run_static, solver_by_name, CaseRun, Progress, RunOptions, Silent, StudyResults};
+pub use run::{run_static, CaseRun, Progress, RunOptions, Silent, StudyResults};

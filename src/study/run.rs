@@ -6,7 +6,7 @@
 use super::cache::{cached, Outcome};
 use super::config::StudyConfig;
 use crate::error::{Error, Result};
-use crate::fe::{ContactSolver, ForceCurve, Mesher, WorkDir};
+use crate::fe::{ContactSolver, ForceCurve, WorkDir};
 use crate::fit::{analyse, FitReport};
 use crate::report::OutputDir;
 use crate::surface::HeightMap;
@@ -95,16 +95,6 @@ impl StudyResults {
         let k: Vec<f64> = self.runs[c].iter().map(|r| r.fit.k).collect();
         let n: Vec<f64> = self.runs[c].iter().map(|r| r.fit.n).collect();
         (Spread::of(&k), Spread::of(&n))
-    }
-}
-
-/// A contact solver by name: `winkler` (the elastic-foundation estimate) or any solver of
-/// [`crate::external::solver_by_name`] (`builtin`, `fenicsx`, `freefem`, `calculix`) on `mesher`.
-pub fn solver_by_name(name: &str, mesher: Mesher) -> Result<Box<dyn ContactSolver>> {
-    match name {
-        "winkler" => Ok(Box::new(super::winkler::WinklerSolver)),
-        _ => crate::external::solver_by_name(name, mesher)
-            .map_err(|_| Error::param("solver", name, "solvers are builtin, fenicsx, freefem, calculix, winkler")),
     }
 }
 

@@ -1,0 +1,86 @@
+//! Every [`ContactSolver`] in one room, with the one registry that the CLI (`static`,
+//! `compare`, `study`) and studies use to build a solver from its name.
+//!
+//! The solvers: `builtin` (the built-in FE solver, `crate::fe`, on the built-in mesh or, with
+//! the Gmsh mesher, on exactly the Gmsh mesh the external solvers get: [`BuiltinOnGmsh`]),
+//! `fenicsx`, `freefem`, `calculix` (external programs, `crate::external`, always on the Gmsh
+//! mesh) and `winkler` (the elastic-foundation estimate, [`WinklerSolver`]).
+//!
+//! To add a solver: implement [`ContactSolver`] (in its own room or a file here) and add one
+//! [`Entry`] to [`REGISTRY`]; [`solver_by_name`], [`names`] and the error listing the names
+//! follow from the table.
+
+pub mod builtin_gmsh;
+pub mod winkler;
+
+pub use builtin_gmsh::BuiltinOnGmsh;
+pub use winkler::WinklerSolver;
+
+use crate::error::{Error, Result};
+use crate::external::{CalculiX, FenicsX, FreeFem};
+use crate::fe::{BuiltinSolver, ContactSolver, Mesher};
+
+/// One registered solver.
+pub struct Entry {
+    /// The name users pass (`--solver`, `--solvers`, `statics.solver` in a study file).
+    pub name: &'static str,
+    /// One line on what it is.
+    pub description: &'static str,
+    /// The solver with default settings for the case's mesher.
+    pub build: fn(Mesher) -> Box<dyn ContactSolver>,
+}
+
+/// The registered solvers, in the order they are listed to users.
+pub const REGISTRY: &[Entry] = &[
+    Entry {
+        name: "builtin",
+        description: "built-in FE solver (on the Gmsh mesh when the mesher is gmsh)",
+        build: builtin,
+    },
+    Entry { name: "fenicsx", description: "FEniCSx (dolfinx), on the Gmsh mesh", build: |_| Box::new(FenicsX::default()) },
+    Entry { name: "freefem", description: "FreeFEM, on the Gmsh mesh", build: |_| Box::new(FreeFem::default()) },
+    Entry { name: "calculix", description: "CalculiX, on the Gmsh mesh", build: |_| Box::new(CalculiX::default()) },
+    Entry {
+        name: "winkler",
+        description: "elastic-foundation (Winkler) estimate, elastic only",
+        build: |_| Box::new(WinklerSolver),
+    },
+];
+
+fn builtin(mesher: Mesher) -> Box<dyn ContactSolver> {
+    match mesher {
+        Mesher::Builtin => Box::new(BuiltinSolver),
+        Mesher::Gmsh => Box::new(BuiltinOnGmsh::default()),
+    }
+}
+
+/// The names of the registered solvers, in [`REGISTRY`] order.
+pub fn names() -> Vec<&'static str> {
+    REGISTRY.iter().map(|e| e.name).collect()
+}
+
+/// The solver called `name` with default settings for `mesher`; an unknown name is an
+/// [`Error::InvalidParameter`] on `solver` listing the registered names.
+pub fn solver_by_name(name: &str, mesher: Mesher) -> Result<Box<dyn ContactSolver>> {
+    match REGISTRY.iter().find(|e| e.name == name) {
+        Some(e) => Ok((e.build)(mesher)),
+        None => Err(Error::param("solver", name, &format!("solvers are {}", names().join(", ")))),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_registered_name_builds_and_unknown_names_list_them() {
+        for e in REGISTRY {
+            let s = solver_by_name(e.name, Mesher::Builtin).unwrap();
+            // The built solver reports the registered name (builtin on the Gmsh mesh: builtin-gmsh).
+            assert_eq!(s.name(), e.name);
+        }
+        assert_eq!(solver_by_name("builtin", Mesher::Gmsh).unwrap().name(), "builtin-gmsh");
+        let err = solver_by_name("nope", Mesher::Builtin).err().unwrap().to_string();
+        assert!(err.contains("builtin, fenicsx, freefem, calculix, winkler"), "{err}");
+    }
+}
