@@ -58,10 +58,10 @@ pub struct CaseArgs {
     #[arg(long, default_value_t = 20)]
     pub steps: usize,
     /// Subdivisions of each surface-grid cell in x and y (Gmsh: top mesh size = spacing / refine).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = MeshSpec::default().refinement)]
     pub refine: usize,
     /// Thickness (mesh-size) ratio of the bottom to the top (≥ 1).
-    #[arg(long, default_value_t = 8.0)]
+    #[arg(long, default_value_t = MeshSpec::default().grading)]
     pub grading: f64,
 }
 

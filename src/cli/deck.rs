@@ -7,7 +7,7 @@ use super::OutputArgs;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use roughcontact::external::{gmsh, CalculiX, Deck, FenicsX, FreeFem, Gmsh};
-use roughcontact::fe::case::Mesher;
+use roughcontact::fe::case::{MeshSpec, Mesher};
 use serde_json::json;
 
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -27,7 +27,7 @@ pub struct DeckCmd {
     #[command(flatten)]
     pub case: CaseArgs,
     /// Element order, 1 or 2.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = MeshSpec::default().order)]
     pub order: usize,
     /// FEniCSx: run under `mpirun -n RANKS` (≥ 2) instead of serially.
     #[arg(long)]

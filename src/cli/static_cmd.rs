@@ -6,8 +6,10 @@ use super::case_args::CaseArgs;
 use super::OutputArgs;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
-use roughcontact::fe::{Mesher, Space};
+use roughcontact::fe::{ContactCase, ForceCurve, MeshSpec, Mesher, Space};
+use roughcontact::fit::PowerLaw;
 use roughcontact::plot::{LinePlot, Style};
+use roughcontact::report::OutputDir;
 use serde_json::json;
 
 /// Which contact solver runs the case.
@@ -36,7 +38,7 @@ pub struct StaticCmd {
     #[arg(long, value_enum, default_value_t = SolverArg::Builtin)]
     pub solver: SolverArg,
     /// Element layers through the depth.
-    #[arg(long, default_value_t = 12)]
+    #[arg(long, default_value_t = MeshSpec::default().layers)]
     pub layers: usize,
     #[arg(long, value_enum, default_value_t = MesherArg::Builtin)]
     pub mesher: MesherArg,
@@ -60,11 +62,52 @@ pub fn run(a: StaticCmd) -> Result<()> {
         MesherArg::Gmsh => Mesher::Gmsh,
     };
     let (case, space_note) = a.case.case(mesher, a.layers, 1)?;
-    let curve = match a.solver {
+    let curve = solve(&a, &case, mesher)?;
+    let norm = curve.normalized();
+    let window = (a.fit_from * case.delta_max, a.fit_to * case.delta_max);
+    let fitted: Vec<(f64, f64)> = curve
+        .points
+        .iter()
+        .zip(&norm)
+        .filter(|(p, _)| p.delta >= window.0 * (1.0 - 1e-12) && p.delta <= window.1 * (1.0 + 1e-12))
+        .map(|(_, n)| *n)
+        .collect();
+    let fit = roughcontact::fit::power_law(&fitted);
+    let dir = a.out.create()?;
+    let files = write_files(&dir, &curve, &norm, &fitted, fit.as_ref())?;
+    let curve_json: Vec<serde_json::Value> = curve
+        .points
+        .iter()
+        .zip(&norm)
+        .map(|(p, n)| json!({"delta": p.delta, "force": p.force, "delta_star": n.0, "force_star": n.1, "contact_nodes": p.contact_nodes, "contact_area": p.contact_area}))
+        .collect();
+    let fit_json =
+        fit.as_ref().map(|f| json!({"k": f.k, "n": f.n, "r2": f.r2, "k_ci": f.k_ci, "n_ci": f.n_ci, "points": f.points}));
+    let v = json!({
+        "curve": curve_json,
+        "fit": fit_json,
+        "fit_window": {"delta_from": window.0, "delta_to": window.1},
+        "dofs": curve.dofs,
+        "seconds": curve.seconds,
+        "solver": curve.solver,
+        "space": if case.space == Space::TwoD { "2d" } else { "3d" },
+        "space_note": space_note,
+        "peak_memory_bytes": curve.peak_memory_bytes,
+        "files": files,
+    });
+    a.out.emit(&v, &human(&curve, &space_note, window, fit.as_ref(), &files));
+    Ok(())
+}
+
+/// The force curve of `case` from the chosen solver. The built-in solver runs in this process,
+/// whose peak resident memory is then reported as its peak memory (external solvers report
+/// their child process's).
+fn solve(a: &StaticCmd, case: &ContactCase, mesher: Mesher) -> Result<ForceCurve> {
+    let mut curve = match a.solver {
         SolverArg::Builtin if mesher == Mesher::Builtin => {
-            let mesh = roughcontact::fe::solver::case_mesh(&case)?;
+            let mesh = roughcontact::fe::solver::case_mesh(case)?;
             let bar = a.out.progress(case.steps as u64, "static");
-            let c = roughcontact::fe::solve_on_mesh(&mesh, &case, &mut |_| bar.inc(1))?;
+            let c = roughcontact::fe::solve_on_mesh(&mesh, case, &mut |_| bar.inc(1))?;
             bar.finish_and_clear();
             c
         }
@@ -72,24 +115,27 @@ pub fn run(a: StaticCmd) -> Result<()> {
         other => {
             let name = format!("{other:?}").to_lowercase();
             let work = roughcontact::fe::WorkDir::at(a.out.output.join(format!("work-{name}")))?;
-            roughcontact::solvers::solver_by_name(&name, mesher)?.solve(&case, &work)?
+            roughcontact::solvers::solver_by_name(&name, mesher)?.solve(case, &work)?
         }
     };
-    let norm = curve.normalized();
-    let (lo, hi) = (a.fit_from * case.delta_max, a.fit_to * case.delta_max);
-    let window: Vec<(f64, f64)> = curve
-        .points
-        .iter()
-        .zip(&norm)
-        .filter(|(p, _)| p.delta >= lo * (1.0 - 1e-12) && p.delta <= hi * (1.0 + 1e-12))
-        .map(|(_, n)| *n)
-        .collect();
-    let fit = roughcontact::fit::power_law(&window);
-    let dir = a.out.create()?;
+    if a.solver == SolverArg::Builtin {
+        curve.peak_memory_bytes = roughcontact::bench::peak_rss_bytes();
+    }
+    Ok(curve)
+}
+
+/// force.csv and force.svg (the curve with the fit over the window points `fitted`).
+fn write_files(
+    dir: &OutputDir,
+    curve: &ForceCurve,
+    norm: &[(f64, f64)],
+    fitted: &[(f64, f64)],
+    fit: Option<&PowerLaw>,
+) -> Result<[String; 2]> {
     let rows: Vec<Vec<f64>> = curve
         .points
         .iter()
-        .zip(&norm)
+        .zip(norm)
         .map(|(p, n)| {
             vec![p.delta, p.force, n.0, n.1, p.contact_nodes.unwrap_or(0) as f64, p.contact_area.unwrap_or(0.0)]
         })
@@ -103,33 +149,23 @@ pub fn run(a: StaticCmd) -> Result<()> {
     let mut plot =
         LinePlot::new(&format!("P*(δ*), {} solver", curve.solver), "δ* = δ / L", "P* = P / (A₀ E')").log_log();
     plot.add("FE", positive, Style::Points, 0);
-    if let Some(f) = &fit {
-        let fitted: Vec<(f64, f64)> = window.iter().map(|p| (p.0, f.eval(p.0))).collect();
-        plot.add(&format!("fit k = {:.4}, n = {:.4}", f.k, f.n), fitted, Style::Solid, 1);
+    if let Some(f) = fit {
+        let line: Vec<(f64, f64)> = fitted.iter().map(|p| (p.0, f.eval(p.0))).collect();
+        plot.add(&format!("fit k = {:.4}, n = {:.4}", f.k, f.n), line, Style::Solid, 1);
     }
     let svg = dir.file("force.svg");
     plot.save(&svg)?;
-    let curve_json: Vec<serde_json::Value> = curve
-        .points
-        .iter()
-        .zip(&norm)
-        .map(|(p, n)| json!({"delta": p.delta, "force": p.force, "delta_star": n.0, "force_star": n.1, "contact_nodes": p.contact_nodes, "contact_area": p.contact_area}))
-        .collect();
-    let fit_json =
-        fit.map(|f| json!({"k": f.k, "n": f.n, "r2": f.r2, "k_ci": f.k_ci, "n_ci": f.n_ci, "points": f.points}));
-    let files = [csv.display().to_string(), svg.display().to_string()];
-    let v = json!({
-        "curve": curve_json,
-        "fit": fit_json,
-        "fit_window": {"delta_from": lo, "delta_to": hi},
-        "dofs": curve.dofs,
-        "seconds": curve.seconds,
-        "solver": curve.solver,
-        "space": if case.space == Space::TwoD { "2d" } else { "3d" },
-        "space_note": space_note,
-        "peak_memory_bytes": curve.peak_memory_bytes,
-        "files": files,
-    });
+    Ok([csv.display().to_string(), svg.display().to_string()])
+}
+
+/// The human-readable summary.
+fn human(
+    curve: &ForceCurve,
+    space_note: &str,
+    (lo, hi): (f64, f64),
+    fit: Option<&PowerLaw>,
+    files: &[String],
+) -> String {
     let last = curve.points.last().expect("at least one step");
     let fit_text = match fit {
         Some(f) => format!(
@@ -138,7 +174,7 @@ pub fn run(a: StaticCmd) -> Result<()> {
         ),
         None => "no fit: fewer than 2 points with P > 0 in the window".to_string(),
     };
-    let human = format!(
+    format!(
         "static: {space_note}\nsolver {}, {} DOFs, {} steps in {:.2} s\nδ_max = {:e} m: P = {:e} N, {} nodes in contact, area {:e} m²\nfit over δ in [{lo:e}, {hi:e}] m: {fit_text}\nwrote {}\n",
         curve.solver,
         curve.dofs,
@@ -149,7 +185,5 @@ pub fn run(a: StaticCmd) -> Result<()> {
         last.contact_nodes.unwrap_or(0),
         last.contact_area.unwrap_or(0.0),
         files.join(", "),
-    );
-    a.out.emit(&v, &human);
-    Ok(())
+    )
 }

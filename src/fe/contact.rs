@@ -11,6 +11,10 @@
 //! reaction λ_i turns tensile is released, an inactive node that penetrates is activated.
 //! The flat constrains only u_z. The contact area is the sum of the tributary areas (projected
 //! on the nominal plane) of the nodes in contact.
+//!
+//! [`RigidFlat`] is the geometry (candidate nodes, initial gaps, tributary areas);
+//! [`ContactState`] the converged contact state of a solve (active set, reactions, nodes in
+//! contact), shared by the Newton and the condensed engines.
 
 use crate::error::{Error, Result};
 use crate::mesh::{CellKind, Mesh};
@@ -98,4 +102,58 @@ fn projected_measure(p: &[[f64; 3]], dim: usize) -> f64 {
     let m = p.len();
     let twice: f64 = (0..m).map(|i| p[i][0] * p[(i + 1) % m][1] - p[(i + 1) % m][0] * p[i][1]).sum();
     0.5 * twice.abs()
+}
+
+/// The contact state at the top nodes.
+pub struct ContactState {
+    pub flat: RigidFlat,
+    pub active: Vec<bool>,
+    /// Nodes on the flat (active, or inactive with a zero reaction but no gap, as the corner
+    /// nodes of quadratic faces under a smooth pressure): these count as in contact.
+    pub touching: Vec<bool>,
+    /// Reactions λ_i (N; per unit depth in 2D) at the converged state.
+    pub reaction: Vec<f64>,
+    /// Penetration tolerance (m).
+    pub gap_tolerance: f64,
+}
+
+impl ContactState {
+    /// No node in contact; penetration tolerance 1e-9 `delta_max`.
+    pub fn new(flat: RigidFlat, delta_max: f64) -> ContactState {
+        let n = flat.nodes.len();
+        ContactState {
+            flat,
+            active: vec![false; n],
+            touching: vec![false; n],
+            reaction: vec![0.0; n],
+            gap_tolerance: 1e-9 * delta_max,
+        }
+    }
+
+    /// Mark the touching nodes given the vertical displacements `u_top` of the top nodes.
+    pub fn mark_touching(&mut self, delta: f64, u_top: impl Fn(usize) -> f64) {
+        for t in 0..self.flat.nodes.len() {
+            self.touching[t] = self.active[t] || u_top(t) >= self.flat.gap[t] - delta - self.gap_tolerance;
+        }
+    }
+
+    /// (Σ λ_i, nodes in contact, contact area, max λ_i / A_i) at the converged state (λ per unit
+    /// depth in 2D, where A_i includes the depth).
+    pub fn summary(&self, depth: f64) -> (f64, usize, f64, f64) {
+        let mut force = 0.0;
+        let mut nodes = 0;
+        let mut area = 0.0;
+        let mut pmax: f64 = 0.0;
+        for t in 0..self.flat.nodes.len() {
+            force += self.reaction[t];
+            if self.touching[t] {
+                nodes += 1;
+                area += self.flat.area[t];
+                if self.flat.area[t] > 0.0 {
+                    pmax = pmax.max(self.reaction[t] * depth / self.flat.area[t]);
+                }
+            }
+        }
+        (force, nodes, area, pmax)
+    }
 }

@@ -1,0 +1,140 @@
+//! The condensed elastic engine of the built-in FE contact solver (linear elasticity only).
+//!
+//! For a linear elastic block the frictionless contact problem of `fe::contact` reduces to the
+//! top nodes' vertical DOFs: with the compliance G = (K⁻¹)_zz (the vertical displacement of
+//! every top node under a unit upward force at one of them), the reactions λ on the active set
+//! A solve G_AA λ_A = δ - g_A, and u_z = -G λ elsewhere. Given the mesh, the material and the
+//! δ schedule, it computes λ and the contact set per step. Method: one factorisation of K with
+//! the supports imposed (`fe::constraints`), one batched solve per node that ever touches (the
+//! columns of G, computed on demand), a dense Cholesky of G_AA, and the primal-dual active-set
+//! update (Hintermüller, Ito & Kunisch 2002) until the set is unchanged.
+
+use super::assembly::Assembler;
+use super::case::Material;
+use super::constraints::{fixed_dofs, zero_constrained};
+use super::contact::{ContactState, RigidFlat};
+use super::material::MaterialState;
+use super::ordering::nested_dissection;
+use super::sparse::Cholesky;
+use super::work::StepInfo;
+use crate::error::Result;
+use crate::mesh::Mesh;
+
+/// Linear elastic block condensed on the top nodes' vertical DOFs.
+pub struct Condensed {
+    pub contact: ContactState,
+    chol: Cholesky,
+    pub dofs: usize,
+    /// The vertical DOF of each top node.
+    top_dof: Vec<usize>,
+    /// Column t of the compliance G: vertical displacement of every top node under a unit
+    /// upward force at top node t.
+    columns: Vec<Option<Vec<f64>>>,
+}
+
+impl Condensed {
+    pub fn new(mesh: &Mesh, material: &Material, depth: f64, delta_max: f64) -> Result<Condensed> {
+        let mut asm = Assembler::new(mesh)?;
+        let states = vec![MaterialState::default(); asm.points()];
+        let dofs = asm.dofs;
+        asm.assemble(material, &vec![0.0; dofs], &states, true);
+        let mut k = asm.matrix;
+        zero_constrained(&mut k, &fixed_dofs(mesh));
+        let mut chol = Cholesky::analyse_best(&k, &nested_dissection(mesh))?;
+        chol.factorize(&k)?;
+        let flat = RigidFlat::new(mesh, depth)?;
+        let top_dof = flat.nodes.iter().map(|&n| n * mesh.dim + mesh.dim - 1).collect();
+        let ntop = flat.nodes.len();
+        Ok(Condensed { contact: ContactState::new(flat, delta_max), chol, dofs, top_dof, columns: vec![None; ntop] })
+    }
+
+    /// Compute the compliance columns of `ts` that are missing (one batched solve).
+    fn ensure_columns(&mut self, ts: &[usize]) {
+        let missing: Vec<usize> = ts.iter().cloned().filter(|&t| self.columns[t].is_none()).collect();
+        if missing.is_empty() {
+            return;
+        }
+        let n = self.dofs;
+        let mut rhs = vec![0.0; n * missing.len()];
+        for (c, &t) in missing.iter().enumerate() {
+            rhs[c * n + self.top_dof[t]] = 1.0;
+        }
+        self.chol.solve_many(&mut rhs, n, missing.len());
+        for (c, &t) in missing.iter().enumerate() {
+            self.columns[t] = Some(self.top_dof.iter().map(|&d| rhs[c * n + d]).collect());
+        }
+    }
+
+    /// Vertical displacements of all top nodes under reactions λ on `set`: u = -G λ.
+    fn displacements(&self, set: &[usize], lambda: &[f64]) -> Vec<f64> {
+        let mut u = vec![0.0; self.top_dof.len()];
+        for (&t, &l) in set.iter().zip(lambda) {
+            let col = self.columns[t].as_ref().expect("compliance column");
+            for (ui, g) in u.iter_mut().zip(col) {
+                *ui -= g * l;
+            }
+        }
+        u
+    }
+
+    /// The reactions on `set` at interference `delta`: G_AA λ = δ - g_A (None if G_AA is not
+    /// positive definite).
+    fn reactions(&mut self, set: &[usize], delta: f64) -> Option<Vec<f64>> {
+        self.ensure_columns(set);
+        let m = set.len();
+        let g = nalgebra::DMatrix::from_fn(m, m, |i, j| {
+            let (a, b) = (set[i], set[j]);
+            0.5 * (self.columns[b].as_ref().unwrap()[a] + self.columns[a].as_ref().unwrap()[b])
+        });
+        let b = nalgebra::DVector::from_iterator(m, set.iter().map(|&t| delta - self.contact.flat.gap[t]));
+        Some(g.cholesky()?.solve(&b).as_slice().to_vec())
+    }
+
+    /// Equilibrium at interference `delta` from the converged state; on failure the converged
+    /// state is untouched and the largest penetration of the last iterate is returned.
+    pub fn increment(&mut self, delta: f64, max_iterations: usize, info: &mut StepInfo) -> std::result::Result<(), f64> {
+        let ntop = self.top_dof.len();
+        let mut active = self.contact.active.clone();
+        let prev: Vec<usize> = (0..ntop).filter(|&t| active[t]).collect();
+        let prev_l: Vec<f64> = prev.iter().map(|&t| self.contact.reaction[t]).collect();
+        let mut u = self.displacements(&prev, &prev_l);
+        for t in 0..ntop {
+            if u[t] > self.contact.flat.gap[t] - delta + self.contact.gap_tolerance {
+                active[t] = true;
+            }
+        }
+        let mut worst = f64::NAN;
+        for _ in 0..max_iterations {
+            info.iterations += 1;
+            let set: Vec<usize> = (0..ntop).filter(|&t| active[t]).collect();
+            let Some(lambda) = self.reactions(&set, delta) else { return Err(worst) };
+            u = self.displacements(&set, &lambda);
+            let mut changed = false;
+            let mut next = vec![false; ntop];
+            for (k, &t) in set.iter().enumerate() {
+                next[t] = lambda[k] > 0.0;
+                changed |= !next[t];
+            }
+            worst = 0.0;
+            for t in 0..ntop {
+                let over = u[t] - (self.contact.flat.gap[t] - delta);
+                if !active[t] && over > self.contact.gap_tolerance {
+                    next[t] = true;
+                    changed = true;
+                    worst = f64::max(worst, over);
+                }
+            }
+            if !changed {
+                self.contact.reaction = vec![0.0; ntop];
+                for (k, &t) in set.iter().enumerate() {
+                    self.contact.reaction[t] = lambda[k];
+                }
+                self.contact.active = active;
+                self.contact.mark_touching(delta, |t| u[t]);
+                return Ok(());
+            }
+            active = next;
+        }
+        Err(worst)
+    }
+}
