@@ -7,8 +7,8 @@
 
 use super::BenchRow;
 use crate::external::{sample_rough_case, CalculiX, FenicsX, FreeFem};
-use crate::solvers::BuiltinOnGmsh;
 use crate::fe::case::{ContactSolver, ForceCurve, Material, WorkDir};
+use crate::solvers::BuiltinOnGmsh;
 
 /// Rows for builtin-gmsh, fenicsx, fenicsx under mpirun -n 2, freefem and calculix.
 /// `quick`: a 9 × 9 grid (921 DOFs); else 17 × 17.

@@ -16,7 +16,7 @@
 use super::{peak_rss_bytes, reset_peak_rss, time_it, BenchRow};
 use crate::error::Result;
 use crate::fe::samples::HertzSample;
-use crate::fe::solver::{case_mesh, solve_detailed, solve_on_mesh, StepInfo};
+use crate::fe::solver::{case_mesh, solve_detailed, solve_on_mesh, Work};
 use crate::fe::{ContactCase, ForceCurve, Material, MeshSpec, Space};
 use crate::surface::{HeightMap, SurfaceKind, WmParams};
 use std::time::Instant;
@@ -115,7 +115,7 @@ fn thesis(quick: bool) -> Result<Vec<BenchRow>> {
         );
         let refined = ContactCase { mesh: MeshSpec { refinement: 2, ..case.mesh.clone() }, ..case.clone() };
         let reference = solve_case(&refined)?;
-        let total = |f: fn(&StepInfo) -> usize| infos.iter().map(f).sum::<usize>();
+        let work = Work::total(curve.dofs, &infos);
         rows.push(BenchRow {
             case: format!("thesis WM D=2.4 {grid}x{grid} 3D {steps} steps {name}: |P/P_ref - 1| at δ_max, reference refine=2 ({} DOFs)", reference.dofs),
             method: "builtin-3d-hex8".into(),
@@ -123,9 +123,7 @@ fn thesis(quick: bool) -> Result<Vec<BenchRow>> {
                 "grid={grid} refine=1 layers={} s/step={:.2} newton={} factorisations={} cg={}",
                 case.mesh.layers,
                 seconds / steps as f64,
-                total(|i| i.iterations),
-                total(|i| i.factorizations),
-                total(|i| i.cg_iterations),
+                work.newton_iterations, work.factorizations, work.cg_iterations,
             ),
             error: relative(final_force(&curve), final_force(&reference)),
             seconds,

@@ -1,5 +1,13 @@
 //! Work-precision measurements shared by `roughcontact bench` and the benchmarks: every
 //! numerical method reports rows of (work, error) on a sample problem with a known answer.
+//!
+//! Why a library room of its own, at the top beside `study` (it imports `fe`, `dynamics`,
+//! `external`, `solvers`, ...; only `cli` imports it): it is the one room that measures the
+//! process, wall time ([`time_it`]) and peak resident memory ([`peak_rss_bytes`], read from
+//! `/proc/self/status`), so that the numerical modules never do (they return their own work
+//! counters, e.g. `fe::work`). It is not inside the CLI because the sample problems and their
+//! rows are shared by `roughcontact bench`, the Criterion benchmarks (`benches/`) and tests;
+//! the CLI only formats them (bench.csv, bench.md, plots).
 
 pub mod dynamics;
 pub mod external;

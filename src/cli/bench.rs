@@ -6,7 +6,7 @@ use anyhow::{bail, Result};
 use clap::Args;
 use roughcontact::bench::{self, BenchRow};
 use roughcontact::plot::{LinePlot, Style};
-use roughcontact::report::markdown_table;
+use roughcontact::report::{markdown_table, OutputDir};
 use serde_json::json;
 
 #[derive(Args, Debug)]
@@ -57,9 +57,34 @@ pub fn run(a: BenchCmd) -> Result<()> {
     }
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let dir = a.out.create()?;
-    let fmt_opt = |v: Option<u64>| v.map(|x| x.to_string()).unwrap_or_default();
+    let csv_path = dir.write("bench.csv", bench_csv(&rows).as_bytes())?;
+    let mut md = bench_table(&rows, cores, a.quick);
+    let plots = work_precision_plots(&dir, &rows, &mut md)?;
+    let bad = bench::inconsistent_groups(&rows);
+    if !bad.is_empty() {
+        md.push_str(&format!("\n**Warning**: error does not fall with work in: {}\n", bad.join("; ")));
+    }
+    let md_path = dir.write("bench.md", md.as_bytes())?;
+    let v = json!({
+        "cores": cores,
+        "quick": a.quick,
+        "rows": rows,
+        "inconsistent": bad,
+        "files": [csv_path.display().to_string(), md_path.display().to_string()],
+        "plots": plots,
+    });
+    a.out.emit(&v, &md);
+    Ok(())
+}
+
+fn fmt_opt(v: Option<u64>) -> String {
+    v.map(|x| x.to_string()).unwrap_or_default()
+}
+
+/// bench.csv: one line per row.
+fn bench_csv(rows: &[BenchRow]) -> String {
     let mut csv = String::from("case,method,parameter,error,seconds,seconds_spread,evaluations,peak_memory_bytes\n");
-    for r in &rows {
+    for r in rows {
         csv.push_str(&format!(
             "\"{}\",\"{}\",\"{}\",{:e},{:e},{:e},{},{}\n",
             r.case,
@@ -72,7 +97,11 @@ pub fn run(a: BenchCmd) -> Result<()> {
             fmt_opt(r.peak_memory_bytes)
         ));
     }
-    let csv_path = dir.write("bench.csv", csv.as_bytes())?;
+    csv
+}
+
+/// The head of bench.md: machine, mode and the table of rows.
+fn bench_table(rows: &[BenchRow], cores: usize, quick: bool) -> String {
     let table: Vec<Vec<String>> = rows
         .iter()
         .map(|r| {
@@ -90,15 +119,21 @@ pub fn run(a: BenchCmd) -> Result<()> {
         .collect();
     let mut md = format!(
         "# roughcontact benchmark\n\nMachine: {cores} cores. Mode: {}. Times: median over repetitions after one warm-up; spread = max - min.\n\n",
-        if a.quick { "quick" } else { "full" }
+        if quick { "quick" } else { "full" }
     );
     md.push_str(&markdown_table(
         &["case", "method", "parameter", "error", "seconds", "spread", "evaluations", "peak MiB"],
         &table,
     ));
+    md
+}
+
+/// One work-precision plot (error against seconds, one line per method) per case, linked
+/// from `md`; the plot paths.
+fn work_precision_plots(dir: &OutputDir, rows: &[BenchRow], md: &mut String) -> Result<Vec<String>> {
     let mut plots = Vec::new();
     let mut by_case: Vec<(String, Vec<(String, Vec<(f64, f64)>)>)> = Vec::new();
-    for ((case, method), g) in bench::groups(&rows) {
+    for ((case, method), g) in bench::groups(rows) {
         let pts: Vec<(f64, f64)> = g.iter().map(|r| (r.seconds, r.error)).collect();
         match by_case.iter_mut().find(|(c, _)| *c == case) {
             Some((_, v)) => v.push((method, pts)),
@@ -115,19 +150,5 @@ pub fn run(a: BenchCmd) -> Result<()> {
         md.push_str(&format!("\n![{case}]({name})\n"));
         plots.push(dir.file(&name).display().to_string());
     }
-    let bad = bench::inconsistent_groups(&rows);
-    if !bad.is_empty() {
-        md.push_str(&format!("\n**Warning**: error does not fall with work in: {}\n", bad.join("; ")));
-    }
-    let md_path = dir.write("bench.md", md.as_bytes())?;
-    let v = json!({
-        "cores": cores,
-        "quick": a.quick,
-        "rows": rows,
-        "inconsistent": bad,
-        "files": [csv_path.display().to_string(), md_path.display().to_string()],
-        "plots": plots,
-    });
-    a.out.emit(&v, &md);
-    Ok(())
+    Ok(plots)
 }

@@ -6,9 +6,9 @@ use anyhow::{bail, Result};
 use clap::Args;
 use roughcontact::plot::{LinePlot, Style};
 use roughcontact::report::markdown_table;
+use roughcontact::solvers::solver_by_name;
 use roughcontact::study::compare::{compare, MIN_LOAD_FRACTION};
 use roughcontact::study::config::CaseFile;
-use roughcontact::solvers::solver_by_name;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]

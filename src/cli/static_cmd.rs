@@ -81,8 +81,9 @@ pub fn run(a: StaticCmd) -> Result<()> {
         .zip(&norm)
         .map(|(p, n)| json!({"delta": p.delta, "force": p.force, "delta_star": n.0, "force_star": n.1, "contact_nodes": p.contact_nodes, "contact_area": p.contact_area}))
         .collect();
-    let fit_json =
-        fit.as_ref().map(|f| json!({"k": f.k, "n": f.n, "r2": f.r2, "k_ci": f.k_ci, "n_ci": f.n_ci, "points": f.points}));
+    let fit_json = fit
+        .as_ref()
+        .map(|f| json!({"k": f.k, "n": f.n, "r2": f.r2, "k_ci": f.k_ci, "n_ci": f.n_ci, "points": f.points}));
     let v = json!({
         "curve": curve_json,
         "fit": fit_json,

@@ -3,9 +3,9 @@
 
 use anyhow::Result;
 use clap::Args;
+use roughcontact::solvers::solver_by_name;
 use roughcontact::study::dynamics::run_dynamics;
 use roughcontact::study::report::write_report;
-use roughcontact::solvers::solver_by_name;
 use roughcontact::study::{run_static, Progress, RunOptions, StudyConfig};
 use std::path::PathBuf;
 

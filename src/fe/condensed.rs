@@ -92,7 +92,12 @@ impl Condensed {
 
     /// Equilibrium at interference `delta` from the converged state; on failure the converged
     /// state is untouched and the largest penetration of the last iterate is returned.
-    pub fn increment(&mut self, delta: f64, max_iterations: usize, info: &mut StepInfo) -> std::result::Result<(), f64> {
+    pub fn increment(
+        &mut self,
+        delta: f64,
+        max_iterations: usize,
+        info: &mut StepInfo,
+    ) -> std::result::Result<(), f64> {
         let ntop = self.top_dof.len();
         let mut active = self.contact.active.clone();
         let prev: Vec<usize> = (0..ntop).filter(|&t| active[t]).collect();

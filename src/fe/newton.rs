@@ -187,7 +187,12 @@ impl Newton {
 
     /// Newton to equilibrium at interference `delta` from the converged state; on failure the
     /// converged state is untouched and the last free-residual norm is returned.
-    pub fn increment(&mut self, delta: f64, max_iterations: usize, info: &mut StepInfo) -> std::result::Result<(), f64> {
+    pub fn increment(
+        &mut self,
+        delta: f64,
+        max_iterations: usize,
+        info: &mut StepInfo,
+    ) -> std::result::Result<(), f64> {
         let mut u = self.u.clone();
         let mut active = self.contact.active.clone();
         let mut last = f64::NAN;
@@ -241,7 +246,15 @@ impl Newton {
 
     /// Make the iterate (`u`, `active`, Gauss-point `states`, internal force `f`) the
     /// converged state at interference `delta`.
-    fn accept(&mut self, u: Vec<f64>, active: Vec<bool>, states: Vec<MaterialState>, plastic: usize, f: &[f64], delta: f64) {
+    fn accept(
+        &mut self,
+        u: Vec<f64>,
+        active: Vec<bool>,
+        states: Vec<MaterialState>,
+        plastic: usize,
+        f: &[f64],
+        delta: f64,
+    ) {
         let ntop = active.len();
         self.u = u;
         self.states = states;
@@ -258,7 +271,13 @@ impl Newton {
 
     /// The Newton step on the free DOFs with the imposed increments `target` on the
     /// `constrained` ones, at internal force `f` (None when the factorisation fails).
-    fn newton_step(&mut self, f: &[f64], constrained: &[bool], target: &[f64], info: &mut StepInfo) -> Option<Vec<f64>> {
+    fn newton_step(
+        &mut self,
+        f: &[f64],
+        constrained: &[bool],
+        target: &[f64],
+        info: &mut StepInfo,
+    ) -> Option<Vec<f64>> {
         let mut rhs: Vec<f64> = f.iter().map(|v| -v).collect();
         impose(&self.stiffness, constrained, target, &mut self.system.values, &mut rhs);
         self.linear_solve(rhs, constrained, info)

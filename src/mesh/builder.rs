@@ -16,9 +16,9 @@
 //! indentation whose contact is small compared with L, e.g. the Hertz check) for
 //! [`block_mesh_on_lines`].
 
+use super::spec::{MeshSpec, Space};
 use super::{CellKind, Mesh};
 use crate::error::{require, Result};
-use super::spec::{MeshSpec, Space};
 use crate::surface::{HeightMap, SurfaceKind};
 use std::collections::BTreeMap;
 

@@ -47,8 +47,17 @@ pub fn parse_msh(bytes: &[u8], path: &Path) -> Result<Mesh> {
     let nodes = msh.data.nodes.as_ref().ok_or_else(|| fail(0, "no $Nodes section".into()))?;
     let elements = msh.data.elements.as_ref().ok_or_else(|| fail(0, "no $Elements section".into()))?;
     let entities = msh.data.entities.as_ref().ok_or_else(|| fail(0, "no $Entities section".into()))?;
+    let coords = node_coordinates(nodes);
+    let (dim, kind, cell_tags) = cell_blocks(elements).map_err(|m| fail(0, m))?;
+    let (points, index) = referenced_nodes(&coords, &cell_tags, dim).map_err(|m| fail(0, m))?;
+    let cells: Vec<Vec<usize>> =
+        cell_tags.iter().map(|c| oriented(kind, c.iter().map(|t| index[t]).collect(), &points)).collect();
+    let node_sets = boundary_sets(bytes, elements, entities, dim, &index).map_err(|m| fail(0, m))?;
+    Ok(Mesh { dim: dim as usize, kind, nodes: points, cells, node_sets })
+}
 
-    // Node tag -> coordinates.
+/// Node tag -> coordinates.
+fn node_coordinates(nodes: &mshio::Nodes<u64, i32, f64>) -> HashMap<u64, [f64; 3]> {
     let mut coords: HashMap<u64, [f64; 3]> = HashMap::new();
     let mut next_tag = nodes.min_node_tag;
     for block in &nodes.node_blocks {
@@ -67,53 +76,69 @@ pub fn parse_msh(bytes: &[u8], path: &Path) -> Result<Mesh> {
             }
         }
     }
+    coords
+}
 
-    // Cells: the element blocks of the highest dimension, all of one supported kind.
-    let dim =
-        elements.element_blocks.iter().map(|b| b.entity_dim).max().ok_or_else(|| fail(0, "no elements".into()))?;
+/// The cells: the element blocks of the highest dimension, all of one supported kind, as
+/// (dimension, kind, node tags per cell).
+fn cell_blocks(elements: &mshio::Elements<u64, i32>) -> std::result::Result<(i32, CellKind, Vec<&[u64]>), String> {
+    let dim = elements.element_blocks.iter().map(|b| b.entity_dim).max().ok_or("no elements")?;
     if dim != 2 && dim != 3 {
-        return Err(fail(0, format!("the highest element dimension is {dim}; a 2D or 3D mesh is needed")));
+        return Err(format!("the highest element dimension is {dim}; a 2D or 3D mesh is needed"));
     }
     let mut kind = None;
     let mut cell_tags: Vec<&[u64]> = Vec::new();
     for block in elements.element_blocks.iter().filter(|b| b.entity_dim == dim) {
         let k = cell_kind(block.element_type).ok_or_else(|| {
-            fail(0, format!("unsupported element type {:?} (Gmsh type {}); supported: Tet4, Tet10, Hex8 (3D), Tri3, Tri6, Quad4 (2D)",
-                block.element_type, block.element_type as u32))
+            format!("unsupported element type {:?} (Gmsh type {}); supported: Tet4, Tet10, Hex8 (3D), Tri3, Tri6, Quad4 (2D)",
+                block.element_type, block.element_type as u32)
         })?;
         if *kind.get_or_insert(k) != k {
-            return Err(fail(
-                0,
-                format!("mixed cell kinds {:?} and {k:?}: one kind per mesh is supported", kind.unwrap()),
-            ));
+            return Err(format!("mixed cell kinds {:?} and {k:?}: one kind per mesh is supported", kind.unwrap()));
         }
         cell_tags.extend(block.elements.iter().map(|e| e.nodes.as_slice()));
     }
-    let kind = kind.ok_or_else(|| fail(0, "no cells".into()))?;
+    let kind = kind.ok_or("no cells")?;
+    Ok((dim, kind, cell_tags))
+}
 
-    // Keep the referenced nodes, numbered in tag order.
+/// The nodes referenced by a cell, numbered in tag order (2D: mapped to the section plane),
+/// and the map tag -> index.
+#[allow(clippy::type_complexity)]
+fn referenced_nodes(
+    coords: &HashMap<u64, [f64; 3]>,
+    cell_tags: &[&[u64]],
+    dim: i32,
+) -> std::result::Result<(Vec<[f64; 3]>, HashMap<u64, usize>), String> {
     let mut used: Vec<u64> = cell_tags.iter().flat_map(|c| c.iter().copied()).collect();
     used.sort_unstable();
     used.dedup();
     let mut index: HashMap<u64, usize> = HashMap::with_capacity(used.len());
     let mut points = Vec::with_capacity(used.len());
     for &tag in &used {
-        let p = coords
-            .get(&tag)
-            .ok_or_else(|| fail(0, format!("an element references node tag {tag}, which is not in $Nodes")))?;
+        let p =
+            coords.get(&tag).ok_or_else(|| format!("an element references node tag {tag}, which is not in $Nodes"))?;
         if !p.iter().all(|x| x.is_finite()) {
-            return Err(fail(0, format!("node {tag} has a non-finite coordinate {p:?}")));
+            return Err(format!("node {tag} has a non-finite coordinate {p:?}"));
         }
         index.insert(tag, points.len());
         points.push(*p);
     }
     if dim == 2 {
-        to_section_plane(&mut points).map_err(|m| fail(0, m))?;
+        to_section_plane(&mut points)?;
     }
-    let cells: Vec<Vec<usize>> =
-        cell_tags.iter().map(|c| oriented(kind, c.iter().map(|t| index[t]).collect(), &points)).collect();
+    Ok((points, index))
+}
 
-    // Boundary node sets from the physical groups of dimension dim - 1.
+/// Boundary node sets from the physical groups of dimension `dim - 1`; "bottom" and "top"
+/// must be non-empty.
+fn boundary_sets(
+    bytes: &[u8],
+    elements: &mshio::Elements<u64, i32>,
+    entities: &mshio::Entities<i32, f64>,
+    dim: i32,
+    index: &HashMap<u64, usize>,
+) -> std::result::Result<BTreeMap<String, Vec<usize>>, String> {
     let names = physical_names(bytes);
     let group_tags: HashMap<i32, Vec<i32>> = match dim - 1 {
         1 => entities.curves.iter().map(|c| (c.tag, c.physical_tags.clone())).collect(),
@@ -137,13 +162,13 @@ pub fn parse_msh(bytes: &[u8], path: &Path) -> Result<Mesh> {
     for required in ["bottom", "top"] {
         if node_sets.get(required).map_or(true, |s| s.is_empty()) {
             let what = if dim == 3 { "Physical Surface" } else { "Physical Curve" };
-            return Err(fail(0, format!(
+            return Err(format!(
                 "no boundary nodes in group \"{required}\": the mesh needs {what}(\"bottom\", 1) and (\"top\", 2) (found: {:?})",
                 node_sets.keys().collect::<Vec<_>>()
-            )));
+            ));
         }
     }
-    Ok(Mesh { dim: dim as usize, kind, nodes: points, cells, node_sets })
+    Ok(node_sets)
 }
 
 /// Default name of a boundary physical tag (the contract with the .geo templates).

@@ -37,7 +37,11 @@ pub const REGISTRY: &[Entry] = &[
         description: "built-in FE solver (on the Gmsh mesh when the mesher is gmsh)",
         build: builtin,
     },
-    Entry { name: "fenicsx", description: "FEniCSx (dolfinx), on the Gmsh mesh", build: |_| Box::new(FenicsX::default()) },
+    Entry {
+        name: "fenicsx",
+        description: "FEniCSx (dolfinx), on the Gmsh mesh",
+        build: |_| Box::new(FenicsX::default()),
+    },
     Entry { name: "freefem", description: "FreeFEM, on the Gmsh mesh", build: |_| Box::new(FreeFem::default()) },
     Entry { name: "calculix", description: "CalculiX, on the Gmsh mesh", build: |_| Box::new(CalculiX::default()) },
     Entry {
