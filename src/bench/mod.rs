@@ -92,7 +92,10 @@ pub fn inconsistent_groups(rows: &[BenchRow]) -> Vec<String> {
             let work = |r: &BenchRow| r.evaluations.map(|e| e as f64).unwrap_or(r.seconds);
             let cheap = g.iter().min_by(|a, b| work(a).partial_cmp(&work(b)).unwrap()).unwrap();
             let dear = g.iter().max_by(|a, b| work(a).partial_cmp(&work(b)).unwrap()).unwrap();
-            !(dear.error <= cheap.error) || g.iter().any(|r| !r.error.is_finite())
+            dear.error.is_nan()
+                || cheap.error.is_nan()
+                || dear.error > cheap.error
+                || g.iter().any(|r| !r.error.is_finite())
         })
         .map(|((c, m), _)| format!("{c} / {m}"))
         .collect()

@@ -132,7 +132,9 @@ fn bench_table(rows: &[BenchRow], cores: usize, quick: bool) -> String {
 /// from `md`; the plot paths.
 fn work_precision_plots(dir: &OutputDir, rows: &[BenchRow], md: &mut String) -> Result<Vec<String>> {
     let mut plots = Vec::new();
-    let mut by_case: Vec<(String, Vec<(String, Vec<(f64, f64)>)>)> = Vec::new();
+    // Per case: per method, the (seconds, error) points.
+    type Lines = Vec<(String, Vec<(f64, f64)>)>;
+    let mut by_case: Vec<(String, Lines)> = Vec::new();
     for ((case, method), g) in bench::groups(rows) {
         let pts: Vec<(f64, f64)> = g.iter().map(|r| (r.seconds, r.error)).collect();
         match by_case.iter_mut().find(|(c, _)| *c == case) {

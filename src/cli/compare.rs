@@ -27,7 +27,7 @@ pub struct CompareCmd {
 
 pub fn run(a: CompareCmd) -> Result<()> {
     a.out.check()?;
-    if !(a.tolerance > 0.0) {
+    if a.tolerance.is_nan() || a.tolerance <= 0.0 {
         bail!("invalid parameter tolerance = {}: must be > 0", a.tolerance);
     }
     let file = CaseFile::read(&a.case)?;

@@ -146,7 +146,9 @@ pub struct ForceCurve {
     pub dofs: usize,
     /// Wall time of the solve (s).
     pub seconds: f64,
-    /// Peak resident memory of the solver process (bytes), where measured.
+    /// Peak resident memory of the solver process (bytes), where measured: an external solver
+    /// reports its child process's; the built-in solvers leave it None (the caller measures
+    /// its own process, e.g. `roughcontact static`).
     pub peak_memory_bytes: Option<u64>,
 }
 

@@ -35,7 +35,7 @@ pub fn preconditioned_cg(
     for k in 1..=max_iterations {
         let q = a.sym_matvec(&p);
         let pq = dot(&p, &q);
-        if !(pq > 0.0) {
+        if pq.is_nan() || pq <= 0.0 {
             return None;
         }
         let alpha = rz / pq;

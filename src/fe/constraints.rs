@@ -31,6 +31,7 @@ pub fn fixed_dofs(mesh: &Mesh) -> Vec<bool> {
 
 /// Impose u_i = `target[i]` on the `constrained` DOFs: writes K̃ into `system` (same pattern as
 /// `k`) and turns `rhs` (f on entry) into f̃.
+#[allow(clippy::needless_range_loop)] // p indexes the pattern (row_idx), k's values and system together
 pub fn impose(k: &LowerCsc, constrained: &[bool], target: &[f64], system: &mut [f64], rhs: &mut [f64]) {
     for j in 0..k.n {
         for p in k.col_ptr[j]..k.col_ptr[j + 1] {
@@ -47,9 +48,9 @@ pub fn impose(k: &LowerCsc, constrained: &[bool], target: &[f64], system: &mut [
             }
         }
     }
-    for i in 0..k.n {
+    for (i, r) in rhs.iter_mut().enumerate().take(k.n) {
         if constrained[i] {
-            rhs[i] = system[k.col_ptr[i]] * target[i];
+            *r = system[k.col_ptr[i]] * target[i];
         }
     }
 }

@@ -157,7 +157,7 @@ impl Geometry {
                     }
                 }
                 let (det, inv) = invert(&jac, dim);
-                if !(det > 0.0) {
+                if det.is_nan() || det <= 0.0 {
                     return Err(Error::Numerical {
                         context: "element geometry".into(),
                         detail: format!(
@@ -166,11 +166,11 @@ impl Geometry {
                     });
                 }
                 weight.push(w * det);
-                for a in 0..nn {
+                for dna in &dn[..nn] {
                     // dN/dx_i = Σ_j dN/dξ_j (J⁻¹)_ji.
                     let mut g = [0.0; 3];
-                    for i in 0..dim {
-                        g[i] = (0..dim).map(|j| dn[a][j] * inv[j][i]).sum();
+                    for (i, gi) in g.iter_mut().enumerate().take(dim) {
+                        *gi = (0..dim).map(|j| dna[j] * inv[j][i]).sum();
                     }
                     grad.push(g);
                 }
@@ -187,6 +187,7 @@ impl Geometry {
 }
 
 /// Determinant and inverse of the leading `dim` × `dim` block.
+#[allow(clippy::needless_range_loop)] // the cofactor formula indexes rows and columns cyclically
 fn invert(a: &[[f64; 3]; 3], dim: usize) -> (f64, [[f64; 3]; 3]) {
     let mut inv = [[0.0; 3]; 3];
     if dim == 2 {
@@ -260,8 +261,8 @@ mod tests {
         let (mut n, mut dn) = (vec![0.0; 10], vec![[0.0; 3]; 10]);
         for (b, p) in tet10_nodes.iter().enumerate() {
             shape(CellKind::Tet10, *p, &mut n, &mut dn);
-            for a in 0..10 {
-                assert!((n[a] - if a == b { 1.0 } else { 0.0 }).abs() < 1e-14);
+            for (a, na) in n.iter().enumerate() {
+                assert!((na - if a == b { 1.0 } else { 0.0 }).abs() < 1e-14);
             }
         }
     }

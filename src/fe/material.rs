@@ -41,9 +41,7 @@ pub fn elastic_tangent(young: f64, poisson: f64) -> Tangent {
     let mu = young / (2.0 * (1.0 + poisson));
     let mut d = [[0.0; 6]; 6];
     for i in 0..3 {
-        for j in 0..3 {
-            d[i][j] = lambda;
-        }
+        d[i][..3].fill(lambda);
         d[i][i] = lambda + 2.0 * mu;
         d[i + 3][i + 3] = mu;
     }
@@ -118,10 +116,10 @@ fn radial_return(
     let n: Voigt = std::array::from_fn(|i| s_trial[i] / s_norm);
     let stress: Voigt = std::array::from_fn(|i| trial[i] - 2.0 * mu * dgamma * n[i]);
     let mut state = *old;
-    for i in 0..6 {
+    for (i, (ep, ni)) in state.plastic_strain.iter_mut().zip(&n).enumerate() {
         // Engineering shear: the plastic shear strain γ_p = 2 ε_p = 2 Δγ n_ij.
         let factor = if i < 3 { 1.0 } else { 2.0 };
-        state.plastic_strain[i] += factor * dgamma * n[i];
+        *ep += factor * dgamma * ni;
     }
     state.equivalent_plastic_strain += (2.0f64 / 3.0).sqrt() * dgamma;
 

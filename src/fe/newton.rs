@@ -311,15 +311,15 @@ impl Newton {
         let ntop = active.len();
         let reaction_scale = (0..ntop).filter(|&t| active[t]).map(|t| f[self.dof(t)].abs()).fold(0.0, f64::max);
         let mut changed = false;
-        for t in 0..ntop {
+        for (t, a) in active.iter_mut().enumerate() {
             let dof = self.dof(t);
-            if active[t] {
+            if *a {
                 if release && -f[dof] < -RESIDUAL_TOLERANCE * reaction_scale {
-                    active[t] = false;
+                    *a = false;
                     changed = true;
                 }
             } else if u[dof] > self.contact.flat.gap[t] - delta + self.contact.gap_tolerance {
-                active[t] = true;
+                *a = true;
                 changed = true;
             }
         }

@@ -172,7 +172,7 @@ pub fn solve_with(
 /// The engine that solves one increment.
 enum Engine {
     Newton(Box<Newton>),
-    Condensed(Condensed),
+    Condensed(Box<Condensed>),
 }
 
 impl Engine {
@@ -192,7 +192,7 @@ impl Engine {
             Method::Newton => false,
         };
         Ok(if condensed {
-            Engine::Condensed(Condensed::new(mesh, &case.material, depth, case.delta_max)?)
+            Engine::Condensed(Box::new(Condensed::new(mesh, &case.material, depth, case.delta_max)?))
         } else {
             Engine::Newton(Box::new(Newton::new(mesh, case.material, depth, case.delta_max, options.reuse_factor)?))
         })

@@ -160,7 +160,7 @@ fn boundary_sets(
         set.dedup();
     }
     for required in ["bottom", "top"] {
-        if node_sets.get(required).map_or(true, |s| s.is_empty()) {
+        if node_sets.get(required).is_none_or(|s| s.is_empty()) {
             let what = if dim == 3 { "Physical Surface" } else { "Physical Curve" };
             return Err(format!(
                 "no boundary nodes in group \"{required}\": the mesh needs {what}(\"bottom\", 1) and (\"top\", 2) (found: {:?})",
