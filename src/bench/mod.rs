@@ -1,5 +1,13 @@
 //! Work-precision measurements shared by `roughcontact bench` and the benchmarks: every
 //! numerical method reports rows of (work, error) on a sample problem with a known answer.
+//!
+//! Why a library room of its own, at the top beside `study` (it imports `fe`, `dynamics`,
+//! `external`, `solvers`, ...; only `cli` imports it): it is the one room that measures the
+//! process, wall time ([`time_it`]) and peak resident memory ([`peak_rss_bytes`], read from
+//! `/proc/self/status`), so that the numerical modules never do (they return their own work
+//! counters, e.g. `fe::work`). It is not inside the CLI because the sample problems and their
+//! rows are shared by `roughcontact bench`, the Criterion benchmarks (`benches/`) and tests;
+//! the CLI only formats them (bench.csv, bench.md, plots).
 
 pub mod dynamics;
 pub mod external;
@@ -84,7 +92,10 @@ pub fn inconsistent_groups(rows: &[BenchRow]) -> Vec<String> {
             let work = |r: &BenchRow| r.evaluations.map(|e| e as f64).unwrap_or(r.seconds);
             let cheap = g.iter().min_by(|a, b| work(a).partial_cmp(&work(b)).unwrap()).unwrap();
             let dear = g.iter().max_by(|a, b| work(a).partial_cmp(&work(b)).unwrap()).unwrap();
-            !(dear.error <= cheap.error) || g.iter().any(|r| !r.error.is_finite())
+            dear.error.is_nan()
+                || cheap.error.is_nan()
+                || dear.error > cheap.error
+                || g.iter().any(|r| !r.error.is_finite())
         })
         .map(|((c, m), _)| format!("{c} / {m}"))
         .collect()
