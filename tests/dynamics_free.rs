@@ -1,9 +1,10 @@
 //! Free vibration (SPEC.md §3, thesis §3.4): u_max, Ω₀(u₀) by quadrature, against closed forms
 //! and against the integrator.
 
-use roughcontact::dynamics::free::{natural_frequency, orbit, period_by_integration, u_max};
+use roughcontact::dynamics::free::{natural_frequency, orbit, period_by_integration};
 use roughcontact::dynamics::model::taylor_coefficients;
 use roughcontact::reference::oscillator::helmholtz_duffing_coefficient;
+use roughcontact::reference::oscillator::u_max;
 use roughcontact::reference::samples::{EXPONENTS, THESIS_TABLE_3_1};
 use std::f64::consts::PI;
 

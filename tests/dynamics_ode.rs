@@ -1,11 +1,12 @@
 //! The Dormand-Prince 5(4) integrator on the contact oscillator: energy conservation, measured
 //! convergence order (with and without restarts at the contact-loss kink), closed forms.
 
-use roughcontact::dynamics::free::{orbit, u_max};
+use roughcontact::dynamics::free::orbit;
 use roughcontact::dynamics::model::{Excitation, Oscillator, Restoring};
 use roughcontact::dynamics::ode::{Direction, Dopri5, Event, Options};
+use roughcontact::dynamics::samples::linear_forced;
 use roughcontact::fit::convergence_order;
-use roughcontact::reference::samples::linear_forced;
+use roughcontact::reference::oscillator::u_max;
 
 fn free(n: f64) -> Oscillator {
     Oscillator {

@@ -3,8 +3,8 @@
 
 use roughcontact::dynamics::model::{Excitation, Oscillator, Restoring};
 use roughcontact::dynamics::response::{time_history, ResponseOptions};
+use roughcontact::dynamics::samples::linear_forced;
 use roughcontact::reference::oscillator::LinearOscillator;
-use roughcontact::reference::samples::linear_forced;
 use std::process::Command;
 
 fn linear(excitation: Excitation) -> Oscillator {

@@ -1,5 +1,5 @@
 //! Work against error of the dynamics core, on the sample problems of
-//! `reference::samples` (the same ones the tests check):
+//! `dynamics::samples` (the same ones the tests check):
 //! - Ω₀(u₀) by quadrature at 1000 values of u₀ (n = 1: exact answer 1; n = 1.5372: against the
 //!   integrator's period at rtol 1e-12 on a subset);
 //! - Dormand-Prince 5(4) over a range of rtol: RHS evaluations and time against the achieved
@@ -7,9 +7,10 @@
 //!   contact loss for n = 0.6914 (period against the quadrature).
 
 use crate::bench::{time_it, BenchRow};
-use crate::dynamics::free::{natural_frequency, orbit, period_by_integration, u_max};
+use crate::dynamics::free::{natural_frequency, orbit, period_by_integration};
 use crate::dynamics::ode::{Dopri5, Options};
-use crate::reference::samples::linear_forced;
+use crate::dynamics::samples::linear_forced;
+use crate::reference::oscillator::u_max;
 
 /// All dynamics benchmarks.
 pub fn run(quick: bool) -> Vec<BenchRow> {

@@ -3,8 +3,9 @@
 
 use anyhow::{Context, Result};
 use clap::Args;
-use roughcontact::dynamics::free::{orbit, u_max, FreeOrbit};
+use roughcontact::dynamics::free::{orbit, FreeOrbit};
 use roughcontact::plot::{LinePlot, Style};
+use roughcontact::reference::oscillator::u_max;
 use serde_json::json;
 
 #[derive(Args, Debug)]

@@ -26,7 +26,6 @@
 use crate::dynamics::model::{Excitation, Oscillator, Restoring};
 use crate::dynamics::ode::{brent, Direction, Dopri5, Event, Options};
 use crate::error::{require, Error, Result};
-pub use crate::reference::oscillator::u_max;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// One free orbit.

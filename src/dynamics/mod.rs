@@ -8,5 +8,6 @@ pub mod hbm;
 pub mod model;
 pub mod ode;
 pub mod response;
+pub mod samples;
 pub mod shooting;
 pub mod sweep;
