@@ -23,8 +23,9 @@
 //! orbit grazes u = -1) plus that flight time. n = 1 in contact gives τ₀ = 2π exactly
 //! (the integrand is identically 1 in θ).
 
+use crate::dynamics::brent::brent;
 use crate::dynamics::model::{Excitation, Oscillator, Restoring};
-use crate::dynamics::ode::{brent, Direction, Dopri5, Event, Options};
+use crate::dynamics::ode::{Direction, Dopri5, Event, Options};
 use crate::error::{require, Error, Result};
 use std::f64::consts::{FRAC_PI_2, PI};
 

@@ -1,6 +1,7 @@
 //! The nonlinear contact oscillator (SPEC.md §3): models, integrator, free vibration,
 //! time histories and frequency-response curves.
 
+pub mod brent;
 pub mod continuation;
 pub mod frc;
 pub mod free;
