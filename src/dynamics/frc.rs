@@ -1,4 +1,4 @@
-//! Frequency-response curves (FRCs) of u'' + 2ζu' + g(u) = p(τ) (SPEC.md §3) by three
+//! Frequency-response curves (FRCs) of u'' + 2ζu' + g(u) = p(τ) (`docs/theory.md` §3) by three
 //! methods, with folds, jumps and stability: the driver behind `roughcontact frc`.
 //!
 //! - [`Method::Continuation`]: shooting ([`shooting`](crate::dynamics::shooting)) with

@@ -1,4 +1,4 @@
-//! Free undamped vibration of the contact oscillator (thesis §3.4, SPEC.md §3):
+//! Free undamped vibration of the contact oscillator (thesis §3.4, `docs/theory.md` §3):
 //!
 //!     u'' + g(u) = 0,   g(u) = (1/n)[(1+u)_+^n - 1],
 //!     energy  E = u'²/2 + V(u),  V(u) = [(1+u)^(n+1) - 1 - (n+1)u] / (n(n+1))   (u ≥ -1),
@@ -26,6 +26,7 @@
 use crate::dynamics::brent::brent;
 use crate::dynamics::model::{Excitation, Oscillator, Restoring};
 use crate::dynamics::ode::{Direction, Dopri5, Event, Options};
+use crate::dynamics::restoring::{exact_force as force, exact_potential as potential};
 use crate::error::{require, Error, Result};
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -61,33 +62,6 @@ impl FreeOrbit {
     }
 }
 
-/// Q(u) = (1+u)^m - 1 - m u, accurate also for small |u| (series).
-fn q(m: f64, u: f64) -> f64 {
-    if u.abs() < 0.125 {
-        // Σ_{k≥2} C(m,k) u^k; terms shrink by ≤ |u| |k-m|/(k+1).
-        let mut term = m * (m - 1.0) / 2.0 * u * u;
-        let mut sum = 0.0f64;
-        let mut k = 2.0;
-        while term.abs() > 1e-18 * sum.abs() && k < 60.0 {
-            sum += term;
-            term *= (m - k) / (k + 1.0) * u;
-            k += 1.0;
-        }
-        sum
-    } else {
-        (1.0 + u).powf(m) - 1.0 - m * u
-    }
-}
-
-/// V(u).
-pub fn potential(n: f64, u: f64) -> f64 {
-    if u >= -1.0 {
-        q(n + 1.0, u) / (n * (n + 1.0))
-    } else {
-        1.0 / (n + 1.0) - (u + 1.0) / n
-    }
-}
-
 /// V(x) - V(w) for x, w ≥ -1 with dx = x - w given exactly.
 fn potential_drop(n: f64, w: f64, dx: f64) -> f64 {
     let m = n + 1.0;
@@ -97,11 +71,6 @@ fn potential_drop(n: f64, w: f64, dx: f64) -> f64 {
     } else {
         (((1.0 + w + dx).max(0.0)).powf(m) - base.max(0.0).powf(m)) / (n * m) - dx / n
     }
-}
-
-/// g(u) of the exact law.
-fn force(n: f64, u: f64) -> f64 {
-    ((1.0 + u).max(0.0).powf(n) - 1.0) / n
 }
 
 fn check_exponent(n: f64) -> Result<()> {
@@ -360,16 +329,6 @@ mod tests {
     fn gauss_kronrod_is_exact_for_degree_22() {
         let (k, _) = gk15(&|x: f64| x.powi(22) + x.powi(21), -1.0, 1.0);
         assert!((k - 2.0 / 23.0).abs() < 1e-15);
-    }
-
-    #[test]
-    fn q_series_matches_direct_form() {
-        for m in [1.6914, 2.5372, 3.1092] {
-            for u in [-0.124, -0.05, 0.03, 0.1249] {
-                let direct = (1.0f64 + u).powf(m) - 1.0 - m * u;
-                assert!((q(m, u) - direct).abs() < 1e-15, "m={m} u={u}");
-            }
-        }
     }
 
     #[test]

@@ -1,5 +1,5 @@
 //! Harmonic balance with alternating frequency-time (AFT) for the periodic forced response of
-//! u'' + 2ζu' + g(u) = p(τ) (SPEC.md §3), and Hill's method for its stability.
+//! u'' + 2ζu' + g(u) = p(τ) (`docs/theory.md` §3), and Hill's method for its stability.
 //!
 //! Given: an [`Oscillator`] and the number of harmonics H. Unknowns: the coefficients
 //! x = (a₀, a₁, b₁, …, a_H, b_H) of u(θ) = a₀ + Σ a_k cos kθ + b_k sin kθ, θ = Ωτ.

@@ -1,5 +1,7 @@
-//! The nonlinear contact oscillator (SPEC.md §3): models, integrator, free vibration,
-//! time histories and frequency-response curves.
+//! The nonlinear contact oscillator (`docs/theory.md` §3): models, integrator, free vibration,
+//! time histories and frequency-response curves. "The thesis" in this room's docs is
+//! "Dynamic Contact Interactions of Rough Fractal Surfaces"; its equation numbers are cited
+//! as "thesis eq. N".
 
 pub mod brent;
 pub mod continuation;
@@ -9,6 +11,7 @@ pub mod hbm;
 pub mod model;
 pub mod ode;
 pub mod response;
+pub mod restoring;
 pub mod samples;
 pub mod shooting;
 pub mod sweep;

@@ -1,4 +1,4 @@
-//! Forced time histories of the contact oscillator u'' + 2ζu' + g(u) = p(τ) (SPEC.md §3,
+//! Forced time histories of the contact oscillator u'' + 2ζu' + g(u) = p(τ) (`docs/theory.md` §3,
 //! models in [`crate::dynamics::model`]), from a given initial state (u₀, u'₀) at τ = 0 over
 //! a whole number of forcing periods P = 2π/Ω.
 //!

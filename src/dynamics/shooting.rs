@@ -1,5 +1,5 @@
 //! Shooting for the T-periodic forced response of u'' + 2ζu' + g(u) = p(τ), T = 2π/Ω
-//! (SPEC.md §3), with its Floquet multipliers.
+//! (`docs/theory.md` §3), with its Floquet multipliers.
 //!
 //! Given: an [`Oscillator`] (its `omega` is overridden by λ = Ω). Unknowns: the state
 //! x = (u, u') at τ = 0 (the forcing fixes the phase). Residual: R(x, Ω) = φ_T(x; Ω) − x, the

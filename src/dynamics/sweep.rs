@@ -1,4 +1,4 @@
-//! Time-domain frequency sweep of u'' + 2ζu' + g(u) = p(τ) (SPEC.md §3), the thesis's method
+//! Time-domain frequency sweep of u'' + 2ζu' + g(u) = p(τ) (`docs/theory.md` §3), the thesis's method
 //! (thesis §3.4, `ode45` sweeps), with a steady-state test instead of a fixed number of periods.
 //!
 //! Given: an [`Oscillator`] and increasing frequencies Ω₁ < … < Ω_m. Computed: for the sweep up

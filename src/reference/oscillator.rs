@@ -1,4 +1,4 @@
-//! Closed forms for the contact oscillator u'' + 2ζu' + g(u) = p(τ) (SPEC.md §3).
+//! Closed forms for the contact oscillator u'' + 2ζu' + g(u) = p(τ) (`docs/theory.md` §3).
 //!
 //! - [`u_max`]: the largest initial displacement (at rest) of a free undamped orbit that stays in
 //!   contact, u_max = (n+1)^(1/n) - 1 (thesis eq. 3.42): the orbit through it touches u = -1.

@@ -1,4 +1,4 @@
-//! The study's dynamics stages (SPEC.md §3), for the exponents n fitted in the static stage:
+//! The study's dynamics stages (`docs/theory.md` §3), for the exponents n fitted in the static stage:
 //!
 //! - free undamped vibration: Ω₀(u₀) for u₀ across (-1, u_max), u_max = (n+1)^(1/n) - 1
 //!   ([`crate::dynamics::free`]);
