@@ -4,6 +4,7 @@
 use super::oscillator_args::{ModelArg, RestoringArg};
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
+use roughcontact::dynamics::branches::stretches;
 use roughcontact::dynamics::frc::{frequency_response, Frc, FrcSettings, Method};
 use roughcontact::dynamics::free;
 use roughcontact::dynamics::model::Oscillator;
@@ -97,13 +98,7 @@ fn curve_json(n: f64, frc: &Frc) -> serde_json::Value {
     })
 }
 
-pub fn run(mut a: FrcCmd) -> Result<()> {
-    a.out.check()?;
-    let from_fit = a.fit.resolve()?;
-    if let Some(f) = &from_fit {
-        a.exponent = vec![f.law.n];
-    }
-    let oscillators = a.exponent.iter().map(|&n| oscillator(&a, n)).collect::<Result<Vec<_>>>()?;
+fn settings(a: &FrcCmd) -> Result<FrcSettings> {
     let method = match a.method {
         MethodArg::Continuation => Method::Continuation,
         MethodArg::Hbm => Method::Hbm,
@@ -121,6 +116,94 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
         ..Default::default()
     };
     settings.continuation.max_step = a.max_step;
+    Ok(settings)
+}
+
+const CSV_HEADER: [&str; 9] =
+    ["exponent", "omega", "amplitude", "max", "min", "first_harmonic", "stable", "branch", "contact_loss"];
+
+/// The CSV rows of one curve (columns of [`CSV_HEADER`]).
+fn csv_rows(n: f64, frc: &Frc) -> Vec<Vec<f64>> {
+    frc.points
+        .iter()
+        .map(|p| {
+            vec![
+                n,
+                p.omega,
+                p.amplitude,
+                p.max,
+                p.min,
+                p.first_harmonic,
+                p.stable as u8 as f64,
+                p.branch as f64,
+                p.contact_loss as u8 as f64,
+            ]
+        })
+        .collect()
+}
+
+/// Draw one curve in colour c: its stretches (stable solid, unstable dashed; sweeps with
+/// points), jump arrows and the free-vibration backbone.
+fn plot_curve(plot: &mut LinePlot, n: f64, frc: &Frc, method: Method, c: usize) {
+    for (k, s) in stretches(&frc.points, method).iter().enumerate() {
+        let style = match (method, s.stable) {
+            (Method::Sweep, _) => Style::LinePoints,
+            (_, true) => Style::Solid,
+            (_, false) => Style::Dashed,
+        };
+        let label = if method == Method::Sweep {
+            format!("n = {n}, sweep {}", if s.branch == 0 { "up" } else { "down" })
+        } else if k == 0 {
+            format!("n = {n} (stable solid, unstable dashed)")
+        } else {
+            String::new()
+        };
+        plot.add(&label, s.omega_amplitude(&frc.points), style, c);
+    }
+    for j in &frc.jumps {
+        plot.arrows.push(Arrow { from: (j.omega, j.from_amplitude), to: (j.omega, j.to_amplitude), colour: c });
+    }
+    let amax = frc.points.iter().map(|p| p.amplitude).fold(0.0, f64::max);
+    let bb = backbone(n, amax);
+    if !bb.is_empty() {
+        plot.add(&format!("n = {n} backbone Ω₀"), bb, Style::Points, c);
+    }
+}
+
+/// The human summary of one curve: points, harmonics, folds, period doublings, jumps, notes.
+fn human_curve(n: f64, frc: &Frc) -> String {
+    let mut human = format!("n = {n}: {} points", frc.points.len());
+    if let Some(h) = frc.harmonics {
+        human.push_str(&format!(", H = {h}"));
+    }
+    human.push('\n');
+    for f in &frc.folds {
+        human.push_str(&format!("  fold at Ω = {:.6}, amplitude {:.6}\n", f.omega, f.amplitude));
+    }
+    for f in &frc.period_doublings {
+        human.push_str(&format!("  period doubling at Ω = {:.6}, amplitude {:.6}\n", f.omega, f.amplitude));
+    }
+    if let Some(w) = frc.jump_up {
+        human.push_str(&format!("  jump up at Ω = {w:.6}\n"));
+    }
+    if let Some(w) = frc.jump_down {
+        human.push_str(&format!("  jump down at Ω = {w:.6}\n"));
+    }
+    for note in &frc.notes {
+        human.push_str(&format!("  note: {note}\n"));
+    }
+    human
+}
+
+pub fn run(mut a: FrcCmd) -> Result<()> {
+    a.out.check()?;
+    let from_fit = a.fit.resolve()?;
+    if let Some(f) = &from_fit {
+        a.exponent = vec![f.law.n];
+    }
+    let oscillators = a.exponent.iter().map(|&n| oscillator(&a, n)).collect::<Result<Vec<_>>>()?;
+    let settings = settings(&a)?;
+    let method = settings.method;
     let bar = a.out.progress(oscillators.len() as u64, "frequency-response curves");
     let start = Instant::now();
     let mut curves = Vec::new();
@@ -133,63 +216,13 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
     let seconds = start.elapsed().as_secs_f64();
 
     let dir = a.out.create()?;
-    let header = ["exponent", "omega", "amplitude", "max", "min", "first_harmonic", "stable", "branch", "contact_loss"];
     let mut rows = Vec::new();
     let mut plot = LinePlot::new("Frequency response", "Ω", "amplitude (max − min)/2");
     for (c, (frc, osc)) in curves.iter().zip(&oscillators).enumerate() {
-        let n = osc.exponent;
-        for p in &frc.points {
-            rows.push(vec![
-                n,
-                p.omega,
-                p.amplitude,
-                p.max,
-                p.min,
-                p.first_harmonic,
-                p.stable as u8 as f64,
-                p.branch as f64,
-                p.contact_loss as u8 as f64,
-            ]);
-        }
-        // One series per stretch (branch) of constant stability, sharing the end points.
-        let mut first = true;
-        let mut i = 0;
-        while i < frc.points.len() {
-            let b = frc.points[i].branch;
-            let mut j = i;
-            while j + 1 < frc.points.len() && frc.points[j + 1].branch == b {
-                j += 1;
-            }
-            let joins = j + 1 < frc.points.len() && frc.points[j + 1].piece == frc.points[j].piece;
-            let end = if method != Method::Sweep && joins { j + 1 } else { j };
-            let pts: Vec<(f64, f64)> = frc.points[i..=end].iter().map(|p| (p.omega, p.amplitude)).collect();
-            let stable = frc.points[i].stable;
-            let style = match (method, stable) {
-                (Method::Sweep, _) => Style::LinePoints,
-                (_, true) => Style::Solid,
-                (_, false) => Style::Dashed,
-            };
-            let label = if method == Method::Sweep {
-                format!("n = {n}, sweep {}", if b == 0 { "up" } else { "down" })
-            } else if first {
-                format!("n = {n} (stable solid, unstable dashed)")
-            } else {
-                String::new()
-            };
-            first = false;
-            plot.add(&label, pts, style, c);
-            i = j + 1;
-        }
-        for j in &frc.jumps {
-            plot.arrows.push(Arrow { from: (j.omega, j.from_amplitude), to: (j.omega, j.to_amplitude), colour: c });
-        }
-        let amax = frc.points.iter().map(|p| p.amplitude).fold(0.0, f64::max);
-        let bb = backbone(n, amax);
-        if !bb.is_empty() {
-            plot.add(&format!("n = {n} backbone Ω₀"), bb, Style::Points, c);
-        }
+        rows.extend(csv_rows(osc.exponent, frc));
+        plot_curve(&mut plot, osc.exponent, frc, method, c);
     }
-    let csv = dir.write_csv("frc.csv", &header, &rows)?;
+    let csv = dir.write_csv("frc.csv", &CSV_HEADER, &rows)?;
     let svg = dir.file("frc.svg");
     plot.save(&svg)?;
 
@@ -207,26 +240,7 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
 
     let mut human = from_fit.as_ref().map(|f| f.human()).unwrap_or_default();
     for (frc, osc) in curves.iter().zip(&oscillators) {
-        human.push_str(&format!("n = {}: {} points", osc.exponent, frc.points.len()));
-        if let Some(h) = frc.harmonics {
-            human.push_str(&format!(", H = {h}"));
-        }
-        human.push('\n');
-        for f in &frc.folds {
-            human.push_str(&format!("  fold at Ω = {:.6}, amplitude {:.6}\n", f.omega, f.amplitude));
-        }
-        for f in &frc.period_doublings {
-            human.push_str(&format!("  period doubling at Ω = {:.6}, amplitude {:.6}\n", f.omega, f.amplitude));
-        }
-        if let Some(w) = frc.jump_up {
-            human.push_str(&format!("  jump up at Ω = {w:.6}\n"));
-        }
-        if let Some(w) = frc.jump_down {
-            human.push_str(&format!("  jump down at Ω = {w:.6}\n"));
-        }
-        for note in &frc.notes {
-            human.push_str(&format!("  note: {note}\n"));
-        }
+        human.push_str(&human_curve(osc.exponent, frc));
     }
     human.push_str(&format!("{seconds:.3} s; wrote {}, {}\n", csv.display(), svg.display()));
     a.out.emit(&value, &human);

@@ -75,7 +75,7 @@ impl Default for FrcSettings {
 }
 
 /// One point of the FRC.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FrcPoint {
     pub omega: f64,
     pub amplitude: f64,

@@ -11,9 +11,9 @@
 //! fit report). Results are stored per stage with their input hash ([`super::cache`]).
 
 use super::cache::{cached, Outcome};
-use super::config::{BaseForm, DynamicsSpec, StudyConfig};
+use super::config::{BaseForm, DynamicsSpec, Model1Spec, Model2Spec, PhaseSpec, StudyConfig};
 use super::run::{Progress, StudyResults};
-use crate::dynamics::frc::{frequency_response, FrcSettings, Method};
+use crate::dynamics::frc::{frequency_response, FrcPoint, FrcSettings, Method};
 use crate::dynamics::free::natural_frequency;
 use crate::dynamics::model::{Excitation, Oscillator, Restoring};
 use crate::dynamics::response::{time_history, ResponseOptions};
@@ -34,16 +34,6 @@ pub struct FreeCurve {
     pub failures: Vec<String>,
 }
 
-/// One point of an FRC.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
-pub struct FrcSample {
-    pub omega: f64,
-    pub amplitude: f64,
-    pub stable: bool,
-    pub branch: usize,
-    pub contact_loss: bool,
-}
-
 /// One frequency-response curve.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct FrcCurve {
@@ -53,7 +43,8 @@ pub struct FrcCurve {
     pub n: f64,
     /// F̂ (Model I) or Z (Model II).
     pub level: f64,
-    pub points: Vec<FrcSample>,
+    /// The points as [`frequency_response`] gives them.
+    pub points: Vec<FrcPoint>,
     pub jump_up: Option<f64>,
     pub jump_down: Option<f64>,
     pub notes: Vec<String>,
@@ -105,21 +96,35 @@ fn frc(osc: &Oscillator, model: &str, label: String, level: f64, omega: [f64; 2]
         label,
         n: osc.exponent,
         level,
-        points: f
-            .points
-            .iter()
-            .map(|p| FrcSample {
-                omega: p.omega,
-                amplitude: p.amplitude,
-                stable: p.stable,
-                branch: p.branch,
-                contact_loss: p.contact_loss,
-            })
-            .collect(),
+        points: f.points,
         jump_up: f.jump_up,
         jump_down: f.jump_down,
         notes: f.notes,
     })
+}
+
+/// Bookkeeping shared by the stages: where results are stored, and how many were computed or
+/// reused.
+struct Stages<'a> {
+    cfg: &'a StudyConfig,
+    res: &'a StudyResults,
+    out: &'a OutputDir,
+    quick: bool,
+    d: DynamicsResults,
+}
+
+impl Stages<'_> {
+    fn count(&mut self, o: Outcome) {
+        match o {
+            Outcome::Computed => self.d.computed += 1,
+            Outcome::Reused => self.d.reused += 1,
+        }
+    }
+
+    /// The single-law exponent n of case c.
+    fn case_n(&self, c: usize) -> f64 {
+        self.res.runs[c][0].fit.n
+    }
 }
 
 /// Run every dynamics stage of `spec` on the fitted exponents of `res`.
@@ -131,20 +136,30 @@ pub fn run_dynamics(
     quick: bool,
     progress: &mut dyn Progress,
 ) -> Result<DynamicsResults> {
-    let mut d = DynamicsResults { damping_ratio: spec.damping_ratio, ..Default::default() };
-    let count = |o: Outcome, d: &mut DynamicsResults| match o {
-        Outcome::Computed => d.computed += 1,
-        Outcome::Reused => d.reused += 1,
-    };
-    let zeta = spec.damping_ratio;
-    let case_n = |c: usize| res.runs[c][0].fit.n;
-    let u0_points = if quick { spec.u0_points.min(cfg.quick.u0_points) } else { spec.u0_points };
+    let d = DynamicsResults { damping_ratio: spec.damping_ratio, ..Default::default() };
+    let mut st = Stages { cfg, res, out, quick, d };
+    free_stage(&mut st, spec, progress)?;
+    if let Some(m1) = &spec.model1 {
+        model1_stage(&mut st, m1, spec.damping_ratio, progress)?;
+    }
+    if let Some(m2) = &spec.model2 {
+        model2_stage(&mut st, m2, spec.damping_ratio, progress)?;
+    }
+    if let Some(ph) = &spec.phase {
+        phase_stage(&mut st, ph, progress)?;
+    }
+    Ok(st.d)
+}
 
+/// Ω₀(u₀) over (-1, u_max) for every case.
+fn free_stage(st: &mut Stages, spec: &DynamicsSpec, progress: &mut dyn Progress) -> Result<()> {
+    let cfg = st.cfg;
+    let u0_points = if st.quick { spec.u0_points.min(cfg.quick.u0_points) } else { spec.u0_points };
     progress.start("free vibration", cfg.case.len());
     for (c, case) in cfg.case.iter().enumerate() {
-        let n = case_n(c);
+        let n = st.case_n(c);
         let key = (n, u0_points);
-        let (curve, o) = cached(out, &format!("stages/free-{}.json", case.name), "free", &key, || {
+        let (curve, o) = cached(st.out, &format!("stages/free-{}.json", case.name), "free", &key, || {
             let um = u_max(n);
             let (lo, hi) = (-0.99, 0.99 * um);
             let (mut points, mut failures) = (Vec::new(), Vec::new());
@@ -158,110 +173,112 @@ pub fn run_dynamics(
             }
             Ok(FreeCurve { label: case.name.clone(), n, u_max: um, points, failures })
         })?;
-        count(o, &mut d);
+        st.count(o);
         progress.item(&case.name, o == Outcome::Reused);
-        d.free.push(curve);
+        st.d.free.push(curve);
     }
     progress.finish();
+    Ok(())
+}
 
-    if let Some(m1) = &spec.model1 {
-        let points = if quick { m1.points.min(cfg.quick.omega_points) } else { m1.points };
-        let levels =
-            if quick { &m1.forcing[..m1.forcing.len().min(cfg.quick.forcing_levels)] } else { &m1.forcing[..] };
-        let cases: Vec<usize> =
-            (0..cfg.case.len()).filter(|&c| !quick || cfg.quick.runs_dynamics(&cfg.case[c].name)).collect();
-        progress.start("Model I FRCs", cases.len() * levels.len());
-        for &c in &cases {
-            let case = &cfg.case[c];
-            let n = case_n(c);
-            for &f in levels {
-                let osc = Oscillator {
-                    exponent: n,
-                    damping_ratio: zeta,
-                    excitation: Excitation::Force { amplitude: f },
-                    restoring: Restoring::Exact,
-                    omega: m1.omega[0],
-                };
-                let key = (n, zeta, f, m1.omega, points);
-                let (curve, o) =
-                    cached(out, &format!("stages/frc1-{}-F{f}.json", case.name), "frc-model1", &key, || {
-                        frc(&osc, "I", format!("{} F̂={f}", case.name), f, m1.omega, points)
-                    })?;
-                count(o, &mut d);
-                progress.item(&case.name, o == Outcome::Reused);
-                d.model1.push(curve);
-            }
-        }
-        progress.finish();
-    }
-
-    if let Some(m2) = &spec.model2 {
-        let points = if quick { m2.points.min(cfg.quick.omega_points) } else { m2.points };
-        let runs = if quick { &m2.run[..m2.run.len().min(cfg.quick.model2_runs)] } else { &m2.run[..] };
-        let total: usize = runs.iter().map(|r| r.cases.len() + r.exponents.len()).sum();
-        progress.start("Model II FRCs", total);
-        for r in runs {
-            let mut items: Vec<(String, f64)> = r
-                .cases
-                .iter()
-                .filter(|c| !quick || cfg.quick.runs_dynamics(c))
-                .map(|c| (c.clone(), case_n(cfg.case.iter().position(|k| &k.name == c).expect("validated"))))
-                .collect();
-            items.extend(r.exponents.iter().map(|&n| (format!("n={n}"), n)));
-            for (label, n) in items {
-                let excitation = match m2.form {
-                    BaseForm::Thesis => Excitation::BaseThesis { amplitude: r.z },
-                    BaseForm::Consistent => Excitation::Base { amplitude: r.z },
-                };
-                let osc = Oscillator {
-                    exponent: n,
-                    damping_ratio: zeta,
-                    excitation,
-                    restoring: Restoring::Exact,
-                    omega: m2.omega[0],
-                };
-                let key = (n, zeta, r.z, m2.form, m2.omega, points);
-                let (curve, o) =
-                    cached(out, &format!("stages/frc2-{label}-Z{}.json", r.z), "frc-model2", &key, || {
-                        frc(&osc, "II", format!("{label} Z={}", r.z), r.z, m2.omega, points)
-                    })?;
-                count(o, &mut d);
-                progress.item(&label, o == Outcome::Reused);
-                d.model2.push(curve);
-            }
-        }
-        progress.finish();
-    }
-
-    if let Some(ph) = &spec.phase {
-        progress.start("phase portraits", ph.exponents.len() * ph.u0.len());
-        for &n in &ph.exponents {
-            for &u0 in &ph.u0 {
-                let (curve, o) = cached(out, &format!("stages/phase-n{n}-u{u0}.json"), "phase", &(n, u0), || {
-                    // One natural period: a forcing of zero amplitude at Ω = Ω₀ sets the period.
-                    let w0 = natural_frequency(n, u0)?;
-                    let osc = Oscillator {
-                        exponent: n,
-                        damping_ratio: 0.0,
-                        excitation: Excitation::Force { amplitude: 0.0 },
-                        restoring: Restoring::Exact,
-                        omega: w0,
-                    };
-                    let opts = ResponseOptions {
-                        periods: 1,
-                        record_periods: 1,
-                        samples_per_period: 400,
-                        ..Default::default()
-                    };
-                    let h = time_history(&osc, u0, 0.0, &opts)?;
-                    Ok(PhaseCurve { n, u0, points: h.u.iter().zip(&h.v).map(|(&u, &v)| (u, v)).collect() })
+/// Model I FRCs for every (quick: selected) case and forcing level.
+fn model1_stage(st: &mut Stages, m1: &Model1Spec, zeta: f64, progress: &mut dyn Progress) -> Result<()> {
+    let (cfg, quick) = (st.cfg, st.quick);
+    let points = if quick { m1.points.min(cfg.quick.omega_points) } else { m1.points };
+    let levels = if quick { &m1.forcing[..m1.forcing.len().min(cfg.quick.forcing_levels)] } else { &m1.forcing[..] };
+    let cases: Vec<usize> =
+        (0..cfg.case.len()).filter(|&c| !quick || cfg.quick.runs_dynamics(&cfg.case[c].name)).collect();
+    progress.start("Model I FRCs", cases.len() * levels.len());
+    for &c in &cases {
+        let case = &cfg.case[c];
+        let n = st.case_n(c);
+        for &f in levels {
+            let osc = Oscillator {
+                exponent: n,
+                damping_ratio: zeta,
+                excitation: Excitation::Force { amplitude: f },
+                restoring: Restoring::Exact,
+                omega: m1.omega[0],
+            };
+            let key = (n, zeta, f, m1.omega, points);
+            let (curve, o) =
+                cached(st.out, &format!("stages/frc1-{}-F{f}.json", case.name), "frc-model1", &key, || {
+                    frc(&osc, "I", format!("{} F̂={f}", case.name), f, m1.omega, points)
                 })?;
-                count(o, &mut d);
-                progress.item("phase", o == Outcome::Reused);
-                d.phase.push(curve);
-            }
+            st.count(o);
+            progress.item(&case.name, o == Outcome::Reused);
+            st.d.model1.push(curve);
         }
-        progress.finish();
     }
-    Ok(d)
+    progress.finish();
+    Ok(())
+}
+
+/// Model II FRCs for each run's Z, over its (quick: selected) cases and its exponents.
+fn model2_stage(st: &mut Stages, m2: &Model2Spec, zeta: f64, progress: &mut dyn Progress) -> Result<()> {
+    let (cfg, quick) = (st.cfg, st.quick);
+    let points = if quick { m2.points.min(cfg.quick.omega_points) } else { m2.points };
+    let runs = if quick { &m2.run[..m2.run.len().min(cfg.quick.model2_runs)] } else { &m2.run[..] };
+    let total: usize = runs.iter().map(|r| r.cases.len() + r.exponents.len()).sum();
+    progress.start("Model II FRCs", total);
+    for r in runs {
+        let mut items: Vec<(String, f64)> = r
+            .cases
+            .iter()
+            .filter(|c| !quick || cfg.quick.runs_dynamics(c))
+            .map(|c| (c.clone(), st.case_n(cfg.case.iter().position(|k| &k.name == c).expect("validated"))))
+            .collect();
+        items.extend(r.exponents.iter().map(|&n| (format!("n={n}"), n)));
+        for (label, n) in items {
+            let excitation = match m2.form {
+                BaseForm::Thesis => Excitation::BaseThesis { amplitude: r.z },
+                BaseForm::Consistent => Excitation::Base { amplitude: r.z },
+            };
+            let osc = Oscillator {
+                exponent: n,
+                damping_ratio: zeta,
+                excitation,
+                restoring: Restoring::Exact,
+                omega: m2.omega[0],
+            };
+            let key = (n, zeta, r.z, m2.form, m2.omega, points);
+            let (curve, o) = cached(st.out, &format!("stages/frc2-{label}-Z{}.json", r.z), "frc-model2", &key, || {
+                frc(&osc, "II", format!("{label} Z={}", r.z), r.z, m2.omega, points)
+            })?;
+            st.count(o);
+            progress.item(&label, o == Outcome::Reused);
+            st.d.model2.push(curve);
+        }
+    }
+    progress.finish();
+    Ok(())
+}
+
+/// Phase portraits: one natural period of the free orbit from each (n, u₀).
+fn phase_stage(st: &mut Stages, ph: &PhaseSpec, progress: &mut dyn Progress) -> Result<()> {
+    progress.start("phase portraits", ph.exponents.len() * ph.u0.len());
+    for &n in &ph.exponents {
+        for &u0 in &ph.u0 {
+            let (curve, o) = cached(st.out, &format!("stages/phase-n{n}-u{u0}.json"), "phase", &(n, u0), || {
+                // One natural period: a forcing of zero amplitude at Ω = Ω₀ sets the period.
+                let w0 = natural_frequency(n, u0)?;
+                let osc = Oscillator {
+                    exponent: n,
+                    damping_ratio: 0.0,
+                    excitation: Excitation::Force { amplitude: 0.0 },
+                    restoring: Restoring::Exact,
+                    omega: w0,
+                };
+                let opts =
+                    ResponseOptions { periods: 1, record_periods: 1, samples_per_period: 400, ..Default::default() };
+                let h = time_history(&osc, u0, 0.0, &opts)?;
+                Ok(PhaseCurve { n, u0, points: h.u.iter().zip(&h.v).map(|(&u, &v)| (u, v)).collect() })
+            })?;
+            st.count(o);
+            progress.item("phase", o == Outcome::Reused);
+            st.d.phase.push(curve);
+        }
+    }
+    progress.finish();
+    Ok(())
 }

@@ -10,6 +10,8 @@ use crate::plot::{heatmap, LinePlot, Style};
 use crate::report::{markdown_table, OutputDir};
 
 use super::dynamics::{DynamicsResults, FrcCurve};
+use crate::dynamics::branches::stretches;
+use crate::dynamics::frc::Method;
 use crate::reference::oscillator::u_max;
 
 fn opt(v: Option<f64>, digits: usize) -> String {
@@ -317,29 +319,13 @@ fn tables(cfg: &StudyConfig, res: &StudyResults) -> Vec<Table> {
     out
 }
 
-/// Add an FRC to a plot: stable stretches solid, unstable dashed, one colour per curve.
+/// Add an FRC to a plot: stable stretches solid, unstable dashed, one colour per curve
+/// (the stretches of [`stretches`], as in the `frc` command).
 fn add_frc(plot: &mut LinePlot, c: &FrcCurve, colour: usize) {
-    let mut first = true;
-    let mut run: Vec<(f64, f64)> = Vec::new();
-    let mut stable = c.points.first().is_some_and(|p| p.stable);
-    let mut flush = |run: &mut Vec<(f64, f64)>, stable: bool, plot: &mut LinePlot| {
-        if run.len() >= 2 {
-            let label = if first { c.label.clone() } else { String::new() };
-            plot.add(&label, std::mem::take(run), if stable { Style::Solid } else { Style::Dashed }, colour);
-            first = false;
-        }
-        run.clear();
-    };
-    for p in &c.points {
-        if p.stable != stable {
-            let last = run.last().copied();
-            flush(&mut run, stable, plot);
-            run.extend(last);
-            stable = p.stable;
-        }
-        run.push((p.omega, p.amplitude));
+    for (k, s) in stretches(&c.points, Method::Continuation).iter().enumerate() {
+        let label = if k == 0 { c.label.clone() } else { String::new() };
+        plot.add(&label, s.omega_amplitude(&c.points), if s.stable { Style::Solid } else { Style::Dashed }, colour);
     }
-    flush(&mut run, stable, plot);
 }
 
 fn dynamics_section(cfg: &StudyConfig, d: &DynamicsResults, out: &OutputDir) -> Result<String> {

@@ -154,28 +154,13 @@ impl<'a> Dopri5<'a> {
         };
         let (mut st, mut ctl) = (Step::new(t, y0.len()), Controller::new(o.fixed_step));
         let mut landing: Option<Landing> = None;
-        let mut steps = 0u64;
-        loop {
-            steps += 1;
-            if steps > o.max_steps {
-                return Err(not_converged(format!(
-                    "max_steps = {} exceeded at t = {t} (t_end = {t_end})",
-                    o.max_steps
-                )));
-            }
+        for _ in 0..o.max_steps {
             out.reach_stops_near(t, &y);
             if near(t_end, t) {
                 return Ok(finish(t_end, y, None, events, out, stats));
             }
-            // Clip to the next stop time / t_end, landing exactly.
             let target = out.target(t_end);
-            let mut h_try = h.min(o.h_max);
-            if landing.is_none() && t + h_try * (1.0 + 1e-12) >= target {
-                h_try = target - t;
-            }
-            if !(h_try > 2.0 * f64::EPSILON * t.abs()) {
-                return Err(not_converged(format!("step size underflow (h = {h_try:e}) at t = {t}")));
-            }
+            let h_try = trial_step(h, o, t, target, landing.is_some())?;
             st.take(sys, t, &y, &f, h_try, o);
             stats.rhs_evaluations += 6;
             let hits_target = landing.is_none() && h_try == target - t;
@@ -191,11 +176,8 @@ impl<'a> Dopri5<'a> {
             ev.evaluate_end(&st);
             // A switching surface crossed inside the step: discard it and land on the root.
             if let Some((tr, index)) = ev.switching_crossing(&st, t) {
-                let attempts = landing.map_or(0, |l| l.attempts);
-                if attempts < 4 {
-                    let h_after = landing.map_or(h_next, |l| l.h_after);
-                    landing = Some(Landing { index, h_after, attempts: attempts + 1 });
-                    h = tr - t;
+                if let Some(next) = Landing::attempt(landing, index, h_next) {
+                    (landing, h) = (Some(next), tr - t);
                     stats.rejected_steps += 1;
                     continue;
                 }
@@ -215,7 +197,6 @@ impl<'a> Dopri5<'a> {
                 let yt = events.last().map(|e| e.y.clone()).unwrap_or_default();
                 return Ok(finish(tt, yt, Some(index), events, out, stats));
             }
-            // Advance.
             t = if hits_target { target } else { st.t1() };
             y.copy_from_slice(&st.y1);
             f.copy_from_slice(&st.f1);
@@ -229,6 +210,7 @@ impl<'a> Dopri5<'a> {
                 return Ok(finish(t, y, None, events, out, stats));
             }
         }
+        Err(not_converged(format!("max_steps = {} exceeded at t = {t} (t_end = {t_end})", o.max_steps)))
     }
 
     fn check_inputs(&self, t0: f64, y0: &[f64], t_end: f64) -> Result<()> {
@@ -243,12 +225,35 @@ impl<'a> Dopri5<'a> {
     }
 }
 
+/// The trial step from t: h capped by h_max and, unless landing on a switching surface,
+/// clipped to land exactly on `target` (the next stop time or t_end).
+fn trial_step(h: f64, o: &Options, t: f64, target: f64, landing: bool) -> Result<f64> {
+    let mut h_try = h.min(o.h_max);
+    if !landing && t + h_try * (1.0 + 1e-12) >= target {
+        h_try = target - t;
+    }
+    if !(h_try > 2.0 * f64::EPSILON * t.abs()) {
+        return Err(not_converged(format!("step size underflow (h = {h_try:e}) at t = {t}")));
+    }
+    Ok(h_try)
+}
+
 /// A switching event being landed on: its index, the step proposed before landing, attempts.
 #[derive(Clone, Copy)]
 struct Landing {
     index: usize,
     h_after: f64,
     attempts: u32,
+}
+
+impl Landing {
+    /// The next attempt to land on switching event `index` after `prev` (none after 4
+    /// attempts: the step is then accepted as it is); `h_next` is the step proposed now.
+    fn attempt(prev: Option<Landing>, index: usize, h_next: f64) -> Option<Landing> {
+        let attempts = prev.map_or(0, |l| l.attempts);
+        let h_after = prev.map_or(h_next, |l| l.h_after);
+        (attempts < 4).then_some(Landing { index, h_after, attempts: attempts + 1 })
+    }
 }
 
 fn finish(
