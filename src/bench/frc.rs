@@ -26,8 +26,8 @@ pub fn fold_case() -> Oscillator {
 }
 
 fn reference_settings() -> FrcSettings {
-    let mut s = FrcSettings::default();
-    s.shooting = Options { rtol: 1e-13, atol: 1e-15, ..Options::default() };
+    let mut s =
+        FrcSettings { shooting: Options { rtol: 1e-13, atol: 1e-15, ..Options::default() }, ..Default::default() };
     s.continuation.tolerance = 1e-12;
     s
 }
@@ -69,8 +69,8 @@ pub fn rows(quick: bool) -> Vec<BenchRow> {
     let mut runs: Vec<(String, FrcSettings)> = Vec::new();
     let rtols: &[f64] = if quick { &[1e-8] } else { &[1e-6, 1e-8, 1e-10] };
     for &rtol in rtols {
-        let mut s = FrcSettings::default();
-        s.shooting = Options { rtol, atol: rtol * 1e-2, ..Options::default() };
+        let mut s =
+            FrcSettings { shooting: Options { rtol, atol: rtol * 1e-2, ..Options::default() }, ..Default::default() };
         s.continuation.tolerance = (rtol * 10.0).min(1e-8);
         runs.push((format!("continuation rtol={rtol:e}"), s));
     }

@@ -414,7 +414,7 @@ mod tests {
         assert!(pds[1].lambda.abs() < 1e-10 && (pds[1].x[0] + 1.0).abs() < 1e-9, "{:?}", pds[1].x);
         for p in &c.points {
             let a = p.x[0].abs();
-            if a < 0.5 || a > 1.05 {
+            if !(0.5..=1.05).contains(&a) {
                 assert!(!p.stable);
             }
             if a > 0.65 && a < 0.95 {

@@ -296,7 +296,7 @@ fn jump_at_fold(points: &[FrcPoint], i: usize) -> Option<JumpAt> {
             continue;
         }
         let other = p.amplitude + (q.amplitude - p.amplitude) * (w - p.omega) / (q.omega - p.omega);
-        if best.map_or(true, |b| (other - a).abs() < (b - a).abs()) {
+        if best.is_none_or(|b| (other - a).abs() < (b - a).abs()) {
             best = Some(other);
         }
     }

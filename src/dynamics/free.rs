@@ -212,7 +212,9 @@ fn touching_integral(n: f64, b: f64, above: f64) -> Result<f64> {
 /// integrator in tests/dynamics_free.rs and bench::dynamics).
 const QUAD_TOL: f64 = 1e-13;
 
-// Gauss-Kronrod 7/15 nodes and weights (QUADPACK qk15).
+// Gauss-Kronrod 7/15 nodes and weights (QUADPACK qk15), to the 33 digits QUADPACK prints them
+// (kept as published; the compiler rounds them to the nearest f64).
+#[allow(clippy::excessive_precision)]
 const XGK: [f64; 8] = [
     0.991455371120812639206854697526329,
     0.949107912342758524526189684047851,
@@ -223,6 +225,7 @@ const XGK: [f64; 8] = [
     0.207784955007898467600689403773245,
     0.0,
 ];
+#[allow(clippy::excessive_precision)]
 const WGK: [f64; 8] = [
     0.022935322010529224963732008058970,
     0.063092092629978553290700663189204,
@@ -234,6 +237,7 @@ const WGK: [f64; 8] = [
     0.209482141084727828012999174891714,
 ];
 /// 7-point Gauss weights at XGK[1], XGK[3], XGK[5], XGK[7].
+#[allow(clippy::excessive_precision)]
 const WG: [f64; 4] = [
     0.129484966168869693270611432679082,
     0.279705391489276667901467771423780,

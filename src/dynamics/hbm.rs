@@ -50,7 +50,7 @@ impl HarmonicBalance {
     pub fn new(oscillator: Oscillator, harmonics: usize) -> Result<HarmonicBalance> {
         oscillator.validate()?;
         require(
-            harmonics >= 1 && harmonics <= 512,
+            (1..=512).contains(&harmonics),
             "harmonics",
             harmonics,
             "the number of harmonics H must be in 1..=512",
@@ -146,7 +146,7 @@ impl HarmonicBalance {
             if i == 0 {
                 (0, true)
             } else {
-                (((i + 1) / 2) as isize, i % 2 == 1)
+                (i.div_ceil(2) as isize, i % 2 == 1)
             }
         };
         for i in 0..self.dim() {

@@ -22,10 +22,13 @@ pub enum Direction {
     Both,
 }
 
+/// An event function g(t, y), boxed.
+pub type EventFunction<'a> = Box<dyn Fn(f64, &[f64]) -> f64 + 'a>;
+
 /// An event function g(t, y) = 0.
 pub struct Event<'a> {
     /// g(t, y).
-    pub function: Box<dyn Fn(f64, &[f64]) -> f64 + 'a>,
+    pub function: EventFunction<'a>,
     /// Crossings reported (and, if terminal, stopping).
     pub direction: Direction,
     /// Stop the integration at the first reported crossing.

@@ -25,7 +25,7 @@ mod events;
 mod output;
 mod stepper;
 
-pub use events::{Direction, Event, EventHit};
+pub use events::{Direction, Event, EventFunction, EventHit};
 
 use crate::error::{require, Error, Result};
 use controller::Controller;
@@ -232,7 +232,7 @@ fn trial_step(h: f64, o: &Options, t: f64, target: f64, landing: bool) -> Result
     if !landing && t + h_try * (1.0 + 1e-12) >= target {
         h_try = target - t;
     }
-    if !(h_try > 2.0 * f64::EPSILON * t.abs()) {
+    if h_try.is_nan() || h_try <= 2.0 * f64::EPSILON * t.abs() {
         return Err(not_converged(format!("step size underflow (h = {h_try:e}) at t = {t}")));
     }
     Ok(h_try)
