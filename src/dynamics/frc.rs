@@ -1,7 +1,7 @@
 //! Frequency-response curves (FRCs) of u'' + 2ζu' + g(u) = p(τ) (`docs/theory.md` §3) by three
 //! methods, with folds, jumps and stability: the driver behind `roughcontact frc`.
 //!
-//! - [`Method::Continuation`]: shooting ([`shooting`](crate::dynamics::shooting)) with
+//! - [`Method::Continuation`]: shooting ([`shooting`]) with
 //!   pseudo-arclength continuation in Ω: both stable branches and the unstable one, folds and
 //!   period doublings located; valid with contact loss.
 //! - [`Method::Hbm`]: harmonic balance ([`hbm`](crate::dynamics::hbm)) with the same
@@ -10,7 +10,7 @@
 //!   and spectrally accurate while u stays smooth; where contact is lost its error decays only
 //!   algebraically in H (a note says so).
 //! - [`Method::Sweep`]: the thesis's time-domain sweep up and down
-//!   ([`sweep`](crate::dynamics::sweep)): stable orbits only, jumps to within the frequency
+//!   ([`sweep`]): stable orbits only, jumps to within the frequency
 //!   step.
 //!
 //! Continuation starts at Ω_min from the steady state of a time integration (Newton finishes

@@ -1,8 +1,10 @@
 //! Free undamped vibration of the contact oscillator (thesis §3.4, `docs/theory.md` §3):
 //!
-//!     u'' + g(u) = 0,   g(u) = (1/n)[(1+u)_+^n - 1],
-//!     energy  E = u'²/2 + V(u),  V(u) = [(1+u)^(n+1) - 1 - (n+1)u] / (n(n+1))   (u ≥ -1),
-//!                                V(u) = 1/(n+1) - (u+1)/n                          (u < -1),
+//! ```text
+//! u'' + g(u) = 0,   g(u) = (1/n)[(1+u)_+^n - 1],
+//! energy  E = u'²/2 + V(u),  V(u) = [(1+u)^(n+1) - 1 - (n+1)u] / (n(n+1))   (u ≥ -1),
+//!                            V(u) = 1/(n+1) - (u+1)/n                          (u < -1),
+//! ```
 //!
 //! (n times the thesis's eq. 3.37). Given n and the initial displacement u₀ (at rest), computed:
 //! the turning points u_lo < 0 < u_hi of the orbit (one is u₀, the other by Brent's method on

@@ -5,7 +5,9 @@
 //! x = (a₀, a₁, b₁, …, a_H, b_H) of u(θ) = a₀ + Σ a_k cos kθ + b_k sin kθ, θ = Ωτ.
 //! Residual (Galerkin projection on the same basis, D the θ-derivative):
 //!
-//!     R(x, Ω) = (Ω² D² + 2ζΩ D) x + P g(E x) − P p(θ/Ω)
+//! ```text
+//! R(x, Ω) = (Ω² D² + 2ζΩ D) x + P g(E x) − P p(θ/Ω)
+//! ```
 //!
 //! with E the synthesis at N equispaced θ_j (N ≥ 8H, at least 64) and P the discrete Fourier
 //! projection: g is evaluated in time, projected in frequency (Cameron & Griffin 1989).

@@ -1,7 +1,9 @@
 //! The contact oscillator models of `docs/theory.md` §3 (after the thesis "Dynamic Contact
 //! Interactions of Rough Fractal Surfaces", ch. 3-4), in normalised form
 //!
-//!     u'' + 2ζ u' + g(u) = p(τ)
+//! ```text
+//! u'' + 2ζ u' + g(u) = p(τ)
+//! ```
 //!
 //! with the restoring force g ([`crate::dynamics::restoring`]) either the exact power law with
 //! contact loss, g(u) = (1/n)[(1+u)_+^n - 1] (contact lost for u < -1, where g = -1/n: only the
