@@ -8,21 +8,29 @@
 //!
 //! Submodules: [`nonlinear`] (the power law by Levenberg-Marquardt on the linear scale),
 //! [`local`] (the local exponent d ln P*/d ln δ*), [`piecewise`] (continuous piecewise power
-//! law with least-squares breakpoints), [`report`] (fit window, the full report, CSV/JSON IO).
+//! law with least-squares breakpoints), [`options`] (the settings), [`window`] (the fit
+//! window), [`analyse`](mod@analyse) (the full fit), [`report`] (its result), [`io`] (CSV in,
+//! JSON out), [`operating`] (the law at the static operating point).
 
+pub mod analyse;
+pub mod io;
 pub mod local;
 pub mod nonlinear;
 pub mod operating;
+pub mod options;
 pub mod piecewise;
 pub mod report;
+pub mod window;
 
+pub use analyse::analyse;
+pub use io::{read_curve_csv, read_fit};
 pub use local::{local_exponent, LocalExponent};
 pub use nonlinear::{power_law_nonlinear, NonlinearFit};
-pub use piecewise::{piecewise_power_law, PiecewiseFit, Segment};
-pub use report::{
-    analyse, read_curve_csv, read_fit, FitOptions, FitReport, FitWindow, Law, Method, OperatingLaw, Residual,
-    WindowChoice,
-};
+pub use operating::{operating_law, OperatingLaw, OperatingPoint};
+pub use options::{FitOptions, Law, Method, WindowChoice};
+pub use piecewise::{piecewise_power_law, segment_index, PiecewiseFit, Segment};
+pub use report::{FitReport, LawAt, Residual};
+pub use window::{FitWindow, MIN_WINDOW_POINTS};
 
 use serde::{Deserialize, Serialize};
 
@@ -75,7 +83,8 @@ pub fn line(points: &[(f64, f64)]) -> Option<LineFit> {
     Some(LineFit { intercept, slope, intercept_se, slope_se, r2, points: m })
 }
 
-/// P* = k (δ*)^n.
+/// P* = k (δ*)^n: the one fit-result type (log-log and Levenberg-Marquardt fits, the
+/// reported law of a [`FitReport`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PowerLaw {
     pub k: f64,
@@ -84,8 +93,10 @@ pub struct PowerLaw {
     pub k_ci: [f64; 2],
     /// 95 % confidence interval of n, [lo, hi].
     pub n_ci: [f64; 2],
-    /// R² in log-log.
+    /// R² of the fitted problem (log-log for the log-log fit, linear scale for Levenberg-Marquardt).
     pub r2: f64,
+    /// Points fitted (0 in fit reports written before it was recorded).
+    #[serde(default)]
     pub points: usize,
 }
 

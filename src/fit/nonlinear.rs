@@ -10,25 +10,27 @@
 //! s² (JᵀJ)⁻¹ at the optimum, s² = SSE / (m - 2), with Student's t_{0.975, m-2}
 //! (e.g. Seber & Wild 1989, §5.1).
 
-use super::{power_law, t_quantile_975};
+use super::{power_law, t_quantile_975, PowerLaw};
 use serde::{Deserialize, Serialize};
 
-/// P* = k (δ*)^n fitted on the linear scale.
+/// P* = k (δ*)^n fitted on the linear scale: the [`PowerLaw`] (k, n, their 95 % intervals,
+/// R² on the linear scale, points) and what the iteration adds. Serialised flat (the keys of
+/// [`PowerLaw`] beside `sse` and `iterations`); field access reads through to the law.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct NonlinearFit {
-    pub k: f64,
-    pub n: f64,
-    /// 95 % confidence interval of k, [lo, hi].
-    pub k_ci: [f64; 2],
-    /// 95 % confidence interval of n, [lo, hi].
-    pub n_ci: [f64; 2],
-    /// R² on the linear scale.
-    pub r2: f64,
+    #[serde(flatten)]
+    pub law: PowerLaw,
     /// Sum of squared residuals on the linear scale.
     pub sse: f64,
     /// Levenberg-Marquardt iterations taken.
     pub iterations: usize,
-    pub points: usize,
+}
+
+impl std::ops::Deref for NonlinearFit {
+    type Target = PowerLaw;
+    fn deref(&self) -> &PowerLaw {
+        &self.law
+    }
 }
 
 /// Sum of squares, gradient-free pieces of one LM step: (JᵀJ, Jᵀr, SSE) at (k, n).
@@ -108,5 +110,6 @@ pub fn power_law_nonlinear(points: &[(f64, f64)]) -> Option<NonlinearFit> {
     let ym = pts.iter().map(|p| p.1).sum::<f64>() / m as f64;
     let sst: f64 = pts.iter().map(|p| (p.1 - ym).powi(2)).sum();
     let r2 = if sst > 0.0 { 1.0 - sse / sst } else { 1.0 };
-    Some(NonlinearFit { k, n, k_ci: [k - dk, k + dk], n_ci: [n - dn, n + dn], r2, sse, iterations, points: m })
+    let law = PowerLaw { k, n, k_ci: [k - dk, k + dk], n_ci: [n - dn, n + dn], r2, points: m };
+    Some(NonlinearFit { law, sse, iterations })
 }

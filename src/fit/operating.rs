@@ -12,10 +12,10 @@
 //!
 //! A point outside the fitted curve's δ* range is an error naming the value and the range;
 //! for a single law a point inside the curve but outside the fit window is accepted with a
-//! warning in the note. The dynamics then use n (SPEC §3: ω_s² = n k_d z_s^(n-1)/m with
+//! warning in the note. The dynamics then use n (docs/theory.md, the oscillator: ω_s² = n k_d z_s^(n-1)/m with
 //! k_d = A_0 E' k / L^n).
 
-use super::report::{FitReport, Law};
+use super::report::FitReport;
 use crate::error::{require, Error, Result};
 use serde::{Deserialize, Serialize};
 
@@ -48,7 +48,7 @@ pub struct OperatingLaw {
 
 /// Choose δ*_s from `point` and return the law of `report` valid there (see module docs).
 pub fn operating_law(report: &FitReport, point: OperatingPoint) -> Result<OperatingLaw> {
-    let piecewise = report.law == Law::Piecewise && !report.segments.is_empty();
+    let piecewise = report.offers_piecewise();
     let w = report.window.delta_star;
     let (delta_star, how, z_s) = match point {
         OperatingPoint::DeltaStar(d) => {
@@ -78,7 +78,7 @@ pub fn operating_law(report: &FitReport, point: OperatingPoint) -> Result<Operat
         ));
     }
     let law = report.law_at(delta_star);
-    let segment = piecewise.then(|| report.breakpoints.iter().filter(|&&c| delta_star > c).count() + 1);
+    let segment = report.segment_at(delta_star).filter(|_| piecewise).map(|(i, _)| i + 1);
     let why = if piecewise { "the segment that contains the operating point" } else { "the single fitted law" };
     Ok(OperatingLaw {
         k: law.k,

@@ -52,11 +52,16 @@ pub struct PiecewiseFit {
     pub sse: f64,
 }
 
+/// Index of the segment holding δ* given the breakpoints (the first / last outside them):
+/// the number of breakpoints below δ*. The one piecewise-law lookup of the crate.
+pub fn segment_index(breakpoints: &[f64], delta_star: f64) -> usize {
+    breakpoints.iter().filter(|&&c| delta_star > c).count()
+}
+
 impl PiecewiseFit {
     /// The segment whose δ* range holds `delta_star` (the first / last outside the data).
     pub fn segment_at(&self, delta_star: f64) -> &Segment {
-        let i = self.breakpoints.iter().filter(|&&c| delta_star > c).count();
-        &self.segments[i]
+        &self.segments[segment_index(&self.breakpoints, delta_star)]
     }
     /// P* of the fitted law at δ*.
     pub fn eval(&self, delta_star: f64) -> f64 {
@@ -90,16 +95,43 @@ pub fn piecewise_power_law(points: &[(f64, f64)], segments: usize) -> Option<Pie
     let shift = points.iter().map(|p| p.0.ln()).sum::<f64>() / m as f64;
     let u: Vec<f64> = points.iter().map(|p| p.0.ln() - shift).collect();
     let v: Vec<f64> = points.iter().map(|p| p.1.ln()).collect();
+    let knots = place_breakpoints(&u, &v, s - 1)?;
+    let (coef, sse) = solve_fixed(&u, &v, &knots)?;
+    let dof = m - 2 * s;
+    let stats = Uncertainty { cov: covariance(&u, &knots, &coef, sse / dof as f64), t: t_quantile_975(dof) };
+    let segs = (0..s).map(|seg| segment(&u, &knots, &coef, shift, seg, &stats)).collect();
+    let nk = knots.len();
+    let breakpoint_ci = (0..nk)
+        .map(|l| {
+            let mut g = DVector::zeros(2 + 2 * nk);
+            g[2 + nk + l] = 1.0;
+            let c = stats.ci(knots[l], &g);
+            [(c[0] + shift).exp(), (c[1] + shift).exp()]
+        })
+        .collect();
+    let total_ss: f64 = {
+        let vm = v.iter().sum::<f64>() / m as f64;
+        v.iter().map(|x| (x - vm).powi(2)).sum()
+    };
+    Some(PiecewiseFit {
+        segments: segs,
+        breakpoints: knots.iter().map(|c| (c + shift).exp()).collect(),
+        breakpoint_ci,
+        r2: if total_ss > 0.0 { 1.0 - sse / total_ss } else { 1.0 },
+        sse,
+    })
+}
 
-    // Coarse search: breakpoints at data abscissae, u[i] with every segment holding at least
-    // MIN_SEGMENT_POINTS points (a breakpoint point counts for both neighbours).
+/// The least-squares breakpoints (centred ln δ*): the best placement at data abscissae, each
+/// segment holding at least MIN_SEGMENT_POINTS points (a breakpoint point counts for both
+/// neighbours), refined continuously one breakpoint at a time between neighbouring data points.
+fn place_breakpoints(u: &[f64], v: &[f64], count: usize) -> Option<Vec<f64>> {
+    let m = u.len();
     let mut best: Option<(Vec<usize>, f64)> = None;
-    let mut idx = Vec::with_capacity(s - 1);
-    search(&u, &v, s - 1, MIN_SEGMENT_POINTS - 1, &mut idx, &mut best);
+    let mut idx = Vec::with_capacity(count);
+    search(u, v, count, MIN_SEGMENT_POINTS - 1, &mut idx, &mut best);
     let (idx, _) = best?;
     let mut knots: Vec<f64> = idx.iter().map(|&i| u[i]).collect();
-
-    // Continuous refinement, one breakpoint at a time, between neighbouring data points.
     for _sweep in 0..20 {
         let mut moved = 0.0_f64;
         for l in 0..knots.len() {
@@ -116,7 +148,7 @@ pub fn piecewise_power_law(points: &[(f64, f64)], segments: usize) -> Option<Pie
             let f = |c: f64| {
                 let mut k = knots.clone();
                 k[l] = c;
-                solve_fixed(&u, &v, &k).map(|r| r.1).unwrap_or(f64::INFINITY)
+                solve_fixed(u, v, &k).map(|r| r.1).unwrap_or(f64::INFINITY)
             };
             let c = golden_min(f, lo, hi, old);
             knots[l] = c;
@@ -126,12 +158,14 @@ pub fn piecewise_power_law(points: &[(f64, f64)], segments: usize) -> Option<Pie
             break;
         }
     }
-    let (coef, sse) = solve_fixed(&u, &v, &knots)?;
+    Some(knots)
+}
 
-    // Gauss-Newton covariance of (a, b, d_1.., c_1..).
+/// Gauss-Newton covariance s² (JᵀJ)⁻¹ of (a, b, d_1.., c_1..).
+fn covariance(u: &[f64], knots: &[f64], coef: &DVector<f64>, s2: f64) -> DMatrix<f64> {
     let nk = knots.len();
     let p = 2 + 2 * nk;
-    let j = DMatrix::from_fn(m, p, |r, c| match c {
+    let j = DMatrix::from_fn(u.len(), p, |r, c| match c {
         0 => 1.0,
         1 => u[r],
         c if c < 2 + nk => (u[r] - knots[c - 2]).max(0.0),
@@ -144,85 +178,68 @@ pub fn piecewise_power_law(points: &[(f64, f64)], segments: usize) -> Option<Pie
             }
         }
     });
-    let dof = m - 2 * s;
-    let s2 = sse / dof as f64;
     let jtj = j.transpose() * &j;
     // A breakpoint without a change of slope makes JᵀJ singular: fall back to the
     // pseudo-inverse (that breakpoint's own interval is then meaningless, the slopes' are not).
-    let cov = match jtj.clone().try_inverse() {
+    match jtj.clone().try_inverse() {
         Some(inv) => inv * s2,
         None => {
             let eps = 1e-12 * jtj.norm();
             jtj.pseudo_inverse(eps).map(|c| c * s2).unwrap_or_else(|_| DMatrix::zeros(p, p))
         }
-    };
-    let t = t_quantile_975(dof);
-    let var = |g: &DVector<f64>| -> f64 {
-        let v = (g.transpose() * &cov * g)[(0, 0)];
-        if v.is_finite() {
-            v.max(0.0)
-        } else {
-            f64::INFINITY
-        }
-    };
-    let ci = |value: f64, variance: f64| -> [f64; 2] {
-        let h = t * variance.sqrt();
+    }
+}
+
+/// The parameter covariance and Student's t quantile: 95 % intervals of linear functions.
+struct Uncertainty {
+    cov: DMatrix<f64>,
+    t: f64,
+}
+
+impl Uncertainty {
+    /// The 95 % interval of `value`, a function of the parameters with gradient `g`.
+    fn ci(&self, value: f64, g: &DVector<f64>) -> [f64; 2] {
+        let var = (g.transpose() * &self.cov * g)[(0, 0)];
+        let var = if var.is_finite() { var.max(0.0) } else { f64::INFINITY };
+        let h = self.t * var.sqrt();
         if h.is_finite() {
             [value - h, value + h]
         } else {
             [f64::MIN, f64::MAX]
         }
-    };
-
-    let total_ss: f64 = {
-        let vm = v.iter().sum::<f64>() / m as f64;
-        v.iter().map(|x| (x - vm).powi(2)).sum()
-    };
-    let mut segs = Vec::with_capacity(s);
-    for seg in 0..s {
-        // slope n_j = b + Σ_{l<j} d_l; intercept (in ln δ*) A_j = a - b shift - Σ_{l<j} d_l (c_l + shift).
-        let mut gn = DVector::zeros(p);
-        let mut ga = DVector::zeros(p);
-        gn[1] = 1.0;
-        ga[0] = 1.0;
-        ga[1] = -shift;
-        let mut n = coef[1];
-        let mut a = coef[0] - coef[1] * shift;
-        for l in 0..seg {
-            gn[2 + l] = 1.0;
-            ga[2 + l] = -(knots[l] + shift);
-            ga[2 + nk + l] = -coef[2 + l];
-            n += coef[2 + l];
-            a -= coef[2 + l] * (knots[l] + shift);
-        }
-        let lo = if seg == 0 { u[0] } else { knots[seg - 1] };
-        let hi = if seg + 1 == s { u[m - 1] } else { knots[seg] };
-        let count = u.iter().filter(|&&x| x >= lo && x <= hi).count();
-        let a_ci = ci(a, var(&ga));
-        segs.push(Segment {
-            delta_star: [(lo + shift).exp(), (hi + shift).exp()],
-            k: a.exp(),
-            n,
-            k_ci: [a_ci[0].exp(), a_ci[1].exp()],
-            n_ci: ci(n, var(&gn)),
-            points: count,
-        });
     }
-    let breakpoint_ci = (0..nk)
-        .map(|l| {
-            let mut g = DVector::zeros(p);
-            g[2 + nk + l] = 1.0;
-            let c = ci(knots[l], var(&g));
-            [(c[0] + shift).exp(), (c[1] + shift).exp()]
-        })
-        .collect();
-    Some(PiecewiseFit {
-        segments: segs,
-        breakpoints: knots.iter().map(|c| (c + shift).exp()).collect(),
-        breakpoint_ci,
-        r2: if total_ss > 0.0 { 1.0 - sse / total_ss } else { 1.0 },
-        sse,
-    })
+}
+
+/// Segment `seg`: slope n_j = b + Σ_{l<j} d_l; intercept (in ln δ*)
+/// A_j = a - b shift - Σ_{l<j} d_l (c_l + shift); intervals by the delta method.
+fn segment(u: &[f64], knots: &[f64], coef: &DVector<f64>, shift: f64, seg: usize, stats: &Uncertainty) -> Segment {
+    let (m, nk) = (u.len(), knots.len());
+    let p = 2 + 2 * nk;
+    let mut gn = DVector::zeros(p);
+    let mut ga = DVector::zeros(p);
+    gn[1] = 1.0;
+    ga[0] = 1.0;
+    ga[1] = -shift;
+    let mut n = coef[1];
+    let mut a = coef[0] - coef[1] * shift;
+    for l in 0..seg {
+        gn[2 + l] = 1.0;
+        ga[2 + l] = -(knots[l] + shift);
+        ga[2 + nk + l] = -coef[2 + l];
+        n += coef[2 + l];
+        a -= coef[2 + l] * (knots[l] + shift);
+    }
+    let lo = if seg == 0 { u[0] } else { knots[seg - 1] };
+    let hi = if seg == nk { u[m - 1] } else { knots[seg] };
+    let a_ci = stats.ci(a, &ga);
+    Segment {
+        delta_star: [(lo + shift).exp(), (hi + shift).exp()],
+        k: a.exp(),
+        n,
+        k_ci: [a_ci[0].exp(), a_ci[1].exp()],
+        n_ci: stats.ci(n, &gn),
+        points: u.iter().filter(|&&x| x >= lo && x <= hi).count(),
+    }
 }
 
 /// Exhaustive search over breakpoint indices (each breakpoint at a data abscissa, consecutive

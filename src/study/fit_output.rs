@@ -43,11 +43,7 @@ fn point_rows(curve: &[(f64, f64)], r: &FitReport) -> Vec<Vec<f64>> {
 
 /// P* of the report's piecewise law at δ* (0 when there is none).
 fn piecewise_eval(r: &FitReport, x: f64) -> f64 {
-    if r.segments.is_empty() {
-        return 0.0;
-    }
-    let s = &r.segments[r.breakpoints.iter().filter(|&&c| x > c).count()];
-    s.k * x.powf(s.n)
+    r.segment_at(x).map_or(0.0, |(_, s)| s.k * x.powf(s.n))
 }
 
 /// The two-panel figure: P* against δ* (log-log) with the fits, and n_loc against δ*.
