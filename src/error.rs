@@ -12,6 +12,27 @@ pub enum Error {
     #[error("invalid parameter {name} = {value}: {reason}")]
     InvalidParameter { name: String, value: String, reason: String },
 
+    /// A value required by the rest of the input is absent.
+    #[error("missing value `{name}` ({reason})")]
+    MissingValue { name: String, reason: String },
+
+    /// A name that refers to nothing, e.g. a case's surface.
+    #[error("no {what} named '{name}'")]
+    NotFound { what: &'static str, name: String },
+
+    /// Two results that must match in length do not (e.g. two solvers' curves).
+    #[error("{left} returned {left_len} {items}, {right} returned {right_len}")]
+    LengthMismatch { items: &'static str, left: String, left_len: usize, right: String, right_len: usize },
+
+    /// Serialising a result failed.
+    #[error("cannot serialise {what}: {detail}")]
+    Serialise { what: String, detail: serde_json::Error },
+
+    /// An error of one item of a larger run (a study case, a realisation), keeping the typed
+    /// error underneath (shown in the message, so not a `source`: the chain prints it once).
+    #[error("{context}: {inner}")]
+    In { context: String, inner: Box<Error> },
+
     /// Reading or writing a file failed.
     #[error("{action} {path}: {source}")]
     Io {
@@ -46,6 +67,17 @@ impl Error {
     /// Convenience constructor for [`Error::InvalidParameter`].
     pub fn param(name: &str, value: impl std::fmt::Display, reason: &str) -> Error {
         Error::InvalidParameter { name: name.to_string(), value: value.to_string(), reason: reason.to_string() }
+    }
+    /// This error as part of `context` ([`Error::In`]).
+    pub fn within(self, context: impl Into<String>) -> Error {
+        Error::In { context: context.into(), inner: Box::new(self) }
+    }
+    /// The innermost error under any [`Error::In`] layers.
+    pub fn root(&self) -> &Error {
+        match self {
+            Error::In { inner, .. } => inner.root(),
+            e => e,
+        }
     }
     /// Convenience constructor for [`Error::Io`].
     pub fn io(action: &'static str, path: impl Into<PathBuf>, source: std::io::Error) -> Error {

@@ -10,8 +10,7 @@ use clap::Parser;
 fn main() {
     let args = cli::Cli::parse();
     if let Err(e) = cli::run(args) {
-        let msg = format!("{e:#}").replace('\n', " | ");
-        eprintln!("error: {msg}");
+        eprintln!("error: {}", cli::error_line(&e));
         std::process::exit(1);
     }
 }

@@ -32,7 +32,7 @@ pub fn run(a: CompareCmd) -> Result<()> {
     }
     let file = CaseFile::read(&a.case)?;
     let case = file.contact_case()?;
-    let fit = roughcontact::study::config::FitSpec::options(&file.fit)?;
+    let fit = file.fit;
     let solvers = a
         .solvers
         .iter()

@@ -16,6 +16,7 @@ pub mod surface;
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use roughcontact::report::OutputDir;
+use roughcontact::study::config::{ridge_start, DEFAULT_GRID};
 use roughcontact::surface::{HeightMap, RidgeIndexing, SurfaceKind, WmParams};
 use std::path::PathBuf;
 
@@ -52,6 +53,32 @@ pub enum Command {
     Compare(compare::CompareCmd),
     /// Speed against error of every numerical method.
     Bench(bench::BenchCmd),
+}
+
+/// Library field → command-line flag, where they differ: the one place the CLI renames the
+/// fields that library errors name.
+pub const FLAG_OF_FIELD: [(&str, &str); 4] = [
+    ("fractal_dimension", "--dimension"),
+    ("yield_strength", "--yield"),
+    ("tangent_modulus", "--tangent"),
+    ("delta_max", "--delta-max"),
+];
+
+/// The one-line text of an error for `error: ...`: the whole chain, with each library field
+/// that a parameter error names followed by its flag.
+pub fn error_line(e: &anyhow::Error) -> String {
+    let mut msg = format!("{e:#}").replace('\n', " | ");
+    for cause in e.chain() {
+        if let Some(roughcontact::Error::InvalidParameter { name, .. }) =
+            cause.downcast_ref::<roughcontact::Error>().map(roughcontact::Error::root)
+        {
+            if let Some((_, flag)) = FLAG_OF_FIELD.iter().find(|(f, _)| f == name) {
+                let named = format!("invalid parameter {name} =");
+                msg = msg.replace(&named, &format!("invalid parameter {name} ({flag}) ="));
+            }
+        }
+    }
+    msg
 }
 
 pub fn run(cli: Cli) -> Result<()> {
@@ -124,38 +151,39 @@ pub enum KindArg {
     Flat,
 }
 
-/// The surface flags, the same wherever a command takes a surface. Defaults: SPEC.md §1.
+/// The surface flags, the same wherever a command takes a surface. Defaults: the library's
+/// [`WmParams::default`] (the thesis values), a 50 × 50 grid.
 #[derive(Args, Debug, Clone)]
 pub struct SurfaceArgs {
     /// Surface kind.
     #[arg(long, value_enum, default_value_t = KindArg::Wm)]
     pub kind: KindArg,
     /// Fractal dimension D, 2 < D < 3.
-    #[arg(long, default_value_t = 2.4, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = WmParams::default().fractal_dimension, allow_negative_numbers = true)]
     pub dimension: f64,
     /// Fractal roughness G (m), > 0.
-    #[arg(long, default_value_t = 1.36e-11, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = WmParams::default().roughness, allow_negative_numbers = true)]
     pub roughness: f64,
     /// Sample length L (m): the block edge.
-    #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = WmParams::default().length, allow_negative_numbers = true)]
     pub length: f64,
     /// Cut-off length L_s (m), 0 < L_s < L.
-    #[arg(long, default_value_t = 1.5e-7, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = WmParams::default().cutoff, allow_negative_numbers = true)]
     pub cutoff: f64,
     /// Frequency density γ > 1.
-    #[arg(long, default_value_t = 1.5, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = WmParams::default().gamma, allow_negative_numbers = true)]
     pub gamma: f64,
     /// Number of ridges M ≥ 1 (M = 1: the surface varies in x only).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = WmParams::default().ridges)]
     pub ridges: usize,
     /// First ridge index: 1 (m = 1..M, default) or 0 (the thesis's printed m = 0..M).
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(0..=1))]
+    #[arg(long, default_value_t = ridge_start(WmParams::default().indexing), value_parser = clap::value_parser!(u8).range(0..=1))]
     pub ridge_start: u8,
     /// Grid points per side N ≥ 2.
-    #[arg(long, default_value_t = 50)]
+    #[arg(long, default_value_t = DEFAULT_GRID)]
     pub grid: usize,
     /// Seed of the random phases.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = WmParams::default().seed)]
     pub seed: u64,
     /// Apex radius of curvature R (m) for --kind paraboloid.
     #[arg(long, default_value_t = 1e-5, allow_negative_numbers = true)]

@@ -67,13 +67,13 @@ impl Material {
         if let Material::Bilinear { yield_strength, tangent_modulus, .. } = *self {
             require(
                 yield_strength.is_finite() && yield_strength > 0.0,
-                "yield",
+                "yield_strength",
                 yield_strength,
                 "yield strength must be > 0 (Pa)",
             )?;
             require(
                 tangent_modulus >= 0.0 && tangent_modulus < e,
-                "tangent",
+                "tangent_modulus",
                 tangent_modulus,
                 "tangent modulus must satisfy 0 <= E_t < E",
             )?;

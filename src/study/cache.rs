@@ -59,7 +59,7 @@ pub fn cached<T: Serialize + DeserializeOwned>(
     let value = compute()?;
     let stored = Stored { stage: stage.to_string(), input_hash: hash, value };
     let json =
-        serde_json::to_string(&stored).map_err(|e| Error::Other(format!("cannot serialise stage {stage}: {e}")))?;
+        serde_json::to_string(&stored).map_err(|detail| Error::Serialise { what: format!("stage {stage}"), detail })?;
     if let Some(parent) = path.parent() {
         std::fs::create_dir_all(parent).map_err(|e| Error::io("cannot create directory", parent, e))?;
     }

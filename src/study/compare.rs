@@ -37,13 +37,13 @@ pub struct SolverRow {
 /// max_i |P_s - P_ref| / P_ref over the loaded steps (see the module doc).
 pub fn max_rel_diff(curve: &ForceCurve, reference: &ForceCurve) -> Result<f64> {
     if curve.points.len() != reference.points.len() {
-        return Err(Error::Other(format!(
-            "{} returned {} steps, {} returned {}",
-            curve.solver,
-            curve.points.len(),
-            reference.solver,
-            reference.points.len()
-        )));
+        return Err(Error::LengthMismatch {
+            items: "steps",
+            left: curve.solver.clone(),
+            left_len: curve.points.len(),
+            right: reference.solver.clone(),
+            right_len: reference.points.len(),
+        });
     }
     let pmax = reference.points.iter().map(|p| p.force.abs()).fold(0.0, f64::max);
     Ok(curve

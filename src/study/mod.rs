@@ -1,6 +1,6 @@
 //! End-to-end studies from a TOML configuration: [`config`] (the study file, strict parsing
 //! with errors naming key and line), [`run`] (the stages: surfaces, static contact, fits, ...),
-//! [`cache`] (resumable stages by input hash), [`report`] (tables, figures, report.md),
+//! [`cache`] (resumable stages by input hash), [`report`] (figures, report.md), [`tables`] (the tables),
 //! [`fit_output`] (the files of one fit), [`winkler`] (a cheap elastic-foundation solver).
 
 pub mod cache;
@@ -10,6 +10,7 @@ pub mod dynamics;
 pub mod fit_output;
 pub mod report;
 pub mod run;
+pub mod tables;
 pub mod winkler;
 
 pub use config::StudyConfig;

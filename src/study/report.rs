@@ -1,46 +1,16 @@
 //! The study's tables (CSV + Markdown), figures (SVG) and `report.md`, with the thesis's values
 //! beside ours where it gives them (Tables 2.1, 2.2, 3.1 of the thesis; u_max of Table 3.1 is
-//! the closed form u_max = (n+1)^(1/n) - 1 of SPEC.md §3, eq. 3.42).
+//! the closed form u_max = (n+1)^(1/n) - 1, the thesis's eq. 3.42; docs/theory.md).
 
-use super::config::{StudyConfig, SurfaceKindName};
+use super::config::StudyConfig;
 use super::fit_output::write_fit_files;
 use super::run::StudyResults;
+use super::tables::{tables, Table};
 use crate::error::Result;
 use crate::plot::{heatmap, LinePlot, Style};
-use crate::report::{markdown_table, OutputDir};
+use crate::report::OutputDir;
 
 use super::dynamics::{DynamicsResults, FrcCurve};
-use crate::reference::oscillator::u_max;
-
-fn opt(v: Option<f64>, digits: usize) -> String {
-    v.map_or("–".into(), |x| format!("{x:.digits$}"))
-}
-
-/// A table written as CSV (text cells) and returned as Markdown.
-struct Table {
-    name: String,
-    title: String,
-    header: Vec<String>,
-    rows: Vec<Vec<String>>,
-}
-
-impl Table {
-    fn write(&self, out: &OutputDir) -> Result<String> {
-        let mut csv = self.header.join(",");
-        csv.push('\n');
-        for r in &self.rows {
-            let cells: Vec<String> =
-                r.iter().map(|c| if c.contains(',') { format!("\"{c}\"") } else { c.clone() }).collect();
-            csv.push_str(&cells.join(","));
-            csv.push('\n');
-        }
-        out.write(&format!("tables/{}.csv", self.name), csv.as_bytes())?;
-        let h: Vec<&str> = self.header.iter().map(|s| s.as_str()).collect();
-        let md = markdown_table(&h, &self.rows);
-        out.write(&format!("tables/{}.md", self.name), md.as_bytes())?;
-        Ok(format!("### {}\n\n{md}\n([CSV](tables/{}.csv))\n\n", self.title, self.name))
-    }
-}
 
 /// Write every table, figure and `report.md`; returns the report's Markdown.
 pub fn write_report(
@@ -64,14 +34,14 @@ pub fn write_report(
         cfg.surface_defaults.seed + res.seeds as u64 - 1
     ));
     if let Some(spec) = cfg.case.first() {
-        let grid = cfg.grid(cfg.surface_index(&spec.surface), res.quick);
+        let grid = cfg.grid(cfg.surface_index(&spec.surface)?, res.quick);
         let flat = crate::surface::HeightMap {
             length: cfg.surface_defaults.length,
             n: grid,
             z: vec![0.0; grid * grid],
             source: None,
         };
-        let c = cfg.contact_case(0, flat, res.quick);
+        let c = cfg.contact_case(0, flat, res.quick)?;
         md.push_str(&format!(
             "Resolution used: grid {grid} × {grid}, {} steps to δ_max = {:e} m, {:?}, mesh {:?}.\n\n",
             c.steps, c.delta_max, c.space, c.mesh
@@ -82,8 +52,8 @@ pub fn write_report(
         res.computed, res.reused
     ));
 
-    md.push_str("## Tables\n\nThe thesis's values (its own random surfaces, ANSYS) are printed beside ours; a different realisation gives different numbers, the trends are what carries over (SPEC.md §2).\n\n");
-    for t in tables(cfg, res) {
+    md.push_str("## Tables\n\nThe thesis's values (its own random surfaces, ANSYS) are printed beside ours; a different realisation gives different numbers, the trends are what carries over (docs/theory.md, the static contact problem).\n\n");
+    for t in tables(cfg, res)? {
         md.push_str(&t.write(out)?);
     }
 
@@ -141,7 +111,7 @@ pub fn write_report(
 
     md.push_str("## Surfaces\n\n");
     for (i, s) in cfg.surface.iter().enumerate() {
-        let kind = cfg.surface_kind(i, 0);
+        let kind = cfg.surface_kind(i, 0)?;
         let map = crate::surface::HeightMap::generate(&kind, cfg.grid(i, res.quick))?;
         let xs = map.coords();
         let z: Vec<Vec<f64>> = (0..map.n).map(|a| (0..map.n).map(|b| map.at(a, b)).collect()).collect();
@@ -172,149 +142,6 @@ fn groups(cfg: &StudyConfig) -> Vec<(String, Vec<usize>)> {
         g.push(("all".into(), if g.is_empty() { (0..cfg.case.len()).collect() } else { untagged }));
     }
     g
-}
-
-/// Tables 2.1, 2.2, 3.1 (for cases tagged with them) and the per-case fit summary.
-fn tables(cfg: &StudyConfig, res: &StudyResults) -> Vec<Table> {
-    let tagged = |t: &str| -> Vec<usize> {
-        (0..cfg.case.len()).filter(|&c| cfg.case[c].tables.iter().any(|x| x == t)).collect()
-    };
-    let seeds = res.seeds > 1;
-    let ours = |c: usize| -> Vec<String> {
-        let f = &res.runs[c][0].fit;
-        let mut v = vec![format!("{:.4}", f.k), format!("{:.4}", f.n), format!("[{:.4}, {:.4}]", f.n_ci[0], f.n_ci[1])];
-        if seeds {
-            let (k, n) = res.spread(c);
-            v.push(format!("{:.4} ± {:.4}", k.mean, k.std));
-            v.push(format!("{:.4} ± {:.4}", n.mean, n.std));
-        }
-        v
-    };
-    let mut our_header = vec!["k".to_string(), "n".into(), "n 95 % CI".into()];
-    if seeds {
-        our_header.push(format!("k mean ± sd ({} seeds)", res.seeds));
-        our_header.push(format!("n mean ± sd ({} seeds)", res.seeds));
-    }
-    let wm = |c: usize| -> (String, String) {
-        let s = &cfg.surface[cfg.surface_index(&cfg.case[c].surface)];
-        match s.kind {
-            SurfaceKindName::Wm => (s.roughness.map_or("–".into(), |g| format!("{g:.2e}")), opt(s.dimension, 2)),
-            _ => (format!("{:?}", s.kind), "–".into()),
-        }
-    };
-    let mut out = Vec::new();
-
-    let t21 = tagged("2.1");
-    if !t21.is_empty() {
-        let mut header = vec!["case".to_string(), "G (m)".into(), "D".into()];
-        header.extend(our_header.clone());
-        header.extend(["thesis k".to_string(), "thesis n".into()]);
-        let rows = t21
-            .iter()
-            .map(|&c| {
-                let (g, d) = wm(c);
-                let mut r = vec![cfg.case[c].name.clone(), g, d];
-                r.extend(ours(c));
-                r.extend([opt(cfg.case[c].thesis_k, 4), opt(cfg.case[c].thesis_n, 4)]);
-                r
-            })
-            .collect();
-        out.push(Table {
-            name: "table_2_1".into(),
-            title: "Table 2.1: k and n against D and G (elastic)".into(),
-            header,
-            rows,
-        });
-    }
-    let t22 = tagged("2.2");
-    if !t22.is_empty() {
-        let mut header = vec!["case".to_string(), "Y (MPa)".into(), "E_t (GPa)".into()];
-        header.extend(our_header.clone());
-        header.extend(["thesis k".to_string(), "thesis n".into()]);
-        let rows = t22
-            .iter()
-            .map(|&c| {
-                let m = &cfg.material[cfg.material_index(&cfg.case[c].material)];
-                let mut r = vec![
-                    cfg.case[c].name.clone(),
-                    m.yield_strength.map_or("N/A".into(), |y| format!("{:.1}", y / 1e6)),
-                    m.tangent_modulus.map_or("linear elastic".into(), |e| format!("{:.0}", e / 1e9)),
-                ];
-                r.extend(ours(c));
-                r.extend([opt(cfg.case[c].thesis_k, 5), opt(cfg.case[c].thesis_n, 4)]);
-                r
-            })
-            .collect();
-        out.push(Table {
-            name: "table_2_2".into(),
-            title: "Table 2.2: k and n against E_t and Y (D = 2.4, G = 1.36e-11 m)".into(),
-            header,
-            rows,
-        });
-    }
-    let t31 = tagged("3.1");
-    if !t31.is_empty() {
-        let header = ["case", "G (m)", "D", "n", "u_max", "thesis n", "thesis u_max", "u_max from thesis n"]
-            .map(String::from)
-            .to_vec();
-        let rows = t31
-            .iter()
-            .map(|&c| {
-                let (g, d) = wm(c);
-                let n = res.runs[c][0].fit.n;
-                vec![
-                    cfg.case[c].name.clone(),
-                    g,
-                    d,
-                    format!("{n:.4}"),
-                    format!("{:.4}", u_max(n)),
-                    opt(cfg.case[c].thesis_n, 4),
-                    opt(cfg.case[c].thesis_u_max, 4),
-                    opt(cfg.case[c].thesis_n.map(u_max), 4),
-                ]
-            })
-            .collect();
-        out.push(Table {
-            name: "table_3_1".into(),
-            title: "Table 3.1: u_max = (n+1)^(1/n) - 1 before contact loss".into(),
-            header,
-            rows,
-        });
-    }
-    let header = [
-        "case",
-        "window (steps)",
-        "n (window)",
-        "n_loc min",
-        "n_loc max",
-        "piecewise n",
-        "breakpoints δ*",
-        "final A_c/A_0",
-        "warnings",
-    ]
-    .map(String::from)
-    .to_vec();
-    let rows = (0..cfg.case.len())
-        .map(|c| {
-            let run = &res.runs[c][0];
-            let f = &run.fit;
-            let nl: Vec<f64> = f.local_exponent.iter().map(|e| e.n_loc).collect();
-            let (lo, hi) = nl.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
-            vec![
-                cfg.case[c].name.clone(),
-                format!("{}-{} ({})", f.window.first_step, f.window.last_step, f.window.rule),
-                format!("{:.4}", f.n),
-                format!("{lo:.3}"),
-                format!("{hi:.3}"),
-                f.segments.iter().map(|s| format!("{:.3}", s.n)).collect::<Vec<_>>().join(" / "),
-                f.breakpoints.iter().map(|b| format!("{b:.3e}")).collect::<Vec<_>>().join(" / "),
-                run.contact_fraction().last().map_or("–".into(), |p| format!("{:.3}", p.1)),
-                f.warnings.len().to_string(),
-            ]
-        })
-        .collect();
-    out.push(Table { name: "fits".into(), title: "Fit diagnostics per case (first realisation)".into(), header, rows });
-    out
 }
 
 /// Add an FRC to a plot: stable stretches solid, unstable dashed, one colour per curve.

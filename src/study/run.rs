@@ -129,7 +129,7 @@ pub fn run_static(
     for (i, s) in cfg.surface.iter().enumerate() {
         let mut per = Vec::new();
         for r in 0..seeds {
-            let kind = cfg.surface_kind(i, r);
+            let kind = cfg.surface_kind(i, r)?;
             let grid = cfg.grid(i, opts.quick);
             let (map, o) =
                 cached(out, &format!("stages/surface-{}-r{r}.json", s.name), "surface", &(&kind, grid), || {
@@ -148,15 +148,15 @@ pub fn run_static(
     let fit_opts = cfg.fit_options();
     let mut runs = Vec::new();
     for (c, spec) in cfg.case.iter().enumerate() {
-        let si = cfg.surface_index(&spec.surface);
+        let si = cfg.surface_index(&spec.surface)?;
         let mut per = Vec::new();
         for (r, map) in maps[si].iter().enumerate() {
-            let case = cfg.contact_case(c, map.clone(), opts.quick);
+            let case = cfg.contact_case(c, map.clone(), opts.quick)?;
             // The surface enters the hash through its own inputs (heights read back from JSON
             // may differ from freshly computed ones in the last bit).
             let mut key_case = case.clone();
             key_case.surface.z.clear();
-            let key = (solver.name(), &key_case, cfg.surface_kind(si, r), cfg.grid(si, opts.quick));
+            let key = (solver.name(), &key_case, cfg.surface_kind(si, r)?, cfg.grid(si, opts.quick));
             let (curve, o) = cached(out, &format!("stages/static-{}-r{r}.json", spec.name), "static", &key, || {
                 let work = WorkDir::temporary()?;
                 solver.solve(&case, &work)
@@ -164,8 +164,8 @@ pub fn run_static(
             count(o);
             progress.item(&spec.name, o == Outcome::Reused);
             let pts = curve.normalized();
-            let fit = analyse(&pts, &fit_opts)
-                .map_err(|e| Error::Other(format!("case {} (realisation {r}): {e}", spec.name)))?;
+            let fit =
+                analyse(&pts, &fit_opts).map_err(|e| e.within(format!("case {} (realisation {r})", spec.name)))?;
             per.push(CaseRun { case: spec.name.clone(), realisation: r, curve, fit });
         }
         runs.push(per);

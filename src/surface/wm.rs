@@ -67,7 +67,7 @@ impl Default for WmParams {
 impl WmParams {
     pub fn validate(&self) -> Result<()> {
         let d = self.fractal_dimension;
-        require(d > 2.0 && d < 3.0, "dimension", d, "fractal dimension D must satisfy 2 < D < 3")?;
+        require(d > 2.0 && d < 3.0, "fractal_dimension", d, "fractal dimension D must satisfy 2 < D < 3")?;
         require(self.roughness.is_finite() && self.roughness > 0.0, "roughness", self.roughness, "G must be > 0 (m)")?;
         require(self.length.is_finite() && self.length > 0.0, "length", self.length, "L must be > 0 (m)")?;
         require(self.cutoff > 0.0, "cutoff", self.cutoff, "L_s must be > 0 (m)")?;
