@@ -2,6 +2,8 @@
 //! other; failure paths give typed errors. Needs gmsh, FreeFem++, ccx, /usr/bin/python3 with
 //! dolfinx and mpirun (CI installs them; see shared notes EXTERNAL-SOLVERS.md).
 
+mod common;
+
 use roughcontact::error::Error;
 use roughcontact::external::{
     calculix, sample_rough_case, BuiltinOnGmsh, CalculiX, FenicsX, FreeFem, Gmsh, Invocation, MeshFormat, Program,
@@ -11,7 +13,7 @@ use roughcontact::surface::{HeightMap, SurfaceKind, WmParams};
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-const STEEL: Material = Material::Elastic { young: 200e9, poisson: 0.3 };
+use common::STEEL;
 
 fn solve(s: &dyn ContactSolver, m: Material) -> ForceCurve {
     let case = sample_rough_case(m, 9).unwrap();

@@ -1,6 +1,8 @@
 //! Built-in FE contact solver, linear elastic: patch test, uniaxial strain, Hertz, the
 //! condensed solve against Newton, and the hard cases.
 
+mod common;
+
 use roughcontact::fe::assembly::Assembler;
 use roughcontact::fe::material::MaterialState;
 use roughcontact::fe::samples::{constrained_modulus, uniaxial_block, HertzSample};
@@ -11,7 +13,7 @@ use roughcontact::mesh::{builder, CellKind, Mesh};
 use roughcontact::surface::{HeightMap, SurfaceKind, WmParams};
 use std::collections::HashMap;
 
-const STEEL: Material = Material::Elastic { young: 200e9, poisson: 0.3 };
+use common::STEEL;
 
 /// A distorted structured mesh of the unit-ish block in the requested cell kind.
 fn patch_mesh(kind: CellKind) -> Mesh {

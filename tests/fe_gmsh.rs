@@ -2,6 +2,8 @@
 //! `mesh::msh`: a flat block with ν = 0 pressed by the flat is in uniaxial stress, P = E δ L
 //! exactly (linear field), contact area L², every top node in contact.
 
+mod common;
+
 use roughcontact::fe::{solve_on_mesh, ContactCase, Material, MeshSpec, Space};
 use roughcontact::mesh::msh::read_msh;
 use roughcontact::surface::{HeightMap, SurfaceKind};
@@ -30,10 +32,7 @@ Physical Curve(\"sides\", 3) = {{2,4}}; Physical Surface(\"block\", 10) = {{1}};
 
 #[test]
 fn gmsh_simplex_meshes_uniaxial_stress() {
-    let Ok(gmsh) = which::which("gmsh") else {
-        eprintln!("skipped: gmsh not installed (apt-get install gmsh)");
-        return;
-    };
+    let Some(gmsh) = common::installed("gmsh", "gmsh") else { return };
     let dir = tempfile::tempdir().unwrap();
     let e = 200e9;
     for dim in [2, 3] {

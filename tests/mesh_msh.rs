@@ -3,6 +3,8 @@
 //! right faces, quadratic mid-edge nodes at their edges' midpoints (Gmsh node ordering), and
 //! errors for malformed files and unsupported cells.
 
+mod common;
+
 use roughcontact::mesh::msh::{parse_msh, read_msh};
 use roughcontact::mesh::{CellKind, Mesh};
 use roughcontact::Error;
@@ -15,13 +17,7 @@ const LY: f64 = 2.0;
 const LZ: f64 = 0.5;
 
 fn gmsh() -> Option<PathBuf> {
-    match which::which("gmsh") {
-        Ok(p) => Some(p),
-        Err(_) => {
-            eprintln!("skipped: gmsh not installed (apt-get install gmsh)");
-            None
-        }
-    }
+    common::installed("gmsh", "gmsh")
 }
 
 /// The block [0, LX] × [0, LY] × [0, LZ] with the physical groups of the .geo contract.

@@ -1,6 +1,8 @@
 //! `roughcontact compare`: every installed solver on one small 3D case on the same Gmsh mesh
 //! agrees with the built-in solver; a solver that disagrees makes the exit status non-zero.
 
+mod common;
+
 use std::process::Command;
 
 const CASE_3D: &str = r#"[surface]
@@ -48,8 +50,7 @@ fn compare(case: &str, solvers: &str, tolerance: &str) -> (bool, serde_json::Val
 
 #[test]
 fn installed_solvers_agree_on_the_same_mesh() {
-    if which::which("gmsh").is_err() {
-        eprintln!("SKIP: gmsh is not installed on this machine (CI installs it)");
+    if common::installed("gmsh", "gmsh").is_none() {
         return;
     }
     // Measured on this case: builtin-gmsh, fenicsx, freefem agree to round-off, calculix to
