@@ -65,7 +65,7 @@ pub const FLAG_OF_FIELD: [(&str, &str); 4] = [
 ];
 
 /// The one-line text of an error for `error: ...`: the whole chain, with each library field
-/// that a parameter error names followed by its flag.
+/// that a parameter error names replaced by the flag that sets it.
 pub fn error_line(e: &anyhow::Error) -> String {
     let mut msg = format!("{e:#}").replace('\n', " | ");
     for cause in e.chain() {
@@ -74,7 +74,7 @@ pub fn error_line(e: &anyhow::Error) -> String {
         {
             if let Some((_, flag)) = FLAG_OF_FIELD.iter().find(|(f, _)| f == name) {
                 let named = format!("invalid parameter {name} =");
-                msg = msg.replace(&named, &format!("invalid parameter {name} ({flag}) ="));
+                msg = msg.replace(&named, &format!("invalid parameter {flag} ="));
             }
         }
     }

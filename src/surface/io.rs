@@ -6,17 +6,19 @@ use crate::error::{Error, Result};
 use std::path::Path;
 
 impl HeightMap {
-    /// CSV text: header `x,y,z`, then N² lines.
+    /// CSV text: header `x,y,z`, then N² lines (written through the `csv` crate).
     pub fn to_csv(&self) -> String {
         let xs = self.coords();
-        let mut s = String::with_capacity(self.n * self.n * 40 + 8);
-        s.push_str("x,y,z\n");
+        let mut w = csv::Writer::from_writer(Vec::with_capacity(self.n * self.n * 40 + 8));
+        // Writing into a Vec cannot fail.
+        let _ = w.write_record(["x", "y", "z"]);
         for (i, x) in xs.iter().enumerate() {
             for (j, y) in xs.iter().enumerate() {
-                s.push_str(&format!("{:e},{:e},{:e}\n", x, y, self.at(i, j)));
+                let _ = w.write_record([format!("{x:e}"), format!("{y:e}"), format!("{:e}", self.at(i, j))]);
             }
         }
-        s
+        let bytes = w.into_inner().unwrap_or_default();
+        String::from_utf8(bytes).unwrap_or_default()
     }
 
     /// Legacy VTK STRUCTURED_GRID with point data `height` (m).
@@ -45,32 +47,8 @@ impl HeightMap {
     /// Read a CSV with columns `x,y,z` (any order, more columns allowed) on a square regular grid.
     pub fn read_csv(path: &Path) -> Result<HeightMap> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io("cannot read surface file", path, e))?;
+        let (pts, lines) = read_points(&text, path)?;
         let perr = |line: usize, message: String| Error::Parse { path: path.to_path_buf(), line, message };
-        let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
-        let (_, header) = lines.next().ok_or_else(|| perr(1, "empty file".into()))?;
-        let cols: Vec<String> = header.split(',').map(|c| c.trim().to_lowercase()).collect();
-        let find = |name: &str| {
-            cols.iter()
-                .position(|c| c == name)
-                .ok_or_else(|| perr(1, format!("missing column '{name}' in header '{header}'")))
-        };
-        let (ix, iy, iz) = (find("x")?, find("y")?, find("z")?);
-        let mut pts = Vec::new();
-        for (k, l) in lines {
-            let f: Vec<&str> = l.split(',').collect();
-            let get = |c: usize| -> Result<f64> {
-                let s = f
-                    .get(c)
-                    .ok_or_else(|| perr(k + 1, format!("expected {} columns, found {}", cols.len(), f.len())))?;
-                let v: f64 = s.trim().parse().map_err(|_| perr(k + 1, format!("'{}' is not a number", s.trim())))?;
-                if v.is_finite() {
-                    Ok(v)
-                } else {
-                    Err(perr(k + 1, format!("non-finite value '{}'", s.trim())))
-                }
-            };
-            pts.push((get(ix)?, get(iy)?, get(iz)?));
-        }
         let m = pts.len();
         let n = (m as f64).sqrt().round() as usize;
         if n < 2 || n * n != m {
@@ -97,7 +75,7 @@ impl HeightMap {
                 || i as usize >= n
                 || j as usize >= n
             {
-                return Err(perr(k + 2, format!("point ({:e}, {:e}) is not on the regular grid", p.0, p.1)));
+                return Err(perr(lines[k], format!("point ({:e}, {:e}) is not on the regular grid", p.0, p.1)));
             }
             z[i as usize * n + j as usize] = p.2;
         }
@@ -106,4 +84,41 @@ impl HeightMap {
         }
         Ok(HeightMap { length, n, z, source: None })
     }
+}
+
+/// The (x, y, z) rows of a surface CSV and their lines, through the `csv` crate; errors name
+/// file and line.
+fn read_points(text: &str, path: &Path) -> Result<(Vec<(f64, f64, f64)>, Vec<usize>)> {
+    let perr = |line: u64, message: String| Error::Parse { path: path.to_path_buf(), line: line as usize, message };
+    let mut reader =
+        csv::ReaderBuilder::new().has_headers(false).trim(csv::Trim::All).flexible(true).from_reader(text.as_bytes());
+    let mut records = reader.records();
+    let csv_error = |e: csv::Error| perr(e.position().map_or(1, |p| p.line()), e.to_string());
+    let header = records.next().ok_or_else(|| perr(1, "empty file".into()))?.map_err(csv_error)?;
+    let cols: Vec<String> = header.iter().map(str::to_lowercase).collect();
+    let find = |name: &str| {
+        cols.iter().position(|c| c == name).ok_or_else(|| {
+            perr(1, format!("missing column '{name}' in header '{}'", header.iter().collect::<Vec<_>>().join(",")))
+        })
+    };
+    let (ix, iy, iz) = (find("x")?, find("y")?, find("z")?);
+    let (mut pts, mut lines) = (Vec::new(), Vec::new());
+    for record in records {
+        let record = record.map_err(csv_error)?;
+        let line = record.position().map_or(1, |p| p.line());
+        let get = |c: usize| -> Result<f64> {
+            let s = record
+                .get(c)
+                .ok_or_else(|| perr(line, format!("expected {} columns, found {}", cols.len(), record.len())))?;
+            let v: f64 = s.parse().map_err(|_| perr(line, format!("'{s}' is not a number")))?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(perr(line, format!("non-finite value '{s}'")))
+            }
+        };
+        pts.push((get(ix)?, get(iy)?, get(iz)?));
+        lines.push(line as usize);
+    }
+    Ok((pts, lines))
 }
