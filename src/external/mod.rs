@@ -88,8 +88,9 @@ pub fn number_list(values: &[f64]) -> String {
 }
 
 /// Parse the CSV written by the FEniCSx and FreeFEM scripts
-/// (`step,delta,force,contact_nodes,iterations,dofs`) into force points and the DOF count,
-/// checking that every step of `case` is there with its δ.
+/// (`step,delta,force,contact_nodes,iterations,dofs`) into force points and the DOF count
+/// (through the `csv` crate; errors name file and line), checking that every step of `case`
+/// is there with its δ.
 pub fn parse_curve_csv(
     path: &Path,
     case: &ContactCase,
@@ -99,19 +100,25 @@ pub fn parse_curve_csv(
     let text = std::fs::read_to_string(path)
         .map_err(|e| invocation.failure(workdir, &format!("output {} missing ({e})", path.display())))?;
     let bad = |line: usize, msg: &str| Error::Parse { path: path.to_path_buf(), line, message: msg.to_string() };
-    let mut lines = text.lines().enumerate();
-    match lines.next() {
-        Some((_, h)) if h.trim() == "step,delta,force,contact_nodes,iterations,dofs" => {}
+    let mut reader =
+        csv::ReaderBuilder::new().has_headers(false).trim(csv::Trim::All).flexible(true).from_reader(text.as_bytes());
+    let mut records = reader.records();
+    let line_of = |r: &csv::StringRecord| r.position().map_or(1, |p| p.line() as usize);
+    let csv_error = |e: csv::Error| bad(e.position().map_or(1, |p| p.line() as usize), &e.to_string());
+    const HEADER: [&str; 6] = ["step", "delta", "force", "contact_nodes", "iterations", "dofs"];
+    match records.next().transpose().map_err(csv_error)? {
+        Some(h) if h.iter().eq(HEADER) => {}
         _ => return Err(bad(1, "expected the header step,delta,force,contact_nodes,iterations,dofs")),
     }
     let deltas = case.deltas();
     let mut points = Vec::new();
     let mut dofs = 0;
-    for (i, line) in lines {
-        if line.trim().is_empty() {
+    for record in records {
+        let f = record.map_err(csv_error)?;
+        let i = line_of(&f) - 1;
+        if f.iter().all(str::is_empty) {
             continue;
         }
-        let f: Vec<&str> = line.split(',').map(str::trim).collect();
         if f.len() != 6 {
             return Err(bad(i + 1, "expected 6 comma-separated fields"));
         }
