@@ -1,4 +1,4 @@
-//! Free vibration (SPEC.md §3, thesis §3.4): u_max, Ω₀(u₀) by quadrature, against closed forms
+//! Free vibration (docs/theory.md, the contact oscillator, thesis §3.4): u_max, Ω₀(u₀) by quadrature, against closed forms
 //! and against the integrator.
 
 use roughcontact::dynamics::free::{natural_frequency, orbit, period_by_integration, u_max};
@@ -73,7 +73,7 @@ fn quadrature_agrees_with_integrator_over_the_whole_range() {
 
 #[test]
 fn frequency_trends_softening_and_hardening() {
-    // SPEC §3: Ω₀ falls with amplitude for n > 1 and rises for n < 1.
+    // docs/theory.md, the contact oscillator: Ω₀ falls with amplitude for n > 1 and rises for n < 1.
     assert!(natural_frequency(1.5372, 0.5).unwrap() < natural_frequency(1.5372, 0.2).unwrap());
     assert!(natural_frequency(1.5372, 0.2).unwrap() < 1.0);
     assert!(natural_frequency(0.6914, 0.5).unwrap() > natural_frequency(0.6914, 0.2).unwrap());

@@ -1,4 +1,4 @@
-//! Forced time histories (SPEC.md §3): closed forms for n = 1, hard cases, and the CLI
+//! Forced time histories (docs/theory.md, the contact oscillator): closed forms for n = 1, hard cases, and the CLI
 //! commands `free` and `response` (flags and JSON keys of issue 3).
 
 use roughcontact::dynamics::model::{Excitation, Oscillator, Restoring};

@@ -1,6 +1,6 @@
-//! The external solvers run for real on a small rough block (SPEC.md §2) and agree with each
+//! The external solvers run for real on a small rough block (docs/theory.md, the static contact problem) and agree with each
 //! other; failure paths give typed errors. Needs gmsh, FreeFem++, ccx, /usr/bin/python3 with
-//! dolfinx and mpirun (CI installs them; see shared notes EXTERNAL-SOLVERS.md).
+//! dolfinx and mpirun (CI installs them; see docs/theory.md, external solvers).
 
 mod common;
 
@@ -101,7 +101,7 @@ fn the_gmsh_mesh_passes_through_every_height_map_point() {
 
 #[test]
 fn calculix_and_fenicsx_elastic_plastic_agree_with_the_builtin_solver() {
-    // SPEC.md §2 cases E_t = 10 GPa with Y = 250 MPa (strongly plastic here: the force falls
+    // docs/theory.md, the static contact problem cases E_t = 10 GPa with Y = 250 MPa (strongly plastic here: the force falls
     // to ~1/3 of the elastic one) and Y = 1619 MPa. The plastic curve depends on the load
     // increments (for every solver: 4 vs 16 steps moves it by 1.9 % at Y = 250 MPa), so the
     // strongly plastic case runs 16 steps (measured max over the steps: CalculiX 2.9e-3,

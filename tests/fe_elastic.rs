@@ -204,7 +204,7 @@ fn uniaxial_strain_matches_closed_form() {
     }
 }
 
-/// Hertz (SPEC.md §2): P = (4/3) E' R^(1/2) δ^(3/2) for a ≪ L. Quarter model refined at the
+/// Hertz (docs/theory.md, the static contact problem): P = (4/3) E' R^(1/2) δ^(3/2) for a ≪ L. Quarter model refined at the
 /// apex (HertzSample), a_max = 0.04 L. Measured on this mesh family (fine = 8, 12, 16 cells
 /// over 1.25 a_max): largest deviation over the curve 3.5 %, 2.0 %, 1.5 %.
 #[test]

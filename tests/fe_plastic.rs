@@ -44,7 +44,7 @@ fn uniaxial_strain_follows_bilinear_law() {
     }
 }
 
-/// As Y → ∞ the elastic-plastic curve becomes the elastic one (SPEC.md §2: the thesis's Y
+/// As Y → ∞ the elastic-plastic curve becomes the elastic one (docs/theory.md, the static contact problem: the thesis's Y
 /// trend must end in its elastic limit): Y = 1e6 GPa gives the elastic curve to 1e-7, and
 /// the curve approaches it monotonically as Y grows.
 #[test]

@@ -1,4 +1,4 @@
-//! The thesis's elastic-plastic trends (SPEC.md §2) on its WM surfaces, averaged over random
+//! The thesis's elastic-plastic trends (docs/theory.md, the static contact problem) on its WM surfaces, averaged over random
 //! seeds (one surface is one sample), in plane strain (M = 1: the surface varies in x only, so
 //! 2D is exact and cheap). δ_max = 10 nm on L = 1 µm, 10 steps, fit from the second step.
 //!

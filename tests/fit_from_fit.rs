@@ -1,7 +1,7 @@
 //! `--from-fit` on `free`, `response` and `frc`: the exponent valid at the static operating
 //! point of a fitted piecewise law (issue 9). Reference: an exact two-segment law
 //! P* = k1 δ*^1.4 below δ*_b = 0.005, k2 δ*^3.2 above, continuous (k2 = k1 δ*_b^(1.4-3.2)),
-//! fitted by `roughcontact fit --law piecewise`; u_max = (n+1)^(1/n) - 1 is SPEC §3.
+//! fitted by `roughcontact fit --law piecewise`; u_max = (n+1)^(1/n) - 1 is docs/theory.md, the contact oscillator.
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};

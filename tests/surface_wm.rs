@@ -1,4 +1,4 @@
-//! The Weierstrass-Mandelbrot surface of SPEC.md §1: scaling of the prefactor, seeds, the
+//! The Weierstrass-Mandelbrot surface of docs/theory.md, the W-M surface: scaling of the prefactor, seeds, the
 //! M = 1 extrusion, agreement of the separable grid evaluation with direct summation, and the
 //! recovery of the fractal dimension from generated profiles.
 
@@ -10,7 +10,7 @@ fn wm(p: &WmParams, n: usize) -> HeightMap {
 
 #[test]
 fn thesis_defaults_give_f_max_4() {
-    // SPEC.md §1: L = 1e-6, L_s = 1.5e-7, γ = 1.5 → f_max = floor(ln(6.667)/ln 1.5) = floor(4.679) = 4.
+    // docs/theory.md, the W-M surface: L = 1e-6, L_s = 1.5e-7, γ = 1.5 → f_max = floor(ln(6.667)/ln 1.5) = floor(4.679) = 4.
     assert_eq!(WmParams::default().f_max(), 4);
     let p = WmParams { cutoff: 1e-6 / 1.5f64.powi(3), ..Default::default() };
     assert_eq!(p.f_max(), 3, "L/L_s = γ^3 exactly must give f_max = 3 despite round-off");

@@ -49,7 +49,7 @@ pub struct WmParams {
 }
 
 impl Default for WmParams {
-    /// The thesis values (SPEC.md §1) with D = 2.4, G = 1.36e-11 m.
+    /// The thesis values (docs/theory.md, the W-M surface) with D = 2.4, G = 1.36e-11 m.
     fn default() -> Self {
         WmParams {
             fractal_dimension: 2.4,
