@@ -24,6 +24,26 @@ pub fn write_report(
         let d = out.file(sub);
         std::fs::create_dir_all(&d).map_err(|e| crate::error::Error::io("cannot create directory", &d, e))?;
     }
+    let mut md = header(cfg, res)?;
+    md.push_str("## Tables\n\nThe thesis's values (its own random surfaces, ANSYS) are printed beside ours; a different realisation gives different numbers, the trends are what carries over (docs/theory.md, the static contact problem).\n\n");
+    for t in tables(cfg, res)? {
+        md.push_str(&t.write(out)?);
+    }
+
+    md.push_str(&curve_figures(cfg, res, out)?);
+    md.push_str(&case_fits(cfg, res, out)?);
+    if let Some(d) = dynamics {
+        md.push_str(&dynamics_section(cfg, d, out)?);
+    }
+
+    md.push_str(&surfaces(cfg, res, out)?);
+    md.push_str(&format!("\n## Study file\n\n```toml\n{}\n```\n", config_text.trim_end()));
+    out.write("report.md", md.as_bytes())?;
+    Ok(md)
+}
+
+/// The opening paragraph: solver, resolution, realisations, stages.
+fn header(cfg: &StudyConfig, res: &StudyResults) -> Result<String> {
     let mut md = format!("# Study: {}\n\n{}\n\n", cfg.study.name, cfg.study.description);
     md.push_str(&format!(
         "Static solver: **{}**; resolution: **{}**; phase realisations per surface: **{}** (seeds {}..{}).\n\n",
@@ -52,11 +72,12 @@ pub fn write_report(
         res.computed, res.reused
     ));
 
-    md.push_str("## Tables\n\nThe thesis's values (its own random surfaces, ANSYS) are printed beside ours; a different realisation gives different numbers, the trends are what carries over (docs/theory.md, the static contact problem).\n\n");
-    for t in tables(cfg, res)? {
-        md.push_str(&t.write(out)?);
-    }
+    Ok(md)
+}
 
+/// The overlay figures of force, n_loc and contact fraction per case group.
+fn curve_figures(cfg: &StudyConfig, res: &StudyResults, out: &OutputDir) -> Result<String> {
+    let mut md = String::new();
     md.push_str("## Force curves, local exponent and contact fraction\n\n");
     md.push_str("n_loc = d ln P* / d ln δ* shows where one power law is a fair model: where it is flat. The contact fraction A_c / A_0 shows how much of the surface carries the load.\n\n");
     for (group, members) in groups(cfg) {
@@ -90,6 +111,12 @@ pub fn write_report(
         }
     }
 
+    Ok(md)
+}
+
+/// The fit files and figure of every case and realisation.
+fn case_fits(cfg: &StudyConfig, res: &StudyResults, out: &OutputDir) -> Result<String> {
+    let mut md = String::new();
     md.push_str("## Per-case fits\n\nEach figure: the log-log data with the single law over its window and the piecewise law, and n_loc beside it. The fit files (`fit.json`) can be passed to the dynamics with `--from-fit`.\n\n");
     for (c, per) in res.runs.iter().enumerate() {
         for run in per {
@@ -105,10 +132,12 @@ pub fn write_report(
         }
     }
 
-    if let Some(d) = dynamics {
-        md.push_str(&dynamics_section(cfg, d, out)?);
-    }
+    Ok(md)
+}
 
+/// A height-map figure and the statistics of every surface (first realisation).
+fn surfaces(cfg: &StudyConfig, res: &StudyResults, out: &OutputDir) -> Result<String> {
+    let mut md = String::new();
     md.push_str("## Surfaces\n\n");
     for (i, s) in cfg.surface.iter().enumerate() {
         let kind = cfg.surface_kind(i, 0)?;
@@ -123,8 +152,6 @@ pub fn write_report(
             s.name, st.rq, st.peak, st.rms_slope
         ));
     }
-    md.push_str(&format!("\n## Study file\n\n```toml\n{}\n```\n", config_text.trim_end()));
-    out.write("report.md", md.as_bytes())?;
     Ok(md)
 }
 
