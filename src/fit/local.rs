@@ -42,7 +42,7 @@ pub fn local_exponent(points: &[(f64, f64)], half_width: usize) -> Vec<LocalExpo
 /// `stencil`, with abscissae centred at x0 and scaled by their spread for conditioning.
 fn derivative_at(stencil: &[(f64, f64)], x0: f64) -> f64 {
     let scale = stencil.iter().map(|p| (p.0 - x0).abs()).fold(0.0, f64::max);
-    if !(scale > 0.0) {
+    if scale.is_nan() || scale <= 0.0 {
         return 0.0;
     }
     let degree = if stencil.len() >= 3 { 2 } else { 1 };

@@ -70,7 +70,7 @@ pub fn line(points: &[(f64, f64)]) -> Option<LineFit> {
     let sxx: f64 = points.iter().map(|p| (p.0 - xm).powi(2)).sum();
     let sxy: f64 = points.iter().map(|p| (p.0 - xm) * (p.1 - ym)).sum();
     let syy: f64 = points.iter().map(|p| (p.1 - ym).powi(2)).sum();
-    if !(sxx > 0.0) {
+    if sxx.is_nan() || sxx <= 0.0 {
         return None;
     }
     let slope = sxy / sxx;

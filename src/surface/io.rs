@@ -59,7 +59,7 @@ impl HeightMap {
         xs.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * (a.abs() + b.abs() + 1e-300));
         let x0 = xs[0];
         let length = xs[xs.len() - 1] - x0;
-        if xs.len() != n || !(length > 0.0) {
+        if xs.len() != n || length.is_nan() || length <= 0.0 {
             return Err(perr(1, format!("x takes {} distinct values, expected N = {n}", xs.len())));
         }
         let h = length / (n - 1) as f64;
@@ -86,9 +86,12 @@ impl HeightMap {
     }
 }
 
+/// (x, y, z) rows and the line of each.
+type PointsAndLines = (Vec<(f64, f64, f64)>, Vec<usize>);
+
 /// The (x, y, z) rows of a surface CSV and their lines, through the `csv` crate; errors name
 /// file and line.
-fn read_points(text: &str, path: &Path) -> Result<(Vec<(f64, f64, f64)>, Vec<usize>)> {
+fn read_points(text: &str, path: &Path) -> Result<PointsAndLines> {
     let perr = |line: u64, message: String| Error::Parse { path: path.to_path_buf(), line: line as usize, message };
     let mut reader =
         csv::ReaderBuilder::new().has_headers(false).trim(csv::Trim::All).flexible(true).from_reader(text.as_bytes());

@@ -62,7 +62,7 @@ pub fn statics(s: &StaticSpec, loc: &Locator) -> Result<()> {
 
 /// `[fit]` (the window was checked when parsed).
 pub fn fit(f: &FitOptions, loc: &Locator) -> Result<()> {
-    if !(f.tolerance > 0.0) {
+    if f.tolerance.is_nan() || f.tolerance <= 0.0 {
         return Err(loc.error(&key(&["fit", "tolerance"]), &format!("{}: must be > 0", f.tolerance)));
     }
     if f.smoothing < 1 || f.segments < 2 {
@@ -150,7 +150,7 @@ fn dynamics(d: &DynamicsSpec, is_case: &dyn Fn(&String) -> bool, loc: &Locator) 
         if !omega_ok(m1.omega) {
             return Err(loc.error(&key(&["dynamics", "model1", "omega"]), "need 0 < omega[0] < omega[1]"));
         }
-        if let Some(f) = m1.forcing.iter().find(|f| !(**f > 0.0)) {
+        if let Some(f) = m1.forcing.iter().find(|f| f.is_nan() || **f <= 0.0) {
             return Err(loc.error(&key(&["dynamics", "model1", "forcing"]), &format!("{f}: F̂ must be > 0")));
         }
     }
@@ -161,7 +161,7 @@ fn dynamics(d: &DynamicsSpec, is_case: &dyn Fn(&String) -> bool, loc: &Locator) 
         for (i, r) in m2.run.iter().enumerate() {
             let mut run = key(&["dynamics", "model2", "run"]);
             run.push(KeyPart::Index(i));
-            if !(r.z > 0.0) {
+            if r.z.is_nan() || r.z <= 0.0 {
                 return Err(loc.error(&child(&run, "z"), &format!("{}: Z must be > 0", r.z)));
             }
             if let Some(c) = r.cases.iter().find(|c| !is_case(c)) {
