@@ -1,4 +1,4 @@
-//! Settings of a fit ([`super::analyse`]): which law is offered downstream, which least-squares
+//! Settings of a fit ([`super::analyse()`]): which law is offered downstream, which least-squares
 //! problem gives (k, n), how the window is chosen, and the tolerances. [`FitOptions`] is also
 //! the `[fit]` table of a study file (every key optional; `window` written as a string).
 
@@ -107,7 +107,7 @@ impl From<WindowChoice> for String {
     }
 }
 
-/// Settings of [`super::analyse`].
+/// Settings of [`super::analyse()`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct FitOptions {

@@ -12,7 +12,7 @@
 //! at least three points), then refined continuously by golden-section search on each
 //! breakpoint in turn between its neighbouring data points, until no breakpoint moves.
 //! Confidence intervals: the Gauss-Newton covariance s² (JᵀJ)⁻¹ of the full nonlinear
-//! problem (coefficients and breakpoints; ∂v/∂c_l = -d_l [u > c_l]), s² = SSE / (m - 2S),
+//! problem (coefficients and breakpoints; ∂v/∂c_l = -d_l 1(u > c_l)), s² = SSE / (m - 2S),
 //! Student's t_{0.975, m-2S}; k_j and n_j are linear in the parameters (delta method).
 //! Reference: Hudson (1966), J. Am. Stat. Assoc. 61, 1097 (fitting segmented curves whose
 //! join points have to be estimated); Muggeo (2003), Stat. Med. 22, 3055.
@@ -24,7 +24,7 @@ use serde::{Deserialize, Serialize};
 /// Minimum number of data points per segment in the breakpoint search.
 pub const MIN_SEGMENT_POINTS: usize = 3;
 
-/// One segment of a piecewise power law: P* = k δ*^n on [delta_star[0], delta_star[1]].
+/// One segment of a piecewise power law: P* = k δ*^n on `[delta_star[0], delta_star[1]]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Segment {
     /// δ* range of the segment: from the first data point (or breakpoint) to the next

@@ -1,6 +1,6 @@
 //! The full fit of a force curve, [`FitReport`]: what `roughcontact fit` writes as `fit.json`
 //! and what the dynamics read back with `--from-fit` ([`super::read_fit`],
-//! [`FitReport::law_at`]). Made by [`super::analyse`].
+//! [`FitReport::law_at`]). Made by [`super::analyse()`].
 
 use super::local::LocalExponent;
 use super::nonlinear::NonlinearFit;
