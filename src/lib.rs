@@ -1,11 +1,16 @@
 //! roughcontact: dynamics of rough fractal contacts.
 //!
-//! Pipeline (see DESIGN.md): `surface` (WM fractal height maps) → `fe` / `external` (static
-//! contact P(δ) of the rough block pressed by a rigid flat) → `fit` (P* = k δ*^n) →
-//! `dynamics` (the nonlinear contact oscillator: free vibration, time histories, FRCs).
-//! Equations and symbols: `docs/theory.md`.
+//! Pipeline: `surface` (rough height maps) → `solvers` (the built-in FE of `fe`, the
+//! half-space BEM, or an external program of `external`: static contact P(δ) of the rough
+//! body pressed by a rigid flat) → `fit` (P* = k δ*^n) → `dynamics` (the nonlinear contact
+//! oscillator: free vibration, time histories, FRCs).
+//!
+//! The equations and symbols every module cites: [`docs::theory`] (`docs/theory.md`); the
+//! rooms, layers and conventions: [`docs::architecture`]; the external solvers:
+//! [`docs::solvers`].
 
 pub mod bench;
+pub mod docs;
 pub mod dynamics;
 pub mod error;
 pub mod external;
