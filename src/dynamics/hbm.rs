@@ -308,7 +308,7 @@ mod tests {
         }
     }
 
-    /// R_x and R_Ω against central differences (DESIGN.md convention 6).
+    /// R_x and R_Ω against central differences (docs/architecture.md, convention 6).
     #[test]
     fn jacobian_matches_finite_differences() {
         for exc in [

@@ -217,7 +217,7 @@ mod tests {
     use crate::dynamics::model::Excitation;
 
     /// The variational R_x and R_Ω against central differences of the period map
-    /// (DESIGN.md convention 6), with contact loss during the period (n = 1.5372, F̂ = 0.5).
+    /// (docs/architecture.md, convention 6), with contact loss during the period (n = 1.5372, F̂ = 0.5).
     #[test]
     fn jacobian_matches_finite_differences() {
         let osc = Oscillator {

@@ -1,5 +1,5 @@
 //! Weierstrass-Mandelbrot fractal surface in the Yan & Komvopoulos (1998) form
-//! (thesis eq. 2.4, SPEC.md §1):
+//! (thesis eq. 2.4, docs/theory.md §1):
 //!
 //!   z(x,y) = L (G/L)^(D-2) (ln γ / M)^(1/2)
 //!            Σ_{m} Σ_{f=0..f_max} γ^((D-3) f) [ cos φ_{m,f} - cos( 2π γ^f (x cos α_m + y sin α_m)/L + φ_{m,f} ) ]
@@ -117,7 +117,7 @@ pub struct WmSurface {
 /// so that M = 1 gives a surface that varies in x only.
 fn direction(alpha_num: usize, m_total: usize) -> (f64, f64) {
     // α = π m / M; exact cases where 2m/M is an integer.
-    if (2 * alpha_num) % m_total == 0 {
+    if (2 * alpha_num).is_multiple_of(m_total) {
         match (2 * alpha_num / m_total) % 4 {
             0 => return (1.0, 0.0),
             1 => return (0.0, 1.0),
@@ -163,7 +163,7 @@ impl WmSurface {
         self.waves.iter().map(|w| w.amplitude * (w.phase.cos() - (w.kx * x + w.ky * y + w.phase).cos())).sum()
     }
 
-    /// Heights on the grid `xs × ys`, row-major z[i * ys.len() + j] = z(xs[i], ys[j]).
+    /// Heights on the grid `xs × ys`, row-major `z[i * ys.len() + j] = z(xs[i], ys[j])`.
     /// Rows are computed in parallel on the available cores; each row stays in cache while
     /// every wave is added to it.
     pub fn grid(&self, xs: &[f64], ys: &[f64]) -> Vec<f64> {
