@@ -5,6 +5,7 @@ pub mod continuation;
 pub mod frc;
 pub mod free;
 pub mod hbm;
+pub mod map;
 pub mod model;
 pub mod ode;
 pub mod response;

@@ -1,4 +1,5 @@
 //! Closed-form solutions used by tests, benchmarks and `verify`.
 
+pub mod helmholtz_duffing;
 pub mod oscillator;
 pub mod samples;
