@@ -5,6 +5,7 @@ pub mod dynamics;
 pub mod external;
 pub mod fe;
 pub mod frc;
+pub mod map;
 pub mod material;
 pub mod surface;
 

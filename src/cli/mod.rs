@@ -7,6 +7,7 @@ pub mod deck;
 pub mod fit;
 pub mod frc;
 pub mod free;
+pub mod map;
 pub mod oscillator_args;
 pub mod response;
 pub mod static_cmd;
@@ -46,6 +47,8 @@ pub enum Command {
     Response(response::ResponseCmd),
     /// Frequency-response curve of the contact oscillator.
     Frc(frc::FrcCmd),
+    /// The (Ω, F̂) map: fold curves, cusps, contact-loss and Taylor boundaries, period doubling.
+    Map(map::MapCmd),
     /// Run a study file end to end.
     Study(study::StudyCmd),
     /// Solve one contact case with several solvers and compare.
@@ -63,6 +66,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Free(a) => free::run(a),
         Command::Response(a) => response::run(a),
         Command::Frc(a) => frc::run(a),
+        Command::Map(a) => map::run(a),
         Command::Study(a) => study::run(a),
         Command::Compare(a) => compare::run(a),
         Command::Bench(a) => bench::run(a),

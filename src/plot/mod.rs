@@ -4,6 +4,8 @@
 //! with markers and arrows) and [`heatmap`] (a height map with a colour bar). Files are
 //! written atomically through [`crate::report::write_atomic`].
 
+pub mod map;
+
 use crate::error::{Error, Result};
 use plotters::prelude::*;
 use std::path::Path;
@@ -250,7 +252,7 @@ impl LinePlot {
     }
 }
 
-fn plot_err<E: std::fmt::Debug>(e: E) -> Error {
+pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> Error {
     Error::Other(format!("plotting failed: {e:?}"))
 }
 

@@ -24,9 +24,14 @@ fn validate(osc: &Oscillator, s: &MapSettings) -> Result<()> {
 }
 
 /// Trace settings with the box on components (Ω, F̂) = (`iw`, `iw` + 1).
-fn trace_settings(s: &MapSettings, iw: usize) -> TraceSettings {
+/// Newton stops at 100 × rtol (as `frc`), at 1e-6 for the exact law with n < 1 (difference
+/// monodromy).
+fn trace_settings(osc: &Oscillator, s: &MapSettings, iw: usize) -> TraceSettings {
     let mut t = s.trace.clone();
     t.tolerance = t.tolerance.max(100.0 * s.shooting.rtol);
+    if osc.restoring == Restoring::Exact && osc.exponent < 1.0 {
+        t.tolerance = t.tolerance.max(1e-6);
+    }
     t.bounds = vec![
         Bound { index: iw, lo: s.omega_min, hi: s.omega_max, name: "omega" },
         Bound { index: iw + 1, lo: s.force_min, hi: s.force_max, name: "force" },
@@ -82,8 +87,14 @@ fn trace_from_top(
 }
 
 fn bifurcation_seeds(frc: &Frc, which: &[crate::dynamics::frc::Bifurcation], fmax: f64) -> Vec<(DVector<f64>, String)> {
-    which
-        .iter()
+    let mut unique: Vec<&crate::dynamics::frc::Bifurcation> = vec![];
+    for b in which {
+        if !unique.iter().any(|u| (u.omega - b.omega).abs() < 1e-9 && (u.amplitude - b.amplitude).abs() < 1e-9) {
+            unique.push(b);
+        }
+    }
+    unique
+        .into_iter()
         .filter_map(|b| {
             let p = frc.points.iter().find(|p| p.omega == b.omega && p.amplitude == b.amplitude)?;
             let z = DVector::from_vec(vec![p.unknowns[0], p.unknowns[1], p.omega, fmax]);
@@ -127,7 +138,7 @@ fn cusps_of(system: &dyn System, orbit: &Orbit, curves: &[Joined], ts: &TraceSet
 fn taylor_boundary(osc: &Oscillator, s: &MapSettings, notes: &mut Vec<String>) -> Vec<MapCurve> {
     let exact = Orbit { oscillator: Oscillator { restoring: Restoring::Exact, ..*osc }, options: s.shooting };
     let taylor = Orbit { oscillator: Oscillator { restoring: Restoring::Taylor, ..*osc }, options: s.shooting };
-    let ts = trace_settings(s, 4);
+    let ts = trace_settings(osc, s, 4);
     let cs = continuation::Settings { tolerance: ts.tolerance, ..Default::default() };
     let m = s.taylor_levels.max(2);
     let levels: Vec<f64> =
@@ -175,8 +186,11 @@ fn taylor_boundary(osc: &Oscillator, s: &MapSettings, notes: &mut Vec<String>) -
 pub fn compute_map(osc: &Oscillator, s: &MapSettings) -> Result<Map> {
     validate(osc, s)?;
     let orbit = Orbit { oscillator: *osc, options: s.shooting };
-    let ts = trace_settings(s, 2);
+    let ts = trace_settings(osc, s, 2);
     let mut notes = vec![];
+    if osc.restoring == Restoring::Exact && osc.exponent < 1.0 {
+        notes.push("n < 1: g'(u) is unbounded at u = -1, the monodromy is a difference quotient and the curves are converged to 1e-6 only".to_string());
+    }
     let mut fs = FrcSettings { omega_min: s.omega_min, omega_max: s.omega_max, shooting: s.shooting, ..Default::default() };
     fs.continuation.max_step = s.frc_max_step;
     let top = Oscillator { excitation: osc.excitation.with_amplitude(s.force_max), ..*osc };
@@ -189,7 +203,7 @@ pub fn compute_map(osc: &Oscillator, s: &MapSettings) -> Result<Map> {
     };
     let (mut fold_curves, mut pd_curves, mut graze_curves, mut cusps) = (vec![], vec![], vec![], vec![]);
     if let Some(frc) = &frc {
-        let fold_sys = MultiplierSystem { orbit: orbit.clone(), sigma: 1.0 };
+        let fold_sys = MultiplierSystem::new(orbit.clone(), 1.0);
         let seeds = bifurcation_seeds(frc, &frc.folds, s.force_max);
         if seeds.is_empty() {
             notes.push(format!("no fold on the FRC at F̂ = {}: no fold curve reaches the top of the box", s.force_max));
@@ -198,7 +212,7 @@ pub fn compute_map(osc: &Oscillator, s: &MapSettings) -> Result<Map> {
         let joined = trace_from_top(&fold_sys, seeds, &ts, &mut notes, "fold curve");
         cusps = cusps_of(&fold_sys, &orbit, &joined, &ts);
         fold_curves = joined.iter().zip(&labels).map(|(j, l)| to_curve(&orbit, j, 2, false, l.clone())).collect();
-        let pd_sys = MultiplierSystem { orbit: orbit.clone(), sigma: -1.0 };
+        let pd_sys = MultiplierSystem::new(orbit.clone(), -1.0);
         let seeds = bifurcation_seeds(frc, &frc.period_doublings, s.force_max);
         if seeds.is_empty() {
             notes.push(format!("no period doubling on the FRC at F̂ = {}", s.force_max));
@@ -234,7 +248,7 @@ pub fn compute_map(osc: &Oscillator, s: &MapSettings) -> Result<Map> {
 
 /// Points of `curves` at F̂ = `force`, Newton-refined on `system` from the polyline's crossings.
 fn refine(system: &dyn System, orbit: &Orbit, curves: &[MapCurve], index: usize, value: f64, s: &MapSettings) -> Result<Vec<MapPoint>> {
-    let ts = trace_settings(s, 2);
+    let ts = trace_settings(&orbit.oscillator, s, 2);
     let mut out = vec![];
     for c in curves {
         for w in c.points.windows(2) {
@@ -253,7 +267,7 @@ fn refine(system: &dyn System, orbit: &Orbit, curves: &[MapCurve], index: usize,
 /// The fold points of the map at F̂ = `force`: Newton on the fold system from the fold curves.
 pub fn fold_points_at_force(osc: &Oscillator, s: &MapSettings, map: &Map, force: f64) -> Result<Vec<MapPoint>> {
     let orbit = Orbit { oscillator: *osc, options: s.shooting };
-    let sys = MultiplierSystem { orbit: orbit.clone(), sigma: 1.0 };
+    let sys = MultiplierSystem::new(orbit.clone(), 1.0);
     refine(&sys, &orbit, &map.fold_curves, 3, force, s)
 }
 

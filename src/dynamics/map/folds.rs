@@ -24,6 +24,17 @@ pub struct MultiplierSystem {
     pub orbit: Orbit,
     /// +1: fold; −1: period doubling.
     pub sigma: f64,
+    /// Relative step of the forward differences of det(Φ − σI): 10⁻⁶, or 10⁻⁴ where Φ is
+    /// itself a difference quotient (exact law, n < 1).
+    pub step: f64,
+}
+
+impl MultiplierSystem {
+    pub fn new(orbit: Orbit, sigma: f64) -> MultiplierSystem {
+        let o = &orbit.oscillator;
+        let rough = o.restoring == crate::dynamics::model::Restoring::Exact && o.exponent < 1.0;
+        MultiplierSystem { orbit, sigma, step: if rough { 1e-4 } else { 1e-6 } }
+    }
 }
 
 impl MultiplierSystem {
@@ -41,7 +52,7 @@ impl System for MultiplierSystem {
         let mut j = DMatrix::zeros(3, 4);
         j.view_mut((0, 0), (2, 4)).copy_from(&Orbit::jacobian(&base));
         for k in 0..4 {
-            let h = fd_step(z[k]);
+            let h = fd_step(z[k]) * self.step / 1e-6;
             let mut zp = z.clone();
             zp[k] += h;
             let lin = self.orbit.evaluate(&[zp[0], zp[1]], zp[2], zp[3])?;

@@ -1,0 +1,136 @@
+//! `roughcontact map`: the (Ω, F̂) map of the contact oscillator: fold curves and cusps
+//! (bistable region), the contact-loss boundary, the Taylor-adequacy boundary and
+//! period-doubling curves, with a figure of the regions.
+
+use super::oscillator_args::{ModelArg, RestoringArg};
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use roughcontact::dynamics::map::{compute_map, Map, MapCurve, MapSettings};
+use roughcontact::dynamics::model::{Excitation, Oscillator};
+use roughcontact::plot::map::{save_map, MapBox};
+use serde_json::json;
+use std::time::Instant;
+
+#[derive(Args, Debug)]
+pub struct MapCmd {
+    /// Excitation model (for base and base-thesis the "force" is the base amplitude Z).
+    #[arg(long, value_enum, default_value_t = ModelArg::Force)]
+    pub model: ModelArg,
+    /// Exponent n of the contact law (> 0). Required unless --from-fit.
+    #[arg(long, required_unless_present = "from_fit", allow_negative_numbers = true)]
+    pub exponent: Option<f64>,
+    #[command(flatten)]
+    pub fit: super::FromFitArgs,
+    /// Damping ratio ζ ≥ 0.
+    #[arg(long, allow_negative_numbers = true)]
+    pub damping: f64,
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    pub omega_min: f64,
+    #[arg(long, default_value_t = 1.5, allow_negative_numbers = true)]
+    pub omega_max: f64,
+    /// Lowest forcing F̂ (Model I) or base amplitude Z (Model II).
+    #[arg(long, alias = "base-min", default_value_t = 0.01, allow_negative_numbers = true)]
+    pub force_min: f64,
+    /// Highest forcing F̂ (Model I) or base amplitude Z (Model II).
+    #[arg(long, alias = "base-max", default_value_t = 0.3, allow_negative_numbers = true)]
+    pub force_max: f64,
+    /// Restoring law of the map (the Taylor boundary always compares Taylor with exact).
+    #[arg(long, value_enum, default_value_t = RestoringArg::Exact)]
+    pub restoring: RestoringArg,
+    /// Relative amplitude difference Taylor vs exact bounding the Taylor-adequate region.
+    #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
+    pub tolerance: f64,
+    /// Largest step of the seeding FRC (as `frc --max-step`).
+    #[arg(long, default_value_t = 0.03, allow_negative_numbers = true)]
+    pub max_step: f64,
+    /// Lines of constant Ω seeding the Taylor boundary (0: skip it).
+    #[arg(long, default_value_t = 5)]
+    pub taylor_lines: usize,
+    #[command(flatten)]
+    pub out: super::OutputArgs,
+}
+
+fn curve_rows(kind: f64, curves: &[MapCurve], rows: &mut Vec<Vec<f64>>) {
+    for (k, c) in curves.iter().enumerate() {
+        for p in &c.points {
+            rows.push(vec![kind, k as f64, p.omega, p.force, p.amplitude]);
+        }
+    }
+}
+
+fn human(map: &Map, seconds: f64) -> String {
+    let mut h = String::new();
+    let count = |c: &[MapCurve]| c.iter().map(|c| c.points.len()).sum::<usize>();
+    h.push_str(&format!("fold curves: {} ({} points)\n", map.fold_curves.len(), count(&map.fold_curves)));
+    for c in &map.cusps {
+        h.push_str(&format!(
+            "  {:?} at Ω = {:.6}, F̂ = {:.6}, amplitude {:.4}\n",
+            c.kind, c.omega, c.force, c.amplitude
+        ));
+    }
+    h.push_str(&format!("contact-loss curves: {}\n", map.contact_loss_curve.len()));
+    h.push_str(&format!("Taylor boundary curves: {}\n", map.taylor_boundary.len()));
+    h.push_str(&format!("period-doubling curves: {}\n", map.period_doubling_curves.len()));
+    for n in &map.notes {
+        h.push_str(&format!("  note: {n}\n"));
+    }
+    h.push_str(&format!("{seconds:.3} s\n"));
+    h
+}
+
+pub fn run(a: MapCmd) -> Result<()> {
+    a.out.check()?;
+    let from_fit = a.fit.resolve()?;
+    let n = a.fit.exponent(&from_fit, a.exponent)?;
+    if !(a.max_step.is_finite() && a.max_step > 0.0) {
+        bail!("--max-step must be finite and > 0 (got {})", a.max_step);
+    }
+    let excitation = match a.model {
+        ModelArg::Force => Excitation::Force { amplitude: a.force_max },
+        ModelArg::Base => Excitation::Base { amplitude: a.force_max },
+        ModelArg::BaseThesis => Excitation::BaseThesis { amplitude: a.force_max },
+    };
+    let osc = Oscillator { exponent: n, damping_ratio: a.damping, excitation, restoring: a.restoring.into(), omega: 1.0 };
+    osc.validate()?;
+    let s = MapSettings {
+        omega_min: a.omega_min,
+        omega_max: a.omega_max,
+        force_min: a.force_min,
+        force_max: a.force_max,
+        tolerance: a.tolerance,
+        frc_max_step: a.max_step,
+        taylor_lines: a.taylor_lines,
+        ..Default::default()
+    };
+    let start = Instant::now();
+    let map = compute_map(&osc, &s).context("map")?;
+    let seconds = start.elapsed().as_secs_f64();
+
+    let dir = a.out.create()?;
+    let mut rows = vec![];
+    curve_rows(0.0, &map.fold_curves, &mut rows);
+    curve_rows(1.0, &map.contact_loss_curve, &mut rows);
+    curve_rows(2.0, &map.taylor_boundary, &mut rows);
+    curve_rows(3.0, &map.period_doubling_curves, &mut rows);
+    let csv = dir.write_csv("map.csv", &["kind", "curve", "omega", "force", "amplitude"], &rows)?;
+    let svg = dir.file("map.svg");
+    let bx = MapBox { omega: (s.omega_min, s.omega_max), force: (s.force_min, s.force_max) };
+    let label = if a.model == ModelArg::Force { "F̂ = F/W" } else { "Z = Y/z_s" };
+    save_map(&svg, &map, bx, &format!("(Ω, {label}) map, n = {n}, ζ = {}", a.damping), label)?;
+    let mut value = serde_json::to_value(&map)?;
+    value["seconds"] = json!(seconds);
+    value["exponent"] = json!(n);
+    value["damping"] = json!(a.damping);
+    value["tolerance"] = json!(a.tolerance);
+    value["csv"] = json!(csv.display().to_string());
+    value["figure"] = json!(svg.display().to_string());
+    if let Some(f) = &from_fit {
+        value["from_fit"] = f.json();
+    }
+    dir.write("map.json", serde_json::to_string_pretty(&value)?.as_bytes())?;
+    let mut text = from_fit.as_ref().map(|f| f.human()).unwrap_or_default();
+    text.push_str(&human(&map, seconds));
+    text.push_str(&format!("wrote {}, {}\n", csv.display(), svg.display()));
+    a.out.emit(&value, &text);
+    Ok(())
+}
