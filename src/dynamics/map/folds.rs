@@ -24,7 +24,7 @@ pub struct MultiplierSystem {
     pub orbit: Orbit,
     /// +1: fold; −1: period doubling.
     pub sigma: f64,
-    /// Relative step of the forward differences of det(Φ − σI): 10⁻⁶, or 10⁻⁴ where Φ is
+    /// Relative step of the forward differences of det(Φ − σI): 10⁻⁶, or 10⁻³ where Φ is
     /// itself a difference quotient (exact law, n < 1).
     pub step: f64,
 }
@@ -33,7 +33,7 @@ impl MultiplierSystem {
     pub fn new(orbit: Orbit, sigma: f64) -> MultiplierSystem {
         let o = &orbit.oscillator;
         let rough = o.restoring == crate::dynamics::model::Restoring::Exact && o.exponent < 1.0;
-        MultiplierSystem { orbit, sigma, step: if rough { 1e-4 } else { 1e-6 } }
+        MultiplierSystem { orbit, sigma, step: if rough { 1e-3 } else { 1e-6 } }
     }
 }
 

@@ -6,10 +6,11 @@
 //! second parameter. R_x (the monodromy minus I) and R_Ω come from the variational equations of
 //! [`Shooting`]; R_F̂ is a forward difference of the period map in F̂ (step 10⁻⁶(1 + F̂)):
 //! the forcing is linear in F̂ for Models I and II, so the difference is exact up to the
-//! integration error (relative ≈ rtol/10⁻⁶).
+//! integration error (relative ≈ rtol/10⁻⁶). For the exact law with n < 1 all of R_x, R_Ω are
+//! central differences of the period map (see [`Orbit::evaluate`]).
 
 use crate::dynamics::continuation::{Linearisation, Problem};
-use crate::dynamics::model::Oscillator;
+use crate::dynamics::model::{Oscillator, Restoring};
 use crate::dynamics::ode::Options;
 use crate::dynamics::shooting::{OrbitSummary, Shooting};
 use crate::error::Result;
@@ -44,9 +45,42 @@ impl Orbit {
         Shooting { oscillator: self.at(self.oscillator.omega, force), options: self.options }
     }
 
+    /// Exact law with n < 1: g' is unbounded at u = −1 and the monodromy is a difference
+    /// quotient of the period map.
+    pub fn rough(&self) -> bool {
+        self.oscillator.restoring == Restoring::Exact && self.oscillator.exponent < 1.0
+    }
+
     /// R with R_x and R_Ω (no R_F̂).
     pub fn evaluate(&self, x: &[f64], omega: f64, force: f64) -> Result<Linearisation> {
+        if self.rough() {
+            return self.by_differences(x, omega, force);
+        }
         self.shooting(force).evaluate(&DVector::from_column_slice(x), omega)
+    }
+
+    /// Central differences of the period map with step 10⁻⁴ (relative): truncation ≈ 1e-8 and
+    /// integration noise ≈ rtol/10⁻⁴ ≈ 1e-6, smooth enough for a second difference in
+    /// [`folds`](super::folds) (the `shooting` quotient uses 10⁻⁶, too noisy for that).
+    fn by_differences(&self, x: &[f64], omega: f64, force: f64) -> Result<Linearisation> {
+        let sh = self.shooting(force);
+        let y = sh.period_map(x, omega)?;
+        let residual = DVector::from_vec(vec![y[0] - x[0], y[1] - x[1]]);
+        let mut jac_x = DMatrix::zeros(2, 2);
+        for j in 0..2 {
+            let h = 1e-4 * (1.0 + x[j].abs());
+            let (mut xp, mut xm) = ([x[0], x[1]], [x[0], x[1]]);
+            xp[j] += h;
+            xm[j] -= h;
+            let (yp, ym) = (sh.period_map(&xp, omega)?, sh.period_map(&xm, omega)?);
+            for i in 0..2 {
+                jac_x[(i, j)] = (yp[i] - ym[i]) / (2.0 * h) - if i == j { 1.0 } else { 0.0 };
+            }
+        }
+        let h = 1e-4 * omega;
+        let (yp, ym) = (sh.period_map(x, omega + h)?, sh.period_map(x, omega - h)?);
+        let jac_lambda = DVector::from_vec(vec![(yp[0] - ym[0]) / (2.0 * h), (yp[1] - ym[1]) / (2.0 * h)]);
+        Ok(Linearisation { residual, jac_x, jac_lambda })
     }
 
     /// R and its full Jacobian in (x, Ω, F̂).
