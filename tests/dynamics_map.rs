@@ -146,13 +146,13 @@ fn hd_errors(zeta: f64) -> (f64, f64, f64) {
     let e_force = (m.force - fc).abs() / fc;
     // folds at twice the cusp forcing: Ω − 1 of both against the closed form
     let hd2 = hd.folds(2.0 * c.forcing);
-    let mut got: Vec<f64> =
-        fold_points_at_force(&osc, &s, &map, 2.0 * fc).unwrap().iter().map(|p| p.omega).collect();
+    let mut got: Vec<f64> = fold_points_at_force(&osc, &s, &map, 2.0 * fc).unwrap().iter().map(|p| p.omega).collect();
     got.sort_by(f64::total_cmp);
     let mut want: Vec<f64> = hd2.iter().map(|p| p.omega).collect();
     want.sort_by(f64::total_cmp);
     assert_eq!(got.len(), 2);
-    let e_fold = got.iter().zip(&want).map(|(a, b)| ((a - 1.0) - (b - 1.0)).abs() / (b - 1.0).abs()).fold(0.0, f64::max);
+    let e_fold =
+        got.iter().zip(&want).map(|(a, b)| ((a - 1.0) - (b - 1.0)).abs() / (b - 1.0).abs()).fold(0.0, f64::max);
     eprintln!("ζ = {zeta}: cusp map (Ω {:.6}, F̂ {:.4e}) vs HD (Ω {:.6}, F̂ {:.4e}); rel. errors Ω−1 {e_omega:.3e}, F̂ {e_force:.3e}, folds at 2F̂_c {e_fold:.3e}", m.omega, m.force, c.omega, fc);
     (e_omega, e_force, e_fold)
 }
@@ -224,7 +224,8 @@ fn contact_loss_boundary_against_response_min_u() {
     for k in [candidates.len() / 5, candidates.len() / 2, 4 * candidates.len() / 5] {
         let (w, f_guess) = candidates[k];
         let g = grazing_point_at_omega(osc, s, map, w).unwrap();
-        let f_map = g.iter().map(|p| p.force).min_by(|a, b| (a - f_guess).abs().total_cmp(&(b - f_guess).abs())).unwrap();
+        let f_map =
+            g.iter().map(|p| p.force).min_by(|a, b| (a - f_guess).abs().total_cmp(&(b - f_guess).abs())).unwrap();
         // bisection of min u(F̂) + 1 = 0 on the time history from rest
         let (mut lo, mut hi) = (0.97 * f_map, 1.03 * f_map);
         assert!(min_plus_one(w, lo) > 0.0 && min_plus_one(w, hi) < 0.0, "Ω = {w}: no crossing near {f_map}");
@@ -251,12 +252,26 @@ fn hard_cases_end_with_reasons() {
         (
             "ζ = 0.001",
             oscillator(THESIS_N, 0.001),
-            MapSettings { omega_min: 0.95, omega_max: 1.02, force_min: 1e-4, force_max: 2e-3, taylor_lines: 2, ..Default::default() },
+            MapSettings {
+                omega_min: 0.95,
+                omega_max: 1.02,
+                force_min: 1e-4,
+                force_max: 2e-3,
+                taylor_lines: 2,
+                ..Default::default()
+            },
         ),
         (
             "repeated contact loss",
             oscillator(THESIS_N, 0.05),
-            MapSettings { omega_min: 0.4, omega_max: 1.5, force_min: 0.05, force_max: 1.0, taylor_lines: 0, ..Default::default() },
+            MapSettings {
+                omega_min: 0.4,
+                omega_max: 1.5,
+                force_min: 0.05,
+                force_max: 1.0,
+                taylor_lines: 0,
+                ..Default::default()
+            },
         ),
     ];
     for (name, osc, s) in cases {

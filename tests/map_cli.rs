@@ -18,7 +18,9 @@ fn map_json_keys_and_figure() {
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    for key in ["fold_curves", "cusps", "contact_loss_curve", "taylor_boundary", "period_doubling_curves", "seconds", "method"] {
+    for key in
+        ["fold_curves", "cusps", "contact_loss_curve", "taylor_boundary", "period_doubling_curves", "seconds", "method"]
+    {
         assert!(v.get(key).is_some(), "missing key {key}");
     }
     let folds = v["fold_curves"].as_array().unwrap();

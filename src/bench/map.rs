@@ -32,7 +32,11 @@ fn cusp_force(map: &Map) -> Option<f64> {
 pub fn rows(quick: bool) -> Vec<BenchRow> {
     let osc = case();
     let s = MapSettings::default();
-    let mut rs = MapSettings { taylor_lines: 0, shooting: Options { rtol: 1e-12, atol: 1e-14, ..Options::default() }, ..s.clone() };
+    let mut rs = MapSettings {
+        taylor_lines: 0,
+        shooting: Options { rtol: 1e-12, atol: 1e-14, ..Options::default() },
+        ..s.clone()
+    };
     rs.trace.tolerance = 1e-10;
     let Some(reference) = compute_map(&osc, &rs).ok().as_ref().and_then(cusp_force) else { return vec![] };
     let label = "map n=1.5372 zeta=0.05 Omega 0.5..1.5 F 0.01..0.3 (cusp F vs map rtol 1e-12)";

@@ -90,7 +90,8 @@ pub fn run(a: MapCmd) -> Result<()> {
         ModelArg::Base => Excitation::Base { amplitude: a.force_max },
         ModelArg::BaseThesis => Excitation::BaseThesis { amplitude: a.force_max },
     };
-    let osc = Oscillator { exponent: n, damping_ratio: a.damping, excitation, restoring: a.restoring.into(), omega: 1.0 };
+    let osc =
+        Oscillator { exponent: n, damping_ratio: a.damping, excitation, restoring: a.restoring.into(), omega: 1.0 };
     osc.validate()?;
     let s = MapSettings {
         omega_min: a.omega_min,

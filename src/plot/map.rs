@@ -19,7 +19,10 @@ pub struct MapBox {
 impl MapBox {
     /// Perimeter coordinate in [0, 4), counter-clockwise from (Ω_min, F̂_min).
     fn perimeter(&self, p: (f64, f64)) -> f64 {
-        let (x, y) = ((p.0 - self.omega.0) / (self.omega.1 - self.omega.0), (p.1 - self.force.0) / (self.force.1 - self.force.0));
+        let (x, y) = (
+            (p.0 - self.omega.0) / (self.omega.1 - self.omega.0),
+            (p.1 - self.force.0) / (self.force.1 - self.force.0),
+        );
         let d = [y.abs(), (1.0 - x).abs(), (1.0 - y).abs(), x.abs()];
         let edge = (0..4).min_by(|&a, &b| d[a].total_cmp(&d[b])).unwrap();
         match edge {
@@ -31,8 +34,12 @@ impl MapBox {
     }
 
     fn corner(&self, k: usize) -> (f64, f64) {
-        [(self.omega.0, self.force.0), (self.omega.1, self.force.0), (self.omega.1, self.force.1), (self.omega.0, self.force.1)]
-            [k % 4]
+        [
+            (self.omega.0, self.force.0),
+            (self.omega.1, self.force.0),
+            (self.omega.1, self.force.1),
+            (self.omega.0, self.force.1),
+        ][k % 4]
     }
 
     /// The corners passed going from perimeter coordinate a to b, counter-clockwise or not.
@@ -116,7 +123,8 @@ pub fn map_svg(map: &Map, bx: MapBox, title: &str, force_label: &str) -> Result<
                 let col = colour(ci);
                 let a = chart.draw_series(LineSeries::new(xy(c), col.stroke_width(2))).map_err(plot_err)?;
                 if k == 0 {
-                    a.label(label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+                    a.label(label)
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
                 }
             }
         }
@@ -128,7 +136,12 @@ pub fn map_svg(map: &Map, bx: MapBox, title: &str, force_label: &str) -> Result<
                 .label("cusps")
                 .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 6, col.filled()));
         }
-        chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(plot_err)?;
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(plot_err)?;
         root.present().map_err(plot_err)?;
     }
     Ok(svg)

@@ -191,13 +191,17 @@ pub fn compute_map(osc: &Oscillator, s: &MapSettings) -> Result<Map> {
     if osc.restoring == Restoring::Exact && osc.exponent < 1.0 {
         notes.push("n < 1: g'(u) is unbounded at u = -1, the monodromy is a difference quotient and the curves are converged to 1e-6 only".to_string());
     }
-    let mut fs = FrcSettings { omega_min: s.omega_min, omega_max: s.omega_max, shooting: s.shooting, ..Default::default() };
+    let mut fs =
+        FrcSettings { omega_min: s.omega_min, omega_max: s.omega_max, shooting: s.shooting, ..Default::default() };
     fs.continuation.max_step = s.frc_max_step;
     let top = Oscillator { excitation: osc.excitation.with_amplitude(s.force_max), ..*osc };
     let frc = match frequency_response(&top, &fs) {
         Ok(f) => Some(f),
         Err(e) => {
-            notes.push(format!("the seeding FRC at F̂ = {} failed ({e}): no fold, period-doubling or contact-loss curve is seeded", s.force_max));
+            notes.push(format!(
+                "the seeding FRC at F̂ = {} failed ({e}): no fold, period-doubling or contact-loss curve is seeded",
+                s.force_max
+            ));
             None
         }
     };
@@ -224,7 +228,10 @@ pub fn compute_map(osc: &Oscillator, s: &MapSettings) -> Result<Map> {
             let gs = GrazingSystem { orbit: orbit.clone() };
             let seeds = grazing_seeds(frc, s.force_max);
             if seeds.is_empty() {
-                notes.push(format!("the FRC at F̂ = {} never reaches u = -1: no contact loss at the top of the box", s.force_max));
+                notes.push(format!(
+                    "the FRC at F̂ = {} never reaches u = -1: no contact loss at the top of the box",
+                    s.force_max
+                ));
             }
             let labels: Vec<String> = seeds.iter().map(|x| x.1.clone()).collect();
             let joined = trace_from_top(&gs, seeds, &ts, &mut notes, "contact-loss curve");
@@ -247,7 +254,14 @@ pub fn compute_map(osc: &Oscillator, s: &MapSettings) -> Result<Map> {
 }
 
 /// Points of `curves` at F̂ = `force`, Newton-refined on `system` from the polyline's crossings.
-fn refine(system: &dyn System, orbit: &Orbit, curves: &[MapCurve], index: usize, value: f64, s: &MapSettings) -> Result<Vec<MapPoint>> {
+fn refine(
+    system: &dyn System,
+    orbit: &Orbit,
+    curves: &[MapCurve],
+    index: usize,
+    value: f64,
+    s: &MapSettings,
+) -> Result<Vec<MapPoint>> {
     let ts = trace_settings(&orbit.oscillator, s, 2);
     let mut out = vec![];
     for c in curves {

@@ -89,7 +89,13 @@ pub fn force_turns(system: &dyn System, curve: &Joined, s: &TraceSettings) -> Ve
 }
 
 /// Newton from `guess` onto the curve of `system` where component `index` equals `value`.
-pub fn fix(system: &dyn System, guess: &DVector<f64>, index: usize, value: f64, s: &TraceSettings) -> Result<DVector<f64>> {
+pub fn fix(
+    system: &dyn System,
+    guess: &DVector<f64>,
+    index: usize,
+    value: f64,
+    s: &TraceSettings,
+) -> Result<DVector<f64>> {
     let mut row = DVector::zeros(guess.len());
     row[index] = 1.0;
     let mut g = guess.clone();

@@ -88,10 +88,8 @@ impl Orbit {
         let lin = self.evaluate(x, omega, force)?;
         let h = fd_step(force);
         let plus = self.shooting(force + h).period_map(x, omega)?;
-        let jac_force = DVector::from_vec(vec![
-            (plus[0] - x[0] - lin.residual[0]) / h,
-            (plus[1] - x[1] - lin.residual[1]) / h,
-        ]);
+        let jac_force =
+            DVector::from_vec(vec![(plus[0] - x[0] - lin.residual[0]) / h, (plus[1] - x[1] - lin.residual[1]) / h]);
         Ok(OrbitLinearisation { lin, jac_force })
     }
 

@@ -249,10 +249,8 @@ pub fn trace_both(system: &dyn System, z0: &DVector<f64>, t0: &DVector<f64>, s: 
         s.bounds.iter().find_map(|b| {
             let on_hi = (z0[b.index] - b.hi).abs() <= 1e-12 * (1.0 + b.hi.abs()) && t[b.index] > 0.0;
             let on_lo = (z0[b.index] - b.lo).abs() <= 1e-12 * (1.0 + b.lo.abs()) && t[b.index] < 0.0;
-            (on_hi || on_lo).then(|| StopReason::Boundary {
-                parameter: b.name.to_string(),
-                value: if on_hi { b.hi } else { b.lo },
-            })
+            (on_hi || on_lo)
+                .then(|| StopReason::Boundary { parameter: b.name.to_string(), value: if on_hi { b.hi } else { b.lo } })
         })
     };
     let forward = match leaves(t0) {
@@ -260,7 +258,12 @@ pub fn trace_both(system: &dyn System, z0: &DVector<f64>, t0: &DVector<f64>, s: 
         None => trace(system, z0, t0, s),
     };
     if forward.stop == StopReason::Closed {
-        return Joined { points: forward.points, tangents: forward.tangents, start: StopReason::Closed, end: StopReason::Closed };
+        return Joined {
+            points: forward.points,
+            tangents: forward.tangents,
+            start: StopReason::Closed,
+            end: StopReason::Closed,
+        };
     }
     let minus = -t0;
     let backward = match leaves(&minus) {
