@@ -291,3 +291,53 @@ fn hard_cases_end_with_reasons() {
         );
     }
 }
+
+#[test]
+fn s_curve_at_fixed_omega_matches_frc_inside_the_bistable_range() {
+    use nalgebra::DVector;
+    use roughcontact::dynamics::continuation::{correct_at, Settings};
+    use roughcontact::dynamics::frc::shooting_at;
+    use roughcontact::dynamics::map::force_curve::{force_response, ForceProblem};
+    use roughcontact::dynamics::map::orbit::Orbit;
+    let (osc, s, map) = thesis();
+    let f0 = 0.2;
+    let mut w: Vec<f64> = fold_points_at_force(osc, s, map, f0).unwrap().iter().map(|p| p.omega).collect();
+    w.sort_by(f64::total_cmp);
+    let omega = 0.5 * (w[0] + w[1]);
+    let cs = Settings { max_step: 0.03, max_turn: 0.1, ..Default::default() };
+    let sc = force_response(osc, omega, s.force_min, s.force_max, s.shooting, &cs).unwrap();
+    assert_eq!(sc.folds.len(), 2, "{:?}", sc.folds);
+    // the S-curve's folds lie on the map's fold curves (same R_x singular condition)
+    for f in &sc.folds {
+        let on_map = fold_points_at_force(osc, s, map, f.force).unwrap();
+        let d = on_map.iter().map(|p| (p.omega - omega).abs()).fold(f64::INFINITY, f64::min);
+        assert!(d < 1e-6, "S-curve fold at F̂ = {} is {d:e} from the map's fold curve", f.force);
+    }
+    // the three orbits at F̂ = f0 from the S-curve and from frc at that F̂, Newton-refined
+    let problem = ForceProblem { orbit: Orbit { oscillator: *osc, options: s.shooting }, omega };
+    let mut from_s: Vec<f64> = vec![];
+    for p in sc.points.windows(2).filter(|p| (p[0].force - f0) * (p[1].force - f0) <= 0.0) {
+        let t = (f0 - p[0].force) / (p[1].force - p[0].force);
+        let x: Vec<f64> = (0..2).map(|k| p[0].unknowns[k] + t * (p[1].unknowns[k] - p[0].unknowns[k])).collect();
+        let q = correct_at(&problem, &DVector::from_vec(x), f0, &cs).unwrap();
+        from_s.push(problem.orbit.summary(q.x.as_slice(), omega, f0).unwrap().amplitude);
+    }
+    let fs = FrcSettings { omega_min: s.omega_min, omega_max: s.omega_max, ..Default::default() };
+    let o = at(osc, 1.0, f0);
+    let frc = frequency_response(&o, &fs).unwrap();
+    let mut from_frc: Vec<f64> = vec![];
+    for p in frc.points.windows(2).filter(|p| (p[0].omega - omega) * (p[1].omega - omega) <= 0.0) {
+        let t = (omega - p[0].omega) / (p[1].omega - p[0].omega);
+        let x: Vec<f64> = (0..2).map(|k| p[0].unknowns[k] + t * (p[1].unknowns[k] - p[0].unknowns[k])).collect();
+        from_frc.push(shooting_at(&o, omega, &x, &fs).unwrap().0.amplitude);
+    }
+    from_s.sort_by(f64::total_cmp);
+    from_frc.sort_by(f64::total_cmp);
+    assert_eq!(from_s.len(), 3, "{from_s:?}");
+    assert_eq!(from_frc.len(), 3, "{from_frc:?}");
+    for (a, b) in from_s.iter().zip(&from_frc) {
+        // the same shooting orbit reached from two continuations: Newton tolerance 1e-8
+        assert!((a - b).abs() < 1e-7, "S-curve {from_s:?} vs frc {from_frc:?}");
+    }
+    eprintln!("S-curve at Ω = {omega:.5}: amplitudes at F̂ = {f0}: {from_s:?} (frc {from_frc:?})");
+}

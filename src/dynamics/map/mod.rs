@@ -18,6 +18,7 @@
 
 pub mod build;
 pub mod folds;
+pub mod force_curve;
 pub mod grazing;
 pub mod orbit;
 pub mod taylor;
