@@ -3,7 +3,7 @@
 //! Pipeline (see DESIGN.md): `surface` (WM fractal height maps) → `fe` / `external` (static
 //! contact P(δ) of the rough block pressed by a rigid flat) → `fit` (P* = k δ*^n) →
 //! `dynamics` (the nonlinear contact oscillator: free vibration, time histories, FRCs).
-//! Equations and symbols: `shared/spec/SPEC.md`.
+//! Equations and symbols: `docs/theory.md`.
 
 pub mod bench;
 pub mod dynamics;
@@ -15,6 +15,7 @@ pub mod mesh;
 pub mod plot;
 pub mod reference;
 pub mod report;
+pub mod solvers;
 pub mod study;
 pub mod surface;
 

@@ -6,9 +6,9 @@ use anyhow::{bail, Result};
 use clap::Args;
 use roughcontact::plot::{LinePlot, Style};
 use roughcontact::report::markdown_table;
+use roughcontact::solvers::solver_by_name;
 use roughcontact::study::compare::{compare, MIN_LOAD_FRACTION};
 use roughcontact::study::config::CaseFile;
-use roughcontact::study::solver_by_name;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -27,12 +27,12 @@ pub struct CompareCmd {
 
 pub fn run(a: CompareCmd) -> Result<()> {
     a.out.check()?;
-    if !(a.tolerance > 0.0) {
+    if a.tolerance.is_nan() || a.tolerance <= 0.0 {
         bail!("invalid parameter tolerance = {}: must be > 0", a.tolerance);
     }
     let file = CaseFile::read(&a.case)?;
     let case = file.contact_case()?;
-    let fit = roughcontact::study::config::FitSpec::options(&file.fit)?;
+    let fit = file.fit;
     let solvers = a
         .solvers
         .iter()

@@ -1,6 +1,6 @@
 //! External solvers (Gmsh, FEniCSx, FreeFEM, CalculiX): write a deck from a template in
 //! `templates/`, run the program in a work dir, parse its reaction forces into a
-//! [`ForceCurve`]. Every solver solves the same [`ContactCase`] as the built-in one (SPEC.md §2:
+//! [`ForceCurve`]. Every solver solves the same [`ContactCase`] as the built-in one (docs/theory.md §2 static contact:
 //! block L × L × L, bottom fixed, rigid frictionless flat starting at the highest top node and
 //! moving down by δ_i = i δ_max / steps; P(δ) = total normal reaction, positive in
 //! compression) on the same Gmsh mesh (`gmsh::mesh`).
@@ -10,6 +10,9 @@
 //! unilateral gap elements (GAPUNI) from every top node to the flat, a penalty of stiffness
 //! `calculix::PENALTY_FACTOR` · E · h per node (h = top mesh size), which reproduces the active
 //! set to ~5e-5 relative. Any failure is an [`Error::External`]; no partial curve is returned.
+//!
+//! The registry of solvers by name, and the built-in solver on the Gmsh mesh, are in
+//! `crate::solvers`.
 
 pub mod calculix;
 pub mod fenicsx;
@@ -18,7 +21,7 @@ pub mod gmsh;
 pub mod process;
 
 use crate::error::{Error, Result};
-use crate::fe::case::{ContactCase, ContactSolver, ForceCurve, ForcePoint, Mesher, Space, WorkDir};
+use crate::fe::case::{ContactCase, ForceCurve, ForcePoint, Space};
 use std::path::Path;
 use std::time::Duration;
 
@@ -30,42 +33,6 @@ pub use process::{Invocation, Program, RunOutcome};
 
 /// Default wall-clock limit of one external run.
 pub const DEFAULT_TIMEOUT: Duration = Duration::from_secs(1800);
-
-/// The solver called `name` with default settings: "fenicsx", "freefem", "calculix" (always
-/// on the Gmsh mesh), or "builtin" on the mesh of `case.mesh.mesher` (the built-in mesher, or
-/// exactly the Gmsh mesh the external solvers get).
-pub fn solver_by_name(name: &str, mesher: Mesher) -> Result<Box<dyn ContactSolver>> {
-    match (name, mesher) {
-        ("builtin", Mesher::Builtin) => Ok(Box::new(crate::fe::solver::BuiltinSolver)),
-        ("builtin", Mesher::Gmsh) => Ok(Box::new(BuiltinOnGmsh::default())),
-        ("fenicsx", _) => Ok(Box::new(FenicsX::default())),
-        ("freefem", _) => Ok(Box::new(FreeFem::default())),
-        ("calculix", _) => Ok(Box::new(CalculiX::default())),
-        _ => Err(Error::param("solver", name, "solvers are builtin, fenicsx, freefem, calculix")),
-    }
-}
-
-/// The built-in FE solver on the Gmsh mesh (MSH 4.1, read by `mesh::msh`) that the external
-/// solvers get, so that comparisons are on identical discretisations.
-#[derive(Debug, Clone, Default)]
-pub struct BuiltinOnGmsh {
-    pub gmsh: Gmsh,
-}
-
-impl ContactSolver for BuiltinOnGmsh {
-    fn name(&self) -> &str {
-        "builtin-gmsh"
-    }
-    fn solve(&self, case: &ContactCase, work: &WorkDir) -> Result<ForceCurve> {
-        let (path, mesh_run) = self.gmsh.mesh(case, work.path(), MeshFormat::Msh41, case.mesh.order)?;
-        let mesh = crate::mesh::msh::read_msh(&path)?;
-        let mut c = crate::fe::solver::solve_on_mesh(&mesh, case, &mut |_| {})?;
-        c.solver = self.name().to_string();
-        // Like the external solvers' times, include the Gmsh run.
-        c.seconds += mesh_run.seconds;
-        Ok(c)
-    }
-}
 
 /// The flat's starting height Z0: the highest point of the top (3D: the whole height map;
 /// 2D: the section y = 0, i.e. `z(x_i, y_0)`).
@@ -88,8 +55,9 @@ pub fn number_list(values: &[f64]) -> String {
 }
 
 /// Parse the CSV written by the FEniCSx and FreeFEM scripts
-/// (`step,delta,force,contact_nodes,iterations,dofs`) into force points and the DOF count,
-/// checking that every step of `case` is there with its δ.
+/// (`step,delta,force,contact_nodes,iterations,dofs`) into force points and the DOF count
+/// (through the `csv` crate; errors name file and line), checking that every step of `case`
+/// is there with its δ.
 pub fn parse_curve_csv(
     path: &Path,
     case: &ContactCase,
@@ -99,19 +67,25 @@ pub fn parse_curve_csv(
     let text = std::fs::read_to_string(path)
         .map_err(|e| invocation.failure(workdir, &format!("output {} missing ({e})", path.display())))?;
     let bad = |line: usize, msg: &str| Error::Parse { path: path.to_path_buf(), line, message: msg.to_string() };
-    let mut lines = text.lines().enumerate();
-    match lines.next() {
-        Some((_, h)) if h.trim() == "step,delta,force,contact_nodes,iterations,dofs" => {}
+    let mut reader =
+        csv::ReaderBuilder::new().has_headers(false).trim(csv::Trim::All).flexible(true).from_reader(text.as_bytes());
+    let mut records = reader.records();
+    let line_of = |r: &csv::StringRecord| r.position().map_or(1, |p| p.line() as usize);
+    let csv_error = |e: csv::Error| bad(e.position().map_or(1, |p| p.line() as usize), &e.to_string());
+    const HEADER: [&str; 6] = ["step", "delta", "force", "contact_nodes", "iterations", "dofs"];
+    match records.next().transpose().map_err(csv_error)? {
+        Some(h) if h.iter().eq(HEADER) => {}
         _ => return Err(bad(1, "expected the header step,delta,force,contact_nodes,iterations,dofs")),
     }
     let deltas = case.deltas();
     let mut points = Vec::new();
     let mut dofs = 0;
-    for (i, line) in lines {
-        if line.trim().is_empty() {
+    for record in records {
+        let f = record.map_err(csv_error)?;
+        let i = line_of(&f) - 1;
+        if f.iter().all(str::is_empty) {
             continue;
         }
-        let f: Vec<&str> = line.split(',').map(str::trim).collect();
         if f.len() != 6 {
             return Err(bad(i + 1, "expected 6 comma-separated fields"));
         }
@@ -195,7 +169,7 @@ impl Deck {
 }
 
 /// The small rough-block case of the external tests and benchmark: a Weierstrass-Mandelbrot
-/// surface (SPEC.md §1 values, 3 ridges, seed 7) on a `grid` × `grid` height map, Gmsh
+/// surface (docs/theory.md §1 surface values, 3 ridges, seed 7) on a `grid` × `grid` height map, Gmsh
 /// mesh of linear tetrahedra (refinement 1, grading 4), δ_max = 0.3 (z_max - z_min) in 4 steps.
 pub fn sample_rough_case(material: crate::fe::case::Material, grid: usize) -> Result<ContactCase> {
     use crate::fe::case::{MeshSpec, Mesher};
