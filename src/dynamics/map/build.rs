@@ -194,7 +194,7 @@ pub fn compute_map(osc: &Oscillator, s: &MapSettings) -> Result<Map> {
     let mut fs =
         FrcSettings { omega_min: s.omega_min, omega_max: s.omega_max, shooting: s.shooting, ..Default::default() };
     fs.continuation.max_step = s.frc_max_step;
-    let top = Oscillator { excitation: osc.excitation.with_amplitude(s.force_max), ..*osc };
+    let top = Oscillator { excitation: super::orbit::with_amplitude(&osc.excitation, s.force_max), ..*osc };
     let frc = match frequency_response(&top, &fs) {
         Ok(f) => Some(f),
         Err(e) => {

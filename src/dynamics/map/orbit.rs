@@ -10,11 +10,20 @@
 //! central differences of the period map (see [`Orbit::evaluate`]).
 
 use crate::dynamics::continuation::{Linearisation, Problem};
-use crate::dynamics::model::{Oscillator, Restoring};
+use crate::dynamics::model::{Excitation, Oscillator, Restoring};
 use crate::dynamics::ode::Options;
 use crate::dynamics::shooting::{OrbitSummary, Shooting};
 use crate::error::Result;
 use nalgebra::{DMatrix, DVector};
+
+/// The same kind of excitation with another amplitude.
+pub fn with_amplitude(e: &Excitation, amplitude: f64) -> Excitation {
+    match e {
+        Excitation::Force { .. } => Excitation::Force { amplitude },
+        Excitation::Base { .. } => Excitation::Base { amplitude },
+        Excitation::BaseThesis { .. } => Excitation::BaseThesis { amplitude },
+    }
+}
 
 /// Forward-difference step for a component of size `v`.
 pub fn fd_step(v: f64) -> f64 {
@@ -38,7 +47,7 @@ pub struct OrbitLinearisation {
 impl Orbit {
     /// The oscillator at Ω with amplitude F̂.
     pub fn at(&self, omega: f64, force: f64) -> Oscillator {
-        Oscillator { omega, excitation: self.oscillator.excitation.with_amplitude(force), ..self.oscillator }
+        Oscillator { omega, excitation: with_amplitude(&self.oscillator.excitation, force), ..self.oscillator }
     }
 
     pub fn shooting(&self, force: f64) -> Shooting {
