@@ -49,3 +49,30 @@ fn map_rejects_an_empty_force_range() {
     assert!(err.contains("force_max") && err.contains("0.1"), "{err}");
     assert!(!target.exists(), "no output directory on a bad input");
 }
+
+#[test]
+fn frc_continue_force_gives_the_s_curve() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = bin()
+        .args(["frc", "--continue", "force", "--omega", "0.86", "--exponent", "1.5372", "--damping", "0.05"])
+        .args(["--force-min", "0.01", "--force-max", "0.3", "--json", "-o"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in ["points", "folds", "period_doublings", "jumps", "jump_up", "jump_down", "notes", "method", "seconds"] {
+        assert!(v.get(key).is_some(), "missing key {key}");
+    }
+    let p = &v["points"][0];
+    assert!(p["force"].is_f64() && p.get("omega").is_none());
+    // Ω = 0.86 lies inside the bistable band of F̂ ≈ 0.2 (tests/dynamics_map.rs): an S with two folds
+    assert_eq!(v["folds"].as_array().unwrap().len(), 2, "{}", v["folds"]);
+    assert!(v["folds"][0]["force"].is_f64());
+    let missing = bin()
+        .args(["frc", "--continue", "force", "--exponent", "1.5", "--damping", "0.05", "-o"])
+        .arg(dir.path().join("x"))
+        .output()
+        .unwrap();
+    assert!(!missing.status.success() && String::from_utf8_lossy(&missing.stderr).contains("--omega"));
+}

@@ -22,6 +22,12 @@ pub enum MethodArg {
     Sweep,
 }
 
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ContinueArg {
+    Omega,
+    Force,
+}
+
 #[derive(Args, Debug)]
 pub struct FrcCmd {
     /// Excitation model.
@@ -61,6 +67,18 @@ pub struct FrcCmd {
     /// Sweep: number of frequencies.
     #[arg(long, default_value_t = 121)]
     pub sweep_points: usize,
+    /// Continuation parameter: omega (the FRC) or force (the S-curve at --omega).
+    #[arg(long = "continue", value_enum, default_value_t = ContinueArg::Omega)]
+    pub continue_in: ContinueArg,
+    /// --continue force: the fixed frequency Ω.
+    #[arg(long, allow_negative_numbers = true)]
+    pub omega: Option<f64>,
+    /// --continue force: lowest F̂ (or Z for Model II).
+    #[arg(long, allow_negative_numbers = true)]
+    pub force_min: Option<f64>,
+    /// --continue force: highest F̂ (or Z for Model II).
+    #[arg(long, allow_negative_numbers = true)]
+    pub force_max: Option<f64>,
     #[command(flatten)]
     pub out: super::OutputArgs,
 }
@@ -200,6 +218,13 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
     let from_fit = a.fit.resolve()?;
     if let Some(f) = &from_fit {
         a.exponent = vec![f.law.n];
+    }
+    if a.continue_in == ContinueArg::Force {
+        if a.method != MethodArg::Continuation {
+            bail!("--continue force supports --method continuation only");
+        }
+        let exponents = a.exponent.clone();
+        return super::frc_force::run(a, &exponents, from_fit);
     }
     let oscillators = a.exponent.iter().map(|&n| oscillator(&a, n)).collect::<Result<Vec<_>>>()?;
     let settings = settings(&a)?;

@@ -6,6 +6,7 @@ pub mod compare;
 pub mod deck;
 pub mod fit;
 pub mod frc;
+pub mod frc_force;
 pub mod free;
 pub mod map;
 pub mod oscillator_args;
