@@ -3,7 +3,9 @@
 //! second-order effective cubic coefficient (multiple scales; Nayfeh & Mook 1979, *Nonlinear
 //! Oscillations*, §4.1.5 and §4.2): with Ω = 1 + σ and A = a² (a the first-harmonic amplitude),
 //!
-//!     f(A, σ) = (σ − κA)² + ζ² − P²/(4A) = 0,   κ = 3α₃/8 − 5α₂²/12,
+//! ```text
+//! f(A, σ) = (σ − κA)² + ζ² − P²/(4A) = 0,   κ = 3α₃/8 − 5α₂²/12,
+//! ```
 //!
 //! the fold (jump) points are f = ∂f/∂A = 0: σ = κA + P²/(8κA²) with A a root of the quartic
 //! P⁴/(64κ²) + ζ²A⁴ − P²A³/4 = 0 (two positive roots above the cusp, none below); the cusp is

@@ -7,7 +7,7 @@
 //! c(z) = det(Φ − σI) = 0, Φ the monodromy, σ = +1 for a fold (a multiplier at +1, R_x singular,
 //! the condition `frc` locates as the turning point in Ω), σ = −1 for a period doubling. The row
 //! ∇c is a forward difference of the variational monodromy (step 10⁻⁶(1 + |z_j|)); the curve is
-//! traced by [`tracer`](super::tracer).
+//! traced by [`super::tracer`].
 //!
 //! A cusp is where F̂ is extremal along a fold curve while Ω is stationary too: both
 //! components of the tangent vanish there (normal form x³ − a x − b: a = 3x², b = −2x³). Zeros of

@@ -4,7 +4,7 @@
 //! where period doubling occurs, each as curves continued in both parameters rather than read
 //! off many frequency-response curves.
 //!
-//! Given: an [`Oscillator`] (its Ω and excitation amplitude are the two parameters; for Model II
+//! Given: an [`Oscillator`](crate::dynamics::model::Oscillator) (its Ω and excitation amplitude are the two parameters; for Model II
 //! the "force" is the base amplitude Z) and a box [Ω_min, Ω_max] × [F̂_min, F̂_max]. Computed:
 //! - fold curves ([`folds`]): seeded at the folds of one shooting-continuation FRC at F̂_max
 //!   ([`crate::dynamics::frc`]), traced down into the box; cusps on them;
