@@ -15,6 +15,7 @@ pub mod mesh;
 pub mod plot;
 pub mod reference;
 pub mod report;
+pub mod runctl;
 pub mod study;
 pub mod surface;
 

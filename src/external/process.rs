@@ -1,11 +1,13 @@
 //! Running an external program: locate it (`which`, or an explicit search path), run it in a
-//! work dir with a timeout, keep its stdout and stderr as log files there, and turn every
-//! failure into [`Error::External`] with the command, the work dir, the status and the log tail.
-//! Nothing here is numerical.
+//! work dir with a timeout, in a process group of its own (so that it and everything it starts
+//! are killed at the timeout or when the run is interrupted, see [`crate::runctl`]), keep its
+//! stdout and stderr as log files there, and turn every failure into [`Error::External`] with
+//! the command, the work dir, the status and the log tail. Nothing here is numerical.
 
 use crate::error::{Error, Result};
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
+use std::os::unix::process::CommandExt;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
@@ -94,21 +96,34 @@ impl Invocation {
         parts.join(" ")
     }
 
-    /// Run in `workdir`; an error unless the program exits 0 within the timeout.
+    /// Run in `workdir`; an error unless the program exits 0 within the timeout. The program
+    /// runs in its own process group, which is killed at the timeout or when the run is
+    /// interrupted ([`crate::runctl`]); an interrupted work dir is marked
+    /// ([`crate::runctl::INTERRUPTED_MARKER`]) and the marker is removed when the directory is
+    /// used again.
     pub fn run(&self, workdir: &Path) -> Result<RunOutcome> {
         let exe = self.program.locate()?;
+        let marker = workdir.join(crate::runctl::INTERRUPTED_MARKER);
+        if marker.exists() {
+            std::fs::remove_file(&marker).map_err(|e| Error::io("cannot remove the marker", &marker, e))?;
+        }
         let stdout_log = workdir.join(format!("{}.stdout.log", self.log_stem));
         let stderr_log = workdir.join(format!("{}.stderr.log", self.log_stem));
         let out = std::fs::File::create(&stdout_log).map_err(|e| Error::io("cannot create log", &stdout_log, e))?;
         let err = std::fs::File::create(&stderr_log).map_err(|e| Error::io("cannot create log", &stderr_log, e))?;
         let mut cmd = Command::new(&exe);
         cmd.args(&self.args).current_dir(workdir).stdin(Stdio::null()).stdout(out).stderr(err);
+        cmd.process_group(0);
         for (k, v) in &self.env {
             cmd.env(k, v);
+        }
+        if let Some(sig) = crate::runctl::interrupted() {
+            return Err(self.interrupted(workdir, sig));
         }
         let start = Instant::now();
         let mut child = cmd.spawn().map_err(|e| self.failure(workdir, &format!("cannot start: {e}")))?;
         let pid = child.id();
+        let _registered = crate::runctl::register_child(pid, &self.program.name, workdir);
         let mut peak: Option<u64> = None;
         let status = loop {
             match child.try_wait() {
@@ -116,13 +131,17 @@ impl Invocation {
                 Ok(None) => {}
                 Err(e) => return Err(self.failure(workdir, &format!("wait failed: {e}"))),
             }
+            if let Some(sig) = crate::runctl::interrupted() {
+                stop(&mut child);
+                crate::runctl::mark_interrupted(workdir, &self.command_line());
+                crate::runctl::note_killed(&self.program.name, pid, workdir);
+                return Err(self.interrupted(workdir, sig));
+            }
             if let Some(rss) = tree_rss_bytes(pid) {
                 peak = Some(peak.map_or(rss, |p: u64| p.max(rss)));
             }
             if start.elapsed() > self.timeout {
-                kill_tree(pid);
-                let _ = child.kill();
-                let _ = child.wait();
+                stop(&mut child);
                 return Err(
                     self.failure(workdir, &format!("killed at the timeout of {:.1} s", self.timeout.as_secs_f64()))
                 );
@@ -130,10 +149,24 @@ impl Invocation {
             std::thread::sleep(Duration::from_millis(50));
         };
         let seconds = start.elapsed().as_secs_f64();
+        if let Some(sig) = crate::runctl::interrupted() {
+            crate::runctl::mark_interrupted(workdir, &self.command_line());
+            return Err(self.interrupted(workdir, sig));
+        }
         if !status.success() {
             return Err(self.failure(workdir, &status.to_string()));
         }
         Ok(RunOutcome { seconds, peak_memory_bytes: peak, stdout_log, stderr_log })
+    }
+
+    /// The error of a run stopped by the signal `sig`.
+    fn interrupted(&self, workdir: &Path, sig: i32) -> Error {
+        Error::Other(format!(
+            "{} interrupted by {} in {}",
+            self.program.name,
+            crate::runctl::signal_name(sig),
+            workdir.display()
+        ))
     }
 
     /// An [`Error::External`] for this invocation with the tail of its logs.
@@ -166,16 +199,30 @@ fn shell_quote(s: &str) -> String {
     }
 }
 
-/// Kill the process `root` and all its descendants (e.g. mpirun's ranks), each by its own
-/// positive pid (never a negative process-group argument to `kill`).
-fn kill_tree(root: u32) {
-    let mut pids = process_tree(root);
-    pids.sort_unstable();
-    pids.dedup();
-    for pid in pids.into_iter().filter(|&p| p > 1) {
-        let _ =
-            Command::new("kill").arg("-KILL").arg(pid.to_string()).stdout(Stdio::null()).stderr(Stdio::null()).status();
+/// Stop a child started in its own process group, and everything it started: SIGTERM to the
+/// group, up to 0.5 s to exit, then SIGKILL to the group and to every descendant found before
+/// (mpirun's ranks may sit in groups of their own); the child is reaped.
+fn stop(child: &mut std::process::Child) {
+    let pid = child.id();
+    let mut tree = process_tree(pid);
+    tree.sort_unstable();
+    tree.dedup();
+    crate::runctl::kill_group(pid, libc::SIGTERM);
+    for _ in 0..10 {
+        if matches!(child.try_wait(), Ok(Some(_))) {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(50));
     }
+    crate::runctl::kill_group(pid, libc::SIGKILL);
+    for p in tree.into_iter().filter(|&p| p > 1 && p != std::process::id()) {
+        // SAFETY: kill has no memory-safety preconditions; p is a positive pid of the tree.
+        unsafe {
+            libc::kill(p as libc::pid_t, libc::SIGKILL);
+        }
+    }
+    let _ = child.kill();
+    let _ = child.wait();
 }
 
 /// The pids of `root` and its descendants, from /proc (Linux).
@@ -265,6 +312,42 @@ mod tests {
         let inv = Invocation::new(Program::new("prog", "pkg"), &["-i", "a b", "x'y"], "log", Duration::from_secs(1))
             .with_env("K", "v 1");
         assert_eq!(inv.command_line(), "K='v 1' prog -i 'a b' 'x'\\''y'");
+    }
+
+    /// A work dir marked by an interrupted run is reused: the next run removes the marker.
+    #[test]
+    fn next_run_clears_the_interruption_marker() {
+        let d = tempfile::tempdir().unwrap();
+        let marker = d.path().join(crate::runctl::INTERRUPTED_MARKER);
+        std::fs::write(&marker, "interrupted\n").unwrap();
+        let inv = Invocation::new(Program::new("true", "coreutils"), &[], "t", Duration::from_secs(30));
+        inv.run(d.path()).unwrap();
+        assert!(!marker.exists());
+    }
+
+    /// At the timeout the whole process group goes, grandchildren included.
+    #[test]
+    fn timeout_kills_the_process_group() {
+        let d = tempfile::tempdir().unwrap();
+        let inv = Invocation::new(
+            Program::new("sh", "dash"),
+            &["-c", "sleep 60 & echo $! > child.pid; wait"],
+            "t",
+            Duration::from_millis(300),
+        );
+        let e = inv.run(d.path()).unwrap_err().to_string();
+        assert!(e.contains("timeout"), "{e}");
+        let pid = std::fs::read_to_string(d.path().join("child.pid")).unwrap();
+        let stat = format!("/proc/{}/stat", pid.trim());
+        // Killed: gone, or a zombie waiting for init to reap it (bounded wait, not a timing test).
+        let dead = (0..200).any(|_| {
+            let gone = std::fs::read_to_string(&stat).map_or(true, |s| s.rsplit_once(')').is_some_and(|(_, r)| r.trim_start().starts_with('Z')));
+            if !gone {
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            gone
+        });
+        assert!(dead, "child {} still running", pid.trim());
     }
 
     #[test]

@@ -1,26 +1,39 @@
 //! Writing results: atomic file output (temp file then rename, so a failed run never leaves a
-//! half-written file that looks complete), CSV tables and Markdown tables.
+//! half-written file that looks complete), CSV tables (numbers in shortest round-trip form:
+//! they parse back to the same bits) and Markdown tables; the output directory's lock
+//! ([`lock`]) and the run record kept apart from the results ([`run_info`]).
+
+pub mod lock;
+pub mod run_info;
 
 use crate::error::{Error, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
-/// An output directory that has been created and checked to be writable.
+pub use lock::{DirLock, LOCK_FILE};
+pub use run_info::{RunInfo, RUN_FILE};
+
+/// An output directory that has been created, checked to be writable and locked for this run
+/// (the lock is shared by clones and released when the last one drops).
 #[derive(Debug, Clone)]
 pub struct OutputDir {
     root: PathBuf,
+    _lock: Arc<DirLock>,
 }
 
 impl OutputDir {
-    /// Create `path` (and parents) and check that a file can be written in it.
-    /// Nothing is left behind by the check.
+    /// Create `path` (and parents), check that a file can be written in it and lock it: an
+    /// error "PATH is in use by process PID" while another run holds it. Nothing is left
+    /// behind by the check.
     pub fn create(path: impl AsRef<Path>) -> Result<OutputDir> {
         let root = path.as_ref().to_path_buf();
         std::fs::create_dir_all(&root).map_err(|e| Error::io("cannot create output directory", &root, e))?;
         let probe = tempfile::NamedTempFile::new_in(&root)
             .map_err(|e| Error::io("output directory is not writable", &root, e))?;
         drop(probe);
-        Ok(OutputDir { root })
+        let lock = DirLock::acquire(&root)?;
+        Ok(OutputDir { root, _lock: lock })
     }
 
     /// Check that `path` could be used as an output dir without creating anything:
@@ -83,7 +96,8 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     Ok(())
 }
 
-/// A CSV text from a header and numeric rows; numbers in shortest round-trip form.
+/// A CSV text from a header and numeric rows; numbers in shortest round-trip form (`{:e}`:
+/// `str::parse::<f64>` gives back the same bits, -0.0, subnormals, ±inf and NaN included).
 pub fn csv_string(header: &[&str], rows: &[Vec<f64>]) -> String {
     let mut s = header.join(",");
     s.push('\n');

@@ -164,8 +164,9 @@ impl WmSurface {
     }
 
     /// Heights on the grid `xs × ys`, row-major z[i * ys.len() + j] = z(xs[i], ys[j]).
-    /// Rows are computed in parallel on the available cores; each row stays in cache while
-    /// every wave is added to it.
+    /// Rows are computed in parallel on [`crate::runctl::threads`] threads; each row stays in
+    /// cache while every wave is added to it, always in the same order, so the heights are the
+    /// same bits whatever the thread count.
     pub fn grid(&self, xs: &[f64], ys: &[f64]) -> Vec<f64> {
         let (nx, ny) = (xs.len(), ys.len());
         let nw = self.waves.len();
@@ -189,7 +190,7 @@ impl WmSurface {
             }
         }
         let mut z = vec![constant; nx * ny];
-        let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(nx.max(1));
+        let threads = crate::runctl::threads().min(nx.max(1));
         let rows_per = nx.div_ceil(threads).max(1);
         std::thread::scope(|scope| {
             for (chunk, block) in z.chunks_mut(rows_per * ny).enumerate() {
