@@ -130,13 +130,17 @@ pub fn kill_group(pgid: u32, sig: i32) {
 /// Write the interruption marker into `workdir` (best effort: the directory may be gone).
 pub fn mark_interrupted(workdir: &Path, what: &str) {
     let sig = interrupted().map_or("an interruption".to_string(), signal_name);
-    let text = format!("{what} was interrupted by {sig} (roughcontact process {}); nothing here is a result\n", std::process::id());
+    let text = format!(
+        "{what} was interrupted by {sig} (roughcontact process {}); nothing here is a result\n",
+        std::process::id()
+    );
     let _ = std::fs::write(workdir.join(INTERRUPTED_MARKER), text);
 }
 
 /// Note that the child `what` (process group `pgid`) was killed for the interruption message.
 pub fn note_killed(what: &str, pgid: u32, workdir: &Path) {
-    let line = format!("killed {what} (process group {pgid}; work dir {} marked {INTERRUPTED_MARKER})", workdir.display());
+    let line =
+        format!("killed {what} (process group {pgid}; work dir {} marked {INTERRUPTED_MARKER})", workdir.display());
     let mut k = KILLED.lock().unwrap_or_else(|e| e.into_inner());
     if !k.contains(&line) {
         k.push(line);

@@ -8,7 +8,7 @@
 
 use proptest::prelude::*;
 use roughcontact::fe::{ForceCurve, ForcePoint};
-use roughcontact::fit::{analyse, read_fit, read_curve_csv, FitOptions};
+use roughcontact::fit::{analyse, read_curve_csv, read_fit, FitOptions};
 use roughcontact::report::{csv_string, OutputDir};
 use roughcontact::surface::HeightMap;
 

@@ -6,8 +6,8 @@
 
 use crate::error::{Error, Result};
 use std::ffi::OsString;
-use std::path::{Path, PathBuf};
 use std::os::unix::process::CommandExt;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
@@ -341,7 +341,8 @@ mod tests {
         let stat = format!("/proc/{}/stat", pid.trim());
         // Killed: gone, or a zombie waiting for init to reap it (bounded wait, not a timing test).
         let dead = (0..200).any(|_| {
-            let gone = std::fs::read_to_string(&stat).map_or(true, |s| s.rsplit_once(')').is_some_and(|(_, r)| r.trim_start().starts_with('Z')));
+            let gone = std::fs::read_to_string(&stat)
+                .map_or(true, |s| s.rsplit_once(')').is_some_and(|(_, r)| r.trim_start().starts_with('Z')));
             if !gone {
                 std::thread::sleep(Duration::from_millis(50));
             }
