@@ -24,8 +24,7 @@ fn main() {
         roughcontact::runctl::exit_interrupted(sig);
     }
     if let Err(e) = result {
-        let msg = format!("{e:#}").replace('\n', " | ");
-        eprintln!("error: {msg}");
+        eprintln!("error: {}", cli::error_line(&e));
         std::process::exit(1);
     }
 }

@@ -1,11 +1,13 @@
 //! Harmonic balance with alternating frequency-time (AFT) for the periodic forced response of
-//! u'' + 2ζu' + g(u) = p(τ) (SPEC.md §3), and Hill's method for its stability.
+//! u'' + 2ζu' + g(u) = p(τ) (`docs/theory.md` §3), and Hill's method for its stability.
 //!
 //! Given: an [`Oscillator`] and the number of harmonics H. Unknowns: the coefficients
 //! x = (a₀, a₁, b₁, …, a_H, b_H) of u(θ) = a₀ + Σ a_k cos kθ + b_k sin kθ, θ = Ωτ.
 //! Residual (Galerkin projection on the same basis, D the θ-derivative):
 //!
-//!     R(x, Ω) = (Ω² D² + 2ζΩ D) x + P g(E x) − P p(θ/Ω)
+//! ```text
+//! R(x, Ω) = (Ω² D² + 2ζΩ D) x + P g(E x) − P p(θ/Ω)
+//! ```
 //!
 //! with E the synthesis at N equispaced θ_j (N ≥ 8H, at least 64) and P the discrete Fourier
 //! projection: g is evaluated in time, projected in frequency (Cameron & Griffin 1989).
@@ -50,7 +52,7 @@ impl HarmonicBalance {
     pub fn new(oscillator: Oscillator, harmonics: usize) -> Result<HarmonicBalance> {
         oscillator.validate()?;
         require(
-            harmonics >= 1 && harmonics <= 512,
+            (1..=512).contains(&harmonics),
             "harmonics",
             harmonics,
             "the number of harmonics H must be in 1..=512",
@@ -146,7 +148,7 @@ impl HarmonicBalance {
             if i == 0 {
                 (0, true)
             } else {
-                (((i + 1) / 2) as isize, i % 2 == 1)
+                (i.div_ceil(2) as isize, i % 2 == 1)
             }
         };
         for i in 0..self.dim() {

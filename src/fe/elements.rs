@@ -65,7 +65,6 @@ fn shape(kind: CellKind, p: [f64; 3], n: &mut [f64], dn: &mut [[f64; 3]]) {
             let dl = [[-1.0, -1.0, -1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
             quadratic_simplex(&l, &dl, &[(0, 1), (1, 2), (2, 0), (3, 0), (3, 2), (3, 1)], n, dn);
         }
-        CellKind::Quad8 | CellKind::Hex20 => unreachable!("rejected by Geometry::new"),
     }
 }
 
@@ -113,7 +112,6 @@ fn quadrature(kind: CellKind) -> Vec<([f64; 3], f64)> {
             let (a, b) = (0.585_410_196_624_968_5, 0.138_196_601_125_010_5);
             vec![([b, b, b], 1.0 / 24.0), ([a, b, b], 1.0 / 24.0), ([b, a, b], 1.0 / 24.0), ([b, b, a], 1.0 / 24.0)]
         }
-        CellKind::Quad8 | CellKind::Hex20 => unreachable!("rejected by Geometry::new"),
     }
 }
 
@@ -131,7 +129,7 @@ pub struct Geometry {
 impl Geometry {
     pub fn new(mesh: &Mesh) -> Result<Geometry> {
         let kind = mesh.kind;
-        if matches!(kind, CellKind::Quad8 | CellKind::Hex20) || kind.dim() != mesh.dim {
+        if kind.dim() != mesh.dim {
             return Err(Error::Other(format!("the built-in solver supports Tri3, Tri6, Quad4 (2D) and Tet4, Tet10, Hex8 (3D) cells, not {kind:?} in {}D", mesh.dim)));
         }
         let dim = mesh.dim;
@@ -159,7 +157,7 @@ impl Geometry {
                     }
                 }
                 let (det, inv) = invert(&jac, dim);
-                if !(det > 0.0) {
+                if det.is_nan() || det <= 0.0 {
                     return Err(Error::Numerical {
                         context: "element geometry".into(),
                         detail: format!(
@@ -168,11 +166,11 @@ impl Geometry {
                     });
                 }
                 weight.push(w * det);
-                for a in 0..nn {
+                for dna in &dn[..nn] {
                     // dN/dx_i = Σ_j dN/dξ_j (J⁻¹)_ji.
                     let mut g = [0.0; 3];
-                    for i in 0..dim {
-                        g[i] = (0..dim).map(|j| dn[a][j] * inv[j][i]).sum();
+                    for (i, gi) in g.iter_mut().enumerate().take(dim) {
+                        *gi = (0..dim).map(|j| dna[j] * inv[j][i]).sum();
                     }
                     grad.push(g);
                 }
@@ -189,6 +187,7 @@ impl Geometry {
 }
 
 /// Determinant and inverse of the leading `dim` × `dim` block.
+#[allow(clippy::needless_range_loop)] // the cofactor formula indexes rows and columns cyclically
 fn invert(a: &[[f64; 3]; 3], dim: usize) -> (f64, [[f64; 3]; 3]) {
     let mut inv = [[0.0; 3]; 3];
     if dim == 2 {
@@ -262,8 +261,8 @@ mod tests {
         let (mut n, mut dn) = (vec![0.0; 10], vec![[0.0; 3]; 10]);
         for (b, p) in tet10_nodes.iter().enumerate() {
             shape(CellKind::Tet10, *p, &mut n, &mut dn);
-            for a in 0..10 {
-                assert!((n[a] - if a == b { 1.0 } else { 0.0 }).abs() < 1e-14);
+            for (a, na) in n.iter().enumerate() {
+                assert!((na - if a == b { 1.0 } else { 0.0 }).abs() < 1e-14);
             }
         }
     }

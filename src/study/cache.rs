@@ -75,7 +75,7 @@ pub fn cached<T: Serialize + DeserializeOwned>(
     }
     let stored = Stored { stage: stage.to_string(), input_hash: hash, value };
     let json =
-        serde_json::to_string(&stored).map_err(|e| Error::Other(format!("cannot serialise stage {stage}: {e}")))?;
+        serde_json::to_string(&stored).map_err(|detail| Error::Serialise { what: format!("stage {stage}"), detail })?;
     let Ok(back) = serde_json::from_str::<Stored<T>>(&json) else {
         return Ok((stored.value, Outcome::Computed));
     };
