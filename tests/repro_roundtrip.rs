@@ -125,8 +125,8 @@ proptest! {
     fn fit_json_round_trips(k in finite_f64(), n in finite_f64()) {
         let curve: Vec<(f64, f64)> = (1..=20).map(|i| { let x = i as f64 * 1e-3; (x, 2.0 * x.powf(1.5)) }).collect();
         let mut report = analyse(&curve, &FitOptions::default()).unwrap();
-        report.k = k;
-        report.n = n;
+        report.single.k = k;
+        report.single.n = n;
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("fit.json");
         let text = serde_json::to_string_pretty(&report).unwrap();

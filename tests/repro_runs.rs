@@ -14,9 +14,10 @@ use std::time::Duration;
 const BIN: &str = env!("CARGO_BIN_EXE_roughcontact");
 const THESIS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/thesis.toml");
 
-/// Every file under `dir`'s result folders, by relative path, with its bytes.
+/// report.md and every file under `dir`'s result folders, by relative path, with its bytes.
 fn results(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     let mut m = BTreeMap::new();
+    m.insert("report.md".to_string(), std::fs::read(dir.join("report.md")).unwrap());
     for sub in ["tables", "cases", "figures"] {
         let d = dir.join(sub);
         for e in std::fs::read_dir(&d).unwrap_or_else(|e| panic!("{}: {e}", d.display())) {
@@ -132,7 +133,7 @@ fn same_results_with_one_and_two_threads() {
 fn fake_programs(dir: &Path) -> PathBuf {
     let bin = dir.join("bin");
     std::fs::create_dir_all(&bin).unwrap();
-    let script = "#!/bin/sh\ntrap '' TERM\necho $$ > \"$FAKE_PIDS/solver.pid\"\nsleep 300 &\necho $! > \"$FAKE_PIDS/child.pid\"\npwd > \"$FAKE_PIDS/workdir\"\nwait\n";
+    let script = "#!/bin/sh\n[ \"$FAKE_MODE\" = fail ] && exit 3\ntrap '' TERM\necho $$ > \"$FAKE_PIDS/solver.pid\"\nsleep 300 &\necho $! > \"$FAKE_PIDS/child.pid\"\npwd > \"$FAKE_PIDS/workdir\"\nwait\n";
     for name in ["gmsh", "ccx"] {
         let p = bin.join(name);
         std::fs::write(&p, script).unwrap();
@@ -258,4 +259,49 @@ fn stale_lock_of_a_dead_process_is_taken_over() {
     assert_eq!(std::fs::read_to_string(out.join(".roughcontact.lock")).unwrap(), "");
     let o = Command::new(BIN).args(["surface", "--grid", "8", "-o", out.to_str().unwrap()]).output().unwrap();
     assert!(o.status.success() && o.stderr.is_empty(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// `static` keeps its work dir (DIR/work-calculix): SIGTERM marks it INTERRUPTED, and the next
+/// run into it removes the marker before it starts the program again.
+#[test]
+fn sigterm_during_static_marks_the_kept_work_dir_and_the_next_run_reuses_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let bin = fake_programs(dir.path());
+    let pids = dir.path().join("pids");
+    std::fs::create_dir_all(&pids).unwrap();
+    let out = dir.path().join("out");
+    let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default());
+    let run = |mode: &str| {
+        let mut c = Command::new(BIN);
+        c.args(["static", "--solver", "calculix", "--space", "3d", "--grid", "8", "--steps", "4"])
+            .args(["--delta-max", "1e-8", "-o", out.to_str().unwrap()])
+            .env("PATH", &path)
+            .env("FAKE_PIDS", &pids)
+            .env("FAKE_MODE", mode)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped());
+        c
+    };
+    let first = run("sleep").spawn().unwrap();
+    assert!(wait_for(|| pids.join("workdir").is_file()), "the fake gmsh never started");
+    let solver = std::fs::read_to_string(pids.join("solver.pid")).unwrap().trim().to_string();
+    let grandchild = std::fs::read_to_string(pids.join("child.pid")).unwrap().trim().to_string();
+    signal(&first, "-TERM");
+    let o = first.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(143), "{err}");
+    assert!(err.starts_with("error: interrupted by SIGTERM") && err.contains("killed gmsh"), "{err}");
+    for pid in [&solver, &grandchild] {
+        assert!(wait_for(|| !running(pid)), "process {pid} survived the interrupted run");
+    }
+    let marker = out.join("work-calculix/INTERRUPTED");
+    assert!(marker.is_file(), "no marker in the interrupted work dir");
+    assert!(!out.join("force.csv").exists());
+    // The next run reuses the directory: the marker goes before the program starts (this
+    // fake gmsh then fails at once, which the run reports as a gmsh failure, exit 1).
+    let o = run("fail").output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("gmsh"), "{err}");
+    assert!(!marker.exists(), "the marker outlived the next run");
 }

@@ -5,7 +5,7 @@
 use anyhow::{bail, Result};
 use clap::Args;
 use roughcontact::plot::{LinePlot, Style};
-use roughcontact::report::markdown_table;
+use roughcontact::report::{markdown_table, RunInfo};
 use roughcontact::solvers::solver_by_name;
 use roughcontact::study::compare::{compare, MIN_LOAD_FRACTION};
 use roughcontact::study::config::CaseFile;
@@ -39,6 +39,7 @@ pub fn run(a: CompareCmd) -> Result<()> {
         .map(|s| solver_by_name(s.trim(), case.mesh.mesher))
         .collect::<roughcontact::Result<Vec<_>>>()?;
     let out = a.out.create()?;
+    let mut run = RunInfo::start();
     let bar = a.out.progress(solvers.len() as u64, "solvers");
     let rows = compare(&case, &solvers, &fit, &mut |name| {
         bar.set_message(name.to_string());
@@ -56,14 +57,18 @@ pub fn run(a: CompareCmd) -> Result<()> {
                 f(r.max_rel_diff, 5),
                 f(r.k, 5),
                 f(r.n, 5),
-                f(r.seconds, 3),
-                r.peak_memory_bytes.map_or("–".into(), |b| format!("{:.1}", b as f64 / 1048576.0)),
                 r.dofs.map_or("–".into(), |d| d.to_string()),
             ]
         })
         .collect();
-    let header = ["solver", "status", "max rel diff P", "k", "n", "seconds", "peak MiB", "DOFs"];
+    // Results only in compare.md/csv (they can be diffed); seconds and memory go to run.json.
+    let header = ["solver", "status", "max rel diff P", "k", "n", "DOFs"];
     let md = markdown_table(&header, &table);
+    let costs: Vec<serde_json::Value> = rows
+        .iter()
+        .map(|r| serde_json::json!({"solver": r.name, "seconds": r.seconds, "peak_memory_bytes": r.peak_memory_bytes}))
+        .collect();
+    run.set("solvers", &costs).write(&out)?;
     out.write("compare.md", md.as_bytes())?;
     let mut csv = header.join(",") + "\n";
     for r in &table {
@@ -91,7 +96,16 @@ pub fn run(a: CompareCmd) -> Result<()> {
         "exceeded": exceeded,
         "files": files,
     });
-    let human = format!("{md}\nwrote {}\n", out.file("compare.md").display());
+    let mut human = md.clone();
+    for r in &rows {
+        human.push_str(&format!(
+            "{}: {} s, peak {} MiB\n",
+            r.name,
+            f(r.seconds, 3),
+            r.peak_memory_bytes.map_or("–".into(), |b| format!("{:.1}", b as f64 / 1048576.0))
+        ));
+    }
+    human.push_str(&format!("wrote {} (timings in run.json)\n", out.file("compare.md").display()));
     a.out.emit(&json, &human);
     if rows.iter().all(|r| r.status != "ok") {
         bail!("no solver ran");

@@ -9,6 +9,7 @@ use roughcontact::dynamics::frc::{frequency_response, Frc, FrcSettings, Method};
 use roughcontact::dynamics::free;
 use roughcontact::dynamics::model::Oscillator;
 use roughcontact::plot::{Arrow, LinePlot, Style};
+use roughcontact::report::RunInfo;
 use serde_json::json;
 use std::time::Instant;
 
@@ -204,6 +205,8 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
     let oscillators = a.exponent.iter().map(|&n| oscillator(&a, n)).collect::<Result<Vec<_>>>()?;
     let settings = settings(&a)?;
     let method = settings.method;
+    let dir = a.out.create()?;
+    let mut run = RunInfo::start();
     let bar = a.out.progress(oscillators.len() as u64, "frequency-response curves");
     let start = Instant::now();
     let mut curves = Vec::new();
@@ -215,7 +218,6 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
     bar.finish_and_clear();
     let seconds = start.elapsed().as_secs_f64();
 
-    let dir = a.out.create()?;
     let mut rows = Vec::new();
     let mut plot = LinePlot::new("Frequency response", "Ω", "amplitude (max − min)/2");
     for (c, (frc, osc)) in curves.iter().zip(&oscillators).enumerate() {
@@ -228,7 +230,6 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
 
     let mut value = curve_json(oscillators[0].exponent, &curves[0]);
     value["method"] = json!(method);
-    value["seconds"] = json!(seconds);
     if let Some(f) = &from_fit {
         value["from_fit"] = f.json();
     }
@@ -237,6 +238,9 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
             json!(curves.iter().zip(&oscillators).map(|(f, o)| curve_json(o.exponent, f)).collect::<Vec<_>>());
     }
     dir.write("frc.json", serde_json::to_string_pretty(&value)?.as_bytes())?;
+    // The wall time varies from run to run: in run.json and on stdout, not in frc.json.
+    run.set("frc_seconds", seconds).write(&dir)?;
+    value["seconds"] = json!(seconds);
 
     let mut human = from_fit.as_ref().map(|f| f.human()).unwrap_or_default();
     for (frc, osc) in curves.iter().zip(&oscillators) {

@@ -9,7 +9,7 @@ use clap::{Args, ValueEnum};
 use roughcontact::fe::{ContactCase, ForceCurve, MeshSpec, Mesher, Space};
 use roughcontact::fit::PowerLaw;
 use roughcontact::plot::{LinePlot, Style};
-use roughcontact::report::OutputDir;
+use roughcontact::report::{OutputDir, RunInfo};
 use serde_json::json;
 
 /// Which contact solver runs the case.
@@ -62,6 +62,9 @@ pub fn run(a: StaticCmd) -> Result<()> {
         MesherArg::Gmsh => Mesher::Gmsh,
     };
     let (case, space_note) = a.case.case(mesher, a.layers, 1)?;
+    // Locked before the solve: DIR/work-<solver> is in it.
+    let dir = a.out.create()?;
+    let mut run = RunInfo::start();
     let curve = solve(&a, &case, mesher)?;
     let norm = curve.normalized();
     let window = (a.fit_from * case.delta_max, a.fit_to * case.delta_max);
@@ -73,8 +76,9 @@ pub fn run(a: StaticCmd) -> Result<()> {
         .map(|(_, n)| *n)
         .collect();
     let fit = roughcontact::fit::power_law(&fitted);
-    let dir = a.out.create()?;
     let files = write_files(&dir, &curve, &norm, &fitted, fit.as_ref())?;
+    // Timings and memory vary from run to run: run.json, not the result files.
+    run.set("solve_seconds", curve.seconds).set("peak_memory_bytes", curve.peak_memory_bytes).write(&dir)?;
     let curve_json: Vec<serde_json::Value> = curve
         .points
         .iter()

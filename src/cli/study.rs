@@ -61,6 +61,7 @@ pub fn run(a: StudyCmd) -> Result<()> {
     let cfg = StudyConfig::parse(&text, &a.config)?;
     let solver = solver_by_name(a.solver.as_deref().unwrap_or(&cfg.statics.solver), cfg.statics.mesh.mesher)?;
     let out = a.out.create()?;
+    let mut run = roughcontact::report::RunInfo::start();
     let mut bars = Bars { out: &a.out, bar: None };
     let res = run_static(&cfg, &out, RunOptions { quick: a.quick, seeds: a.seeds }, solver.as_ref(), &mut bars)?;
     let dynamics = match &cfg.dynamics {
@@ -69,6 +70,9 @@ pub fn run(a: StudyCmd) -> Result<()> {
     };
     write_report(&cfg, &text, &res, dynamics.as_ref(), &out)?;
     let report = out.file("report.md");
+    run.set("stages_computed", res.computed + dynamics.as_ref().map_or(0, |d| d.computed))
+        .set("stages_reused", res.reused + dynamics.as_ref().map_or(0, |d| d.reused))
+        .write(&out)?;
 
     let cases: Vec<serde_json::Value> = (0..cfg.case.len())
         .map(|c| {

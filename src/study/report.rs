@@ -69,10 +69,9 @@ fn header(cfg: &StudyConfig, res: &StudyResults) -> Result<String> {
             c.steps, c.delta_max, c.space, c.mesh
         ));
     }
-    md.push_str(&format!(
-        "Stages computed in this run: {}; reused from a previous run: {}.\n\n",
-        res.computed, res.reused
-    ));
+    // How many stages this invocation computed or reused is a fact of the run, not a result:
+    // it is in run.json, so that report.md of a resumed study is the fresh study's.
+    md.push_str("Stages are stored under `stages/` and reused by a rerun; what this run computed and reused, its timings and host are in `run.json`.\n\n");
 
     Ok(md)
 }
