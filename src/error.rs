@@ -25,6 +25,10 @@ pub enum Error {
     #[error("{path}:{line}: {message}")]
     Parse { path: PathBuf, line: usize, message: String },
 
+    /// A data file (a measured topography) that cannot be used: what is wrong with it.
+    #[error("{path}: {message}")]
+    BadFile { path: PathBuf, message: String },
+
     /// An iterative method did not converge.
     #[error("{method} did not converge: {detail}")]
     NotConverged { method: String, detail: String },
@@ -46,6 +50,10 @@ impl Error {
     /// Convenience constructor for [`Error::InvalidParameter`].
     pub fn param(name: &str, value: impl std::fmt::Display, reason: &str) -> Error {
         Error::InvalidParameter { name: name.to_string(), value: value.to_string(), reason: reason.to_string() }
+    }
+    /// Convenience constructor for [`Error::BadFile`].
+    pub fn bad_file(path: impl Into<PathBuf>, message: impl Into<String>) -> Error {
+        Error::BadFile { path: path.into(), message: message.into() }
     }
     /// Convenience constructor for [`Error::Io`].
     pub fn io(action: &'static str, path: impl Into<PathBuf>, source: std::io::Error) -> Error {

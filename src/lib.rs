@@ -17,5 +17,6 @@ pub mod reference;
 pub mod report;
 pub mod study;
 pub mod surface;
+pub mod topography;
 
 pub use error::{Error, Result};

@@ -5,18 +5,58 @@ use super::HeightMap;
 use crate::error::{Error, Result};
 use std::path::Path;
 
+/// CSV bytes: header `x,y,z`, then one line per point `x_i,y_j,z[i * ny + j]`, x the slow index.
+/// Numbers in shortest round-trip form (`ryu`; each coordinate formatted once), lines built in
+/// parallel blocks of rows on the available cores; NaN heights are written as `NaN`.
+pub fn xyz_csv(xs: &[f64], ys: &[f64], z: &[f64]) -> Vec<u8> {
+    fn num(v: f64, buf: &mut ryu::Buffer) -> String {
+        if v.is_finite() {
+            buf.format_finite(v).to_string()
+        } else {
+            "NaN".to_string()
+        }
+    }
+    let mut buf = ryu::Buffer::new();
+    let xt: Vec<String> = xs.iter().map(|&v| num(v, &mut buf) + ",").collect();
+    let yt: Vec<String> = ys.iter().map(|&v| num(v, &mut buf) + ",").collect();
+    let ny = ys.len();
+    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).clamp(1, xs.len().max(1));
+    let rows_per = xs.len().div_ceil(threads).max(1);
+    let blocks: Vec<Vec<u8>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..xs.len())
+            .step_by(rows_per)
+            .map(|start| {
+                let (xt, yt) = (&xt, &yt);
+                scope.spawn(move || {
+                    let end = (start + rows_per).min(xs.len());
+                    let mut out = Vec::with_capacity((end - start) * ny * 36);
+                    let mut buf = ryu::Buffer::new();
+                    for i in start..end {
+                        for (j, y) in yt.iter().enumerate() {
+                            out.extend_from_slice(xt[i].as_bytes());
+                            out.extend_from_slice(y.as_bytes());
+                            let v = z[i * ny + j];
+                            out.extend_from_slice(if v.is_finite() { buf.format_finite(v) } else { "NaN" }.as_bytes());
+                            out.push(b'\n');
+                        }
+                    }
+                    out
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().expect("CSV block")).collect()
+    });
+    let mut out = Vec::with_capacity(blocks.iter().map(|b| b.len()).sum::<usize>() + 6);
+    out.extend_from_slice(b"x,y,z\n");
+    blocks.iter().for_each(|b| out.extend_from_slice(b));
+    out
+}
+
 impl HeightMap {
-    /// CSV text: header `x,y,z`, then N² lines.
+    /// CSV text: header `x,y,z`, then N² lines (see [`xyz_csv`]).
     pub fn to_csv(&self) -> String {
         let xs = self.coords();
-        let mut s = String::with_capacity(self.n * self.n * 40 + 8);
-        s.push_str("x,y,z\n");
-        for (i, x) in xs.iter().enumerate() {
-            for (j, y) in xs.iter().enumerate() {
-                s.push_str(&format!("{:e},{:e},{:e}\n", x, y, self.at(i, j)));
-            }
-        }
-        s
+        String::from_utf8(xyz_csv(&xs, &xs, &self.z)).expect("CSV is ASCII")
     }
 
     /// Legacy VTK STRUCTURED_GRID with point data `height` (m).

@@ -1,0 +1,112 @@
+//! Plain height matrices, as instruments and Gwyddion export them: one row of the text per y
+//! line, one column per x point, numbers separated by white space, commas or semicolons, `NaN`
+//! (or `nan`, `-`) for a missing point. A `#` header is read when present (Gwyddion's ASCII
+//! export): `# Width: 10.00 µm` and `# Height: 10.00 µm` give the extent Lx = nx dx,
+//! Ly = ny dy; `# Value units: m` the height unit. Without them, the pixel size and the unit
+//! are given by the caller (`--pixel-size`, `--unit`).
+
+use super::units::{length_factor, quantity, KNOWN};
+use super::Topography;
+use crate::error::{Error, Result};
+use std::path::Path;
+
+/// What the caller supplies for a file that does not say it itself.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Given {
+    /// Pixel size (dx, dy) in metres.
+    pub pixel_size: Option<(f64, f64)>,
+    /// Metres per unit of the numbers in the file (heights, and lateral values without units).
+    pub unit: Option<f64>,
+}
+
+/// Read a height matrix.
+pub fn read(path: &Path, given: Given) -> Result<Topography> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io("cannot read surface file", path, e))?;
+    let bad = |line: usize, m: String| Error::Parse { path: path.to_path_buf(), line, message: m };
+    let (mut width, mut height, mut zunit) = (None, None, None);
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    for (k, line) in text.lines().enumerate() {
+        let l = line.trim();
+        if l.is_empty() {
+            continue;
+        }
+        if let Some(h) = l.strip_prefix('#') {
+            if let Some((key, value)) = h.split_once(':') {
+                let key = key.trim().to_lowercase();
+                let parse_len = |v: &str| {
+                    quantity(v).ok_or_else(|| bad(k + 1, format!("'{}' is not a length ({KNOWN})", v.trim())))
+                };
+                match key.as_str() {
+                    "width" => width = Some(parse_len(value)?),
+                    "height" => height = Some(parse_len(value)?),
+                    "value units" => {
+                        zunit = Some(length_factor(value).ok_or_else(|| {
+                            bad(k + 1, format!("value unit '{}' is not a length ({KNOWN})", value.trim()))
+                        })?)
+                    }
+                    _ => {}
+                }
+            }
+            continue;
+        }
+        let row: Vec<f64> = l
+            .split(|c: char| c.is_whitespace() || c == ',' || c == ';')
+            .filter(|s| !s.is_empty())
+            .map(|s| match s {
+                "-" | "nan" | "NaN" | "NAN" => Ok(f64::NAN),
+                _ => s.parse::<f64>().map_err(|_| bad(k + 1, format!("'{s}' is not a number"))),
+            })
+            .collect::<Result<_>>()?;
+        if let Some(first) = rows.first() {
+            if row.len() != first.len() {
+                return Err(bad(k + 1, format!("{} values in this row, {} in the first", row.len(), first.len())));
+            }
+        }
+        rows.push(row);
+    }
+    let (ny, nx) = (rows.len(), rows.first().map_or(0, |r| r.len()));
+    if nx < 2 || ny < 2 {
+        return Err(Error::bad_file(path, format!("{nx} x {ny} values: a height matrix needs at least 2 x 2")));
+    }
+    let unit = given.unit;
+    let lateral = |q: Option<(f64, Option<f64>)>, n: usize, given_d: Option<f64>, what: &str| -> Result<f64> {
+        match (q, given_d) {
+            (_, Some(d)) => Ok(d),
+            (Some((v, Some(_))), None) => Ok(v / n as f64),
+            (Some((v, None)), None) => Ok(v * unit.unwrap_or(1.0) / n as f64),
+            (None, None) => Err(Error::bad_file(
+                path,
+                format!("no '# {what}:' header line gives the size: give the pixel size (--pixel-size)"),
+            )),
+        }
+    };
+    let dx = lateral(width, nx, given.pixel_size.map(|p| p.0), "Width")?;
+    let dy = lateral(height, ny, given.pixel_size.map(|p| p.1), "Height")?;
+    let fz = zunit.or(unit).unwrap_or(1.0);
+    let mut z = vec![0.0; nx * ny];
+    for (iy, row) in rows.iter().enumerate() {
+        for (ix, v) in row.iter().enumerate() {
+            z[ix * ny + iy] = v * fz;
+        }
+    }
+    Topography::new(nx, ny, dx, dy, z).map_err(|e| Error::bad_file(path, e.to_string()))
+}
+
+/// A height matrix with Gwyddion's header (sizes and heights in metres, shortest round-trip
+/// numbers; missing points as NaN).
+pub fn write(t: &Topography) -> Vec<u8> {
+    let (lx, ly) = t.physical_size();
+    let mut out = format!("# Channel: Height\n# Width: {lx:e} m\n# Height: {ly:e} m\n# Value units: m\n").into_bytes();
+    let mut buf = ryu::Buffer::new();
+    for iy in 0..t.ny {
+        for ix in 0..t.nx {
+            if ix > 0 {
+                out.push(b' ');
+            }
+            let v = t.at(ix, iy);
+            out.extend_from_slice(if v.is_finite() { buf.format_finite(v) } else { "NaN" }.as_bytes());
+        }
+        out.push(b'\n');
+    }
+    out
+}

@@ -1,0 +1,46 @@
+//! From a topography to the square N × N [`HeightMap`] the solvers use. A grid that already
+//! is one (nx = ny, square pixels) is taken as it is. Otherwise the largest square from the
+//! origin, side L = min((nx-1) dx, (ny-1) dy), is sampled by bilinear interpolation on N points
+//! per side (default: the finer pixel size, N = floor(L / min(dx, dy)) + 1) — and the returned
+//! note says so.
+
+use super::Topography;
+use crate::error::{require, Result};
+use crate::surface::HeightMap;
+
+/// A square height map from `t` and a sentence saying how it was obtained. `n`: points per
+/// side wanted (None: native where possible, else the finer pixel size). No missing points.
+pub fn to_height_map(t: &Topography, n: Option<usize>) -> Result<(HeightMap, String)> {
+    require(t.missing() == 0, "missing", t.missing(), "fill the missing points before resampling")?;
+    let native = t.nx == t.ny && t.square_pixels() && n.is_none_or(|n| n == t.nx);
+    if native {
+        let map = HeightMap { length: (t.nx - 1) as f64 * t.dx, n: t.nx, z: t.z.clone(), source: None };
+        let note = format!("native grid {} x {} of spacing {:e} m, not resampled", t.nx, t.ny, t.dx);
+        return Ok((map, note));
+    }
+    let length = ((t.nx - 1) as f64 * t.dx).min((t.ny - 1) as f64 * t.dy);
+    let n = match n {
+        Some(n) => n,
+        None => (length / t.dx.min(t.dy) * (1.0 + 1e-12)).floor() as usize + 1,
+    };
+    require(n >= 2, "grid", n, "the resampled grid needs N >= 2 points per side")?;
+    let h = length / (n - 1) as f64;
+    let interp = |x: f64, y: f64| -> f64 {
+        let (fx, fy) = ((x / t.dx).min((t.nx - 1) as f64), (y / t.dy).min((t.ny - 1) as f64));
+        let (i, j) = ((fx.floor() as usize).min(t.nx - 2), (fy.floor() as usize).min(t.ny - 2));
+        let (a, b) = (fx - i as f64, fy - j as f64);
+        (1.0 - a) * ((1.0 - b) * t.at(i, j) + b * t.at(i, j + 1)) + a * ((1.0 - b) * t.at(i + 1, j) + b * t.at(i + 1, j + 1))
+    };
+    let mut z = Vec::with_capacity(n * n);
+    for i in 0..n {
+        for j in 0..n {
+            z.push(interp(i as f64 * h, j as f64 * h));
+        }
+    }
+    let (lx, ly) = ((t.nx - 1) as f64 * t.dx, (t.ny - 1) as f64 * t.dy);
+    let note = format!(
+        "resampled (bilinear) from {} x {} points of {:e} x {:e} m ({lx:e} x {ly:e} m) to a square {n} x {n} grid of spacing {h:e} m over {length:e} m",
+        t.nx, t.ny, t.dx, t.dy
+    );
+    Ok((HeightMap { length, n, z, source: None }, note))
+}
