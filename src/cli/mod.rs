@@ -1,5 +1,6 @@
 //! Subcommands and the flags they share.
 
+pub mod analyse;
 pub mod bench;
 pub mod case_args;
 pub mod compare;
@@ -52,6 +53,8 @@ pub enum Command {
     Compare(compare::CompareCmd),
     /// Speed against error of every numerical method.
     Bench(bench::BenchCmd),
+    /// Statistics of a measured or generated topography (X3P, GSF, matrix, xyz): Rq, slopes, PSD, H.
+    Analyse(analyse::AnalyseCmd),
 }
 
 pub fn run(cli: Cli) -> Result<()> {
@@ -66,6 +69,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Study(a) => study::run(a),
         Command::Compare(a) => compare::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Analyse(a) => analyse::run(a),
     }
 }
 

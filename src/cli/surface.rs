@@ -1,18 +1,57 @@
-//! `roughcontact surface`: generate a height map, write surface.csv, surface.vtk and
-//! surface.svg, print its statistics.
+//! `roughcontact surface`: generate a height map, write it in the formats asked for
+//! (`--format`; default csv, vti, png, svg, and the ASCII legacy vtk up to 256²), print its
+//! statistics, and with `--analyse` its full analysis (PSD, Hurst exponent, ...).
 
 use super::{OutputArgs, SurfaceArgs};
 use anyhow::Result;
 use clap::Args;
+use roughcontact::plot::height_png::height_png;
 use roughcontact::surface::SurfaceKind;
+use roughcontact::topography::analysis::{analyse, Options};
+use roughcontact::topography::detrend::Detrend;
+use roughcontact::topography::format::{self, Format};
+use roughcontact::topography::Topography;
 use serde_json::json;
 
 #[derive(Args, Debug)]
 pub struct SurfaceCmd {
     #[command(flatten)]
     pub surface: SurfaceArgs,
+    /// Files to write, comma separated: csv, vtk (legacy ASCII), vti (VTK XML image data,
+    /// binary), png, svg (axes and colour bar around the PNG raster), x3p, gsf, matrix, xyz;
+    /// `auto` = csv,vti,png,svg, plus vtk for grids up to 256²; `none` writes no surface file.
+    #[arg(long, default_value = "auto", value_name = "LIST")]
+    pub format: String,
+    /// Also analyse the surface (mean removed, Hann window): moments, PSD, H and D, structure
+    /// function, histogram, with the figures and tables of `roughcontact analyse`.
+    #[arg(long)]
+    pub analyse: bool,
     #[command(flatten)]
     pub out: OutputArgs,
+}
+
+const FORMATS: [&str; 9] = ["csv", "vtk", "vti", "png", "svg", "x3p", "gsf", "matrix", "xyz"];
+
+/// The output formats of `--format`, checked.
+fn formats(list: &str, n: usize) -> Result<Vec<String>> {
+    let mut out: Vec<String> = Vec::new();
+    for f in list.split(',').map(|f| f.trim().to_lowercase()).filter(|f| !f.is_empty()) {
+        match f.as_str() {
+            "auto" => {
+                out.extend(["csv", "vti", "png", "svg"].map(String::from));
+                if n <= 256 {
+                    out.push("vtk".into());
+                }
+            }
+            "none" => {}
+            f if FORMATS.contains(&f) => out.push(f.to_string()),
+            f => {
+                return Err(roughcontact::Error::param("format", f, &format!("output formats are auto, none, {}", FORMATS.join(", "))).into())
+            }
+        }
+    }
+    out.dedup();
+    Ok(out)
 }
 
 pub fn run(a: SurfaceCmd) -> Result<()> {
@@ -23,12 +62,9 @@ pub fn run(a: SurfaceCmd) -> Result<()> {
         Some(SurfaceKind::Wm(p)) => Some(p.f_max()),
         _ => None,
     };
+    let formats = formats(&a.format, a.surface.grid)?;
     let dir = a.out.create()?;
-    let csv = dir.write("surface.csv", map.to_csv().as_bytes())?;
-    let vtk = dir.write("surface.vtk", map.to_vtk().as_bytes())?;
-    let svg = dir.file("surface.svg");
-    let xs = map.coords();
-    let rows: Vec<Vec<f64>> = (0..map.n).map(|i| (0..map.n).map(|j| map.at(i, j)).collect()).collect();
+    let topo = Topography::from_height_map(&map);
     let title = match a.surface.kind {
         super::KindArg::Wm => format!(
             "WM surface D = {}, G = {:e} m, M = {}, seed {}",
@@ -37,8 +73,37 @@ pub fn run(a: SurfaceCmd) -> Result<()> {
         super::KindArg::Paraboloid => format!("paraboloid R = {:e} m", a.surface.radius),
         super::KindArg::Flat => "flat surface".to_string(),
     };
-    roughcontact::plot::heatmap(&svg, &title, &xs, &xs, &rows)?;
-    let files: Vec<String> = [csv, vtk, svg].iter().map(|p| p.display().to_string()).collect();
+    let mut files = Vec::new();
+    for f in &formats {
+        let path = match f.as_str() {
+            "csv" => {
+                let xs = map.coords();
+                dir.write("surface.csv", &roughcontact::surface::io::xyz_csv(&xs, &xs, &map.z))?
+            }
+            "vtk" => dir.write("surface.vtk", map.to_vtk().as_bytes())?,
+            "vti" => dir.write("surface.vti", &roughcontact::topography::vti::write(&topo))?,
+            "png" => dir.write("surface.png", &height_png(&map.z, map.n, map.n, map.spacing(), map.spacing())?)?,
+            "svg" => {
+                let xs = map.coords();
+                let rows: Vec<Vec<f64>> = map.z.chunks(map.n).map(|r| r.to_vec()).collect();
+                dir.write("surface.svg", roughcontact::plot::heatmap_svg(&title, &xs, &xs, &rows)?.as_bytes())?
+            }
+            other => {
+                let fmt = Format::parse(other)?;
+                dir.write(&format!("surface.{}", fmt.extension()), &format::write(&topo, fmt)?)?
+            }
+        };
+        files.push(path);
+    }
+    let analysis = if a.analyse {
+        let opts = Options { detrend: Detrend::Mean, ..Options::default() };
+        let an = analyse(&topo, &opts)?;
+        files.extend(super::analyse::write_outputs(&dir, &topo, &an, "analysis_")?);
+        Some(an)
+    } else {
+        None
+    };
+    let files: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
     let v = json!({
         "kind": format!("{:?}", a.surface.kind).to_lowercase(),
         "grid": map.n,
@@ -54,7 +119,12 @@ pub fn run(a: SurfaceCmd) -> Result<()> {
         "rms_slope": st.rms_slope,
         "extruded_in_y": map.is_extruded_in_y(),
         "files": files,
+        "formats": formats,
     });
+    let mut v = v;
+    if let Some(an) = &analysis {
+        v["analysis"] = serde_json::to_value(an)?;
+    }
     let human = format!(
         "surface: {} grid {n} x {n}, L = {:e} m{}\n  mean   {:.6e} m\n  Rq     {:.6e} m\n  Ra     {:.6e} m\n  peak   {:.6e} m (above mean)\n  valley {:.6e} m (below mean)\n  rms slope {:.6e}\n  varies in x only: {}\nwrote {}\n",
         v["kind"].as_str().unwrap(),
@@ -65,6 +135,10 @@ pub fn run(a: SurfaceCmd) -> Result<()> {
         files.join(", "),
         n = map.n,
     );
+    let human = match &analysis {
+        Some(an) => format!("{human}analysis (mean removed, Hann window):\n{}", super::analyse::human(an)),
+        None => human,
+    };
     a.out.emit(&v, &human);
     Ok(())
 }

@@ -4,6 +4,8 @@
 //! with markers and arrows) and [`heatmap`] (a height map with a colour bar). Files are
 //! written atomically through [`crate::report::write_atomic`].
 
+pub mod height_png;
+
 use crate::error::{Error, Result};
 use plotters::prelude::*;
 use std::path::Path;
@@ -129,7 +131,7 @@ impl LinePlot {
             let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
             root.fill(&WHITE).map_err(plot_err)?;
             let mut builder = ChartBuilder::on(&root);
-            builder.caption(&self.title, ("sans-serif", 22)).margin(15).x_label_area_size(50).y_label_area_size(80);
+            builder.caption(&self.title, ("sans-serif", 22)).margin(15).x_label_area_size(45).y_label_area_size(68);
             match (self.log_x, self.log_y) {
                 (false, false) => {
                     let mut chart = builder.build_cartesian_2d(xr.0..xr.1, yr.0..yr.1).map_err(plot_err)?;
@@ -144,8 +146,8 @@ impl LinePlot {
                         .configure_mesh()
                         .x_desc(&self.x_label)
                         .y_desc(&self.y_label)
-                        .x_label_formatter(&|v| format!("{v:.1e}"))
-                        .y_label_formatter(&|v| format!("{v:.1e}"))
+                        .x_label_formatter(&|v| log_label(*v, xr))
+                        .y_label_formatter(&|v| log_label(*v, yr))
                         .draw()
                         .map_err(plot_err)?;
                     self.draw_series(&mut chart)?;
@@ -157,7 +159,7 @@ impl LinePlot {
                         .configure_mesh()
                         .x_desc(&self.x_label)
                         .y_desc(&self.y_label)
-                        .x_label_formatter(&|v| format!("{v:.1e}"))
+                        .x_label_formatter(&|v| log_label(*v, xr))
                         .draw()
                         .map_err(plot_err)?;
                     self.draw_series(&mut chart)?;
@@ -169,7 +171,7 @@ impl LinePlot {
                         .configure_mesh()
                         .x_desc(&self.x_label)
                         .y_desc(&self.y_label)
-                        .y_label_formatter(&|v| format!("{v:.1e}"))
+                        .y_label_formatter(&|v| log_label(*v, yr))
                         .draw()
                         .map_err(plot_err)?;
                     self.draw_series(&mut chart)?;
@@ -219,8 +221,29 @@ impl LinePlot {
                 if first && !s.label.is_empty() {
                     if let Some(a) = anno {
                         any_label = true;
-                        a.label(s.label.clone())
-                            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                        let a = a.label(s.label.clone());
+                        match s.style {
+                            Style::Solid => {
+                                a.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                            }
+                            Style::Dashed => {
+                                a.legend(move |(x, y)| {
+                                    EmptyElement::at((x, y))
+                                        + PathElement::new(vec![(0, 0), (7, 0)], c.stroke_width(2))
+                                        + PathElement::new(vec![(13, 0), (20, 0)], c.stroke_width(2))
+                                });
+                            }
+                            Style::Points => {
+                                a.legend(move |(x, y)| Circle::new((x + 10, y), 3, c.filled()));
+                            }
+                            Style::LinePoints => {
+                                a.legend(move |(x, y)| {
+                                    EmptyElement::at((x, y))
+                                        + PathElement::new(vec![(0, 0), (20, 0)], c.stroke_width(2))
+                                        + Circle::new((10, 0), 3, c.filled())
+                                });
+                            }
+                        }
                     }
                 }
                 first = false;
@@ -250,6 +273,29 @@ impl LinePlot {
     }
 }
 
+/// Tick label on a log axis spanning `range`: only decades when the axis spans more than about
+/// one and a half decades (every k-th decade so that at most 8 are labelled), else the ticks
+/// with mantissa 1, 2 or 5; other ticks get no label, so that labels never run into each other.
+pub fn log_label(v: f64, range: (f64, f64)) -> String {
+    if !(v > 0.0) || !(range.0 > 0.0) || !(range.1 > range.0) {
+        return String::new();
+    }
+    let decades = (range.1 / range.0).log10();
+    let e = v.log10().round();
+    let is_decade = (v.log10() - e).abs() < 1e-9;
+    if decades > 1.5 {
+        let every = (decades / 8.0).ceil().max(1.0) as i64;
+        return if is_decade && (e as i64).rem_euclid(every) == 0 { format!("1e{}", e as i64) } else { String::new() };
+    }
+    let m = v / 10f64.powf(v.log10().floor());
+    let mr = m.round();
+    if (m - mr).abs() < 1e-6 && [1.0, 2.0, 5.0].contains(&mr) {
+        format!("{v:.1e}")
+    } else {
+        String::new()
+    }
+}
+
 fn plot_err<E: std::fmt::Debug>(e: E) -> Error {
     Error::Other(format!("plotting failed: {e:?}"))
 }
@@ -257,7 +303,17 @@ fn plot_err<E: std::fmt::Debug>(e: E) -> Error {
 /// A height map `z[i][j]` at `x[i]`, `y[j]` as a colour image with a colour bar; axes in µm,
 /// heights in nm. Written atomically to `path` as SVG.
 pub fn heatmap(path: &Path, title: &str, x: &[f64], y: &[f64], z: &[Vec<f64>]) -> Result<()> {
+    crate::report::write_atomic(path, heatmap_svg(title, x, y, z)?.as_bytes())
+}
+
+/// The SVG text of [`heatmap`]: axes and colour bar as vector graphics, the map as an embedded
+/// PNG raster (one pixel per grid point), so that the file stays small for large grids.
+pub fn heatmap_svg(title: &str, x: &[f64], y: &[f64], z: &[Vec<f64>]) -> Result<String> {
+    if x.len() < 2 || y.len() < 2 || z.len() != x.len() || z.iter().any(|r| r.len() != y.len()) {
+        return Err(Error::Other(format!("heat map needs a grid of at least 2 x 2 points, got {} x {}", x.len(), y.len())));
+    }
     let mut svg = String::new();
+    let image;
     {
         let root = SVGBackend::with_string(&mut svg, (820, 700)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_err)?;
@@ -276,22 +332,20 @@ pub fn heatmap(path: &Path, title: &str, x: &[f64], y: &[f64], z: &[Vec<f64>]) -
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(plot_err)?;
         chart.configure_mesh().disable_mesh().x_desc("x (µm)").y_desc("y (µm)").draw().map_err(plot_err)?;
-        let nx = x.len();
-        let ny = y.len();
-        let half = |v: &[f64], i: usize, n: usize| -> (f64, f64) {
-            let lo = if i == 0 { v[0] } else { 0.5 * (v[i - 1] + v[i]) };
-            let hi = if i + 1 == n { v[n - 1] } else { 0.5 * (v[i] + v[i + 1]) };
-            // Overlap neighbours slightly so anti-aliasing leaves no seams.
-            let pad = 0.02 * (hi - lo);
-            ((lo - pad) * 1e6, (hi + pad) * 1e6)
-        };
-        chart
-            .draw_series((0..nx).flat_map(|i| (0..ny).map(move |j| (i, j))).map(|(i, j)| {
-                let (xa, xb) = half(x, i, nx);
-                let (ya, yb) = half(y, j, ny);
-                Rectangle::new([(xa, ya), (xb, yb)], cmap(z[i][j]).filled())
-            }))
-            .map_err(plot_err)?;
+        // The map itself: one PNG pixel per grid point, embedded below as an <image>.
+        let (nx, ny) = (x.len(), y.len());
+        let flat: Vec<f64> = z.iter().flat_map(|row| row.iter().cloned()).collect();
+        let (dx, dy) = ((x[nx - 1] - x[0]) / (nx.max(2) - 1) as f64, (y[ny - 1] - y[0]) / (ny.max(2) - 1) as f64);
+        let png = height_png::height_png(&flat, nx, ny, dx.abs().max(f64::MIN_POSITIVE), dy.abs().max(f64::MIN_POSITIVE))?;
+        let (px, py) = chart.plotting_area().get_pixel_range();
+        image = format!(
+            "<image x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" preserveAspectRatio=\"none\" style=\"image-rendering:pixelated\" href=\"data:image/png;base64,{}\"/>\n",
+            px.start,
+            py.start,
+            px.end - px.start,
+            py.end - py.start,
+            height_png::base64(&png)
+        );
         let mut cb = ChartBuilder::on(&bar)
             .margin_top(50)
             .margin_bottom(60)
@@ -316,7 +370,11 @@ pub fn heatmap(path: &Path, title: &str, x: &[f64], y: &[f64], z: &[Vec<f64>]) -
         .map_err(plot_err)?;
         root.present().map_err(plot_err)?;
     }
-    crate::report::write_atomic(path, svg.as_bytes())
+    match svg.rfind("</svg>") {
+        Some(k) => svg.insert_str(k, &image),
+        None => return Err(Error::Other("plotting failed: no </svg> element".into())),
+    }
+    Ok(svg)
 }
 
 /// Several [`LinePlot`]s side by side in one SVG (left to right), e.g. a log-log fit with its
