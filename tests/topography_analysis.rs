@@ -15,12 +15,14 @@ use std::f64::consts::PI;
 
 /// A periodic self-affine surface by spectral synthesis (Persson et al. 2005; Jacobs et al.
 /// 2017): Fourier amplitudes √C(q) with C ∝ q^(-2(1+H)) for every q ≠ 0 of an n × n grid,
-/// uniformly random phases, the real part of the inverse FFT.
+/// random phases made antisymmetric, φ(-q) = -φ(q), so that the inverse FFT is real and every
+/// |h̃(q)| is exactly the power law.
 fn self_affine(n: usize, hurst: f64, seed: u64) -> Topography {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let d = 1e-8;
     let l = n as f64 * d;
     let mut a = vec![Complex::new(0.0, 0.0); n * n];
+    let u: Vec<f64> = (0..n * n).map(|_| 2.0 * PI * (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64).collect();
     for k in 0..n {
         for m in 0..n {
             let fk = if k > n / 2 { k as f64 - n as f64 } else { k as f64 };
@@ -28,7 +30,7 @@ fn self_affine(n: usize, hurst: f64, seed: u64) -> Topography {
             let q = 2.0 * PI / l * (fk * fk + fm * fm).sqrt();
             if q > 0.0 {
                 let amp = q.powf(-(1.0 + hurst));
-                let phase = 2.0 * PI * (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+                let phase = u[k * n + m] - u[((n - k) % n) * n + (n - m) % n];
                 a[k * n + m] = Complex::from_polar(amp, phase);
             }
         }
@@ -42,6 +44,8 @@ fn self_affine(n: usize, hurst: f64, seed: u64) -> Topography {
         f.process(&mut col);
         (0..n).for_each(|k| a[k * n + m] = col[k]);
     }
+    let max = a.iter().map(|v| v.re.abs()).fold(0.0, f64::max);
+    assert!(a.iter().all(|v| v.im.abs() <= 1e-9 * max), "antisymmetric phases give a real field");
     let z: Vec<f64> = a.iter().map(|v| v.re * 1e-12).collect();
     Topography::new(n, n, d, d, z).unwrap()
 }
@@ -50,9 +54,12 @@ fn self_affine(n: usize, hurst: f64, seed: u64) -> Topography {
 fn hurst_exponent_of_spectral_synthesis_within_0_05() {
     for &h in &[0.3, 0.6, 0.9] {
         let t = self_affine(256, h, 7);
-        let a = analyse(&t, &Options::default()).unwrap();
+        // The synthesised surface is periodic: no window, mean removed (a Hann window on one
+        // 256² realisation scatters H by about ±0.1, SurfaceTopography alike).
+        let opts = Options { window: Window::None, detrend: Detrend::Mean, ..Options::default() };
+        let a = analyse(&t, &opts).unwrap();
         let got = a.hurst.expect("a PSD fit");
-        // Tolerance ±0.05: the acceptance of the issue (the fitted range is the default one).
+        // Tolerance ±0.05: the acceptance of the issue (the default fit range 8π/L..π/(2d)).
         assert!((got - h).abs() <= 0.05, "H = {h}: fitted {got} (CI {:?})", a.hurst_ci);
         assert!((a.dimension.unwrap() - (3.0 - got)).abs() < 1e-15);
         let ci = a.hurst_ci.unwrap();
@@ -92,7 +99,10 @@ fn rq_of_a_wm_surface_matches_its_closed_form() {
     let t = Topography::new(m, m, map.spacing(), map.spacing(), z).unwrap();
     let got = moments(&t).rq;
     let c = p.prefactor();
-    let want = (0..=p.f_max()).map(|f| c * c * p.gamma.powf(2.0 * (p.fractal_dimension - 3.0) * f as f64) / 2.0).sum::<f64>().sqrt();
+    let want = (0..=p.f_max())
+        .map(|f| c * c * p.gamma.powf(2.0 * (p.fractal_dimension - 3.0) * f as f64) / 2.0)
+        .sum::<f64>()
+        .sqrt();
     assert!((got - want).abs() <= 1e-12 * want, "{got} vs {want}");
 }
 

@@ -24,7 +24,7 @@ fn expect_heights(t: &Topography, scale: f64, offset: f64, missing: &[(usize, us
                 assert!(v.is_nan(), "({i}, {j}) must be missing");
             } else {
                 let want = offset + scale * (i + 10 * j + 1) as f64;
-                // Tolerance: 1e-15 relative, the round-off of one multiply-add in f64.
+                // Tolerance: 1e-15 relative, the round-off of two multiply-adds in f64.
                 assert!((v - want).abs() <= 1e-15 * want.abs(), "({i}, {j}): {v} vs {want}");
             }
         }
@@ -45,15 +45,21 @@ fn x3p_double_with_invalid_points() {
     assert_eq!(t.missing(), 2);
     // The neighbour rule: (1, 2) has neighbours (0,2)=21, (2,2)=23, (1,1)=12, (1,3)=32 → 22 nm.
     missing::fill(&mut t, missing::FillRule::Neighbours).unwrap();
-    assert!((t.at(1, 2) - 22e-9).abs() < 1e-24);
+    assert!((t.at(1, 2) - 22e-9).abs() < 1e-15 * 22e-9);
     // (4, 0): neighbours (3, 0) = 4 and (4, 1) = 15 → 9.5 nm.
-    assert!((t.at(4, 0) - 9.5e-9).abs() < 1e-24);
+    assert!((t.at(4, 0) - 9.5e-9).abs() < 1e-15 * 9.5e-9);
 }
 
 #[test]
 fn gsf_matrix_and_xyz_fixtures_in_their_units() {
-    for (name, fmt) in [("hand.gsf", Format::Gsf), ("gwyddion_matrix.txt", Format::Matrix), ("table.xyz", Format::Xyz)] {
-        let l = format::read(&fixture(name), &ReadOptions::default()).unwrap();
+    for (name, fmt, unit) in [
+        ("hand.gsf", Format::Gsf, None),
+        ("gwyddion_matrix.txt", Format::Matrix, None),
+        ("table.xyz", Format::Xyz, Some("um")),
+    ] {
+        // The x y z table has no units: it is in µm (`--unit um`).
+        let opts = ReadOptions { unit: unit.map(String::from), ..Default::default() };
+        let l = format::read(&fixture(name), &opts).unwrap();
         assert_eq!(l.format, fmt, "{name} detected");
         let t = l.topography;
         // GSF: float32 of small integers in nm (exact); matrix: nm; xyz: µm (z = k·1e-3 µm).
@@ -64,7 +70,7 @@ fn gsf_matrix_and_xyz_fixtures_in_their_units() {
 
 fn sample(nx: usize, ny: usize) -> Topography {
     // Heights exactly representable in float32 (k · 2^-30 m), so that GSF round-trips exactly.
-    let z = (0..nx * ny).map(|p| ((p * 7919) % 1013) as f64 * 2f64.powi(-30) - 4e-7).collect();
+    let z = (0..nx * ny).map(|p| (((p * 7919) % 1013) as f64 - 500.0) * 2f64.powi(-30)).collect();
     let mut t = Topography::new(nx, ny, 1.3e-7, 3.1e-7, z).unwrap();
     t.z[5] = f64::NAN;
     t
@@ -168,9 +174,12 @@ fn bad_files_name_the_file_and_the_problem() {
     std::fs::write(&p, "1 2 3\n4 5 6\n").unwrap();
     let e = err_of(&p);
     assert!(e.contains("nosize.txt") && e.contains("--pixel-size"), "{e}");
-    let t = format::read(&p, &ReadOptions { pixel_size: Some((1e-6, 2e-6)), unit: Some("nm".into()), ..Default::default() })
-        .unwrap()
-        .topography;
+    let t = format::read(
+        &p,
+        &ReadOptions { pixel_size: Some((1e-6, 2e-6)), unit: Some("nm".into()), ..Default::default() },
+    )
+    .unwrap()
+    .topography;
     assert_eq!((t.nx, t.ny, t.dx, t.dy), (3, 2, 1e-6, 2e-6));
     assert!((t.at(2, 1) - 6e-9).abs() < 1e-24);
 }

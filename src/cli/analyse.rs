@@ -131,9 +131,15 @@ pub fn write_outputs(dir: &OutputDir, t: &Topography, a: &Analysis, prefix: &str
     let rows: Vec<Vec<f64>> = (0..h.z.len()).map(|k| vec![h.z[k], h.count[k] as f64, h.density[k]]).collect();
     files.push(dir.write_csv(&name("histogram.csv"), &["z", "count", "density"], &rows)?);
     let mut psd = LinePlot::new("isotropic PSD", "q (1/m)", "C (m⁴)").log_log();
-    psd.add("C(q), radial average", zip(&a.psd.q, &a.psd.c).into_iter().map(|r| (r[0], r[1])).collect(), Style::Points, 0);
+    psd.add(
+        "C(q), radial average",
+        zip(&a.psd.q, &a.psd.c).into_iter().map(|r| (r[0], r[1])).collect(),
+        Style::Points,
+        0,
+    );
     if let Some(f) = &a.hurst_fit {
-        let line: Vec<(f64, f64)> = [f.range[0], f.range[1]].iter().map(|&q| (q, f.prefactor * q.powf(f.exponent))).collect();
+        let line: Vec<(f64, f64)> =
+            [f.range[0], f.range[1]].iter().map(|&q| (q, f.prefactor * q.powf(f.exponent))).collect();
         psd.add(&format!("fit q^{:.3}: H = {:.3}, D = {:.3}", f.exponent, f.hurst, f.dimension), line, Style::Solid, 1);
     }
     let path = dir.file(&name("psd.svg"));
@@ -142,7 +148,8 @@ pub fn write_outputs(dir: &OutputDir, t: &Topography, a: &Analysis, prefix: &str
     let mut sfp = LinePlot::new("structure function", "τ (m)", "S (m²)").log_log();
     sfp.add("S(τ), x and y", sf.tau.iter().cloned().zip(sf.s.iter().cloned()).collect(), Style::Points, 0);
     if let Some(f) = &a.hurst_structure {
-        let line: Vec<(f64, f64)> = [f.range[0], f.range[1]].iter().map(|&x| (x, f.prefactor * x.powf(f.exponent))).collect();
+        let line: Vec<(f64, f64)> =
+            [f.range[0], f.range[1]].iter().map(|&x| (x, f.prefactor * x.powf(f.exponent))).collect();
         sfp.add(&format!("fit τ^{:.3}: H = {:.3}", f.exponent, f.hurst), line, Style::Solid, 1);
     }
     let path = dir.file(&name("structure.svg"));
@@ -178,7 +185,10 @@ pub fn human(a: &Analysis) -> String {
         None => s.push_str("  PSD fit: fewer than 3 bins in the range, no H\n"),
     }
     if let Some(f) = &a.hurst_structure {
-        s.push_str(&format!("  structure function τ in [{:.3e}, {:.3e}] m: H = {:.4}\n", f.range[0], f.range[1], f.hurst));
+        s.push_str(&format!(
+            "  structure function τ in [{:.3e}, {:.3e}] m: H = {:.4}\n",
+            f.range[0], f.range[1], f.hurst
+        ));
     }
     s
 }
@@ -199,13 +209,7 @@ pub fn run(a: AnalyseCmd) -> Result<()> {
     let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
     v["files"] = json!(names);
     dir.write("analysis.json", serde_json::to_string_pretty(&v)?.as_bytes())?;
-    let text = format!(
-        "{} ({}): {}wrote {}\n",
-        a.file.display(),
-        loaded.format.name(),
-        human(&an),
-        names.join(", ")
-    );
+    let text = format!("{} ({}): {}wrote {}\n", a.file.display(), loaded.format.name(), human(&an), names.join(", "));
     a.out.emit(&v, &text);
     Ok(())
 }

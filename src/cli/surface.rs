@@ -46,7 +46,12 @@ fn formats(list: &str, n: usize) -> Result<Vec<String>> {
             "none" => {}
             f if FORMATS.contains(&f) => out.push(f.to_string()),
             f => {
-                return Err(roughcontact::Error::param("format", f, &format!("output formats are auto, none, {}", FORMATS.join(", "))).into())
+                return Err(roughcontact::Error::param(
+                    "format",
+                    f,
+                    &format!("output formats are auto, none, {}", FORMATS.join(", ")),
+                )
+                .into())
             }
         }
     }

@@ -26,7 +26,11 @@ fn raster(z: &[f64], nx: usize, ny: usize) -> (Vec<u8>, f64, f64) {
         let j = ny - 1 - row;
         for i in 0..nx {
             let v = z[i * ny + j];
-            let c = if v.is_finite() { lut[(((v - lo) / span) * 1023.0).round().clamp(0.0, 1023.0) as usize] } else { [128; 3] };
+            let c = if v.is_finite() {
+                lut[(((v - lo) / span) * 1023.0).round().clamp(0.0, 1023.0) as usize]
+            } else {
+                [128; 3]
+            };
             rgb.extend_from_slice(&c);
         }
     }

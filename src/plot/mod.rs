@@ -310,7 +310,11 @@ pub fn heatmap(path: &Path, title: &str, x: &[f64], y: &[f64], z: &[Vec<f64>]) -
 /// PNG raster (one pixel per grid point), so that the file stays small for large grids.
 pub fn heatmap_svg(title: &str, x: &[f64], y: &[f64], z: &[Vec<f64>]) -> Result<String> {
     if x.len() < 2 || y.len() < 2 || z.len() != x.len() || z.iter().any(|r| r.len() != y.len()) {
-        return Err(Error::Other(format!("heat map needs a grid of at least 2 x 2 points, got {} x {}", x.len(), y.len())));
+        return Err(Error::Other(format!(
+            "heat map needs a grid of at least 2 x 2 points, got {} x {}",
+            x.len(),
+            y.len()
+        )));
     }
     let mut svg = String::new();
     let image;
@@ -336,7 +340,8 @@ pub fn heatmap_svg(title: &str, x: &[f64], y: &[f64], z: &[Vec<f64>]) -> Result<
         let (nx, ny) = (x.len(), y.len());
         let flat: Vec<f64> = z.iter().flat_map(|row| row.iter().cloned()).collect();
         let (dx, dy) = ((x[nx - 1] - x[0]) / (nx.max(2) - 1) as f64, (y[ny - 1] - y[0]) / (ny.max(2) - 1) as f64);
-        let png = height_png::height_png(&flat, nx, ny, dx.abs().max(f64::MIN_POSITIVE), dy.abs().max(f64::MIN_POSITIVE))?;
+        let png =
+            height_png::height_png(&flat, nx, ny, dx.abs().max(f64::MIN_POSITIVE), dy.abs().max(f64::MIN_POSITIVE))?;
         let (px, py) = chart.plotting_area().get_pixel_range();
         image = format!(
             "<image x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" preserveAspectRatio=\"none\" style=\"image-rendering:pixelated\" href=\"data:image/png;base64,{}\"/>\n",

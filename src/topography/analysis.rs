@@ -26,7 +26,13 @@ pub struct Options {
 
 impl Default for Options {
     fn default() -> Self {
-        Options { detrend: Detrend::Plane, missing: FillRule::Neighbours, window: Window::Hann, q_range: None, bins: 50 }
+        Options {
+            detrend: Detrend::Plane,
+            missing: FillRule::Neighbours,
+            window: Window::Hann,
+            q_range: None,
+            bins: 50,
+        }
     }
 }
 

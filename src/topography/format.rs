@@ -99,7 +99,9 @@ pub struct Loaded {
 /// Read `path` in SI units.
 pub fn read(path: &Path, opts: &ReadOptions) -> Result<Loaded> {
     let unit = match &opts.unit {
-        Some(u) => Some(length_factor(u).ok_or_else(|| Error::param("unit", u, &format!("not a length unit ({KNOWN})")))?),
+        Some(u) => {
+            Some(length_factor(u).ok_or_else(|| Error::param("unit", u, &format!("not a length unit ({KNOWN})")))?)
+        }
         None => None,
     };
     let format = match opts.format {

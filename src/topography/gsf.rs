@@ -37,11 +37,13 @@ pub fn read(path: &Path, unit: Option<f64>) -> Result<Topography> {
         v.parse::<usize>().map_err(|_| bad(format!("{key} = '{v}' is not a count")))
     };
     let real = |key: &str, default: f64| -> Result<f64> {
-        keys.get(key).map_or(Ok(default), |v| v.parse::<f64>().map_err(|_| bad(format!("{key} = '{v}' is not a number"))))
+        keys.get(key)
+            .map_or(Ok(default), |v| v.parse::<f64>().map_err(|_| bad(format!("{key} = '{v}' is not a number"))))
     };
     let factor = |key: &str| -> Result<f64> {
         match keys.get(key) {
-            Some(u) => length_factor(u).ok_or_else(|| bad(format!("{key} = '{u}' is not a length unit ({})", super::units::KNOWN))),
+            Some(u) => length_factor(u)
+                .ok_or_else(|| bad(format!("{key} = '{u}' is not a length unit ({})", super::units::KNOWN))),
             None => Ok(unit.unwrap_or(1.0)),
         }
     };
@@ -51,7 +53,9 @@ pub fn read(path: &Path, unit: Option<f64>) -> Result<Topography> {
     let need = nx.checked_mul(ny).and_then(|c| c.checked_mul(4)).ok_or_else(|| bad("XRes x YRes overflows".into()))?;
     let got = bytes.len() - start;
     if got != need {
-        return Err(bad(format!("the header says {nx} x {ny} points ({need} bytes of float32), the file has {got} bytes of data")));
+        return Err(bad(format!(
+            "the header says {nx} x {ny} points ({need} bytes of float32), the file has {got} bytes of data"
+        )));
     }
     let mut z = vec![0.0; nx * ny];
     for (p, b) in bytes[start..].chunks_exact(4).enumerate() {

@@ -51,7 +51,10 @@ pub fn fill(t: &mut Topography, rule: FillRule) -> Result<usize> {
         FillRule::Refuse => Err(Error::param(
             "missing",
             "refuse",
-            &format!("{missing} of {} points are missing (NaN or invalid); choose --missing mean or neighbours", t.z.len()),
+            &format!(
+                "{missing} of {} points are missing (NaN or invalid); choose --missing mean or neighbours",
+                t.z.len()
+            ),
         )),
         FillRule::Mean => {
             let defined: Vec<f64> = t.z.iter().cloned().filter(|v| v.is_finite()).collect();

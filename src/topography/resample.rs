@@ -29,7 +29,8 @@ pub fn to_height_map(t: &Topography, n: Option<usize>) -> Result<(HeightMap, Str
         let (fx, fy) = ((x / t.dx).min((t.nx - 1) as f64), (y / t.dy).min((t.ny - 1) as f64));
         let (i, j) = ((fx.floor() as usize).min(t.nx - 2), (fy.floor() as usize).min(t.ny - 2));
         let (a, b) = (fx - i as f64, fy - j as f64);
-        (1.0 - a) * ((1.0 - b) * t.at(i, j) + b * t.at(i, j + 1)) + a * ((1.0 - b) * t.at(i + 1, j) + b * t.at(i + 1, j + 1))
+        (1.0 - a) * ((1.0 - b) * t.at(i, j) + b * t.at(i, j + 1))
+            + a * ((1.0 - b) * t.at(i + 1, j) + b * t.at(i + 1, j + 1))
     };
     let mut z = Vec::with_capacity(n * n);
     for i in 0..n {

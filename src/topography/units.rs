@@ -26,9 +26,7 @@ pub fn quantity(text: &str) -> Option<(f64, Option<f64>)> {
     let t = text.trim();
     let end = t
         .char_indices()
-        .find(|&(k, c)| {
-            !(c.is_ascii_digit() || c == '.' || c == '-' || c == '+' || ((c == 'e' || c == 'E') && k > 0))
-        })
+        .find(|&(k, c)| !(c.is_ascii_digit() || c == '.' || c == '-' || c == '+' || ((c == 'e' || c == 'E') && k > 0)))
         .map(|(k, _)| k)
         .unwrap_or(t.len());
     // "1e" followed by a unit letter: back off the exponent marker if what follows is not a number.

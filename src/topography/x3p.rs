@@ -36,7 +36,9 @@ fn parse_xml(text: &str) -> std::result::Result<Xml, String> {
                 }
             }
             Ok(Event::Eof) => break,
-            Err(e) => return Err(format!("main.xml is not well-formed XML (near byte {}): {e}", reader.buffer_position())),
+            Err(e) => {
+                return Err(format!("main.xml is not well-formed XML (near byte {}): {e}", reader.buffer_position()))
+            }
             _ => {}
         }
     }
@@ -81,7 +83,9 @@ impl Reader<'_> {
     fn incremental(&self, axis: &str) -> Result<(f64, f64)> {
         let kind = self.text(&format!("Record1/Axes/{axis}/AxisType"))?;
         if kind.trim() != "I" {
-            return Err(self.bad(format!("axis {axis} has AxisType '{kind}': only incremental (I) x/y axes are supported")));
+            return Err(
+                self.bad(format!("axis {axis} has AxisType '{kind}': only incremental (I) x/y axes are supported"))
+            );
         }
         let inc = self.number(&format!("Record1/Axes/{axis}/Increment"), None)?;
         if !(inc.is_finite() && inc > 0.0) {
@@ -124,7 +128,9 @@ pub fn read(path: &Path) -> Result<Topography> {
         return Err(bad("SizeZ must be 1 (one layer of heights)".into()));
     }
     if nx < 2 || ny < 2 {
-        return Err(bad(format!("matrix of {nx} x {ny} points: a surface needs at least 2 x 2 (a profile is not one)")));
+        return Err(bad(format!(
+            "matrix of {nx} x {ny} points: a surface needs at least 2 x 2 (a profile is not one)"
+        )));
     }
     let width = match zt.as_str() {
         "I" => 2,
@@ -133,11 +139,15 @@ pub fn read(path: &Path) -> Result<Topography> {
         other => return Err(bad(format!("CZ DataType '{other}' is not one of I, L, F, D"))),
     };
     let link = r.text("Record3/DataLink/PointDataLink")?.to_string();
-    let data = member(&mut zip, &link)?.ok_or_else(|| bad(format!("main.xml links '{link}', which is not in the archive")))?;
+    let data =
+        member(&mut zip, &link)?.ok_or_else(|| bad(format!("main.xml links '{link}', which is not in the archive")))?;
     if let Some(sum) = r.xml.get("Record3/DataLink/MD5ChecksumPointData") {
         let got = md5_hex(&data);
         if !sum.trim().eq_ignore_ascii_case(&got) {
-            return Err(bad(format!("MD5 checksum of {link} is {got}, main.xml says {}: the data are corrupt", sum.trim())));
+            return Err(bad(format!(
+                "MD5 checksum of {link} is {got}, main.xml says {}: the data are corrupt",
+                sum.trim()
+            )));
         }
     }
     if let Some(name) = r.xml.get("Record4/ChecksumFile") {
@@ -167,7 +177,9 @@ pub fn read(path: &Path) -> Result<Topography> {
         }
     };
     let valid = match r.xml.get("Record3/DataLink/ValidPointsLink") {
-        Some(v) => Some(member(&mut zip, v.trim())?.ok_or_else(|| bad(format!("validity file '{v}' is not in the archive")))?),
+        Some(v) => {
+            Some(member(&mut zip, v.trim())?.ok_or_else(|| bad(format!("validity file '{v}' is not in the archive")))?)
+        }
         None => None,
     };
     if let Some(v) = &valid {

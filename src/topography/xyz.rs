@@ -20,7 +20,10 @@ pub fn read(path: &Path, unit: Option<f64>) -> Result<Topography> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io("cannot read surface file", path, e))?;
     let bad = |line: usize, m: String| Error::Parse { path: path.to_path_buf(), line, message: m };
     let split = |l: &str| -> Vec<String> {
-        l.split(|c: char| c.is_whitespace() || c == ',' || c == ';').filter(|s| !s.is_empty()).map(String::from).collect()
+        l.split(|c: char| c.is_whitespace() || c == ',' || c == ';')
+            .filter(|s| !s.is_empty())
+            .map(String::from)
+            .collect()
     };
     let mut cols = [0usize, 1, 2];
     let mut pts: Vec<(f64, f64, f64)> = Vec::new();
@@ -40,7 +43,9 @@ pub fn read(path: &Path, unit: Option<f64>) -> Result<Topography> {
             continue;
         }
         let get = |c: usize| -> Result<f64> {
-            let s = f.get(c).ok_or_else(|| bad(k + 1, format!("expected at least {} columns, found {}", c + 1, f.len())))?;
+            let s = f
+                .get(c)
+                .ok_or_else(|| bad(k + 1, format!("expected at least {} columns, found {}", c + 1, f.len())))?;
             s.parse::<f64>().map_err(|_| bad(k + 1, format!("'{s}' is not a number")))
         };
         let (x, y, z) = (get(cols[0])?, get(cols[1])?, get(cols[2])?);
