@@ -1,17 +1,20 @@
-//! The external solvers run for real on a small rough block (SPEC.md §2) and agree with each
+//! The external solvers run for real on a small rough block (docs/theory.md, the static contact problem) and agree with each
 //! other; failure paths give typed errors. Needs gmsh, FreeFem++, ccx, /usr/bin/python3 with
-//! dolfinx and mpirun (CI installs them; see shared notes EXTERNAL-SOLVERS.md).
+//! dolfinx and mpirun (CI installs them; see docs/theory.md, external solvers).
+
+mod common;
 
 use roughcontact::error::Error;
 use roughcontact::external::{
-    calculix, sample_rough_case, BuiltinOnGmsh, CalculiX, FenicsX, FreeFem, Gmsh, Invocation, MeshFormat, Program,
+    calculix, sample_rough_case, CalculiX, FenicsX, FreeFem, Gmsh, Invocation, MeshFormat, Program,
 };
 use roughcontact::fe::case::{ContactCase, ContactSolver, ForceCurve, Material, MeshSpec, Mesher, Space, WorkDir};
+use roughcontact::solvers::BuiltinOnGmsh;
 use roughcontact::surface::{HeightMap, SurfaceKind, WmParams};
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-const STEEL: Material = Material::Elastic { young: 200e9, poisson: 0.3 };
+use common::STEEL;
 
 fn solve(s: &dyn ContactSolver, m: Material) -> ForceCurve {
     let case = sample_rough_case(m, 9).unwrap();
@@ -99,7 +102,7 @@ fn the_gmsh_mesh_passes_through_every_height_map_point() {
 
 #[test]
 fn calculix_and_fenicsx_elastic_plastic_agree_with_the_builtin_solver() {
-    // SPEC.md §2 cases E_t = 10 GPa with Y = 250 MPa (strongly plastic here: the force falls
+    // docs/theory.md, the static contact problem cases E_t = 10 GPa with Y = 250 MPa (strongly plastic here: the force falls
     // to ~1/3 of the elastic one) and Y = 1619 MPa. The plastic curve depends on the load
     // increments (for every solver: 4 vs 16 steps moves it by 1.9 % at Y = 250 MPa), so the
     // strongly plastic case runs 16 steps (measured max over the steps: CalculiX 2.9e-3,

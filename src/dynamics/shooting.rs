@@ -1,5 +1,5 @@
 //! Shooting for the T-periodic forced response of u'' + 2ζu' + g(u) = p(τ), T = 2π/Ω
-//! (SPEC.md §3), with its Floquet multipliers.
+//! (`docs/theory.md` §3), with its Floquet multipliers.
 //!
 //! Given: an [`Oscillator`] (its `omega` is overridden by λ = Ω). Unknowns: the state
 //! x = (u, u') at τ = 0 (the forcing fixes the phase). Residual: R(x, Ω) = φ_T(x; Ω) − x, the
@@ -217,7 +217,7 @@ mod tests {
     use crate::dynamics::model::Excitation;
 
     /// The variational R_x and R_Ω against central differences of the period map
-    /// (DESIGN.md convention 6), with contact loss during the period (n = 1.5372, F̂ = 0.5).
+    /// (docs/architecture.md, convention 6), with contact loss during the period (n = 1.5372, F̂ = 0.5).
     #[test]
     fn jacobian_matches_finite_differences() {
         let osc = Oscillator {

@@ -1,5 +1,5 @@
 //! The built-in mesher: the block [0, L] × [0, L] × [z_b, z(x, y)] whose top face is a
-//! [`HeightMap`] z(x, y) and whose flat base lies at z_b = mean(z) - L (SPEC.md §2: a block
+//! [`HeightMap`] z(x, y) and whose flat base lies at z_b = mean(z) - L (docs/theory.md §2 static contact: a block
 //! L × L × L with the rough surface on top).
 //!
 //! Given the height map, the model space and the mesh spec (refinement r, layers m, grading g),
@@ -16,9 +16,9 @@
 //! indentation whose contact is small compared with L, e.g. the Hertz check) for
 //! [`block_mesh_on_lines`].
 
+use super::spec::{MeshSpec, Space};
 use super::{CellKind, Mesh};
 use crate::error::{require, Result};
-use crate::fe::case::{MeshSpec, Space};
 use crate::surface::{HeightMap, SurfaceKind};
 use std::collections::BTreeMap;
 

@@ -5,6 +5,7 @@
 //! written atomically through [`crate::report::write_atomic`].
 
 pub mod height_png;
+pub mod map;
 
 use crate::error::{Error, Result};
 use plotters::prelude::*;
@@ -296,7 +297,7 @@ pub fn log_label(v: f64, range: (f64, f64)) -> String {
     }
 }
 
-fn plot_err<E: std::fmt::Debug>(e: E) -> Error {
+pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> Error {
     Error::Other(format!("plotting failed: {e:?}"))
 }
 

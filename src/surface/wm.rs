@@ -1,5 +1,5 @@
 //! Weierstrass-Mandelbrot fractal surface in the Yan & Komvopoulos (1998) form
-//! (thesis eq. 2.4, SPEC.md §1):
+//! (thesis eq. 2.4, docs/theory.md §1):
 //!
 //!   z(x,y) = L (G/L)^(D-2) (ln γ / M)^(1/2)
 //!            Σ_{m} Σ_{f=0..f_max} γ^((D-3) f) [ cos φ_{m,f} - cos( 2π γ^f (x cos α_m + y sin α_m)/L + φ_{m,f} ) ]
@@ -49,7 +49,7 @@ pub struct WmParams {
 }
 
 impl Default for WmParams {
-    /// The thesis values (SPEC.md §1) with D = 2.4, G = 1.36e-11 m.
+    /// The thesis values (docs/theory.md, the W-M surface) with D = 2.4, G = 1.36e-11 m.
     fn default() -> Self {
         WmParams {
             fractal_dimension: 2.4,
@@ -67,7 +67,7 @@ impl Default for WmParams {
 impl WmParams {
     pub fn validate(&self) -> Result<()> {
         let d = self.fractal_dimension;
-        require(d > 2.0 && d < 3.0, "dimension", d, "fractal dimension D must satisfy 2 < D < 3")?;
+        require(d > 2.0 && d < 3.0, "fractal_dimension", d, "fractal dimension D must satisfy 2 < D < 3")?;
         require(self.roughness.is_finite() && self.roughness > 0.0, "roughness", self.roughness, "G must be > 0 (m)")?;
         require(self.length.is_finite() && self.length > 0.0, "length", self.length, "L must be > 0 (m)")?;
         require(self.cutoff > 0.0, "cutoff", self.cutoff, "L_s must be > 0 (m)")?;
@@ -117,7 +117,7 @@ pub struct WmSurface {
 /// so that M = 1 gives a surface that varies in x only.
 fn direction(alpha_num: usize, m_total: usize) -> (f64, f64) {
     // α = π m / M; exact cases where 2m/M is an integer.
-    if (2 * alpha_num) % m_total == 0 {
+    if (2 * alpha_num).is_multiple_of(m_total) {
         match (2 * alpha_num / m_total) % 4 {
             0 => return (1.0, 0.0),
             1 => return (0.0, 1.0),
@@ -163,7 +163,7 @@ impl WmSurface {
         self.waves.iter().map(|w| w.amplitude * (w.phase.cos() - (w.kx * x + w.ky * y + w.phase).cos())).sum()
     }
 
-    /// Heights on the grid `xs × ys`, row-major z[i * ys.len() + j] = z(xs[i], ys[j]).
+    /// Heights on the grid `xs × ys`, row-major `z[i * ys.len() + j] = z(xs[i], ys[j])`.
     /// Rows are computed in parallel on the available cores; each row stays in cache while
     /// every wave is added to it.
     pub fn grid(&self, xs: &[f64], ys: &[f64]) -> Vec<f64> {
