@@ -4,7 +4,6 @@ use super::SurfaceArgs;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use roughcontact::fe::{ContactCase, Material, MeshSpec, Mesher, Space};
-use roughcontact::surface::HeightMap;
 use std::path::PathBuf;
 
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -31,9 +30,12 @@ pub enum MaterialArg {
 pub struct CaseArgs {
     #[command(flatten)]
     pub surface: SurfaceArgs,
-    /// Read the height map from a CSV file (columns x,y,z) instead of generating it.
-    #[arg(long = "surface", value_name = "FILE.csv")]
+    /// Read the surface from a file instead of generating it: X3P, GSF, height matrix or
+    /// x,y,z table (a non-square grid is resampled to --grid points per side; the output says so).
+    #[arg(long = "surface", value_name = "FILE")]
     pub surface_file: Option<PathBuf>,
+    #[command(flatten)]
+    pub surface_file_args: super::surface_file::SurfaceFileArgs,
     /// Model space; auto picks plane strain when the surface varies in x only.
     #[arg(long, value_enum, default_value_t = SpaceArg::Auto)]
     pub space: SpaceArg,
@@ -69,9 +71,13 @@ impl CaseArgs {
     /// The validated case for the given mesher, layers and element order, and a sentence
     /// saying which model space was chosen and why.
     pub fn case(&self, mesher: Mesher, layers: usize, order: usize) -> Result<(ContactCase, String)> {
-        let surface = match &self.surface_file {
-            Some(p) => HeightMap::read_csv(p).with_context(|| format!("reading --surface {}", p.display()))?,
-            None => self.surface.height_map()?,
+        let (surface, file_note) = match &self.surface_file {
+            Some(p) => {
+                let (map, note) = super::surface_file::load(p, &self.surface_file_args, self.surface.grid)
+                    .with_context(|| format!("reading --surface {}", p.display()))?;
+                (map, Some(note))
+            }
+            None => (self.surface.height_map()?, None),
         };
         let (space, note) = match self.space {
             SpaceArg::TwoD => (Space::TwoD, "plane strain (2D, --space 2d)".to_string()),
@@ -81,6 +87,10 @@ impl CaseArgs {
                 "the surface varies in x only: plane strain (2D), forces for the full depth L".to_string(),
             ),
             SpaceArg::Auto => (Space::ThreeD, "the surface varies in x and y: 3D".to_string()),
+        };
+        let note = match file_note {
+            Some(f) => format!("{note}; {f}"),
+            None => note,
         };
         let material = match self.material {
             MaterialArg::Elastic => Material::Elastic { young: self.young, poisson: self.poisson },

@@ -15,6 +15,7 @@ pub mod response;
 pub mod static_cmd;
 pub mod study;
 pub mod surface;
+pub mod surface_file;
 
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand, ValueEnum};
