@@ -1,7 +1,7 @@
 //! Detrending before analysis: none, the mean height, or the least-squares plane
 //! z ≈ a + b x + c y (removes the tilt of a measurement). On a full regular grid with centred
 //! indices u = i - (nx-1)/2, v = j - (ny-1)/2 the normal equations decouple:
-//! a = <z>, b = Σ u z / Σ u², c = Σ v z / Σ v² (per pixel; divided by dx, dy for the slopes).
+//! `a = <z>`, `b = Σ u z / Σ u²`, `c = Σ v z / Σ v²` (per pixel; divided by dx, dy for the slopes).
 
 use super::Topography;
 use crate::error::{Error, Result};

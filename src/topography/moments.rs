@@ -2,14 +2,16 @@
 //! SurfaceTopography (Pastewka et al., `Sq`, `rms_gradient`, `rms_curvature_from_area`)
 //! defines them, so that values compare:
 //!
-//!   mean = <z>,  Rq = <(z - mean)²>^(1/2),  Ra = <|z - mean|>,
-//!   Rsk = <(z - mean)³> / Rq³,  Rku = <(z - mean)⁴> / Rq⁴,
-//!   peak = max z - mean,  valley = min z - mean  (over all N = nx ny points);
-//!   rms slope = < (Δx z / dx)² + (Δy z / dy)² >^(1/2), forward differences
-//!     Δx z = z(i+1, j) - z(i, j), averaged over i < nx - 1, j < ny - 1;
-//!   rms curvature = ½ < (δx² z / dx² + δy² z / dy²)² >^(1/2), central second differences
-//!     δx² z = z(i+1, j) - 2 z(i, j) + z(i-1, j), averaged over the interior points
-//!     (the mean curvature (κ1 + κ2)/2 ≈ ∇²z / 2 in the small-slope approximation).
+//! ```text
+//!     mean = <z>,  Rq = <(z - mean)²>^(1/2),  Ra = <|z - mean|>,
+//!     Rsk = <(z - mean)³> / Rq³,  Rku = <(z - mean)⁴> / Rq⁴,
+//!     peak = max z - mean,  valley = min z - mean  (over all N = nx ny points);
+//!     rms slope = < (Δx z / dx)² + (Δy z / dy)² >^(1/2), forward differences
+//!       Δx z = z(i+1, j) - z(i, j), averaged over i < nx - 1, j < ny - 1;
+//!     rms curvature = ½ < (δx² z / dx² + δy² z / dy²)² >^(1/2), central second differences
+//!       δx² z = z(i+1, j) - 2 z(i, j) + z(i-1, j), averaged over the interior points
+//!       (the mean curvature (κ1 + κ2)/2 ≈ ∇²z / 2 in the small-slope approximation).
+//! ```
 //!
 //! Given the heights (no missing points), computes these numbers.
 
