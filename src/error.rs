@@ -46,6 +46,10 @@ pub enum Error {
     #[error("{path}:{line}: {message}")]
     Parse { path: PathBuf, line: usize, message: String },
 
+    /// A data file (a measured topography) that cannot be used: what is wrong with it.
+    #[error("{path}: {message}")]
+    BadFile { path: PathBuf, message: String },
+
     /// An iterative method did not converge.
     #[error("{method} did not converge: {detail}")]
     NotConverged { method: String, detail: String },
@@ -67,6 +71,10 @@ impl Error {
     /// Convenience constructor for [`Error::InvalidParameter`].
     pub fn param(name: &str, value: impl std::fmt::Display, reason: &str) -> Error {
         Error::InvalidParameter { name: name.to_string(), value: value.to_string(), reason: reason.to_string() }
+    }
+    /// Convenience constructor for [`Error::BadFile`].
+    pub fn bad_file(path: impl Into<PathBuf>, message: impl Into<String>) -> Error {
+        Error::BadFile { path: path.into(), message: message.into() }
     }
     /// This error as part of `context` ([`Error::In`]).
     pub fn within(self, context: impl Into<String>) -> Error {

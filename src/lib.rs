@@ -24,5 +24,6 @@ pub mod runctl;
 pub mod solvers;
 pub mod study;
 pub mod surface;
+pub mod topography;
 
 pub use error::{Error, Result};

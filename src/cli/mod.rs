@@ -1,5 +1,6 @@
 //! Subcommands and the flags they share.
 
+pub mod analyse;
 pub mod bench;
 pub mod case_args;
 pub mod compare;
@@ -14,6 +15,7 @@ pub mod response;
 pub mod static_cmd;
 pub mod study;
 pub mod surface;
+pub mod surface_file;
 
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -57,6 +59,8 @@ pub enum Command {
     Compare(compare::CompareCmd),
     /// Speed against error of every numerical method.
     Bench(bench::BenchCmd),
+    /// Statistics of a measured or generated topography (X3P, GSF, matrix, xyz): Rq, slopes, PSD, H.
+    Analyse(analyse::AnalyseCmd),
 }
 
 /// Library field → command-line flag, where they differ: the one place the CLI renames the
@@ -98,6 +102,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Study(a) => study::run(a),
         Command::Compare(a) => compare::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Analyse(a) => analyse::run(a),
     }
 }
 
