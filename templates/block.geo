@@ -22,6 +22,10 @@ If (!Exists(order))
   order = {{order}};
 EndIf
 Mesh.ElementOrder = order;
+// Optional unit change of the written mesh (FreeFEM's 2D reader rejects edges below 1e-8).
+If (Exists(scale))
+  Mesh.ScalingFactor = scale;
+EndIf
 Mesh.SaveGroupsOfNodes = 1;
 
 If (DIM == 3)
@@ -149,6 +153,9 @@ Else
   ll[] += {N, N + 1, N + 2};
   Curve Loop(1) = ll[];
   Plane Surface(1) = {1};
+  // The loop runs clockwise (top left to right first): reverse the surface so that the
+  // triangles are counter-clockwise, as FreeFEM and CalculiX require (positive area).
+  Reverse Surface{1};
   topc[] = {};
   For i In {0:N-2}
     topc[] += 1 + i;

@@ -3,9 +3,10 @@
 # Run serially:  /usr/bin/python3 contact_fenicsx.py
 # or in parallel: mpirun -n 2 /usr/bin/python3 contact_fenicsx.py   (results identical)
 #
-# Problem (roughcontact SPEC.md section 2): linear elastic block (3D, or plane strain in 2D), or
-# (3D, P1) von Mises plasticity with linear isotropic hardening (yield YIELD, plastic modulus
-# HARD; radial return per cell, one-point = exact for P1 strains, consistent tangent, Newton
+# Problem (roughcontact docs/theory.md, the static contact case): linear elastic block (3D, or
+# plane strain in 2D), or von Mises plasticity with linear isotropic hardening (yield YIELD,
+# plastic modulus HARD; radial return at the quadrature points, 1 point for P1 (exact), a
+# degree-2 rule for P2, plane strain with the out-of-plane strain 0, consistent tangent, Newton
 # merged with the active set and a backtracking line search: converged when the free residual is below 1e-9 of the
 # reaction and the active set is unchanged),
 # bottom (physical group 1) fixed, rigid frictionless flat starting at z = Z0 (the highest top
@@ -23,6 +24,7 @@ import sys
 import numpy as np
 from mpi4py import MPI
 from petsc4py import PETSc
+import basix
 import gmsh
 import ufl
 from dolfinx import fem
@@ -150,21 +152,41 @@ def solve_plastic():
     s2 = np.sqrt(2.0)
 
     def eps_m(w):
+        # Mandel vector (xx, yy, zz, sqrt2 yz, sqrt2 xz, sqrt2 xy); in plane strain the mesh
+        # axes are (x, z) in slots 0, 1 and the out-of-plane strain (slot 2) is zero.
         e = eps(w)
+        if DIM == 2:
+            return ufl.as_vector([e[0, 0], e[1, 1], 0.0, 0.0, 0.0, s2 * e[0, 1]])
         return ufl.as_vector([e[0, 0], e[1, 1], e[2, 2], s2 * e[1, 2], s2 * e[0, 2], s2 * e[0, 1]])
 
-    W = fem.VectorFunctionSpace(msh, ("DG", 0), dim=6)
-    T = fem.TensorFunctionSpace(msh, ("DG", 0), shape=(6, 6))
-    sig, tangent, strain, uf = fem.Function(W), fem.Function(T), fem.Function(W), fem.Function(V)
-    strain_expr = fem.Expression(eps_m(uf), W.element.interpolation_points())
-    a_t = fem.form(ufl.inner(ufl.dot(tangent, eps_m(u)), eps_m(v)) * ufl.dx)
-    r_form = fem.form(ufl.inner(sig, eps_m(v)) * ufl.dx)
+    # Stresses and tangents live at the quadrature points of a rule of degree 2 (ORDER - 1)
+    # (one point for P1, where the strain is constant per cell; 3 (2D) / 4 (3D) points for P2).
+    qdeg = max(1, 2 * (ORDER - 1))
+    cell = msh.ufl_cell()
+    W = fem.FunctionSpace(msh, ufl.VectorElement("Quadrature", cell, degree=qdeg, dim=6, quad_scheme="default"))
+    T = fem.FunctionSpace(msh, ufl.TensorElement("Quadrature", cell, degree=qdeg, shape=(6, 6), quad_scheme="default"))
+    dxq = ufl.dx(metadata={"quadrature_degree": qdeg, "quadrature_scheme": "default"})
+    sig, tangent, uf = fem.Function(W), fem.Function(T), fem.Function(V)
+    basix_cell = basix.CellType.triangle if DIM == 2 else basix.CellType.tetrahedron
+    qpoints, _ = basix.make_quadrature(basix_cell, qdeg)
+    strain_expr = fem.Expression(eps_m(uf), qpoints)
+    cmap = msh.topology.index_map(DIM)
+    all_cells = np.arange(cmap.size_local + cmap.num_ghosts, dtype=np.int32)
+    qdofs = W.dofmap.list.array.reshape(all_cells.size, -1).ravel()
+    a_t = fem.form(ufl.inner(ufl.dot(tangent, eps_m(u)), eps_m(v)) * dxq)
+    r_form = fem.form(ufl.inner(sig, eps_m(v)) * dxq)
     m6 = np.array([1.0, 1.0, 1.0, 0.0, 0.0, 0.0])
     pdev = np.eye(6) - np.outer(m6, m6) / 3.0
     ce = lmbda * np.outer(m6, m6) + 2 * mu * np.eye(6)
     bulk = lmbda + 2 * mu / 3
-    ncells = strain.x.array.size // 6
+    ncells = qdofs.size
     ep_n, al_n = np.zeros((ncells, 6)), np.zeros(ncells)
+
+    def strains():
+        vals = strain_expr.eval(all_cells).reshape(-1, 6)
+        out = np.empty((ncells, 6))
+        out[qdofs] = vals
+        return out
 
     def return_map(e):
         st = (e - ep_n) @ ce
@@ -187,8 +209,7 @@ def solve_plastic():
     def free_residual(w, is_free):
         uf.x.array[: n_owned * bs] = w.array_r
         uf.x.scatter_forward()
-        strain.interpolate(strain_expr)
-        sig.x.array[:] = return_map(strain.x.array.reshape(-1, 6))[0].ravel()
+        sig.x.array[:] = return_map(strains())[0].ravel()
         rt = dolfinx.fem.petsc.assemble_vector(r_form)
         rt.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
         return np.sqrt(comm.allreduce(float(np.sum(rt.array_r[: n_owned * bs][is_free] ** 2)), op=MPI.SUM))
@@ -204,8 +225,7 @@ def solve_plastic():
         for it in range(1, MAX_ITER + 1):
             uf.x.array[: n_owned * bs] = sol.array_r
             uf.x.scatter_forward()
-            strain.interpolate(strain_expr)
-            stress, ep, al, c = return_map(strain.x.array.reshape(-1, 6))
+            stress, ep, al, c = return_map(strains())
             sig.x.array[:] = stress.ravel()
             tangent.x.array[:] = c.ravel()
             R = dolfinx.fem.petsc.assemble_vector(r_form)

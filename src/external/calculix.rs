@@ -1,15 +1,20 @@
 //! CalculiX (ccx 2.20, Debian's calculix-ccx): the contact case by `templates/contact.inp`.
 //!
-//! The 3D block of SPEC.md §2 on the Gmsh mesh (C3D4 or C3D10), linear elastic or von Mises
-//! with bilinear isotropic hardening (`*PLASTIC` pairs (Y, 0), (Y + H, 1), H = E E_t/(E - E_t);
-//! small strain, no NLGEOM). Contact: a unilateral gap element (GAPUNI, CalculiX's node-to-
-//! rigid contact) from every top node to a node of the rigid flat, clearance Z0 - z_i; all
-//! flat nodes move down together by δ. The gap stiffness is a penalty,
-//! k = [`PENALTY_FACTOR`] · E · h_top per node (h_top the top mesh size), and an open gap
-//! carries a tension of at most 1e-9 E h_top² (CalculiX needs it > 0). Measured on a 1089-DOF
-//! rough block against the exact active set: relative force error 3e-3 at factor 1e2,
-//! 4e-4 at 1e3, 4e-5 at 1e4 (error ∝ 1/k). Units in the deck: µm, µN, MPa (CalculiX's
-//! absolute tolerances fail at metre scale for a 1 µm block). P = -ΣRF3 of the flat nodes.
+//! The block of the static contact case (docs/theory.md) on the Gmsh mesh: 3D with C3D4 or
+//! C3D10, plane strain with CPE3 or CPE6 (thickness L, so that the reaction is the force for
+//! the full depth; CalculiX expands them internally into one layer of wedges with the
+//! out-of-plane displacement fixed), vertical axis z (3D) or y (2D, the section drawn as
+//! (x, z) → (x, y)). Material: linear elastic or von Mises with bilinear isotropic hardening
+//! (`*PLASTIC` pairs (Y, 0), (Y + H, 1), H = E E_t/(E - E_t); small strain, no NLGEOM).
+//! Contact: a unilateral gap element (GAPUNI, CalculiX's node-to-rigid contact) from every top
+//! node to a node of the rigid flat, clearance Z0 - z_i; all flat nodes move down together
+//! by δ. The gap stiffness is a penalty per node, k = [`PENALTY_FACTOR`] · E · h_top in 3D
+//! (h_top the top mesh size) and k = [`PENALTY_FACTOR`] · E · L in 2D (a node's own stiffness
+//! there is ~E × thickness); an open gap carries a tension of at most 1e-13 k h_top (3D:
+//! 1e-9 E h_top²; CalculiX needs it > 0). Measured on a 1089-DOF rough block against the exact active set: relative
+//! force error 3e-3 at factor 1e2, 4e-4 at 1e3, 4e-5 at 1e4 (error ∝ 1/k). Units in the
+//! deck: µm, µN, MPa (CalculiX's absolute tolerances fail at metre scale for a 1 µm block).
+//! P = -ΣRF of the flat nodes along the vertical axis.
 //! Rejected alternative (measured): `*CONTACT PAIR, TYPE=NODE TO SURFACE` against a C3D8
 //! `*RIGID BODY` plate converged to a force 11 % below the active set at the first step and
 //! diverged for stiff penalties; GAPUNI converges to it as 1/k.
@@ -75,9 +80,17 @@ fn parse_gmsh_inp(path: &Path) -> Result<GmshInp> {
             let u = l.to_uppercase().replace(' ', "");
             block = if u.starts_with("*NODE") {
                 Block::Node
-            } else if u.starts_with("*ELEMENT") && (u.contains("TYPE=C3D4") || u.contains("TYPE=C3D10")) {
-                m.elements.push_str(l);
-                m.elements.push('\n');
+            } else if let Some(kind) = u.strip_prefix("*ELEMENT,TYPE=").and_then(|r| r.split(',').next()) {
+                let calculix_kind = match kind {
+                    "C3D4" | "C3D10" => kind,
+                    "CPS3" => "CPE3",
+                    "CPS6" => "CPE6",
+                    _ => {
+                        block = Block::Skip;
+                        continue;
+                    }
+                };
+                let _ = writeln!(m.elements, "*ELEMENT, TYPE={calculix_kind}, ELSET=EBLOCK");
                 Block::Volume
             } else if let Some(name) = u.strip_prefix("*NSET,NSET=") {
                 Block::Set(name.to_string())
@@ -116,7 +129,7 @@ fn parse_gmsh_inp(path: &Path) -> Result<GmshInp> {
         }
     }
     if m.elements.is_empty() {
-        return Err(bad(0, "no C3D4/C3D10 elements in the Gmsh export"));
+        return Err(bad(0, "no C3D4/C3D10/CPS3/CPS6 elements in the Gmsh export"));
     }
     Ok(m)
 }
@@ -140,10 +153,10 @@ impl CalculiX {
     /// returns the number of DOFs.
     pub fn write_input(case: &ContactCase, gmsh_inp: &Path, dir: &Path) -> Result<usize> {
         case.validate()?;
-        if case.space == Space::TwoD {
-            return Err(Error::param("space", "2d", "the CalculiX deck is 3D only (use fenicsx for plane strain)"));
-        }
         let m = parse_gmsh_inp(gmsh_inp)?;
+        let two_d = case.space == Space::TwoD;
+        // The vertical coordinate index (0-based) and CalculiX DOF number (1-based).
+        let (vi, vdof) = if two_d { (1, 2) } else { (2, 3) };
         let mut block = String::from("** Block mesh from Gmsh, coordinates in um.\n*NODE, NSET=NALL\n");
         for (id, x) in &m.nodes {
             let _ = writeln!(block, "{id}, {}, {}, {}", num(x[0] * SCALE), num(x[1] * SCALE), num(x[2] * SCALE));
@@ -156,9 +169,10 @@ impl CalculiX {
         let young = case.material.young();
         let z0 = flat_start(case);
         let (h_top, _) = mesh_sizes(case);
+        let l = case.surface.length;
         // N/m = µN/µm: the same number in deck units.
-        let penalty = PENALTY_FACTOR * young * h_top;
-        let tension = 1e-9 * young * h_top * h_top * SCALE;
+        let penalty = PENALTY_FACTOR * young * if two_d { l } else { h_top };
+        let tension = 1e-13 * penalty * h_top * SCALE;
         let first_node = m.nodes.keys().last().copied().unwrap_or(0) + 1;
         let (mut flat, mut gaps) = (String::new(), String::new());
         for (k, &id) in m.sets["TOP"].iter().enumerate() {
@@ -168,11 +182,14 @@ impl CalculiX {
                 message: format!("top node {id} has no coordinates"),
             })?;
             let (fnode, elem) = (first_node + k, m.max_element + 1 + k);
-            let _ = writeln!(flat, "{fnode}, {}, {}, {}", num(x[0] * SCALE), num(x[1] * SCALE), num(z0 * SCALE));
-            let clearance = ((z0 - x[2]) * SCALE).max(0.0);
+            let mut at = *x;
+            at[vi] = z0;
+            let _ = writeln!(flat, "{fnode}, {}, {}, {}", num(at[0] * SCALE), num(at[1] * SCALE), num(at[2] * SCALE));
+            let clearance = ((z0 - x[vi]) * SCALE).max(0.0);
+            let dir = if two_d { "0., 1., 0." } else { "0., 0., 1." };
             let _ = write!(
                 gaps,
-                "*ELEMENT, TYPE=GAPUNI, ELSET=G{k}\n{elem}, {id}, {fnode}\n*GAP, ELSET=G{k}\n{}, 0., 0., 1., , {}, {}\n",
+                "*ELEMENT, TYPE=GAPUNI, ELSET=G{k}\n{elem}, {id}, {fnode}\n*GAP, ELSET=G{k}\n{}, {dir}, , {}, {}\n",
                 num(clearance),
                 num(penalty),
                 num(tension)
@@ -205,10 +222,34 @@ impl CalculiX {
                 ("dt", num(dt)),
                 ("dt_min", num(dt * 1e-5)),
                 ("minus_delta_max", num(-case.delta_max * SCALE)),
+                ("vertical", vdof.to_string()),
+                ("axis", if two_d { "y" } else { "z" }.to_string()),
+                (
+                    "model",
+                    if two_d {
+                        "plane strain section (CPE3/CPE6, thickness L), vertical axis y".to_string()
+                    } else {
+                        "3D block (C3D4/C3D10)".to_string()
+                    },
+                ),
+                (
+                    "solid_section",
+                    if two_d {
+                        format!("*SOLID SECTION, ELSET=EBLOCK, MATERIAL=BLOCK\n{}", num(l * SCALE))
+                    } else {
+                        "*SOLID SECTION, ELSET=EBLOCK, MATERIAL=BLOCK".to_string()
+                    },
+                ),
+                (
+                    "fixed",
+                    // The flat's nodes only move vertically; the bottom is clamped.
+                    if two_d { "BOTTOM, 1, 2\nFLAT, 1, 1\nFLAT, 3, 3" } else { "BOTTOM, 1, 3\nFLAT, 1, 2" }
+                        .to_string(),
+                ),
             ],
         )?;
         write_file(dir, &format!("{JOB}.inp"), &inp)?;
-        Ok(3 * m.nodes.len())
+        Ok(if two_d { 2 } else { 3 } * m.nodes.len())
     }
 
     fn invocation(&self) -> Invocation {
@@ -217,17 +258,14 @@ impl CalculiX {
 
     /// Mesh with Gmsh and write the CalculiX input into `dir`; also returns the DOF count.
     pub fn prepare(&self, case: &ContactCase, dir: &Path) -> Result<(Deck, usize)> {
-        if case.space == Space::TwoD {
-            return Err(Error::param("space", "2d", "the CalculiX deck is 3D only (use fenicsx for plane strain)"));
-        }
         let (gmsh_inp, mesh_run) = self.gmsh.mesh(case, dir, MeshFormat::Inp, case.mesh.order)?;
         let dofs = Self::write_input(case, &gmsh_inp, dir)?;
         let deck = Deck {
-            mesh: self.gmsh.invocation(case, MeshFormat::Inp, case.mesh.order),
-            mesh_run,
+            mesh: Some((self.gmsh.invocation(case, MeshFormat::Inp, case.mesh.order), mesh_run)),
             run: self.invocation(),
             output: "contact.dat",
-            description: "CalculiX 2.20: 3D block (elastic or bilinear von Mises), rigid frictionless flat through GAPUNI node-to-flat gap elements (penalty); units um, uN, MPa.",
+            tested_with: "CalculiX ccx 2.20 (Debian 12 calculix-ccx), Gmsh 4.8.4",
+            description: "CalculiX 2.20: 3D or plane-strain block (elastic or bilinear von Mises), rigid frictionless flat through GAPUNI node-to-flat gap elements (penalty); units um, uN, MPa.",
         };
         Ok((deck, dofs))
     }
@@ -235,6 +273,12 @@ impl CalculiX {
 
 /// The total RF3 per time point of node set `set` in a CalculiX `.dat` file: (time, fz).
 pub fn parse_dat_totals(text: &str, set: &str) -> Vec<(f64, Option<f64>)> {
+    parse_dat_component(text, set, 2)
+}
+
+/// Component `component` (0-based: fx, fy, fz) of the total force per time point of node set
+/// `set` in a CalculiX `.dat` file.
+pub fn parse_dat_component(text: &str, set: &str, component: usize) -> Vec<(f64, Option<f64>)> {
     let mut out = Vec::new();
     let mut lines = text.lines();
     let key = format!("total force (fx,fy,fz) for set {set} and time");
@@ -243,7 +287,7 @@ pub fn parse_dat_totals(text: &str, set: &str) -> Vec<(f64, Option<f64>)> {
         let Ok(t) = rest.trim().parse::<f64>() else { continue };
         let values = lines.by_ref().map(str::trim).find(|l| !l.is_empty());
         let fz = values
-            .and_then(|l| l.split_whitespace().nth(2))
+            .and_then(|l| l.split_whitespace().nth(component))
             .and_then(|s| s.parse::<f64>().ok())
             .filter(|v| v.is_finite());
         out.push((t, fz));
@@ -278,7 +322,7 @@ impl ContactSolver for CalculiX {
         if stdout.contains("*ERROR") {
             return Err(deck.run.failure(dir, "CalculiX reported *ERROR"));
         }
-        let totals = parse_dat_totals(&text, "FLAT");
+        let totals = parse_dat_component(&text, "FLAT", if case.space == Space::TwoD { 1 } else { 2 });
         let deltas = case.deltas();
         let bad = |msg: String| Error::Parse { path: dat.clone(), line: 0, message: msg };
         if totals.len() != deltas.len() {

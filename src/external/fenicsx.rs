@@ -4,15 +4,17 @@
 //! Solves the linear-elastic (3D or plane-strain) block of SPEC.md §2 on the Gmsh MSH 4.1
 //! mesh, elements P1 or P2; contact by a nodal primal-dual active set on the top nodes
 //! (gap tolerance 1e-10 δ_max, reaction tolerance 1e-10 max λ), each linear solve by MUMPS
-//! LU. P = Σ λ_i over the top nodes (2D: per unit depth × L). Elastic-plastic (3D, P1 only):
-//! von Mises with linear isotropic hardening, radial return per cell (exact one-point rule for
-//! P1), consistent tangent, Newton merged with the active set (free residual ≤ 1e-9 of the
-//! reaction norm, active set unchanged).
+//! LU. P = Σ λ_i over the top nodes (2D: per unit depth × L). Elastic-plastic (3D or plane
+//! strain, P1 or P2): von Mises with linear isotropic hardening, radial return at the
+//! quadrature points (one point for P1, exact; the degree-2 rule for P2, 3 points on a
+//! triangle and 4 on a tetrahedron, as the built-in solver's Tri6/Tet10), plane strain with the
+//! out-of-plane strain zero, consistent tangent (Simo & Hughes 1998, Box 3.2), Newton merged
+//! with the active set (free residual ≤ 1e-9 of the reaction norm, active set unchanged).
 
 use super::gmsh::{Gmsh, MeshFormat};
 use super::process::{render, write_file, Invocation, Program};
 use super::{curve, flat_start, number_list, parse_curve_csv, Deck, DEFAULT_TIMEOUT};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::fe::case::{ContactCase, ContactSolver, ForceCurve, Material, Space, WorkDir};
 use std::path::Path;
 use std::time::Duration;
@@ -57,13 +59,6 @@ impl FenicsX {
         let (plastic, yield_strength, hardening) = match case.material {
             Material::Elastic { .. } => ("False", 0.0, 0.0),
             Material::Bilinear { yield_strength, .. } => {
-                if case.space != Space::ThreeD || case.mesh.order != 1 {
-                    return Err(Error::param(
-                        "material",
-                        "bilinear",
-                        "the FEniCSx plasticity is for 3D linear tetrahedra only (--space 3d --order 1)",
-                    ));
-                }
                 ("True", yield_strength, case.material.hardening_modulus().unwrap_or(0.0))
             }
         };
@@ -110,11 +105,11 @@ impl FenicsX {
         let (_, mesh_run) = self.gmsh.mesh(case, dir, MeshFormat::Msh41, case.mesh.order)?;
         write_file(dir, SCRIPT, &script)?;
         Ok(Deck {
-            mesh: self.gmsh.invocation(case, MeshFormat::Msh41, case.mesh.order),
-            mesh_run,
+            mesh: Some((self.gmsh.invocation(case, MeshFormat::Msh41, case.mesh.order), mesh_run)),
             run: self.invocation(),
             output: OUTPUT,
-            description: "FEniCSx (dolfinx 0.5.2): elastic or (3D, P1) elastic-plastic block, rigid frictionless flat, nodal primal-dual active set on the top nodes, MUMPS LU.",
+            tested_with: "dolfinx 0.5.2 (Debian 12 python3-dolfinx, PETSc 3.18, MUMPS), Gmsh 4.8.4, Open MPI 4.1",
+            description: "FEniCSx (dolfinx 0.5.2): elastic or elastic-plastic block (3D or plane strain, P1 or P2), rigid frictionless flat, nodal primal-dual active set on the top nodes, MUMPS LU.",
         })
     }
 }

@@ -1,12 +1,16 @@
 //! FreeFEM (4.9, Debian's freefem++ and libfreefem++): the contact case by
 //! `templates/contact.edp`.
 //!
-//! Solves the linear-elastic 3D block of SPEC.md §2 on the Gmsh mesh (MSH 2.2, the only
-//! version `gmshload3` reads; always the linear mesh, with P1 or P2 elements on it, which for
-//! the straight-sided Gmsh tetrahedra is the same discretisation as Gmsh's order-2 mesh);
-//! contact by a nodal primal-dual active set on the top nodes (exact penalty tgv = 1e30 for
-//! the active constraints, gap tolerance 1e-10 δ_max), each solve by MUMPS. P = Σ λ_i.
-//! Plane strain and elastic-plastic cases are refused.
+//! Solves the linear-elastic block of the static contact case (docs/theory.md) on the Gmsh
+//! mesh: 3D by `templates/contact.edp` (`gmshload3`), plane strain by
+//! `templates/contact_2d.edp` (`gmshload`, the section drawn as (x, z) → (x, y); P = L Σ λ_i,
+//! force per unit depth times the depth L; the 2D mesh and script are in µm, since FreeFEM's
+//! 2D reader rejects boundary edges shorter than 1e-8). The mesh is MSH 2.2 (the only version FreeFEM's
+//! Gmsh readers take), always linear, with P1 or P2 elements on it, which for straight-sided
+//! Gmsh cells is the same discretisation as Gmsh's order-2 mesh. Contact by a nodal
+//! primal-dual active set on the top nodes (exact penalty tgv = 1e30 for the active
+//! constraints, gap tolerance 1e-10 δ_max), each solve by MUMPS. P = Σ λ_i.
+//! Elastic-plastic cases are refused (the scripts are linear elastic).
 
 use super::gmsh::{Gmsh, MeshFormat};
 use super::process::{render, write_file, Invocation, Program};
@@ -17,7 +21,9 @@ use std::path::Path;
 use std::time::Duration;
 
 pub const TEMPLATE: &str = include_str!("../../templates/contact.edp");
+pub const TEMPLATE_2D: &str = include_str!("../../templates/contact_2d.edp");
 pub const SCRIPT: &str = "contact.edp";
+pub const SCRIPT_2D: &str = "contact_2d.edp";
 pub const OUTPUT: &str = "curve_freefem.csv";
 
 #[derive(Debug, Clone)]
@@ -51,12 +57,14 @@ impl FreeFem {
                 "the FreeFEM script is linear elastic only (use calculix for plasticity)",
             ));
         }
-        if case.space == Space::TwoD {
-            return Err(Error::param("space", "2d", "the FreeFEM script is 3D only (use fenicsx for plane strain)"));
-        }
+        let (template, depth) = match case.space {
+            Space::ThreeD => (TEMPLATE, 1.0),
+            Space::TwoD => (TEMPLATE_2D, case.surface.length),
+        };
         render(
-            TEMPLATE,
+            template,
             &[
+                ("depth", format!("{depth:e}")),
                 ("mesh_file", mesh_file.to_string()),
                 ("output", OUTPUT.to_string()),
                 ("fe", if case.mesh.order == 2 { "P2" } else { "P1" }.to_string()),
@@ -69,22 +77,32 @@ impl FreeFem {
         )
     }
 
-    fn invocation(&self) -> Invocation {
-        Invocation::new(self.program.clone(), &["-nw", SCRIPT], "freefem", self.timeout)
+    /// The script file name for the case's space.
+    pub fn script_name(case: &ContactCase) -> &'static str {
+        match case.space {
+            Space::ThreeD => SCRIPT,
+            Space::TwoD => SCRIPT_2D,
+        }
+    }
+
+    fn invocation(&self, case: &ContactCase) -> Invocation {
+        Invocation::new(self.program.clone(), &["-nw", Self::script_name(case)], "freefem", self.timeout)
             .with_env("FF_LOADPATH", &self.load_path)
     }
 
     /// Mesh with Gmsh (MSH 2.2, linear) and write the script into `dir`.
     pub fn prepare(&self, case: &ContactCase, dir: &Path) -> Result<Deck> {
         let script = Self::script(case, MeshFormat::Msh22.file_name())?;
-        let (_, mesh_run) = self.gmsh.mesh(case, dir, MeshFormat::Msh22, 1)?;
-        write_file(dir, SCRIPT, &script)?;
+        // The 2D script works in µm (FreeFEM's 2D reader rejects edges below 1e-8).
+        let scale = (case.space == Space::TwoD).then_some(1e6);
+        let (_, mesh_run) = self.gmsh.mesh_scaled(case, dir, MeshFormat::Msh22, 1, scale)?;
+        write_file(dir, Self::script_name(case), &script)?;
         Ok(Deck {
-            mesh: self.gmsh.invocation(case, MeshFormat::Msh22, 1),
-            mesh_run,
-            run: self.invocation(),
+            mesh: Some((self.gmsh.scaled_invocation(case, MeshFormat::Msh22, 1, scale), mesh_run)),
+            run: self.invocation(case),
             output: OUTPUT,
-            description: "FreeFEM 4.9: linear elastic 3D block, rigid frictionless flat, nodal primal-dual active set on the top nodes, MUMPS.",
+            tested_with: "FreeFem++ 4.9 (Debian 12 freefem++, libfreefem++), Gmsh 4.8.4",
+            description: "FreeFEM 4.9: linear elastic block (3D or plane strain), rigid frictionless flat, nodal primal-dual active set on the top nodes, MUMPS.",
         })
     }
 }

@@ -90,14 +90,26 @@ pub fn geo(case: &ContactCase) -> Result<String> {
 impl Gmsh {
     /// The command that meshes `block.geo` into `format` with element order `order`.
     pub fn invocation(&self, case: &ContactCase, format: MeshFormat, order: usize) -> Invocation {
+        self.scaled_invocation(case, format, order, None)
+    }
+
+    /// As [`Gmsh::invocation`], the written coordinates multiplied by `scale` (a unit change).
+    pub fn scaled_invocation(
+        &self,
+        case: &ContactCase,
+        format: MeshFormat,
+        order: usize,
+        scale: Option<f64>,
+    ) -> Invocation {
         let dim = if case.space == Space::ThreeD { "-3" } else { "-2" };
         let order = order.to_string();
-        Invocation::new(
-            self.program.clone(),
-            &[dim, GEO_FILE, "-setnumber", "order", &order, "-format", format.gmsh_name(), "-o", format.file_name()],
-            &format!("gmsh-{}", format.gmsh_name()),
-            self.timeout,
-        )
+        let mut args = vec![dim, GEO_FILE, "-setnumber", "order", &order];
+        let scale = scale.map(|s| format!("{s:e}"));
+        if let Some(s) = &scale {
+            args.extend(["-setnumber", "scale", s]);
+        }
+        args.extend(["-format", format.gmsh_name(), "-o", format.file_name()]);
+        Invocation::new(self.program.clone(), &args, &format!("gmsh-{}", format.gmsh_name()), self.timeout)
     }
 
     /// Write `block.geo` into `dir` and mesh it; returns the mesh path and the run.
@@ -109,8 +121,20 @@ impl Gmsh {
         format: MeshFormat,
         order: usize,
     ) -> Result<(PathBuf, RunOutcome)> {
+        self.mesh_scaled(case, dir, format, order, None)
+    }
+
+    /// As [`Gmsh::mesh`], the written coordinates multiplied by `scale`.
+    pub fn mesh_scaled(
+        &self,
+        case: &ContactCase,
+        dir: &Path,
+        format: MeshFormat,
+        order: usize,
+        scale: Option<f64>,
+    ) -> Result<(PathBuf, RunOutcome)> {
         write_file(dir, GEO_FILE, &geo(case)?)?;
-        let inv = self.invocation(case, format, order);
+        let inv = self.scaled_invocation(case, format, order, scale);
         let run = inv.run(dir)?;
         let path = dir.join(format.file_name());
         let ok = std::fs::metadata(&path).map(|m| m.len() > 0).unwrap_or(false);

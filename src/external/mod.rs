@@ -16,6 +16,7 @@ pub mod fenicsx;
 pub mod freefem;
 pub mod gmsh;
 pub mod process;
+pub mod tamaas;
 
 use crate::error::{Error, Result};
 use crate::fe::case::{ContactCase, ContactSolver, ForceCurve, ForcePoint, Mesher, Space, WorkDir};
@@ -27,6 +28,7 @@ pub use fenicsx::FenicsX;
 pub use freefem::FreeFem;
 pub use gmsh::{Gmsh, MeshFormat};
 pub use process::{Invocation, Program, RunOutcome};
+pub use tamaas::Tamaas;
 
 /// Default wall-clock limit of one external run.
 pub const DEFAULT_TIMEOUT: Duration = Duration::from_secs(1800);
@@ -160,35 +162,42 @@ pub fn curve(name: &str, case: &ContactCase, points: Vec<ForcePoint>, dofs: usiz
     }
 }
 
-/// A solver's deck in a directory: the mesh command (already run), the solver command and the
-/// output file it writes.
+/// A solver's deck in a directory: the mesh command (already run; none for the half-space
+/// solver Tamaas), the solver command and the output file it writes.
 #[derive(Debug, Clone)]
 pub struct Deck {
-    pub mesh: Invocation,
-    pub mesh_run: RunOutcome,
+    /// The Gmsh command and its run, when the solver takes a mesh.
+    pub mesh: Option<(Invocation, RunOutcome)>,
     pub run: Invocation,
     /// Output file name in the deck dir.
     pub output: &'static str,
     /// One line on what it computes.
     pub description: &'static str,
+    /// The program versions the deck was tested with (written into run.sh).
+    pub tested_with: &'static str,
 }
 
 impl Deck {
     /// Mesh and solver runs together: summed wall time, larger peak memory.
     pub fn total(&self, solve: &RunOutcome) -> RunOutcome {
-        let peak = match (self.mesh_run.peak_memory_bytes, solve.peak_memory_bytes) {
+        let Some((_, mesh_run)) = &self.mesh else { return solve.clone() };
+        let peak = match (mesh_run.peak_memory_bytes, solve.peak_memory_bytes) {
             (Some(a), Some(b)) => Some(a.max(b)),
             (a, b) => a.or(b),
         };
-        RunOutcome { seconds: self.mesh_run.seconds + solve.seconds, peak_memory_bytes: peak, ..solve.clone() }
+        RunOutcome { seconds: mesh_run.seconds + solve.seconds, peak_memory_bytes: peak, ..solve.clone() }
     }
 
     /// `run.sh`: the exact solver command line, run from the deck dir.
     pub fn run_sh(&self) -> String {
+        let mesh = match &self.mesh {
+            Some((inv, _)) => format!("# The mesh was made by: {}\n", inv.command_line()),
+            None => String::new(),
+        };
         format!(
-            "#!/bin/sh\n# {}\n# The mesh was made by: {}\nset -e\ncd \"$(dirname \"$0\")\"\n{}\n",
+            "#!/bin/sh\n# {}\n# Tested with: {}\n{mesh}set -e\ncd \"$(dirname \"$0\")\"\n{}\n",
             self.description,
-            self.mesh.command_line(),
+            self.tested_with,
             self.run.command_line()
         )
     }

@@ -1,0 +1,109 @@
+# roughcontact: frictionless contact of a rough elastic half-space with a rigid flat (Tamaas).
+# Tested with Tamaas 2.9.0 (pip install tamaas, in a virtual environment).
+# Run: python3 contact_tamaas.py      (the python3 that imports tamaas)
+#
+# Problem (roughcontact docs/theory.md, the half-space section): the surface in HEIGHTS (one
+# period of a periodic surface; rows x columns of heights in m; one row = a profile in plane
+# strain) on an elastic half-space of modulus E* = E / (1 - nu^2), pressed by a rigid flat.
+# Tamaas (Frerot, Anciaux, Rey, Pham-Ba, Molinari 2020, "Tamaas: a library for elastic-plastic
+# contact of periodic rough surfaces", JOSS 5(51), 2121) solves it by FFT-BEM with the
+# periodic spectral kernel u~ = 2 p~ / (E* |q|) and the Polonsky-Keer constrained conjugate
+# gradient (Polonsky & Keer 1999; Rey, Anciaux & Molinari 2017), or with a pressure cap
+# p <= PMAX by Kato's saturated solver.
+# Tamaas's convention: the displacement u equals the surface height h where in contact
+# (gap = u - h >= 0), so the approach of the flat from first contact (roughcontact's delta)
+# is delta = max(h) - mean(u), and the mean gap is mean(u) - mean(h) = (max(h) - mean(h)) - delta.
+# MODE "displacement": each delta in VALUES is imposed through the mean gap (gap control);
+# MODE "load": each total force in VALUES (N; mean pressure = force / AREA) is imposed (load
+# control) and delta is read back. Forces: mean pressure x AREA (plane strain: per unit depth
+# x the depth L, AREA = L^2 either way).
+# Output: CSV (step, delta, force, contact_nodes, iterations, dofs): contact_nodes = grid
+# points with p > 1e-10 max p, iterations 0 (Tamaas does not report it), dofs = grid points;
+# written only when every step converged (error <= TOL). Exit status 2: no convergence.
+import os
+import sys
+
+import numpy as np
+import tamaas as tm
+
+HEIGHTS = "{{heights_file}}"
+OUTPUT = "{{output}}"
+LENGTH = {{length}}
+AREA = {{area}}
+E = {{young}}
+NU = {{poisson}}
+MODE = "{{mode}}"
+VALUES = [{{values}}]
+PMAX = {{pmax}}
+TOL = {{tolerance}}
+
+tm.set_log_level(tm.LogLevel.warning)
+h = np.atleast_2d(np.loadtxt(HEIGHTS, delimiter=","))
+profile = h.shape[0] == 1
+if profile:
+    h = np.ascontiguousarray(h[0])
+    model = tm.ModelFactory.createModel(tm.model_type.basic_1d, [LENGTH], [h.size])
+else:
+    model = tm.ModelFactory.createModel(tm.model_type.basic_2d, [LENGTH, LENGTH], list(h.shape))
+model.E = E
+model.nu = NU
+full_contact = float(h.max() - h.mean())
+capped = np.isfinite(PMAX)
+
+
+def approach_of(mean_pressure):
+    """delta at a mean pressure: load control."""
+    if capped:
+        solver = tm.KatoSaturated(model, h, TOL, PMAX)
+    else:
+        solver = tm.PolonskyKeerRey(model, h, TOL)
+    err = solver.solve(mean_pressure)
+    return float(h.max() - np.mean(model.displacement)), err
+
+
+def pressure_of(delta):
+    """Mean pressure at an approach delta: gap control (elastic), or the load that gives it
+    (capped: secant iteration on load control, to 1e-12 of delta)."""
+    if not capped:
+        solver = tm.PolonskyKeerRey(model, h, TOL, tm.PolonskyKeerRey.gap, tm.PolonskyKeerRey.gap)
+        err = solver.solve(full_contact - delta)
+        return float(np.mean(model.traction)), err
+    lo, hi = 0.0, PMAX
+    d_hi, err = approach_of(hi * (1 - 1e-9))
+    if d_hi < delta:
+        return float("nan"), float("inf")
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        d, err = approach_of(mid)
+        if d < delta:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo <= 1e-12 * hi:
+            break
+    return float(np.mean(model.traction)), err
+
+
+rows = []
+for step, value in enumerate(VALUES, start=1):
+    if MODE == "displacement":
+        delta = value
+        p_mean, err = pressure_of(delta)
+    else:
+        p_mean = value / AREA
+        delta, err = approach_of(p_mean)
+    if not (err <= TOL * 10) or not np.isfinite(p_mean):
+        print(f"roughcontact: Tamaas did not converge at step {step} (error {err:e})", file=sys.stderr, flush=True)
+        sys.exit(2)
+    p = np.asarray(model.traction)
+    n_contact = int(np.count_nonzero(p > 1e-10 * max(float(p.max()), 1e-300)))
+    force = p_mean * AREA
+    rows.append((step, delta, force, n_contact, 0, h.size))
+    print(f"step {step} delta {delta:.9e} force {force:.9e} contact {n_contact} error {err:.3e}", flush=True)
+
+tmp = OUTPUT + ".tmp"
+with open(tmp, "w") as f:
+    f.write("step,delta,force,contact_nodes,iterations,dofs\n")
+    for (s, d, w, nc, its, n) in rows:
+        f.write(f"{s},{d:.17e},{w:.17e},{nc},{its},{n}\n")
+os.replace(tmp, OUTPUT)

@@ -1,0 +1,115 @@
+//! Every external FE solver on the default case (the thesis's M = 1 surface, which
+//! `--space auto` solves in plane strain) and on quadratic elements, against the built-in
+//! solver on the same Gmsh mesh, elastic and elastic-plastic. Needs gmsh, FreeFem++, ccx and
+//! /usr/bin/python3 with dolfinx (CI installs them).
+
+use roughcontact::external::{BuiltinOnGmsh, CalculiX, FenicsX, FreeFem};
+use roughcontact::fe::case::{ContactCase, ContactSolver, ForceCurve, Material, MeshSpec, Mesher, Space, WorkDir};
+use roughcontact::surface::{HeightMap, SurfaceKind, WmParams};
+
+const STEEL: Material = Material::Elastic { young: 200e9, poisson: 0.3 };
+/// SPEC values Y = 250 MPa, E_t = 10 GPa (strongly plastic on these surfaces).
+const BILINEAR: Material = Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 250e6, tangent_modulus: 10e9 };
+
+/// The default case of `static`: WM with the thesis parameters, M = 1 ridge, seed 1, a 50-point
+/// grid, plane strain (the surface varies in x only), Gmsh mesh with refinement 1 and grading
+/// 8; δ_max = 0.3 (z_max - z_min).
+fn default_case(material: Material, steps: usize) -> ContactCase {
+    let surface = HeightMap::generate(&SurfaceKind::Wm(WmParams::default()), 50).unwrap();
+    assert!(surface.is_extruded_in_y(), "M = 1 must be solved in plane strain by --space auto");
+    let s = surface.stats();
+    ContactCase {
+        surface,
+        space: Space::TwoD,
+        mesh: MeshSpec { mesher: Mesher::Gmsh, refinement: 1, layers: 1, grading: 8.0, order: 1 },
+        material,
+        delta_max: 0.3 * (s.z_max - s.z_min),
+        steps,
+    }
+}
+
+fn run(s: &dyn ContactSolver, case: &ContactCase) -> ForceCurve {
+    let c = s.solve(case, &WorkDir::temporary().unwrap()).unwrap_or_else(|e| panic!("{}: {e}", s.name()));
+    eprintln!(
+        "{}: {} dofs, {:.2} s, P = {:?}",
+        c.solver,
+        c.dofs,
+        c.seconds,
+        c.points.iter().map(|p| p.force).collect::<Vec<_>>()
+    );
+    c
+}
+
+fn max_rel_diff(a: &ForceCurve, b: &ForceCurve) -> f64 {
+    assert_eq!(a.points.len(), b.points.len());
+    a.points.iter().zip(&b.points).map(|(p, q)| ((p.force - q.force) / q.force).abs()).fold(0.0, f64::max)
+}
+
+#[test]
+fn every_fe_solver_agrees_with_the_builtin_one_on_the_default_plane_strain_case() {
+    let case = default_case(STEEL, 4);
+    let builtin = run(&BuiltinOnGmsh::default(), &case);
+    let (ff, fx, cx) = (run(&FreeFem::default(), &case), run(&FenicsX::default(), &case), run(&CalculiX::default(), &case));
+    assert!(builtin.points.windows(2).all(|w| w[1].force > w[0].force && w[0].force > 0.0));
+    assert_eq!(ff.dofs, builtin.dofs);
+    assert_eq!(fx.dofs, builtin.dofs);
+    assert_eq!(cx.dofs, builtin.dofs);
+    eprintln!(
+        "2D elastic vs builtin: freefem {:e}, fenicsx {:e}, calculix {:e}",
+        max_rel_diff(&ff, &builtin),
+        max_rel_diff(&fx, &builtin),
+        max_rel_diff(&cx, &builtin)
+    );
+    // The issue asks for 1 %. Same mesh, same nodal active set, direct solvers: FreeFEM and
+    // FEniCSx agree to round-off; CalculiX's GAPUNI penalty k = 1e4 E L per node has an error
+    // ∝ 1/k (measured on this case: see the eprintln above; the bound leaves a factor > 10).
+    assert!(max_rel_diff(&ff, &builtin) < 1e-6, "FreeFEM 2D vs builtin {}", max_rel_diff(&ff, &builtin));
+    assert!(max_rel_diff(&fx, &builtin) < 1e-6, "FEniCSx 2D vs builtin {}", max_rel_diff(&fx, &builtin));
+    assert!(max_rel_diff(&cx, &builtin) < 1e-3, "CalculiX 2D vs builtin {}", max_rel_diff(&cx, &builtin));
+}
+
+#[test]
+fn elastic_plastic_plane_strain_agrees_with_the_builtin_solver() {
+    let case = default_case(BILINEAR, 8);
+    let elastic = run(&BuiltinOnGmsh::default(), &default_case(STEEL, 8));
+    let builtin = run(&BuiltinOnGmsh::default(), &case);
+    let (fx, cx) = (run(&FenicsX::default(), &case), run(&CalculiX::default(), &case));
+    let (p, e) = (builtin.points.last().unwrap().force, elastic.points.last().unwrap().force);
+    assert!(p < 0.95 * e, "plastic {p} vs elastic {e}: the case must yield");
+    eprintln!(
+        "2D plastic vs builtin: fenicsx {:e}, calculix {:e}",
+        max_rel_diff(&fx, &builtin),
+        max_rel_diff(&cx, &builtin)
+    );
+    // Same return map and tangent as the built-in solver (one point per P1 triangle), but the
+    // plastic curve depends on the load path and the built-in solver may cut a load step
+    // into sub-increments, FEniCSx never (measured 8.5e-4, at the first plastic step).
+    // CalculiX integrates its wedge expansion of CPE3 with its own sub-increments. Stated
+    // tolerances: 5e-3 (FEniCSx), 1 % (CalculiX).
+    assert!(max_rel_diff(&fx, &builtin) < 5e-3, "FEniCSx 2D plastic vs builtin {}", max_rel_diff(&fx, &builtin));
+    assert!(max_rel_diff(&cx, &builtin) < 1e-2, "CalculiX 2D plastic vs builtin {}", max_rel_diff(&cx, &builtin));
+}
+
+#[test]
+fn elastic_plastic_on_quadratic_elements_agrees_with_the_builtin_solver() {
+    // P2 / Tri6 and Tet10 with the degree-2 rule (3 / 4 points) in both codes.
+    let mut plane = default_case(BILINEAR, 8);
+    plane.mesh.order = 2;
+    let mut solid = roughcontact::external::sample_rough_case(
+        Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 1619e6, tangent_modulus: 10e9 },
+        5,
+    )
+    .unwrap();
+    solid.mesh.order = 2;
+    for case in [plane, solid] {
+        let builtin = run(&BuiltinOnGmsh::default(), &case);
+        let fx = run(&FenicsX::default(), &case);
+        assert_eq!(fx.dofs, builtin.dofs);
+        let d = max_rel_diff(&fx, &builtin);
+        eprintln!("{:?} order 2 plastic: fenicsx vs builtin {d:e}", case.space);
+        // The same degree-2 points (Strang-Fix) in both codes; the difference is the load path
+        // (the built-in solver's sub-increments; measured 2D 5.4e-3 at the first plastic
+        // step, 1.3e-3 at the last): a stated tolerance of 1 %.
+        assert!(d < 1e-2, "{:?} P2 plastic FEniCSx vs builtin {d}", case.space);
+    }
+}

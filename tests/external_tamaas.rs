@@ -1,0 +1,106 @@
+//! Tamaas (the periodic FFT-BEM package) run by the toolkit, verified on its own against the
+//! Westergaard wavy surface. Needs a python3 that imports tamaas (`TAMAAS_PYTHON`, or on PATH;
+//! CI: `python3 -m venv /work/venvs/tamaas && /work/venvs/tamaas/bin/pip install tamaas`).
+
+use roughcontact::error::Error;
+use roughcontact::external::Tamaas;
+use roughcontact::fe::case::{ContactCase, ContactSolver, Material, MeshSpec, Mesher, Space, WorkDir};
+use roughcontact::surface::HeightMap;
+use std::path::PathBuf;
+
+const E: f64 = 200e9;
+const NU: f64 = 0.3;
+
+/// h(x, y) = A cos(2π x / L) on an n × n grid with both ends (the last row repeats the first).
+fn wavy(n: usize, amplitude: f64, length: f64) -> HeightMap {
+    let mut z = Vec::with_capacity(n * n);
+    for i in 0..n {
+        let x = i as f64 * length / (n - 1) as f64;
+        z.extend(std::iter::repeat_n(amplitude * (2.0 * std::f64::consts::PI * x / length).cos(), n));
+    }
+    HeightMap { length, n, z, source: None }
+}
+
+fn case(surface: HeightMap, space: Space, delta_max: f64, steps: usize) -> ContactCase {
+    ContactCase {
+        surface,
+        space,
+        mesh: MeshSpec { mesher: Mesher::Gmsh, refinement: 1, layers: 1, grading: 8.0, order: 1 },
+        material: Material::Elastic { young: E, poisson: NU },
+        delta_max,
+        steps,
+    }
+}
+
+fn tamaas() -> Tamaas {
+    let venv = PathBuf::from("/work/venvs/tamaas/bin/python3");
+    Tamaas { python: venv.exists().then_some(venv), ..Tamaas::default() }
+}
+
+/// Westergaard (1939); Johnson, Greenwood & Higginson (1985), "The contact of elastic regular
+/// wavy surfaces", Int. J. Mech. Sci. 27: for h = A cos(2π x/λ), p* = π E* A / λ and
+/// r = p̄/p* < 1, the mean gap is A (1 - r + r ln r), so the approach from first contact is
+/// δ = A r (1 - ln r); the contact fraction is (2/π) arcsin √r. Full contact (r ≥ 1): δ = A.
+fn westergaard_approach(r: f64, amplitude: f64) -> f64 {
+    if r >= 1.0 {
+        amplitude
+    } else {
+        amplitude * r * (1.0 - r.ln())
+    }
+}
+
+#[test]
+fn tamaas_matches_westergaard_on_the_wavy_surface_in_both_spaces() {
+    let (l, a, n) = (1e-6, 1e-9, 257);
+    let e_star = E / (1.0 - NU * NU);
+    let p_star = std::f64::consts::PI * e_star * a / l;
+    let ratios = [0.05, 0.2, 0.5, 0.8, 1.5];
+    let loads: Vec<f64> = ratios.iter().map(|r| r * p_star * l * l).collect();
+    for space in [Space::TwoD, Space::ThreeD] {
+        let c = case(wavy(n, a, l), space, a, 4);
+        let curve = tamaas().approach_at_loads(&c, &loads, &WorkDir::temporary().unwrap()).unwrap();
+        assert_eq!(curve.solver, "tamaas");
+        for (r, p) in ratios.iter().zip(&curve.points) {
+            let exact = westergaard_approach(*r, a);
+            let rel = (p.delta - exact).abs() / exact;
+            eprintln!("{space:?} r = {r}: delta {:e}, Westergaard {exact:e}, rel {rel:e}", p.delta);
+            // Full contact is exact (δ = max h - mean h); partial contact carries the
+            // discretisation error of 256 points per wavelength (measured ≤ 2e-6 at 4096 points
+            // in 1D; here below 1e-4).
+            let tol = if *r >= 1.0 { 1e-9 } else { 1e-4 };
+            assert!(rel < tol, "{space:?} r = {r}: delta {:e} vs {exact:e} ({rel:e})", p.delta);
+            let fraction = p.contact_nodes.unwrap() as f64 / curve.dofs as f64;
+            let expected = if *r >= 1.0 { 1.0 } else { 2.0 / std::f64::consts::PI * r.sqrt().asin() };
+            // One grid point (1/256) of resolution, per side of each contact strip.
+            assert!((fraction - expected).abs() <= 2.0 / 256.0 + 1e-12, "{space:?} r = {r}: fraction {fraction}");
+        }
+    }
+}
+
+#[test]
+fn displacement_control_inverts_load_control() {
+    // The ContactSolver path (δ steps → forces, gap control) and load control (forces → δ)
+    // are the same solution: each force put back by load control gives its δ to 1e-8.
+    let (l, a) = (1e-6, 1e-9);
+    let c = case(wavy(65, a, l), Space::ThreeD, 0.9 * a, 3);
+    let by_delta = tamaas().solve(&c, &WorkDir::temporary().unwrap()).unwrap();
+    assert!(by_delta.points.windows(2).all(|w| w[1].force > w[0].force && w[0].force > 0.0));
+    let loads: Vec<f64> = by_delta.points.iter().map(|p| p.force).collect();
+    let by_load = tamaas().approach_at_loads(&c, &loads, &WorkDir::temporary().unwrap()).unwrap();
+    for (p, q) in by_delta.points.iter().zip(&by_load.points) {
+        assert!((p.delta - q.delta).abs() < 1e-8 * p.delta, "delta {:e} vs {:e}", p.delta, q.delta);
+    }
+}
+
+#[test]
+fn a_missing_tamaas_names_the_pip_command() {
+    let t = Tamaas { python: Some("/nonexistent/python3".into()), ..Tamaas::default() };
+    let c = case(wavy(9, 1e-9, 1e-6), Space::ThreeD, 1e-10, 2);
+    match t.solve(&c, &WorkDir::temporary().unwrap()) {
+        Err(Error::External { status, log_tail, .. }) => {
+            assert_eq!(status, "not found");
+            assert!(log_tail.contains("pip install tamaas") && log_tail.contains("--python"), "{log_tail}");
+        }
+        other => panic!("expected Error::External, got {other:?}"),
+    }
+}
