@@ -16,6 +16,8 @@ pub mod fenicsx;
 pub mod freefem;
 pub mod gmsh;
 pub mod process;
+pub mod provenance;
+pub mod regression;
 pub mod tamaas;
 
 use crate::error::{Error, Result};
@@ -28,6 +30,7 @@ pub use fenicsx::FenicsX;
 pub use freefem::FreeFem;
 pub use gmsh::{Gmsh, MeshFormat};
 pub use process::{Invocation, Program, RunOutcome};
+pub use provenance::Provenance;
 pub use tamaas::Tamaas;
 
 /// Default wall-clock limit of one external run.
