@@ -3,7 +3,8 @@
 //! ([`crate::external::sample_rough_case`], SPEC.md §2, linear elastic). The error column is
 //! the largest relative force difference from the built-in solver on that mesh. A solver
 //! that is not installed is skipped (its row is missing). Each solver runs once (external
-//! runs take seconds; their spread is not measured).
+//! runs take seconds; their spread is not measured). Then the thesis-sized and scale-out rows
+//! of [`super::external_scale`].
 
 use super::BenchRow;
 use crate::external::{sample_rough_case, BuiltinOnGmsh, CalculiX, FenicsX, FreeFem};
@@ -25,7 +26,7 @@ pub fn external_solvers(quick: bool) -> Vec<BenchRow> {
     ];
     let mut curves = vec![reference.clone()];
     curves.extend(solvers.iter().filter_map(|s| run(s.as_ref())));
-    curves
+    let mut rows: Vec<BenchRow> = curves
         .into_iter()
         .map(|c| {
             let error = c
@@ -45,5 +46,7 @@ pub fn external_solvers(quick: bool) -> Vec<BenchRow> {
                 peak_memory_bytes: c.peak_memory_bytes,
             }
         })
-        .collect()
+        .collect();
+    rows.extend(super::external_scale::scale_out(quick));
+    rows
 }

@@ -3,6 +3,7 @@
 
 pub mod dynamics;
 pub mod external;
+pub mod external_scale;
 pub mod fe;
 pub mod frc;
 pub mod material;

@@ -59,7 +59,9 @@ struct GmshInp {
     sets: BTreeMap<String, Vec<usize>>,
 }
 
-fn parse_gmsh_inp(path: &Path) -> Result<GmshInp> {
+/// `two_d`: keep the CPS3/CPS6 cells (as CPE3/CPE6); else the C3D4/C3D10 cells (Gmsh's 3D
+/// export also writes the boundary triangles as CPS3/CPS6: dropped).
+fn parse_gmsh_inp(path: &Path, two_d: bool) -> Result<GmshInp> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io("cannot read", path, e))?;
     let bad =
         |line: usize, msg: &str| Error::Parse { path: path.to_path_buf(), line: line + 1, message: msg.to_string() };
@@ -81,10 +83,10 @@ fn parse_gmsh_inp(path: &Path) -> Result<GmshInp> {
             block = if u.starts_with("*NODE") {
                 Block::Node
             } else if let Some(kind) = u.strip_prefix("*ELEMENT,TYPE=").and_then(|r| r.split(',').next()) {
-                let calculix_kind = match kind {
-                    "C3D4" | "C3D10" => kind,
-                    "CPS3" => "CPE3",
-                    "CPS6" => "CPE6",
+                let calculix_kind = match (kind, two_d) {
+                    ("C3D4" | "C3D10", false) => kind,
+                    ("CPS3", true) => "CPE3",
+                    ("CPS6", true) => "CPE6",
                     _ => {
                         block = Block::Skip;
                         continue;
@@ -153,8 +155,8 @@ impl CalculiX {
     /// returns the number of DOFs.
     pub fn write_input(case: &ContactCase, gmsh_inp: &Path, dir: &Path) -> Result<usize> {
         case.validate()?;
-        let m = parse_gmsh_inp(gmsh_inp)?;
         let two_d = case.space == Space::TwoD;
+        let m = parse_gmsh_inp(gmsh_inp, two_d)?;
         // The vertical coordinate index (0-based) and CalculiX DOF number (1-based).
         let (vi, vdof) = if two_d { (1, 2) } else { (2, 3) };
         let mut block = String::from("** Block mesh from Gmsh, coordinates in um.\n*NODE, NSET=NALL\n");
