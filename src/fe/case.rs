@@ -3,10 +3,11 @@
 //! A [`ContactCase`] is a deformable block L × L × L (or its plane-strain section L × L) whose
 //! top face is a [`HeightMap`], bottom face fixed, pressed by a rigid frictionless flat that
 //! starts touching the highest point and moves down by δ in equal steps to `delta_max`
-//! (SPEC.md §2). A solver returns a [`ForceCurve`]: the total normal reaction P(δ) per step.
-//! Normalisation (SPEC.md §2): P* = P / (A_0 E'), δ* = δ / L, A_0 = L², E' = E / (1 - ν²).
+//! (docs/theory.md §2 static contact). A solver returns a [`ForceCurve`]: the total normal reaction P(δ) per step.
+//! Normalisation (docs/theory.md §2 static contact): P* = P / (A_0 E'), δ* = δ / L, A_0 = L², E' = E / (1 - ν²).
 
 use crate::error::{require, Result};
+pub use crate::mesh::spec::{MeshSpec, Mesher, Space};
 use crate::surface::HeightMap;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -67,56 +68,18 @@ impl Material {
         if let Material::Bilinear { yield_strength, tangent_modulus, .. } = *self {
             require(
                 yield_strength.is_finite() && yield_strength > 0.0,
-                "yield",
+                "yield_strength",
                 yield_strength,
                 "yield strength must be > 0 (Pa)",
             )?;
             require(
                 tangent_modulus >= 0.0 && tangent_modulus < e,
-                "tangent",
+                "tangent_modulus",
                 tangent_modulus,
                 "tangent modulus must satisfy 0 <= E_t < E",
             )?;
         }
         Ok(())
-    }
-}
-
-/// Spatial model: plane strain (a section y = const of an extruded surface) or full 3D.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Space {
-    /// Plane strain in the x-z plane. Forces are reported for the block's full depth L
-    /// (force per unit depth × L) so that 2D and 3D curves compare directly.
-    TwoD,
-    ThreeD,
-}
-
-/// Which mesher makes the mesh.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Mesher {
-    Builtin,
-    Gmsh,
-}
-
-/// How the block is meshed.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct MeshSpec {
-    pub mesher: Mesher,
-    /// Subdivisions of each surface-grid cell in x and y (1 = the grid itself), ≥ 1.
-    pub refinement: usize,
-    /// Number of element layers through the depth (builtin mesher), ≥ 1.
-    pub layers: usize,
-    /// Geometric grading ratio of layer thickness, bottom / top (≥ 1; 1 = uniform).
-    pub grading: f64,
-    /// Element order: 1 (linear) or 2 (quadratic).
-    pub order: usize,
-}
-
-impl Default for MeshSpec {
-    fn default() -> Self {
-        MeshSpec { mesher: Mesher::Builtin, refinement: 1, layers: 12, grading: 8.0, order: 1 }
     }
 }
 
@@ -183,7 +146,9 @@ pub struct ForceCurve {
     pub dofs: usize,
     /// Wall time of the solve (s).
     pub seconds: f64,
-    /// Peak resident memory of the solver process (bytes), where measured.
+    /// Peak resident memory of the solver process (bytes), where measured: an external solver
+    /// reports its child process's; the built-in solvers leave it None (the caller measures
+    /// its own process, e.g. `roughcontact static`).
     pub peak_memory_bytes: Option<u64>,
 }
 

@@ -1,7 +1,7 @@
 //! Small-strain constitutive update at one integration point.
 //!
 //! Linear elasticity: σ = D ε with D from E, ν (Lamé λ = Eν/((1+ν)(1-2ν)), μ = E/(2(1+ν))).
-//! Von Mises plasticity with bilinear isotropic hardening (SPEC.md §2): yield function
+//! Von Mises plasticity with bilinear isotropic hardening (docs/theory.md §2 static contact): yield function
 //! f = sqrt(3/2) |s| - (Y + H ε̄_p), H = E E_t / (E - E_t), radial return with the
 //! consistent (algorithmic) tangent (Simo & Hughes 1998, Box 3.2 and eq. 3.3.13).
 //!
@@ -41,9 +41,7 @@ pub fn elastic_tangent(young: f64, poisson: f64) -> Tangent {
     let mu = young / (2.0 * (1.0 + poisson));
     let mut d = [[0.0; 6]; 6];
     for i in 0..3 {
-        for j in 0..3 {
-            d[i][j] = lambda;
-        }
+        d[i][..3].fill(lambda);
         d[i][i] = lambda + 2.0 * mu;
         d[i + 3][i + 3] = mu;
     }
@@ -118,10 +116,10 @@ fn radial_return(
     let n: Voigt = std::array::from_fn(|i| s_trial[i] / s_norm);
     let stress: Voigt = std::array::from_fn(|i| trial[i] - 2.0 * mu * dgamma * n[i]);
     let mut state = *old;
-    for i in 0..6 {
+    for (i, (ep, ni)) in state.plastic_strain.iter_mut().zip(&n).enumerate() {
         // Engineering shear: the plastic shear strain γ_p = 2 ε_p = 2 Δγ n_ij.
         let factor = if i < 3 { 1.0 } else { 2.0 };
-        state.plastic_strain[i] += factor * dgamma * n[i];
+        *ep += factor * dgamma * ni;
     }
     state.equivalent_plastic_strain += (2.0f64 / 3.0).sqrt() * dgamma;
 
