@@ -3,12 +3,13 @@
 //! solver on the same Gmsh mesh, elastic and elastic-plastic. Needs gmsh, FreeFem++, ccx and
 //! /usr/bin/python3 with dolfinx (CI installs them).
 
-use roughcontact::external::{BuiltinOnGmsh, CalculiX, FenicsX, FreeFem};
+use roughcontact::external::{CalculiX, FenicsX, FreeFem};
+use roughcontact::solvers::BuiltinOnGmsh;
 use roughcontact::fe::case::{ContactCase, ContactSolver, ForceCurve, Material, MeshSpec, Mesher, Space, WorkDir};
 use roughcontact::surface::{HeightMap, SurfaceKind, WmParams};
 
 const STEEL: Material = Material::Elastic { young: 200e9, poisson: 0.3 };
-/// SPEC values Y = 250 MPa, E_t = 10 GPa (strongly plastic on these surfaces).
+/// The docs/theory.md values Y = 250 MPa, E_t = 10 GPa (strongly plastic on these surfaces).
 const BILINEAR: Material = Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 250e6, tangent_modulus: 10e9 };
 
 /// The default case of `static`: WM with the thesis parameters, M = 1 ridge, seed 1, a 50-point

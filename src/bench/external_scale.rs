@@ -9,7 +9,8 @@
 //! 13 × 13 grids, 4 steps. Each run happens once (minutes each at full size).
 
 use super::BenchRow;
-use crate::external::{BuiltinOnGmsh, CalculiX, FenicsX, FreeFem};
+use crate::external::{CalculiX, FenicsX, FreeFem};
+use crate::solvers::BuiltinOnGmsh;
 use crate::fe::case::{ContactCase, ContactSolver, ForceCurve, Material, MeshSpec, Mesher, Space, WorkDir};
 use crate::surface::{HeightMap, SurfaceKind, WmParams};
 

@@ -1,13 +1,20 @@
 //! `roughcontact compare CASE.toml --solvers builtin,fenicsx,freefem,calculix -o DIR --json
-//! [--tolerance T]`: one contact case through several solvers; a table, an overlay plot, and
-//! a non-zero exit status when a solver differs from the reference by more than T.
+//! [--tolerance T] [--skip-missing] [--baseline PREVIOUS/compare.json [--force]]`: one contact
+//! case through several solvers; a table, an overlay plot, `compare.json` (rows, curves,
+//! provenance) and `provenance.json`, and a non-zero exit status when a requested solver is
+//! missing or fails (unless `--skip-missing`), when a solver differs from the reference by
+//! more than T, or, with `--baseline`, when a curve differs from the stored one by more than T
+//! (then T is the regression tolerance and the solvers are not checked against each other).
 
 use anyhow::{bail, Result};
 use clap::Args;
 use roughcontact::plot::{LinePlot, Style};
 use roughcontact::report::markdown_table;
 use roughcontact::solvers::solver_by_name;
-use roughcontact::study::compare::{compare, MIN_LOAD_FRACTION};
+use roughcontact::external::regression::{self, Baseline, Regression};
+use roughcontact::external::Provenance;
+use roughcontact::fe::ForceCurve;
+use roughcontact::study::compare::{compare, SolverRow, MIN_LOAD_FRACTION};
 use roughcontact::study::config::CaseFile;
 use std::path::PathBuf;
 
@@ -18,9 +25,20 @@ pub struct CompareCmd {
     /// Comma-separated solvers; the first that runs is the reference.
     #[arg(long, default_value = "builtin,fenicsx,freefem,calculix", value_delimiter = ',')]
     pub solvers: Vec<String>,
-    /// Largest admissible max relative difference in P against the reference.
+    /// Largest admissible max relative difference in P against the reference (with
+    /// --baseline: against the stored curve of the same solver).
     #[arg(long, default_value_t = 0.05)]
     pub tolerance: f64,
+    /// Run the solvers that are there and list the missing or failing ones as skipped
+    /// (default: a requested solver that does not run is an error).
+    #[arg(long)]
+    pub skip_missing: bool,
+    /// A previous run's compare.json: re-solve and compare each solver's curve with it.
+    #[arg(long, value_name = "PREVIOUS/compare.json")]
+    pub baseline: Option<PathBuf>,
+    /// Compare with a baseline of another case (its case hash differs) anyway.
+    #[arg(long, requires = "baseline")]
+    pub force: bool,
     #[command(flatten)]
     pub out: super::OutputArgs,
 }
@@ -33,6 +51,23 @@ pub fn run(a: CompareCmd) -> Result<()> {
     let file = CaseFile::read(&a.case)?;
     let case = file.contact_case()?;
     let fit = file.fit;
+    // The baseline is read and its case checked before anything is solved.
+    let baseline = match &a.baseline {
+        Some(p) => {
+            let b = Baseline::read(p)?;
+            let here = roughcontact::external::provenance::case_hash(&case);
+            if b.provenance.case_hash != here && !a.force {
+                bail!(
+                    "invalid parameter baseline = {}: it is of another case (case hash {}, this case {}); pass --force to compare anyway",
+                    p.display(),
+                    b.provenance.case_hash,
+                    here
+                );
+            }
+            Some(b)
+        }
+        None => None,
+    };
     let solvers = a
         .solvers
         .iter()
@@ -45,6 +80,19 @@ pub fn run(a: CompareCmd) -> Result<()> {
         bar.inc(1);
     })?;
     bar.finish_and_clear();
+    let skipped: Vec<&SolverRow> = rows.iter().filter(|r| r.status != "ok").collect();
+    if !skipped.is_empty() && !a.skip_missing {
+        let why: Vec<String> = skipped.iter().map(|r| format!("{}: {}", r.name, r.status)).collect();
+        bail!("requested solvers did not run ({}); pass --skip-missing to compare the others", why.join("; "));
+    }
+    let ran: Vec<&str> = rows.iter().filter(|r| r.status == "ok").map(|r| r.name.as_str()).collect();
+    let mut provenance = Provenance::new(&case, &ran);
+    provenance.add_case_mesh(&case);
+    let curves: Vec<ForceCurve> = rows.iter().filter_map(|r| r.curve.clone()).collect();
+    let regression = match &baseline {
+        Some(b) => Some(regression::check(b, &provenance, &curves, a.tolerance, a.force)?),
+        None => None,
+    };
 
     let f = |v: Option<f64>, p: usize| v.map_or("–".to_string(), |x| format!("{x:.p$}"));
     let table: Vec<Vec<String>> = rows
@@ -78,10 +126,21 @@ pub fn run(a: CompareCmd) -> Result<()> {
     }
     plot.save(&out.file("compare.svg"))?;
 
-    let exceeded: Vec<&str> =
-        rows.iter().filter(|r| r.max_rel_diff.is_some_and(|d| d > a.tolerance)).map(|r| r.name.as_str()).collect();
-    let files: Vec<String> =
-        ["compare.md", "compare.csv", "compare.svg"].iter().map(|n| out.file(n).display().to_string()).collect();
+    let exceeded: Vec<&str> = match &regression {
+        Some(_) => Vec::new(),
+        None => {
+            rows.iter().filter(|r| r.max_rel_diff.is_some_and(|d| d > a.tolerance)).map(|r| r.name.as_str()).collect()
+        }
+    };
+    let regression_md = regression.as_ref().map(regression_table).unwrap_or_default();
+    if !regression_md.is_empty() {
+        out.write("regression.md", regression_md.as_bytes())?;
+    }
+    provenance.write(out.path())?;
+    let files: Vec<String> = ["compare.md", "compare.csv", "compare.svg", "compare.json", "provenance.json"]
+        .iter()
+        .map(|n| out.file(n).display().to_string())
+        .collect();
     let json = serde_json::json!({
         "case": a.case.display().to_string(),
         "reference": rows.iter().find(|r| r.status == "ok").map(|r| r.name.clone()),
@@ -89,9 +148,15 @@ pub fn run(a: CompareCmd) -> Result<()> {
         "min_load_fraction": MIN_LOAD_FRACTION,
         "solvers": rows,
         "exceeded": exceeded,
+        "ran": ran,
+        "skipped": skipped.iter().map(|r| serde_json::json!({"name": r.name, "why": r.status})).collect::<Vec<_>>(),
+        "curves": curves,
+        "regression": regression,
+        "provenance": provenance,
         "files": files,
     });
-    let human = format!("{md}\nwrote {}\n", out.file("compare.md").display());
+    out.write("compare.json", (serde_json::to_string_pretty(&json)? + "\n").as_bytes())?;
+    let human = format!("{md}\n{regression_md}wrote {}\n", out.file("compare.md").display());
     a.out.emit(&json, &human);
     if rows.iter().all(|r| r.status != "ok") {
         bail!("no solver ran");
@@ -99,5 +164,35 @@ pub fn run(a: CompareCmd) -> Result<()> {
     if !exceeded.is_empty() {
         bail!("max relative difference exceeds --tolerance {} for: {}", a.tolerance, exceeded.join(", "));
     }
+    if let Some(msg) = regression.as_ref().and_then(|r| r.failure_message()) {
+        bail!("regression against {}: {msg}", a.baseline.as_ref().map_or(String::new(), |p| p.display().to_string()));
+    }
     Ok(())
+}
+
+/// The per-solver differences from the baseline, and what changed in the provenance.
+fn regression_table(r: &Regression) -> String {
+    let f = |v: Option<f64>| v.map_or("–".to_string(), |x| format!("{x:.6e}"));
+    let rows: Vec<Vec<String>> = r
+        .rows
+        .iter()
+        .map(|x| {
+            vec![
+                x.solver.clone(),
+                x.status.clone(),
+                x.step.map_or("–".into(), |s| s.to_string()),
+                f(x.delta),
+                f(x.baseline_force),
+                f(x.force),
+                f(x.max_rel_diff),
+            ]
+        })
+        .collect();
+    let header = ["solver", "status", "worst step", "δ (m)", "baseline P (N)", "P (N)", "rel diff"];
+    let changes = if r.changes.is_empty() { "none".to_string() } else { r.changes.join("; ") };
+    format!(
+        "\nRegression against the baseline (tolerance {:e}):\n\n{}\nChanged since the baseline: {changes}\n",
+        r.tolerance,
+        markdown_table(&header, &rows)
+    )
 }

@@ -6,7 +6,7 @@ use super::case_args::CaseArgs;
 use super::OutputArgs;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use roughcontact::external::{gmsh, CalculiX, Deck, FenicsX, FreeFem, Gmsh};
+use roughcontact::external::{gmsh, CalculiX, Deck, FenicsX, FreeFem, Gmsh, Provenance, Tamaas};
 use roughcontact::fe::case::{MeshSpec, Mesher};
 use serde_json::json;
 
@@ -17,6 +17,8 @@ pub enum DeckSolver {
     Fenicsx,
     Freefem,
     Calculix,
+    /// Tamaas: the periodic half-space (height file and script, no mesh).
+    Tamaas,
 }
 
 #[derive(Args, Debug)]
@@ -32,6 +34,10 @@ pub struct DeckCmd {
     /// FEniCSx: run under `mpirun -n RANKS` (≥ 2) instead of serially.
     #[arg(long)]
     pub ranks: Option<usize>,
+    /// Tamaas: the Python interpreter that imports tamaas (default: $TAMAAS_PYTHON, else the
+    /// first python3 on PATH that does).
+    #[arg(long, value_name = "PATH")]
+    pub python: Option<std::path::PathBuf>,
     #[command(flatten)]
     pub out: OutputArgs,
 }
@@ -59,7 +65,24 @@ pub fn run(a: DeckCmd) -> Result<()> {
         DeckSolver::Fenicsx => deck_parts(FenicsX { ranks: a.ranks, ..FenicsX::default() }.prepare(&case, &dir)?),
         DeckSolver::Freefem => deck_parts(FreeFem::default().prepare(&case, &dir)?),
         DeckSolver::Calculix => deck_parts(CalculiX::default().prepare(&case, &dir)?.0),
+        DeckSolver::Tamaas => deck_parts(Tamaas { python: a.python.clone(), ..Tamaas::default() }.prepare(
+            &case,
+            &roughcontact::external::tamaas::Control::Displacement,
+            &dir,
+        )?),
     };
+    let solver_name = match a.solver {
+        DeckSolver::Gmsh => "builtin",
+        DeckSolver::Fenicsx => "fenicsx",
+        DeckSolver::Freefem => "freefem",
+        DeckSolver::Calculix => "calculix",
+        DeckSolver::Tamaas => "tamaas",
+    };
+    let mut provenance = Provenance::new(&case, &[solver_name]);
+    for f in [gmsh::MeshFormat::Msh41, gmsh::MeshFormat::Msh22, gmsh::MeshFormat::Inp] {
+        provenance.add_mesh(f.gmsh_name(), &dir.join(f.file_name()));
+    }
+    provenance.write(&dir)?;
     let run_path = out.write("run.sh", run_sh.as_bytes())?;
     use std::os::unix::fs::PermissionsExt;
     std::fs::set_permissions(&run_path, std::fs::Permissions::from_mode(0o755))
@@ -69,7 +92,9 @@ pub fn run(a: DeckCmd) -> Result<()> {
 bottom fixed, top = the height map ({n} × {n} grid), a rigid frictionless flat starting at the highest point and moving down \
 by δ in {steps} equal steps to δ_max = {dmax:e} m. Material: {mat:?}.\nP(δ) = total normal reaction (N), positive in compression.\n\n\
 Run: `sh run.sh` (needs the program installed; nothing from roughcontact). Output: `{output}`.\n\
-Logs: `*.stdout.log`, `*.stderr.log` when run by roughcontact; run.sh prints to the terminal.\n",
+Logs: `*.stdout.log`, `*.stderr.log` when run by roughcontact; run.sh prints to the terminal.\n\n\
+Tested with (as the programs report it; also in provenance.json): {tested}.\n",
+        tested = provenance.programs.iter().map(|(k, v)| format!("{k}: {v}")).collect::<Vec<_>>().join("; "),
         solver = a.solver,
         l = case.surface.length,
         n = case.surface.n,
@@ -78,7 +103,7 @@ Logs: `*.stdout.log`, `*.stderr.log` when run by roughcontact; run.sh prints to 
         mat = case.material,
     );
     out.write("README.md", readme.as_bytes())?;
-    let v = json!({"solver": format!("{:?}", a.solver).to_lowercase(), "dir": dir.display().to_string(), "run": run_path.display().to_string(), "output": output});
+    let v = json!({"solver": format!("{:?}", a.solver).to_lowercase(), "dir": dir.display().to_string(), "run": run_path.display().to_string(), "output": output, "provenance": provenance});
     a.out.emit(
         &v,
         &format!("deck for {:?} written to {}; run it with sh {}\n", a.solver, dir.display(), run_path.display()),

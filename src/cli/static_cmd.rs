@@ -6,7 +6,8 @@ use super::case_args::CaseArgs;
 use super::OutputArgs;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
-use roughcontact::fe::{ContactCase, ForceCurve, MeshSpec, Mesher, Space};
+use roughcontact::external::Tamaas;
+use roughcontact::fe::{ContactCase, ContactSolver, ForceCurve, MeshSpec, Mesher, Space};
 use roughcontact::fit::PowerLaw;
 use roughcontact::plot::{LinePlot, Style};
 use roughcontact::report::OutputDir;
@@ -23,6 +24,8 @@ pub enum SolverArg {
     Freefem,
     /// CalculiX, always on the Gmsh mesh.
     Calculix,
+    /// Tamaas, the periodic FFT-BEM half-space (no mesh; --python or TAMAAS_PYTHON).
+    Tamaas,
 }
 
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -37,6 +40,10 @@ pub struct StaticCmd {
     pub case: CaseArgs,
     #[arg(long, value_enum, default_value_t = SolverArg::Builtin)]
     pub solver: SolverArg,
+    /// Tamaas: the Python interpreter that imports tamaas (default: $TAMAAS_PYTHON, else the
+    /// first python3 on PATH that does).
+    #[arg(long, value_name = "PATH")]
+    pub python: Option<std::path::PathBuf>,
     /// Element layers through the depth.
     #[arg(long, default_value_t = MeshSpec::default().layers)]
     pub layers: usize,
@@ -75,6 +82,11 @@ pub fn run(a: StaticCmd) -> Result<()> {
     let fit = roughcontact::fit::power_law(&fitted);
     let dir = a.out.create()?;
     let files = write_files(&dir, &curve, &norm, &fitted, fit.as_ref())?;
+    let mut provenance = roughcontact::external::Provenance::new(&case, &[curve.solver.as_str()]);
+    if a.solver != SolverArg::Tamaas {
+        provenance.add_case_mesh(&case);
+    }
+    provenance.write(dir.path())?;
     let curve_json: Vec<serde_json::Value> = curve
         .points
         .iter()
@@ -95,6 +107,7 @@ pub fn run(a: StaticCmd) -> Result<()> {
         "space_note": space_note,
         "peak_memory_bytes": curve.peak_memory_bytes,
         "files": files,
+        "provenance": provenance,
     });
     a.out.emit(&v, &human(&curve, &space_note, window, fit.as_ref(), &files));
     Ok(())
@@ -116,7 +129,11 @@ fn solve(a: &StaticCmd, case: &ContactCase, mesher: Mesher) -> Result<ForceCurve
         other => {
             let name = format!("{other:?}").to_lowercase();
             let work = roughcontact::fe::WorkDir::at(a.out.output.join(format!("work-{name}")))?;
-            roughcontact::solvers::solver_by_name(&name, mesher)?.solve(case, &work)?
+            let solver: Box<dyn ContactSolver> = match other {
+                SolverArg::Tamaas => Box::new(Tamaas { python: a.python.clone(), ..Tamaas::default() }),
+                _ => roughcontact::solvers::solver_by_name(&name, mesher)?,
+            };
+            solver.solve(case, &work)?
         }
     };
     if a.solver == SolverArg::Builtin {

@@ -50,10 +50,32 @@ impl Provenance {
         }
     }
 
-    /// Record the hash of the mesh file `path` that `solver` used (nothing if it is missing).
-    pub fn add_mesh(&mut self, solver: &str, path: &Path) {
+    /// Record the hash of the mesh file `path` under `key` (nothing if it is missing).
+    pub fn add_mesh(&mut self, key: &str, path: &Path) {
         if let Ok(bytes) = std::fs::read(path) {
-            self.mesh_hashes.insert(solver.to_string(), format!("{:016x}", fnv1a(&bytes)));
+            self.mesh_hashes.insert(key.to_string(), format!("{:016x}", fnv1a(&bytes)));
+        }
+    }
+
+    /// Record the hash of the case's mesh: with the Gmsh mesher, of the MSH 4.1 file Gmsh
+    /// writes for it (key "gmsh", the mesh every solver on the Gmsh mesh gets); with the
+    /// built-in mesher, of its nodes and cells (key "builtin"). Nothing when meshing fails
+    /// (the solve reports that).
+    pub fn add_case_mesh(&mut self, case: &ContactCase) {
+        match case.mesh.mesher {
+            crate::fe::case::Mesher::Gmsh => {
+                let Ok(dir) = tempfile::tempdir() else { return };
+                let fmt = super::gmsh::MeshFormat::Msh41;
+                if let Ok((path, _)) = super::gmsh::Gmsh::default().mesh(case, dir.path(), fmt, case.mesh.order) {
+                    self.add_mesh("gmsh", &path);
+                }
+            }
+            crate::fe::case::Mesher::Builtin => {
+                if let Ok(m) = crate::fe::solver::case_mesh(case) {
+                    let text = format!("{:?}{:?}{:?}", m.kind, m.nodes, m.cells);
+                    self.mesh_hashes.insert("builtin".into(), format!("{:016x}", fnv1a(text.as_bytes())));
+                }
+            }
         }
     }
 

@@ -4,7 +4,7 @@
 //! The solvers: `builtin` (the built-in FE solver, `crate::fe`, on the built-in mesh or, with
 //! the Gmsh mesher, on exactly the Gmsh mesh the external solvers get: [`BuiltinOnGmsh`]),
 //! `fenicsx`, `freefem`, `calculix` (external programs, `crate::external`, always on the Gmsh
-//! mesh) and `winkler` (the elastic-foundation estimate, [`WinklerSolver`]).
+//! mesh), `tamaas` (the external periodic half-space BEM, on the height map) and `winkler` (the elastic-foundation estimate, [`WinklerSolver`]).
 //!
 //! To add a solver: implement [`ContactSolver`] (in its own room or a file here) and add one
 //! [`Entry`] to [`REGISTRY`]; [`solver_by_name`], [`names`] and the error listing the names
@@ -17,7 +17,7 @@ pub use builtin_gmsh::BuiltinOnGmsh;
 pub use winkler::WinklerSolver;
 
 use crate::error::{Error, Result};
-use crate::external::{CalculiX, FenicsX, FreeFem};
+use crate::external::{CalculiX, FenicsX, FreeFem, Tamaas};
 use crate::fe::{BuiltinSolver, ContactSolver, Mesher};
 
 /// One registered solver.
@@ -48,6 +48,11 @@ pub const REGISTRY: &[Entry] = &[
         name: "winkler",
         description: "elastic-foundation (Winkler) estimate, elastic only",
         build: |_| Box::new(WinklerSolver),
+    },
+    Entry {
+        name: "tamaas",
+        description: "Tamaas, the periodic FFT-BEM half-space (Polonsky-Keer), no mesh",
+        build: |_| Box::new(Tamaas::default()),
     },
 ];
 
