@@ -114,3 +114,50 @@ fn elastic_plastic_on_quadratic_elements_agrees_with_the_builtin_solver() {
         assert!(d < 1e-2, "{:?} P2 plastic FEniCSx vs builtin {d}", case.space);
     }
 }
+
+fn csv_forces(path: &std::path::Path) -> Vec<f64> {
+    let text = std::fs::read_to_string(path).unwrap();
+    text.lines().skip(1).map(|l| l.split(',').nth(2).unwrap().parse().unwrap()).collect()
+}
+
+#[test]
+fn plane_strain_decks_run_by_run_sh_alone_give_the_toolkit_curve() {
+    // `deck` on the default surface (M = 1: --space auto gives plane strain), then `sh run.sh`.
+    let out = tempfile::tempdir().unwrap();
+    let case = ContactCase { delta_max: 5e-9, steps: 3, ..default_case(STEEL, 3) };
+    for (solver, output) in [("freefem", "curve_freefem.csv"), ("fenicsx", "curve_fenicsx.csv"), ("calculix", "contact.dat")] {
+        let dir = out.path().join(solver);
+        let st = std::process::Command::new(env!("CARGO_BIN_EXE_roughcontact"))
+            .args(["deck", "--solver", solver, "--delta-max", "5e-9", "--steps", "3", "--json", "-o"])
+            .arg(&dir)
+            .output()
+            .unwrap();
+        assert!(st.status.success(), "deck --solver {solver}: {}", String::from_utf8_lossy(&st.stderr));
+        let run_sh = std::fs::read_to_string(dir.join("run.sh")).unwrap();
+        assert!(run_sh.contains("# Tested with: "), "{run_sh}");
+        assert!(dir.join("provenance.json").exists());
+        let run = std::process::Command::new("sh").arg(dir.join("run.sh")).current_dir("/").output().unwrap();
+        assert!(run.status.success(), "{solver} run.sh failed: {}", String::from_utf8_lossy(&run.stderr));
+        let from_deck: Vec<f64> = if solver == "calculix" {
+            // P = -RF2 of the flat (vertical axis y in 2D), µN in the deck.
+            let dat = std::fs::read_to_string(dir.join(output)).unwrap();
+            roughcontact::external::calculix::parse_dat_component(&dat, "FLAT", 1)
+                .into_iter()
+                .map(|(_, f)| -f.unwrap() * 1e-6)
+                .collect()
+        } else {
+            csv_forces(&dir.join(output))
+        };
+        let toolkit: Box<dyn ContactSolver> = match solver {
+            "freefem" => Box::new(FreeFem::default()),
+            "fenicsx" => Box::new(FenicsX::default()),
+            _ => Box::new(CalculiX::default()),
+        };
+        let curve = run(toolkit.as_ref(), &case);
+        assert_eq!(from_deck.len(), curve.points.len());
+        for (a, b) in from_deck.iter().zip(&curve.points) {
+            // The same files and program: equal up to the deck's printed digits (ccx prints 7).
+            assert!(((a - b.force) / b.force).abs() < 1e-6, "{solver}: deck {a:e} vs toolkit {:e}", b.force);
+        }
+    }
+}

@@ -104,3 +104,47 @@ fn a_missing_tamaas_names_the_pip_command() {
         other => panic!("expected Error::External, got {other:?}"),
     }
 }
+
+#[test]
+fn static_and_deck_with_tamaas() {
+    // `static --solver tamaas --python P` on a 3D surface, and its deck run by run.sh alone.
+    let Some(python) = tamaas().python else {
+        eprintln!("skipped: /work/venvs/tamaas not there");
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let common = ["--ridges", "3", "--seed", "7", "--grid", "17", "--space", "3d", "--delta-max", "2e-9", "--steps", "3"];
+    let st = std::process::Command::new(env!("CARGO_BIN_EXE_roughcontact"))
+        .args(["static", "--solver", "tamaas", "--python"])
+        .arg(&python)
+        .args(common)
+        .args(["--json", "-o"])
+        .arg(dir.path().join("static"))
+        .output()
+        .unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&st.stdout).unwrap();
+    assert_eq!(v["solver"], "tamaas");
+    assert!(v["provenance"]["programs"]["tamaas"].as_str().is_some_and(|s| s.starts_with("2.9")), "{v}");
+    let forces: Vec<f64> = v["curve"].as_array().unwrap().iter().map(|p| p["force"].as_f64().unwrap()).collect();
+    assert!(forces.windows(2).all(|w| w[1] > w[0] && w[0] > 0.0), "{forces:?}");
+    let deck = dir.path().join("deck");
+    let st = std::process::Command::new(env!("CARGO_BIN_EXE_roughcontact"))
+        .args(["deck", "--solver", "tamaas", "--python"])
+        .arg(&python)
+        .args(common)
+        .arg("-o")
+        .arg(&deck)
+        .output()
+        .unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let run = std::process::Command::new("sh").arg(deck.join("run.sh")).current_dir("/").output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let text = std::fs::read_to_string(deck.join("curve_tamaas.csv")).unwrap();
+    let from_deck: Vec<f64> = text.lines().skip(1).map(|l| l.split(',').nth(2).unwrap().parse().unwrap()).collect();
+    assert_eq!(from_deck.len(), forces.len());
+    for (a, b) in from_deck.iter().zip(&forces) {
+        // Same script, same interpreter: the same numbers to the printed 17 digits.
+        assert!(((a - b) / b).abs() < 1e-12, "deck {a:e} vs static {b:e}");
+    }
+}

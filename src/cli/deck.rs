@@ -79,6 +79,9 @@ pub fn run(a: DeckCmd) -> Result<()> {
         DeckSolver::Tamaas => "tamaas",
     };
     let mut provenance = Provenance::new(&case, &[solver_name]);
+    if let (DeckSolver::Tamaas, Some(python)) = (a.solver, &a.python) {
+        provenance.add_tamaas(python);
+    }
     for f in [gmsh::MeshFormat::Msh41, gmsh::MeshFormat::Msh22, gmsh::MeshFormat::Inp] {
         provenance.add_mesh(f.gmsh_name(), &dir.join(f.file_name()));
     }

@@ -83,8 +83,10 @@ pub fn run(a: StaticCmd) -> Result<()> {
     let dir = a.out.create()?;
     let files = write_files(&dir, &curve, &norm, &fitted, fit.as_ref())?;
     let mut provenance = roughcontact::external::Provenance::new(&case, &[curve.solver.as_str()]);
-    if a.solver != SolverArg::Tamaas {
-        provenance.add_case_mesh(&case);
+    match (a.solver, &a.python) {
+        (SolverArg::Tamaas, Some(python)) => provenance.add_tamaas(python),
+        (SolverArg::Tamaas, None) => {}
+        _ => provenance.add_case_mesh(&case),
     }
     provenance.write(dir.path())?;
     let curve_json: Vec<serde_json::Value> = curve

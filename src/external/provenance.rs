@@ -50,6 +50,14 @@ impl Provenance {
         }
     }
 
+    /// Record Tamaas's version as the interpreter `python` reports it (when the solver was
+    /// given an interpreter that the default search would not find).
+    pub fn add_tamaas(&mut self, python: &Path) {
+        if let Some((k, v)) = module_version(&python.to_string_lossy(), "tamaas") {
+            self.programs.insert(k, v);
+        }
+    }
+
     /// Record the hash of the mesh file `path` under `key` (nothing if it is missing).
     pub fn add_mesh(&mut self, key: &str, path: &Path) {
         if let Ok(bytes) = std::fs::read(path) {
@@ -139,14 +147,17 @@ fn first_line(program: &str, args: &[&str]) -> Option<String> {
     text.lines().map(str::trim).find(|l| !l.is_empty()).map(str::to_string)
 }
 
+/// (module, `module.__version__`) as the interpreter `python` reports it.
+pub fn module_version(python: &str, module: &str) -> Option<(String, String)> {
+    first_line(python, &["-c", &format!("import {module}; print({module}.__version__)")])
+        .filter(|v| !v.contains("Error"))
+        .map(|v| (module.to_string(), v))
+}
+
 /// (program, version) pairs for a registry solver name.
 pub fn program_versions(solver: &str) -> Vec<(String, String)> {
     let gmsh = || first_line("gmsh", &["--version"]).map(|v| ("gmsh".to_string(), v));
-    let python_module = |python: &str, module: &str| {
-        first_line(python, &["-c", &format!("import {module}; print({module}.__version__)")])
-            .filter(|v| !v.contains("Error"))
-            .map(|v| (module.to_string(), v))
-    };
+    let python_module = module_version;
     let v: Vec<Option<(String, String)>> = match solver {
         "builtin" | "builtin-gmsh" => vec![gmsh()],
         "freefem" => vec![
