@@ -4,13 +4,14 @@
 //! /usr/bin/python3 with dolfinx (CI installs them).
 
 use roughcontact::external::{CalculiX, FenicsX, FreeFem};
-use roughcontact::solvers::BuiltinOnGmsh;
 use roughcontact::fe::case::{ContactCase, ContactSolver, ForceCurve, Material, MeshSpec, Mesher, Space, WorkDir};
+use roughcontact::solvers::BuiltinOnGmsh;
 use roughcontact::surface::{HeightMap, SurfaceKind, WmParams};
 
 const STEEL: Material = Material::Elastic { young: 200e9, poisson: 0.3 };
 /// The docs/theory.md values Y = 250 MPa, E_t = 10 GPa (strongly plastic on these surfaces).
-const BILINEAR: Material = Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 250e6, tangent_modulus: 10e9 };
+const BILINEAR: Material =
+    Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 250e6, tangent_modulus: 10e9 };
 
 /// The default case of `static`: WM with the thesis parameters, M = 1 ridge, seed 1, a 50-point
 /// grid, plane strain (the surface varies in x only), Gmsh mesh with refinement 1 and grading
@@ -50,7 +51,8 @@ fn max_rel_diff(a: &ForceCurve, b: &ForceCurve) -> f64 {
 fn every_fe_solver_agrees_with_the_builtin_one_on_the_default_plane_strain_case() {
     let case = default_case(STEEL, 4);
     let builtin = run(&BuiltinOnGmsh::default(), &case);
-    let (ff, fx, cx) = (run(&FreeFem::default(), &case), run(&FenicsX::default(), &case), run(&CalculiX::default(), &case));
+    let (ff, fx, cx) =
+        (run(&FreeFem::default(), &case), run(&FenicsX::default(), &case), run(&CalculiX::default(), &case));
     assert!(builtin.points.windows(2).all(|w| w[1].force > w[0].force && w[0].force > 0.0));
     assert_eq!(ff.dofs, builtin.dofs);
     assert_eq!(fx.dofs, builtin.dofs);
@@ -125,7 +127,9 @@ fn plane_strain_decks_run_by_run_sh_alone_give_the_toolkit_curve() {
     // `deck` on the default surface (M = 1: --space auto gives plane strain), then `sh run.sh`.
     let out = tempfile::tempdir().unwrap();
     let case = ContactCase { delta_max: 5e-9, steps: 3, ..default_case(STEEL, 3) };
-    for (solver, output) in [("freefem", "curve_freefem.csv"), ("fenicsx", "curve_fenicsx.csv"), ("calculix", "contact.dat")] {
+    for (solver, output) in
+        [("freefem", "curve_freefem.csv"), ("fenicsx", "curve_fenicsx.csv"), ("calculix", "contact.dat")]
+    {
         let dir = out.path().join(solver);
         let st = std::process::Command::new(env!("CARGO_BIN_EXE_roughcontact"))
             .args(["deck", "--solver", solver, "--delta-max", "5e-9", "--steps", "3", "--json", "-o"])
@@ -136,8 +140,8 @@ fn plane_strain_decks_run_by_run_sh_alone_give_the_toolkit_curve() {
         let run_sh = std::fs::read_to_string(dir.join("run.sh")).unwrap();
         assert!(run_sh.contains("# Tested with: "), "{run_sh}");
         assert!(dir.join("provenance.json").exists());
-        let run = std::process::Command::new("sh").arg(dir.join("run.sh")).current_dir("/").output().unwrap();
-        assert!(run.status.success(), "{solver} run.sh failed: {}", String::from_utf8_lossy(&run.stderr));
+        let sh = std::process::Command::new("sh").arg(dir.join("run.sh")).current_dir("/").output().unwrap();
+        assert!(sh.status.success(), "{solver} run.sh failed: {}", String::from_utf8_lossy(&sh.stderr));
         let from_deck: Vec<f64> = if solver == "calculix" {
             // P = -RF2 of the flat (vertical axis y in 2D), µN in the deck.
             let dat = std::fs::read_to_string(dir.join(output)).unwrap();

@@ -26,7 +26,13 @@ layers = 3
 "#;
 
 /// Run `compare` on `case` with `args`, output in `dir/out_name`; (success, JSON, stderr).
-fn compare(dir: &Path, case: &str, out_name: &str, args: &[&str], env: &[(&str, &str)]) -> (bool, serde_json::Value, String) {
+fn compare(
+    dir: &Path,
+    case: &str,
+    out_name: &str,
+    args: &[&str],
+    env: &[(&str, &str)],
+) -> (bool, serde_json::Value, String) {
     let p = dir.join(format!("{out_name}.toml"));
     std::fs::write(&p, case).unwrap();
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_roughcontact"));
@@ -74,7 +80,8 @@ fn baseline_round_trips() {
 
     // 1. The same case against its own baseline: the built-in solver is deterministic
     //    (measured difference 0), so a tolerance of 1e-12 passes.
-    let (ok, v, err) = compare(dir.path(), CASE, "same", &["--solvers", "builtin", "--baseline", base, "--tolerance", "1e-12"], &[]);
+    let (ok, v, err) =
+        compare(dir.path(), CASE, "same", &["--solvers", "builtin", "--baseline", base, "--tolerance", "1e-12"], &[]);
     assert!(ok, "{err}");
     assert_eq!(v["regression"]["rows"][0]["status"], "ok");
     assert!(v["regression"]["rows"][0]["max_rel_diff"].as_f64().unwrap() <= 1e-12);

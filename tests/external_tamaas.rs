@@ -113,7 +113,8 @@ fn static_and_deck_with_tamaas() {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
-    let common = ["--ridges", "3", "--seed", "7", "--grid", "17", "--space", "3d", "--delta-max", "2e-9", "--steps", "3"];
+    let common =
+        ["--ridges", "3", "--seed", "7", "--grid", "17", "--space", "3d", "--delta-max", "2e-9", "--steps", "3"];
     let st = std::process::Command::new(env!("CARGO_BIN_EXE_roughcontact"))
         .args(["static", "--solver", "tamaas", "--python"])
         .arg(&python)

@@ -10,8 +10,8 @@
 
 use super::BenchRow;
 use crate::external::{CalculiX, FenicsX, FreeFem};
-use crate::solvers::BuiltinOnGmsh;
 use crate::fe::case::{ContactCase, ContactSolver, ForceCurve, Material, MeshSpec, Mesher, Space, WorkDir};
+use crate::solvers::BuiltinOnGmsh;
 use crate::surface::{HeightMap, SurfaceKind, WmParams};
 
 fn case(grid: usize, steps: usize, material: Material) -> Option<ContactCase> {
@@ -79,12 +79,20 @@ pub fn scale_out(quick: bool) -> Vec<BenchRow> {
             Box::new(CalculiX::default()),
             Box::new(FreeFem::default()),
         ];
-        rows.extend(rows_for(&format!("thesis WM M=10 {grid}x{grid} 3D {steps} steps elastic, same Gmsh mesh"), &c, &solvers));
+        rows.extend(rows_for(
+            &format!("thesis WM M=10 {grid}x{grid} 3D {steps} steps elastic, same Gmsh mesh"),
+            &c,
+            &solvers,
+        ));
     }
     if let Some(c) = case(grid, steps, bilinear) {
         let solvers: Vec<Box<dyn ContactSolver>> =
             vec![Box::new(FenicsX::default()), Box::new(FenicsX::parallel(2)), Box::new(CalculiX::default())];
-        rows.extend(rows_for(&format!("thesis WM M=10 {grid}x{grid} 3D {steps} steps bilinear, same Gmsh mesh"), &c, &solvers));
+        rows.extend(rows_for(
+            &format!("thesis WM M=10 {grid}x{grid} 3D {steps} steps bilinear, same Gmsh mesh"),
+            &c,
+            &solvers,
+        ));
     }
     if let Some(c) = case(large, steps, elastic) {
         let solvers: Vec<Box<dyn ContactSolver>> = vec![Box::new(FenicsX::default()), Box::new(FenicsX::parallel(2))];

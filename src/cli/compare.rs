@@ -8,12 +8,12 @@
 
 use anyhow::{bail, Result};
 use clap::Args;
-use roughcontact::plot::{LinePlot, Style};
-use roughcontact::report::markdown_table;
-use roughcontact::solvers::solver_by_name;
 use roughcontact::external::regression::{self, Baseline, Regression};
 use roughcontact::external::Provenance;
 use roughcontact::fe::ForceCurve;
+use roughcontact::plot::{LinePlot, Style};
+use roughcontact::report::markdown_table;
+use roughcontact::solvers::solver_by_name;
 use roughcontact::study::compare::{compare, SolverRow, MIN_LOAD_FRACTION};
 use roughcontact::study::config::CaseFile;
 use std::path::PathBuf;
@@ -87,7 +87,9 @@ pub fn run(a: CompareCmd) -> Result<()> {
     }
     let ran: Vec<&str> = rows.iter().filter(|r| r.status == "ok").map(|r| r.name.as_str()).collect();
     let mut provenance = Provenance::new(&case, &ran);
-    provenance.add_case_mesh(&case);
+    if ran.iter().any(|s| roughcontact::external::provenance::uses_mesh(s)) {
+        provenance.add_case_mesh(&case);
+    }
     let curves: Vec<ForceCurve> = rows.iter().filter_map(|r| r.curve.clone()).collect();
     let regression = match &baseline {
         Some(b) => Some(regression::check(b, &provenance, &curves, a.tolerance, a.force)?),

@@ -245,8 +245,7 @@ impl CalculiX {
                 (
                     "fixed",
                     // The flat's nodes only move vertically; the bottom is clamped.
-                    if two_d { "BOTTOM, 1, 2\nFLAT, 1, 1\nFLAT, 3, 3" } else { "BOTTOM, 1, 3\nFLAT, 1, 2" }
-                        .to_string(),
+                    if two_d { "BOTTOM, 1, 2\nFLAT, 1, 1\nFLAT, 3, 3" } else { "BOTTOM, 1, 3\nFLAT, 1, 2" }.to_string(),
                 ),
             ],
         )?;

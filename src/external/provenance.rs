@@ -147,6 +147,12 @@ fn first_line(program: &str, args: &[&str]) -> Option<String> {
     text.lines().map(str::trim).find(|l| !l.is_empty()).map(str::to_string)
 }
 
+/// True for the solvers that solve on a mesh (FE), false for the half-space and foundation
+/// solvers (tamaas, bem, winkler), whose provenance has no mesh hash.
+pub fn uses_mesh(solver: &str) -> bool {
+    matches!(solver, "builtin" | "builtin-gmsh" | "fenicsx" | "fenicsx-mpi" | "freefem" | "calculix")
+}
+
 /// (module, `module.__version__`) as the interpreter `python` reports it.
 pub fn module_version(python: &str, module: &str) -> Option<(String, String)> {
     first_line(python, &["-c", &format!("import {module}; print({module}.__version__)")])

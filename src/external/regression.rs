@@ -88,7 +88,11 @@ impl Regression {
             .collect();
         let changed =
             if self.changes.is_empty() { "nothing in the provenance".to_string() } else { self.changes.join("; ") };
-        Some(format!("beyond --tolerance {:e}: {}; changed since the baseline: {changed}", self.tolerance, what.join("; ")))
+        Some(format!(
+            "beyond --tolerance {:e}: {}; changed since the baseline: {changed}",
+            self.tolerance,
+            what.join("; ")
+        ))
     }
 }
 
@@ -117,7 +121,11 @@ fn row(now: &ForceCurve, base: &ForceCurve, tolerance: f64) -> RegressionRow {
         max_rel_diff: None,
     };
     let same_steps = now.points.len() == base.points.len()
-        && now.points.iter().zip(&base.points).all(|(p, b)| (p.delta - b.delta).abs() <= 1e-9 * b.delta.abs().max(1e-300));
+        && now
+            .points
+            .iter()
+            .zip(&base.points)
+            .all(|(p, b)| (p.delta - b.delta).abs() <= 1e-9 * b.delta.abs().max(1e-300));
     if !same_steps {
         r.status = "steps differ".into();
         return r;

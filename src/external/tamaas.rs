@@ -218,7 +218,10 @@ fn parse_load_csv(path: &Path, loads: &[f64], inv: &Invocation, dir: &Path) -> R
         let num = |k: usize| f.get(k).and_then(|s| s.parse::<f64>().ok()).filter(|v| v.is_finite());
         let (Some(delta), Some(force), Some(nc)) = (num(1), num(2), f.get(3).and_then(|s| s.parse::<usize>().ok()))
         else {
-            return Err(bad(i + 1, "expected step,delta,force,contact_nodes,iterations,dofs with finite numbers".into()));
+            return Err(bad(
+                i + 1,
+                "expected step,delta,force,contact_nodes,iterations,dofs with finite numbers".into(),
+            ));
         };
         let want = loads.get(points.len()).copied().unwrap_or(f64::NAN);
         if !((force - want).abs() <= 1e-9 * want.abs()) {
@@ -228,7 +231,10 @@ fn parse_load_csv(path: &Path, loads: &[f64], inv: &Invocation, dir: &Path) -> R
         points.push(ForcePoint { delta, force, contact_nodes: Some(nc), contact_area: None });
     }
     if points.len() != loads.len() {
-        return Err(bad(text.lines().count(), format!("{} loads in the output, expected {}", points.len(), loads.len())));
+        return Err(bad(
+            text.lines().count(),
+            format!("{} loads in the output, expected {}", points.len(), loads.len()),
+        ));
     }
     Ok((points, dofs))
 }
