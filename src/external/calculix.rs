@@ -126,7 +126,7 @@ fn parse_gmsh_inp(path: &Path, two_d: bool) -> Result<GmshInp> {
         }
     }
     for need in ["BOTTOM", "TOP"] {
-        if m.sets.get(need).map_or(true, |s| s.is_empty()) {
+        if m.sets.get(need).is_none_or(|s| s.is_empty()) {
             return Err(bad(0, &format!("no node set {need} (physical group) in the Gmsh export")));
         }
     }
@@ -296,18 +296,6 @@ pub fn parse_dat_component(text: &str, set: &str, component: usize) -> Vec<(f64,
     out
 }
 
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn dat_totals_are_read_per_time_point() {
-        let dat = "\n total force (fx,fy,fz) for set FLAT and time  0.5000000E+00\n\n        0.000000E+00  0.000000E+00 -7.020782E+01\n\n total force (fx,fy,fz) for set BOTTOM and time  0.5000000E+00\n\n  0. 0. 7.020782E+01\n total force (fx,fy,fz) for set FLAT and time  0.1000000E+01\n\n  0. 0. nan\n";
-        let t = super::parse_dat_totals(dat, "FLAT");
-        assert_eq!(t.len(), 2);
-        assert_eq!(t[0], (0.5, Some(-70.20782)));
-        assert_eq!(t[1], (1.0, None));
-    }
-}
-
 impl ContactSolver for CalculiX {
     fn name(&self) -> &str {
         "calculix"
@@ -344,5 +332,17 @@ impl ContactSolver for CalculiX {
             points.push(ForcePoint { delta, force: -fz / SCALE, contact_nodes: None, contact_area: None });
         }
         Ok(curve(self.name(), case, points, dofs, &deck.total(&run)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn dat_totals_are_read_per_time_point() {
+        let dat = "\n total force (fx,fy,fz) for set FLAT and time  0.5000000E+00\n\n        0.000000E+00  0.000000E+00 -7.020782E+01\n\n total force (fx,fy,fz) for set BOTTOM and time  0.5000000E+00\n\n  0. 0. 7.020782E+01\n total force (fx,fy,fz) for set FLAT and time  0.1000000E+01\n\n  0. 0. nan\n";
+        let t = super::parse_dat_totals(dat, "FLAT");
+        assert_eq!(t.len(), 2);
+        assert_eq!(t[0], (0.5, Some(-70.20782)));
+        assert_eq!(t[1], (1.0, None));
     }
 }
