@@ -11,6 +11,7 @@
 
 pub mod dynamics;
 pub mod external;
+pub mod external_scale;
 pub mod fe;
 pub mod frc;
 pub mod map;
