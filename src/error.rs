@@ -58,6 +58,11 @@ pub enum Error {
     #[error("{program} failed ({status}); command: {command}; work dir: {workdir}\n--- log tail ---\n{log_tail}")]
     External { program: String, command: String, workdir: PathBuf, status: String, log_tail: String },
 
+    /// A run that would not fit the machine ([`crate::budget`]): what it is, what it would
+    /// need and the limit (with the flag that raises it).
+    #[error("{what} would need {needed}, more than the limit of {limit}")]
+    Budget { what: String, needed: String, limit: String },
+
     /// Anything else, with an explanation.
     #[error("{0}")]
     Other(String),
@@ -65,8 +70,14 @@ pub enum Error {
 
 impl Error {
     /// Convenience constructor for [`Error::InvalidParameter`].
+    /// A number in `value` prints in its shorter form, plain or scientific ([`number`]).
     pub fn param(name: &str, value: impl std::fmt::Display, reason: &str) -> Error {
-        Error::InvalidParameter { name: name.to_string(), value: value.to_string(), reason: reason.to_string() }
+        let value = value.to_string();
+        let value = match value.parse::<f64>() {
+            Ok(v) if value.len() > 10 || value.contains('.') => number(v),
+            _ => value,
+        };
+        Error::InvalidParameter { name: name.to_string(), value, reason: reason.to_string() }
     }
     /// This error as part of `context` ([`Error::In`]).
     pub fn within(self, context: impl Into<String>) -> Error {
@@ -85,11 +96,34 @@ impl Error {
     }
 }
 
+/// A float for a message: the shorter of its plain and scientific forms (`0.3`, `1.36e-11`,
+/// `1e308`, never 309 digits).
+pub fn number(v: f64) -> String {
+    let (plain, sci) = (format!("{v}"), format!("{v:e}"));
+    if plain.len() <= sci.len() {
+        plain
+    } else {
+        sci
+    }
+}
+
 /// Check a condition on a parameter, returning [`Error::InvalidParameter`] when it fails.
 pub fn require(ok: bool, name: &str, value: impl std::fmt::Display, reason: &str) -> Result<()> {
     if ok {
         Ok(())
     } else {
         Err(Error::param(name, value, reason))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn numbers_print_in_their_shorter_form() {
+        assert_eq!(super::number(0.3), "0.3");
+        assert_eq!(super::number(1.36e-11), "1.36e-11");
+        assert_eq!(super::number(1e308), "1e308");
+        assert_eq!(super::Error::param("young", 1e308, "x").to_string(), "invalid parameter young = 1e308: x");
+        assert_eq!(super::Error::param("grid", 100000, "x").to_string(), "invalid parameter grid = 100000: x");
     }
 }

@@ -6,6 +6,7 @@
 //! Equations and symbols: `docs/theory.md`.
 
 pub mod bench;
+pub mod budget;
 pub mod dynamics;
 pub mod error;
 pub mod external;

@@ -5,10 +5,8 @@
 
 mod cli;
 
-use clap::Parser;
-
 fn main() {
-    let args = cli::Cli::parse();
+    let args = cli::parse();
     if let Err(e) = cli::run(args) {
         eprintln!("error: {}", cli::error_line(&e));
         std::process::exit(1);

@@ -65,6 +65,37 @@ pub struct CaseArgs {
     pub grading: f64,
 }
 
+/// `--timeout SECONDS` of the external programs a command runs.
+#[derive(Args, Debug, Clone)]
+pub struct TimeoutArgs {
+    /// Seconds an external program (Gmsh, a solver) may run before it is killed.
+    #[arg(long, value_name = "SECONDS", default_value_t = 1800.0, value_parser = super::limits::parse_positive)]
+    pub timeout: f64,
+}
+
+impl TimeoutArgs {
+    pub fn duration(&self) -> std::time::Duration {
+        std::time::Duration::try_from_secs_f64(self.timeout).unwrap_or(std::time::Duration::MAX)
+    }
+}
+
+/// The inputs of a case in one line, for the context of a failed solve (so that a numerical
+/// failure names what caused it).
+pub fn inputs(case: &ContactCase) -> String {
+    let m = &case.material;
+    format!(
+        "solving the contact case (E = {:e} Pa, ν = {}, δ_max = {:e} m, {} steps, grid {n} x {n}, L = {:e} m, refine {}, {} layers)",
+        m.young(),
+        m.poisson(),
+        case.delta_max,
+        case.steps,
+        case.surface.length,
+        case.mesh.refinement,
+        case.mesh.layers,
+        n = case.surface.n,
+    )
+}
+
 impl CaseArgs {
     /// The validated case for the given mesher, layers and element order, and a sentence
     /// saying which model space was chosen and why.
@@ -74,6 +105,11 @@ impl CaseArgs {
             None => self.surface.height_map()?,
         };
         let (space, note) = match self.space {
+            SpaceArg::TwoD if !surface.is_extruded_in_y() => anyhow::bail!(
+                "--space 2d: the surface varies in y (by {:.1e} of its height range), and plane strain would \
+                 model only its section y = 0; use --space 3d (or auto), or a surface that varies in x only (--ridges 1)",
+                surface.y_variation()
+            ),
             SpaceArg::TwoD => (Space::TwoD, "plane strain (2D, --space 2d)".to_string()),
             SpaceArg::ThreeD => (Space::ThreeD, "3D (--space 3d)".to_string()),
             SpaceArg::Auto if surface.is_extruded_in_y() => (
@@ -100,6 +136,9 @@ impl CaseArgs {
             steps: self.steps,
         };
         case.validate()?;
+        for w in case.warnings() {
+            eprintln!("warning: {w}");
+        }
         Ok((case, note))
     }
 }

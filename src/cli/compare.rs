@@ -6,7 +6,7 @@ use anyhow::{bail, Result};
 use clap::Args;
 use roughcontact::plot::{LinePlot, Style};
 use roughcontact::report::markdown_table;
-use roughcontact::solvers::solver_by_name;
+use roughcontact::solvers::solver_with_timeout;
 use roughcontact::study::compare::{compare, MIN_LOAD_FRACTION};
 use roughcontact::study::config::CaseFile;
 use std::path::PathBuf;
@@ -22,21 +22,36 @@ pub struct CompareCmd {
     #[arg(long, default_value_t = 0.05)]
     pub tolerance: f64,
     #[command(flatten)]
+    pub timeout: super::case_args::TimeoutArgs,
+    #[command(flatten)]
     pub out: super::OutputArgs,
 }
 
-pub fn run(a: CompareCmd) -> Result<()> {
+pub fn run(a: CompareCmd, limits: &super::limits::LimitArgs) -> Result<()> {
     a.out.check()?;
     if a.tolerance.is_nan() || a.tolerance <= 0.0 {
         bail!("invalid parameter tolerance = {}: must be > 0", a.tolerance);
     }
     let file = CaseFile::read(&a.case)?;
+    let n = file.surface.grid(&file.surface_defaults) as f64;
+    let m = &file.statics.mesh;
+    let dim = if file.statics.space == roughcontact::study::config::SpaceName::TwoD { 2.0 } else { 3.0 };
+    let solve = roughcontact::budget::contact(
+        dim,
+        n,
+        m.refinement as f64,
+        m.layers as f64,
+        m.order as f64,
+        file.statics.steps as f64,
+    );
+    let per_solver = roughcontact::budget::surface(n, 1.0).then(solve).times(a.solvers.len() as f64);
+    super::limits::check_estimate(&format!("compare {}", a.case.display()), per_solver, limits)?;
     let case = file.contact_case()?;
     let fit = file.fit;
     let solvers = a
         .solvers
         .iter()
-        .map(|s| solver_by_name(s.trim(), case.mesh.mesher))
+        .map(|s| solver_with_timeout(s.trim(), case.mesh.mesher, a.timeout.duration()))
         .collect::<roughcontact::Result<Vec<_>>>()?;
     let out = a.out.create()?;
     let bar = a.out.progress(solvers.len() as u64, "solvers");

@@ -7,6 +7,8 @@ pub mod deck;
 pub mod fit;
 pub mod frc;
 pub mod free;
+pub mod limits;
+pub mod output;
 pub mod oscillator_args;
 pub mod response;
 pub mod static_cmd;
@@ -29,6 +31,31 @@ use std::path::PathBuf;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    #[command(flatten)]
+    pub limits: limits::LimitArgs,
+}
+
+/// The parsed command line. Every flag that takes a value accepts a leading '-' (so
+/// `--roughness -1e-11` reaches the range check, which names the flag, instead of being read
+/// as an unknown flag).
+pub fn parse() -> Cli {
+    use clap::{CommandFactory, FromArgMatches};
+    let matches = negative_numbers(Cli::command()).get_matches();
+    Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
+}
+
+/// `cmd` with every flag that takes one value accepting a value that starts with '-', in
+/// every subcommand (clap's `allow_negative_numbers` alone misses `-1e-11`).
+pub fn negative_numbers(cmd: clap::Command) -> clap::Command {
+    cmd.mut_args(|a| {
+        let one_value = a.get_num_args().is_none_or(|n| n.min_values() == 1 && n.max_values() == 1);
+        if a.get_action().takes_values() && !a.is_positional() && one_value {
+            a.allow_hyphen_values(true)
+        } else {
+            a
+        }
+    })
+    .mut_subcommands(negative_numbers)
 }
 
 #[derive(Subcommand, Debug)]
@@ -67,7 +94,19 @@ pub const FLAG_OF_FIELD: [(&str, &str); 4] = [
 /// The one-line text of an error for `error: ...`: the whole chain, with each library field
 /// that a parameter error names replaced by the flag that sets it.
 pub fn error_line(e: &anyhow::Error) -> String {
-    let mut msg = format!("{e:#}").replace('\n', " | ");
+    // The chain, each cause once (an I/O error's text is in its context already).
+    let mut msg = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if msg.contains(&text) {
+            continue;
+        }
+        if !msg.is_empty() {
+            msg.push_str(": ");
+        }
+        msg.push_str(&text);
+    }
+    let mut msg = msg.replace('\n', " | ");
     for cause in e.chain() {
         if let Some(roughcontact::Error::InvalidParameter { name, .. }) =
             cause.downcast_ref::<roughcontact::Error>().map(roughcontact::Error::root)
@@ -82,6 +121,8 @@ pub fn error_line(e: &anyhow::Error) -> String {
 }
 
 pub fn run(cli: Cli) -> Result<()> {
+    limits::check(&cli.command, &cli.limits)?;
+    let limits = cli.limits;
     match cli.command {
         Command::Surface(a) => surface::run(a),
         Command::Static(a) => static_cmd::run(a),
@@ -90,8 +131,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Free(a) => free::run(a),
         Command::Response(a) => response::run(a),
         Command::Frc(a) => frc::run(a),
-        Command::Study(a) => study::run(a),
-        Command::Compare(a) => compare::run(a),
+        Command::Study(a) => study::run(a, &limits),
+        Command::Compare(a) => compare::run(a, &limits),
         Command::Bench(a) => bench::run(a),
     }
 }
@@ -119,9 +160,10 @@ impl OutputArgs {
     /// Print `value` as JSON when `--json`, else the human text.
     pub fn emit(&self, value: &serde_json::Value, human: &str) {
         if self.json {
-            println!("{}", serde_json::to_string_pretty(value).expect("JSON serialisation"));
+            let text = serde_json::to_string_pretty(value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+            output::stdout(&format!("{text}\n"));
         } else {
-            print!("{human}");
+            output::stdout(human);
         }
     }
     /// A progress bar, hidden under `--json` or when stderr is not a terminal.

@@ -2,7 +2,8 @@
 //! rigid flat, its power-law fit P* = k (δ*)^n over a stated window, force.csv and a log-log
 //! plot with the fit.
 
-use super::case_args::CaseArgs;
+use super::case_args::{inputs, CaseArgs, TimeoutArgs};
+use anyhow::Context;
 use super::OutputArgs;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
@@ -49,6 +50,8 @@ pub struct StaticCmd {
     #[arg(long, default_value_t = 1.0)]
     pub fit_to: f64,
     #[command(flatten)]
+    pub timeout: TimeoutArgs,
+    #[command(flatten)]
     pub out: OutputArgs,
 }
 
@@ -62,7 +65,7 @@ pub fn run(a: StaticCmd) -> Result<()> {
         MesherArg::Gmsh => Mesher::Gmsh,
     };
     let (case, space_note) = a.case.case(mesher, a.layers, 1)?;
-    let curve = solve(&a, &case, mesher)?;
+    let curve = solve(&a, &case, mesher).with_context(|| inputs(&case))?;
     let norm = curve.normalized();
     let window = (a.fit_from * case.delta_max, a.fit_to * case.delta_max);
     let fitted: Vec<(f64, f64)> = curve
@@ -93,6 +96,7 @@ pub fn run(a: StaticCmd) -> Result<()> {
         "solver": curve.solver,
         "space": if case.space == Space::TwoD { "2d" } else { "3d" },
         "space_note": space_note,
+        "warnings": case.warnings(),
         "peak_memory_bytes": curve.peak_memory_bytes,
         "files": files,
     });
@@ -116,7 +120,7 @@ fn solve(a: &StaticCmd, case: &ContactCase, mesher: Mesher) -> Result<ForceCurve
         other => {
             let name = format!("{other:?}").to_lowercase();
             let work = roughcontact::fe::WorkDir::at(a.out.output.join(format!("work-{name}")))?;
-            roughcontact::solvers::solver_by_name(&name, mesher)?.solve(case, &work)?
+            roughcontact::solvers::solver_with_timeout(&name, mesher, a.timeout.duration())?.solve(case, &work)?
         }
     };
     if a.solver == SolverArg::Builtin {
@@ -141,11 +145,6 @@ fn write_files(
             vec![p.delta, p.force, n.0, n.1, p.contact_nodes.unwrap_or(0) as f64, p.contact_area.unwrap_or(0.0)]
         })
         .collect();
-    let csv = dir.write_csv(
-        "force.csv",
-        &["delta", "force", "delta_star", "force_star", "contact_nodes", "contact_area"],
-        &rows,
-    )?;
     let positive: Vec<(f64, f64)> = norm.iter().cloned().filter(|p| p.0 > 0.0 && p.1 > 0.0).collect();
     let mut plot =
         LinePlot::new(&format!("P*(δ*), {} solver", curve.solver), "δ* = δ / L", "P* = P / (A₀ E')").log_log();
@@ -154,8 +153,14 @@ fn write_files(
         let line: Vec<(f64, f64)> = fitted.iter().map(|p| (p.0, f.eval(p.0))).collect();
         plot.add(&format!("fit k = {:.4}, n = {:.4}", f.k, f.n), line, Style::Solid, 1);
     }
-    let svg = dir.file("force.svg");
-    plot.save(&svg)?;
+    // The figure is rendered (its data checked) before any file is written.
+    let svg_text = plot.to_svg()?;
+    let csv = dir.write_csv(
+        "force.csv",
+        &["delta", "force", "delta_star", "force_star", "contact_nodes", "contact_area"],
+        &rows,
+    )?;
+    let svg = dir.write("force.svg", svg_text.as_bytes())?;
     Ok([csv.display().to_string(), svg.display().to_string()])
 }
 

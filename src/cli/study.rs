@@ -3,7 +3,7 @@
 
 use anyhow::Result;
 use clap::Args;
-use roughcontact::solvers::solver_by_name;
+use roughcontact::solvers::solver_with_timeout;
 use roughcontact::study::dynamics::run_dynamics;
 use roughcontact::study::report::write_report;
 use roughcontact::study::{run_static, Progress, RunOptions, StudyConfig};
@@ -25,6 +25,8 @@ pub struct StudyCmd {
     /// Static solver, overriding the file's static.solver.
     #[arg(long)]
     pub solver: Option<String>,
+    #[command(flatten)]
+    pub timeout: super::case_args::TimeoutArgs,
     #[command(flatten)]
     pub out: super::OutputArgs,
 }
@@ -51,7 +53,7 @@ impl Progress for Bars<'_> {
     }
 }
 
-pub fn run(a: StudyCmd) -> Result<()> {
+pub fn run(a: StudyCmd, limits: &super::limits::LimitArgs) -> Result<()> {
     a.out.check()?;
     if a.seeds == Some(0) {
         anyhow::bail!("invalid parameter seeds = 0: need >= 1");
@@ -59,7 +61,11 @@ pub fn run(a: StudyCmd) -> Result<()> {
     let text = std::fs::read_to_string(&a.config)
         .map_err(|e| anyhow::anyhow!("cannot read study file {}: {e}", a.config.display()))?;
     let cfg = StudyConfig::parse(&text, &a.config)?;
-    let solver = solver_by_name(a.solver.as_deref().unwrap_or(&cfg.statics.solver), cfg.statics.mesh.mesher)?;
+    let seeds = cfg.seeds(a.seeds);
+    let estimate = super::limits::study(&cfg, seeds, a.quick);
+    super::limits::check_estimate(&format!("study {} with {seeds} seed(s)", a.config.display()), estimate, limits)?;
+    let name = a.solver.as_deref().unwrap_or(&cfg.statics.solver);
+    let solver = solver_with_timeout(name, cfg.statics.mesh.mesher, a.timeout.duration())?;
     let out = a.out.create()?;
     let mut bars = Bars { out: &a.out, bar: None };
     let res = run_static(&cfg, &out, RunOptions { quick: a.quick, seeds: a.seeds }, solver.as_ref(), &mut bars)?;

@@ -23,10 +23,6 @@ pub fn run(a: SurfaceCmd) -> Result<()> {
         Some(SurfaceKind::Wm(p)) => Some(p.f_max()),
         _ => None,
     };
-    let dir = a.out.create()?;
-    let csv = dir.write("surface.csv", map.to_csv().as_bytes())?;
-    let vtk = dir.write("surface.vtk", map.to_vtk().as_bytes())?;
-    let svg = dir.file("surface.svg");
     let xs = map.coords();
     let rows: Vec<Vec<f64>> = (0..map.n).map(|i| (0..map.n).map(|j| map.at(i, j)).collect()).collect();
     let title = match a.surface.kind {
@@ -37,7 +33,12 @@ pub fn run(a: SurfaceCmd) -> Result<()> {
         super::KindArg::Paraboloid => format!("paraboloid R = {:e} m", a.surface.radius),
         super::KindArg::Flat => "flat surface".to_string(),
     };
-    roughcontact::plot::heatmap(&svg, &title, &xs, &xs, &rows)?;
+    // The figure first (its data checked), then every file.
+    let svg_text = roughcontact::plot::heatmap_svg(&title, &xs, &xs, &rows)?;
+    let dir = a.out.create()?;
+    let csv = dir.write("surface.csv", map.to_csv().as_bytes())?;
+    let vtk = dir.write("surface.vtk", map.to_vtk().as_bytes())?;
+    let svg = dir.write("surface.svg", svg_text.as_bytes())?;
     let files: Vec<String> = [csv, vtk, svg].iter().map(|p| p.display().to_string()).collect();
     let v = json!({
         "kind": format!("{:?}", a.surface.kind).to_lowercase(),

@@ -12,6 +12,11 @@ use crate::surface::HeightMap;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
+/// The largest admissible Young's modulus (Pa).
+pub const MAX_YOUNG: f64 = 1e18;
+/// Above this Poisson's ratio linear elements lock ([`ContactCase::warnings`]).
+pub const LOCKING_POISSON: f64 = 0.49;
+
 /// Constitutive law of the block.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "lowercase")]
@@ -64,6 +69,12 @@ impl Material {
     pub fn validate(&self) -> Result<()> {
         let (e, nu) = (self.young(), self.poisson());
         require(e.is_finite() && e > 0.0, "young", e, "Young's modulus must be > 0 (Pa)")?;
+        require(
+            e <= MAX_YOUNG,
+            "young",
+            e,
+            "Young's modulus must be <= 1e18 Pa (a million times diamond's; larger values overflow the stiffness)",
+        )?;
         require(nu > -1.0 && nu < 0.5, "poisson", nu, "Poisson's ratio must be in (-1, 0.5)")?;
         if let Material::Bilinear { yield_strength, tangent_modulus, .. } = *self {
             require(
@@ -100,6 +111,12 @@ impl ContactCase {
     pub fn validate(&self) -> Result<()> {
         self.material.validate()?;
         require(self.delta_max.is_finite() && self.delta_max > 0.0, "delta-max", self.delta_max, "must be > 0 (m)")?;
+        require(
+            self.delta_max < self.surface.length,
+            "delta-max",
+            self.delta_max,
+            &format!("must be < the block edge L = {:e} m (the flat would pass through the block)", self.surface.length),
+        )?;
         require(self.steps >= 1, "steps", self.steps, "must be >= 1")?;
         require(self.mesh.refinement >= 1, "refinement", self.mesh.refinement, "must be >= 1")?;
         require(self.mesh.layers >= 1, "layers", self.mesh.layers, "must be >= 1")?;
@@ -111,6 +128,19 @@ impl ContactCase {
             "element order must be 1 or 2",
         )?;
         Ok(())
+    }
+    /// Warnings on a valid case whose results are doubtful: volumetric locking of linear
+    /// elements near incompressibility (ν > 0.49).
+    pub fn warnings(&self) -> Vec<String> {
+        let nu = self.material.poisson();
+        let mut w = Vec::new();
+        if nu > LOCKING_POISSON && self.mesh.order == 1 {
+            w.push(format!(
+                "Poisson's ratio {nu} > {LOCKING_POISSON} with linear elements: volumetric locking makes the block too stiff \
+                 (the force is overestimated); use quadratic elements (order 2) or ν <= {LOCKING_POISSON}"
+            ));
+        }
+        w
     }
     /// The δ schedule: δ_i = i δ_max / steps, i = 1..steps.
     pub fn deltas(&self) -> Vec<f64> {

@@ -119,11 +119,14 @@ impl LinePlot {
         }
     }
 
-    /// Render to an SVG string.
+    /// Render to an SVG string. The axis ranges are checked first ([`check_axis`]): a figure
+    /// whose data cannot be drawn is an error, never a hang or a panic in the plotting code.
     pub fn to_svg(&self) -> Result<String> {
         let (w, h) = self.size.unwrap_or((900, 600));
         let xr = self.x_range.unwrap_or_else(|| self.range(|p| p.0, self.log_x));
         let yr = self.y_range.unwrap_or_else(|| self.range(|p| p.1, self.log_y));
+        check_axis(&self.title, "x", xr, self.log_x)?;
+        check_axis(&self.title, "y", yr, self.log_y)?;
         let mut svg = String::new();
         {
             let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
@@ -250,6 +253,43 @@ impl LinePlot {
     }
 }
 
+/// The largest magnitude an axis may reach, and the smallest span (linear) or lowest value
+/// (log) it may have: beyond them the tick computation of the plotting library loops for
+/// ever or overflows. Data outside is refused with an error naming the figure.
+pub const AXIS_LIMIT: f64 = 1e250;
+/// The most decades a log axis may span.
+pub const MAX_DECADES: f64 = 100.0;
+
+/// Check that the range `(lo, hi)` of axis `axis` of figure `title` can be drawn: finite,
+/// increasing, within [`AXIS_LIMIT`], a span the ticks can resolve and, on a log axis,
+/// positive and at most [`MAX_DECADES`] decades.
+pub fn check_axis(title: &str, axis: &str, (lo, hi): (f64, f64), log: bool) -> Result<()> {
+    let fail = |why: &str| {
+        Err(Error::Numerical {
+            context: format!("figure '{title}'"),
+            detail: format!("the {axis} values span [{lo:e}, {hi:e}]: {why}; nothing was written"),
+        })
+    };
+    if !(lo.is_finite() && hi.is_finite() && hi > lo) {
+        return fail("not a finite increasing range");
+    }
+    let big = lo.abs().max(hi.abs());
+    if big > AXIS_LIMIT {
+        return fail(&format!("magnitudes above {AXIS_LIMIT:e} cannot be plotted"));
+    }
+    if log {
+        if lo < 1.0 / AXIS_LIMIT {
+            return fail(&format!("values below {:e} cannot be plotted on a log axis", 1.0 / AXIS_LIMIT));
+        }
+        if (hi / lo).log10() > MAX_DECADES {
+            return fail(&format!("more than {MAX_DECADES} decades on a log axis"));
+        }
+    } else if !(hi - lo > 1e-12 * big && hi - lo > 1.0 / AXIS_LIMIT) {
+        return fail("a span too small to resolve in double precision");
+    }
+    Ok(())
+}
+
 fn plot_err<E: std::fmt::Debug>(e: E) -> Error {
     Error::Other(format!("plotting failed: {e:?}"))
 }
@@ -257,6 +297,30 @@ fn plot_err<E: std::fmt::Debug>(e: E) -> Error {
 /// A height map `z[i][j]` at `x[i]`, `y[j]` as a colour image with a colour bar; axes in µm,
 /// heights in nm. Written atomically to `path` as SVG.
 pub fn heatmap(path: &Path, title: &str, x: &[f64], y: &[f64], z: &[Vec<f64>]) -> Result<()> {
+    crate::report::write_atomic(path, heatmap_svg(title, x, y, z)?.as_bytes())
+}
+
+/// The SVG text of [`heatmap`]; its data are checked first ([`check_axis`]; every height
+/// finite), so an error comes before anything is drawn or written.
+pub fn heatmap_svg(title: &str, x: &[f64], y: &[f64], z: &[Vec<f64>]) -> Result<String> {
+    let fail = |detail: String| Error::Numerical { context: format!("figure '{title}'"), detail };
+    if x.len() < 2 || y.len() < 2 || z.len() != x.len() || z.iter().any(|r| r.len() != y.len()) {
+        return Err(fail(format!("a height map needs at least 2 x 2 points and one z per (x, y), got {} x {}", x.len(), y.len())));
+    }
+    if let Some(v) = z.iter().flatten().find(|v| !v.is_finite()) {
+        return Err(fail(format!("a height is {v}; nothing was written")));
+    }
+    let zmin = z.iter().flatten().cloned().fold(f64::INFINITY, f64::min);
+    let zmax = z.iter().flatten().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let (xb, zb) = (x.iter().chain(y).fold(0.0, |m: f64, v| m.max(v.abs())), zmin.abs().max(zmax.abs()));
+    if !(xb <= AXIS_LIMIT * 1e-6 && zb <= AXIS_LIMIT * 1e-9) {
+        return Err(fail(format!("coordinates up to {xb:e} m and heights up to {zb:e} m cannot be plotted; nothing was written")));
+    }
+    let flat = !(zmax - zmin > 1e-12 * zmax.abs().max(zmin.abs()) && zmax - zmin > 1.0 / AXIS_LIMIT);
+    let span = if flat { zmax.abs().max(1e-9) } else { zmax - zmin };
+    check_axis(title, "x (µm)", (x[0] * 1e6, x[x.len() - 1] * 1e6), false)?;
+    check_axis(title, "y (µm)", (y[0] * 1e6, y[y.len() - 1] * 1e6), false)?;
+    check_axis(title, "z (nm)", (zmin * 1e9, (zmin + span) * 1e9), false)?;
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (820, 700)).into_drawing_area();
@@ -264,9 +328,6 @@ pub fn heatmap(path: &Path, title: &str, x: &[f64], y: &[f64], z: &[Vec<f64>]) -
         let (main, bar) = root.split_horizontally(680);
         let (x0, x1) = (x[0] * 1e6, x[x.len() - 1] * 1e6);
         let (y0, y1) = (y[0] * 1e6, y[y.len() - 1] * 1e6);
-        let zmin = z.iter().flatten().cloned().fold(f64::INFINITY, f64::min);
-        let zmax = z.iter().flatten().cloned().fold(f64::NEG_INFINITY, f64::max);
-        let span = if zmax > zmin { zmax - zmin } else { 1.0 };
         let cmap = |v: f64| ViridisRGB::get_color(((v - zmin) / span).clamp(0.0, 1.0));
         let mut chart = ChartBuilder::on(&main)
             .caption(title, ("sans-serif", 20))
@@ -316,7 +377,7 @@ pub fn heatmap(path: &Path, title: &str, x: &[f64], y: &[f64], z: &[Vec<f64>]) -
         .map_err(plot_err)?;
         root.present().map_err(plot_err)?;
     }
-    crate::report::write_atomic(path, svg.as_bytes())
+    Ok(svg)
 }
 
 /// Several [`LinePlot`]s side by side in one SVG (left to right), e.g. a log-log fit with its

@@ -62,10 +62,30 @@ impl OutputDir {
         Ok(path)
     }
 
-    /// Write a CSV file from a header and rows of numbers (full precision).
+    /// Write a CSV file from a header and rows of numbers (full precision). A non-finite
+    /// number is an error naming the file, row and column, and nothing is written: a result
+    /// with NaN or infinity is never written as a success.
     pub fn write_csv(&self, name: &str, header: &[&str], rows: &[Vec<f64>]) -> Result<PathBuf> {
+        check_finite(name, header, rows)?;
         self.write(name, csv_string(header, rows).as_bytes())
     }
+}
+
+/// Every number of a result table `name` finite, else an error naming the first that is not.
+pub fn check_finite(name: &str, header: &[&str], rows: &[Vec<f64>]) -> Result<()> {
+    for (r, row) in rows.iter().enumerate() {
+        if let Some((c, v)) = row.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(Error::Numerical {
+                context: format!("result {name}"),
+                detail: format!(
+                    "row {} column '{}' is {v}: the computation did not give a finite answer, not written",
+                    r + 1,
+                    header.get(c).copied().unwrap_or("?")
+                ),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Write a file atomically: write a temporary file in the same directory, then rename.

@@ -17,7 +17,8 @@ pub use builtin_gmsh::BuiltinOnGmsh;
 pub use winkler::WinklerSolver;
 
 use crate::error::{Error, Result};
-use crate::external::{CalculiX, FenicsX, FreeFem};
+use crate::external::{CalculiX, FenicsX, FreeFem, Gmsh};
+use std::time::Duration;
 use crate::fe::{BuiltinSolver, ContactSolver, Mesher};
 
 /// One registered solver.
@@ -70,6 +71,19 @@ pub fn solver_by_name(name: &str, mesher: Mesher) -> Result<Box<dyn ContactSolve
         Some(e) => Ok((e.build)(mesher)),
         None => Err(Error::param("solver", name, &format!("solvers are {}", names().join(", ")))),
     }
+}
+
+/// [`solver_by_name`] with `timeout` for every external program it runs (Gmsh and the
+/// solver); the solvers that run no program are as [`solver_by_name`] builds them.
+pub fn solver_with_timeout(name: &str, mesher: Mesher, timeout: Duration) -> Result<Box<dyn ContactSolver>> {
+    let gmsh = Gmsh { timeout, ..Gmsh::default() };
+    Ok(match name {
+        "fenicsx" => Box::new(FenicsX { gmsh, timeout, ..FenicsX::default() }),
+        "freefem" => Box::new(FreeFem { gmsh, timeout, ..FreeFem::default() }),
+        "calculix" => Box::new(CalculiX { gmsh, timeout, ..CalculiX::default() }),
+        "builtin" if mesher == Mesher::Gmsh => Box::new(BuiltinOnGmsh { gmsh }),
+        other => solver_by_name(other, mesher)?,
+    })
 }
 
 #[cfg(test)]

@@ -59,7 +59,7 @@ impl HeightMap {
         xs.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * (a.abs() + b.abs() + 1e-300));
         let x0 = xs[0];
         let length = xs[xs.len() - 1] - x0;
-        if xs.len() != n || length.is_nan() || length <= 0.0 {
+        if xs.len() != n || !length.is_finite() || length <= 0.0 {
             return Err(perr(1, format!("x takes {} distinct values, expected N = {n}", xs.len())));
         }
         let h = length / (n - 1) as f64;

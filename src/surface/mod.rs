@@ -102,6 +102,18 @@ impl HeightMap {
             }
             SurfaceKind::Flat { .. } => vec![0.0; n * n],
         };
+        if let Some(bad) = z.iter().find(|v| !v.is_finite()) {
+            let (name, value) = match kind {
+                SurfaceKind::Wm(p) => ("roughness", p.roughness),
+                SurfaceKind::Paraboloid { radius, .. } => ("radius", *radius),
+                SurfaceKind::Flat { length } => ("length", *length),
+            };
+            return Err(crate::error::Error::param(
+                name,
+                format!("{value:e}"),
+                &format!("the heights overflow (a height is {bad}); the surface cannot be represented in double precision"),
+            ));
+        }
         Ok(HeightMap { length, n, z, source: Some(kind.clone()) })
     }
 

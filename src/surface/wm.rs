@@ -71,10 +71,35 @@ impl WmParams {
         require(self.roughness.is_finite() && self.roughness > 0.0, "roughness", self.roughness, "G must be > 0 (m)")?;
         require(self.length.is_finite() && self.length > 0.0, "length", self.length, "L must be > 0 (m)")?;
         require(self.cutoff > 0.0, "cutoff", self.cutoff, "L_s must be > 0 (m)")?;
-        require(self.cutoff < self.length, "cutoff", self.cutoff, &format!("L_s must be < L = {}", self.length))?;
+        require(self.cutoff < self.length, "cutoff", self.cutoff, &format!("L_s must be < L = {:e}", self.length))?;
+        require(
+            (2.0 * PI / self.cutoff).is_finite() && (self.length / self.cutoff).is_finite(),
+            "cutoff",
+            self.cutoff,
+            &format!("L/L_s = {:e}: the highest frequency 2π/L_s overflows", self.length / self.cutoff),
+        )?;
         require(self.gamma.is_finite() && self.gamma > 1.0, "gamma", self.gamma, "γ must be > 1")?;
         require(self.ridges >= 1, "ridges", self.ridges, "M must be >= 1")?;
+        require(
+            self.prefactor().is_finite() && self.prefactor() > 0.0,
+            "roughness",
+            self.roughness,
+            &format!(
+                "the height scale L (G/L)^(D-2) = {:e} m is not a finite positive number for L = {:e} m",
+                self.prefactor(),
+                self.length
+            ),
+        )?;
         Ok(())
+    }
+
+    /// The number of plane waves (ridges × frequencies), as a float so that absurd
+    /// parameters (γ → 1, huge L/L_s) give a large number rather than an overflow; call after
+    /// [`WmParams::validate`] for a meaningful value.
+    pub fn waves(&self) -> f64 {
+        let freqs = ((self.length / self.cutoff).ln() / self.gamma.ln()).floor() + 1.0;
+        let ridges = self.ridges as f64 + if self.indexing == RidgeIndexing::FromZero { 1.0 } else { 0.0 };
+        ridges * freqs.max(1.0)
     }
 
     /// f_max = floor(ln(L/L_s) / ln γ).
