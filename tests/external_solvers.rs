@@ -38,6 +38,9 @@ fn max_rel_diff(a: &ForceCurve, b: &ForceCurve) -> f64 {
 
 #[test]
 fn three_solvers_agree_on_the_rough_block() {
+    if !common::have(&["gmsh", "fenicsx", "freefem", "calculix"]) {
+        return;
+    }
     let fx = solve(&FenicsX::default(), STEEL);
     let ff = solve(&FreeFem::default(), STEEL);
     let cx = solve(&CalculiX::default(), STEEL);
@@ -53,6 +56,9 @@ fn three_solvers_agree_on_the_rough_block() {
 
 #[test]
 fn external_solvers_agree_with_the_builtin_solver_on_the_same_gmsh_mesh() {
+    if !common::have(&["gmsh", "fenicsx", "calculix"]) {
+        return;
+    }
     let builtin = solve(&BuiltinOnGmsh::default(), STEEL);
     let fx = solve(&FenicsX::default(), STEEL);
     let cx = solve(&CalculiX::default(), STEEL);
@@ -65,6 +71,9 @@ fn external_solvers_agree_with_the_builtin_solver_on_the_same_gmsh_mesh() {
 
 #[test]
 fn fenicsx_under_mpirun_gives_the_serial_result() {
+    if !common::have(&["gmsh", "fenicsx", "mpirun"]) {
+        return;
+    }
     let serial = solve(&FenicsX::default(), STEEL);
     let parallel = solve(&FenicsX::parallel(2), STEEL);
     assert_eq!(parallel.solver, "fenicsx-mpi");
@@ -81,6 +90,9 @@ fn fenicsx_under_mpirun_gives_the_serial_result() {
 
 #[test]
 fn the_gmsh_mesh_passes_through_every_height_map_point() {
+    if !common::have(&["gmsh"]) {
+        return;
+    }
     let case = sample_rough_case(STEEL, 9).unwrap();
     let work = WorkDir::temporary().unwrap();
     let (path, _) = Gmsh::default().mesh(&case, work.path(), MeshFormat::Msh41, 1).unwrap();
@@ -102,6 +114,9 @@ fn the_gmsh_mesh_passes_through_every_height_map_point() {
 
 #[test]
 fn calculix_and_fenicsx_elastic_plastic_agree_with_the_builtin_solver() {
+    if !common::have(&["gmsh", "fenicsx", "calculix"]) {
+        return;
+    }
     // docs/theory.md, the static contact problem cases E_t = 10 GPa with Y = 250 MPa (strongly plastic here: the force falls
     // to ~1/3 of the elastic one) and Y = 1619 MPa. The plastic curve depends on the load
     // increments (for every solver: 4 vs 16 steps moves it by 1.9 % at Y = 250 MPa), so the
@@ -133,6 +148,9 @@ fn calculix_and_fenicsx_elastic_plastic_agree_with_the_builtin_solver() {
 
 #[test]
 fn flat_block_in_full_contact_lies_between_the_uniaxial_bounds() {
+    if !common::have(&["gmsh", "freefem"]) {
+        return;
+    }
     // Flat top, bottom clamped, every top node pressed by δ: P is linear in δ and, since
     // linear fields are exact in the FE space, bounded by the uniaxial-stress block
     // (P = E A δ / L, lateral freedom everywhere) and the uniaxial-strain block
@@ -180,6 +198,9 @@ fn csv_forces(path: &Path) -> Vec<f64> {
 
 #[test]
 fn a_deck_run_by_its_own_run_sh_gives_the_toolkit_curve() {
+    if !common::have(&["gmsh", "fenicsx", "freefem", "calculix"]) {
+        return;
+    }
     let out = tempfile::tempdir().unwrap();
     for (solver, csv) in
         [("freefem", "curve_freefem.csv"), ("fenicsx", "curve_fenicsx.csv"), ("calculix", "contact.dat")]
@@ -258,6 +279,9 @@ fn external_status(r: Result<ForceCurve, Error>) -> (String, String) {
 
 #[test]
 fn a_solver_missing_from_the_path_names_its_debian_package() {
+    if !common::have(&["gmsh"]) {
+        return;
+    }
     let case = sample_rough_case(STEEL, 5).unwrap();
     let mut ff = FreeFem::default();
     ff.program.search_path = Some("/nonexistent".into());
@@ -272,6 +296,9 @@ fn a_solver_missing_from_the_path_names_its_debian_package() {
 
 #[test]
 fn a_nonzero_exit_is_an_error_with_the_log_tail() {
+    if !common::have(&["gmsh", "calculix"]) {
+        return;
+    }
     let case = sample_rough_case(STEEL, 5).unwrap();
     let (ff, _bin) = fake_freefem("echo 'fatal: singular matrix' >&2; exit 3", DEFAULT);
     let (status, tail) = external_status(ff.solve(&case, &WorkDir::temporary().unwrap()));
@@ -294,6 +321,9 @@ const DEFAULT: Duration = Duration::from_secs(60);
 
 #[test]
 fn a_solver_running_past_the_timeout_is_killed() {
+    if !common::have(&["gmsh"]) {
+        return;
+    }
     let case = sample_rough_case(STEEL, 5).unwrap();
     // The fake starts a grandchild (as mpirun starts ranks): it must die too.
     let (ff, _bin) = fake_freefem("sleep 30 &\necho $! > grandchild.pid\nwait", Duration::from_secs(1));
@@ -311,6 +341,9 @@ fn a_solver_running_past_the_timeout_is_killed() {
 
 #[test]
 fn missing_or_garbled_output_is_an_error_not_a_curve() {
+    if !common::have(&["gmsh"]) {
+        return;
+    }
     let case = sample_rough_case(STEEL, 5).unwrap();
     // Exit 0, no output file.
     let (ff, _bin) = fake_freefem("exit 0", DEFAULT);
@@ -336,6 +369,9 @@ fn missing_or_garbled_output_is_an_error_not_a_curve() {
 
 #[test]
 fn fenicsx_plane_strain_agrees_with_the_builtin_solver() {
+    if !common::have(&["gmsh", "fenicsx"]) {
+        return;
+    }
     // The section y = 0 of the sample surface, 17 grid points, plane strain (forces × L).
     let mut case = sample_rough_case(STEEL, 17).unwrap();
     case.space = Space::TwoD;
@@ -362,6 +398,9 @@ fn static_json(dir: &Path, solver: &str) -> serde_json::Value {
 
 #[test]
 fn static_with_an_external_solver_reports_like_the_builtin_one() {
+    if !common::have(&["gmsh", "calculix"]) {
+        return;
+    }
     let dir = tempfile::tempdir().unwrap();
     let builtin = static_json(dir.path(), "builtin");
     let calculix = static_json(dir.path(), "calculix");
@@ -382,6 +421,9 @@ fn static_with_an_external_solver_reports_like_the_builtin_one() {
 
 #[test]
 fn quadratic_elements_agree_across_solvers() {
+    if !common::have(&["gmsh", "fenicsx", "freefem", "calculix"]) {
+        return;
+    }
     // Tet10 (Gmsh -order 2; FreeFEM: P2 on the linear mesh, the same straight-sided space).
     let mut case = sample_rough_case(STEEL, 5).unwrap();
     case.mesh.order = 2;

@@ -47,7 +47,8 @@ pub fn parse_msh(bytes: &[u8], path: &Path) -> Result<Mesh> {
     let nodes = msh.data.nodes.as_ref().ok_or_else(|| fail(0, "no $Nodes section".into()))?;
     let elements = msh.data.elements.as_ref().ok_or_else(|| fail(0, "no $Elements section".into()))?;
     let entities = msh.data.entities.as_ref().ok_or_else(|| fail(0, "no $Entities section".into()))?;
-    let coords = node_coordinates(nodes);
+    let text_tags = if msh.header.file_type == 0 { ascii_node_tags(bytes) } else { None };
+    let coords = node_coordinates(nodes, text_tags.as_deref()).map_err(|m| fail(0, m))?;
     let (dim, kind, cell_tags) = cell_blocks(elements).map_err(|m| fail(0, m))?;
     let (points, index) = referenced_nodes(&coords, &cell_tags, dim).map_err(|m| fail(0, m))?;
     let cells: Vec<Vec<usize>> =
@@ -56,27 +57,77 @@ pub fn parse_msh(bytes: &[u8], path: &Path) -> Result<Mesh> {
     Ok(Mesh { dim: dim as usize, kind, nodes: points, cells, node_sets })
 }
 
-/// Node tag -> coordinates.
-fn node_coordinates(nodes: &mshio::Nodes<u64, i32, f64>) -> HashMap<u64, [f64; 3]> {
+/// The node tags of each block of an ASCII file's `$Nodes` section, as written (`mshio`
+/// drops them when they are contiguous, which hides a tag given twice); `None` when the
+/// section cannot be read this way (then `mshio`'s reading stands).
+fn ascii_node_tags(bytes: &[u8]) -> Option<Vec<Vec<u64>>> {
+    let start = find(bytes, b"$Nodes")?;
+    let rest = &bytes[start..];
+    let end = find(rest, b"$EndNodes")?;
+    let text = std::str::from_utf8(&rest[..end]).ok()?;
+    let mut lines = text.lines().skip(1).map(str::trim).filter(|l| !l.is_empty());
+    let head: Vec<u64> = lines.next()?.split_whitespace().map(|v| v.parse().ok()).collect::<Option<_>>()?;
+    let mut blocks = Vec::new();
+    for _ in 0..*head.first()? {
+        let b: Vec<i64> = lines.next()?.split_whitespace().map(|v| v.parse().ok()).collect::<Option<_>>()?;
+        let count = usize::try_from(*b.get(3)?).ok()?;
+        let tags: Vec<u64> = (0..count).map(|_| lines.next()?.parse().ok()).collect::<Option<_>>()?;
+        for _ in 0..count {
+            lines.next()?;
+        }
+        blocks.push(tags);
+    }
+    Some(blocks)
+}
+
+/// Node tag -> coordinates; a tag given twice is an error. `text_tags`: the tags of each
+/// block as written in an ASCII file ([`ascii_node_tags`]), which take precedence.
+fn node_coordinates(
+    nodes: &mshio::Nodes<u64, i32, f64>,
+    text_tags: Option<&[Vec<u64>]>,
+) -> std::result::Result<HashMap<u64, [f64; 3]>, String> {
     let mut coords: HashMap<u64, [f64; 3]> = HashMap::new();
     let mut next_tag = nodes.min_node_tag;
-    for block in &nodes.node_blocks {
+    let mut add = |tag: u64, n: &mshio::Node<f64>| match coords.insert(tag, [n.x, n.y, n.z]) {
+        Some(_) => Err(format!("node tag {tag} appears twice in $Nodes")),
+        None => Ok(()),
+    };
+    let text_tags = text_tags.filter(|t| {
+        t.len() == nodes.node_blocks.len() && t.iter().zip(&nodes.node_blocks).all(|(t, b)| t.len() == b.nodes.len())
+    });
+    for (k, block) in nodes.node_blocks.iter().enumerate() {
+        if let Some(tags) = text_tags.map(|t| &t[k]) {
+            for (tag, n) in tags.iter().zip(&block.nodes) {
+                add(*tag, n)?;
+            }
+            continue;
+        }
         match &block.node_tags {
             Some(tags) => {
+                if tags.len() != block.nodes.len() {
+                    return Err(format!(
+                        "a node block lists {} tags for {} nodes (a tag appears twice in $Nodes)",
+                        tags.len(),
+                        block.nodes.len()
+                    ));
+                }
                 for (&tag, &i) in tags {
-                    let n = &block.nodes[i];
-                    coords.insert(tag, [n.x, n.y, n.z]);
+                    let n = block.nodes.get(i).ok_or_else(|| format!("node tag {tag} has no coordinates"))?;
+                    add(tag, n)?;
                 }
             }
             None => {
                 for n in &block.nodes {
-                    coords.insert(next_tag, [n.x, n.y, n.z]);
+                    add(next_tag, n)?;
                     next_tag += 1;
                 }
             }
         }
     }
-    coords
+    if coords.len() as u64 != nodes.num_nodes {
+        return Err(format!("$Nodes announces {} nodes and lists {}", nodes.num_nodes, coords.len()));
+    }
+    Ok(coords)
 }
 
 /// The cells: the element blocks of the highest dimension, all of one supported kind, as
@@ -149,9 +200,20 @@ fn boundary_sets(
         for &group in group_tags.get(&block.entity_tag).map(|v| v.as_slice()).unwrap_or(&[]) {
             let group = group.abs();
             let name = names.get(&(dim - 1, group)).cloned().unwrap_or_else(|| default_name(group));
-            let set = node_sets.entry(name).or_default();
+            let set = node_sets.entry(name.clone()).or_default();
             for e in &block.elements {
-                set.extend(e.nodes.iter().filter_map(|t| index.get(t)));
+                for t in &e.nodes {
+                    // A boundary element on a node no cell uses (or no node at all) is an
+                    // inconsistent mesh, never silently dropped.
+                    let i = index.get(t).ok_or_else(|| {
+                        format!(
+                            "boundary element {} of group {name} references node tag {t}, which no {dim}D cell uses \
+                             (missing from $Nodes or a stray node)",
+                            e.element_tag
+                        )
+                    })?;
+                    set.push(*i);
+                }
             }
         }
     }

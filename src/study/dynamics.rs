@@ -70,6 +70,20 @@ pub struct DynamicsResults {
     pub reused: usize,
 }
 
+impl DynamicsResults {
+    /// Every stage that failed (a free-vibration point, a frequency-response curve), one line
+    /// each: the study reports them in report.md and then exits non-zero.
+    pub fn failures(&self) -> Vec<String> {
+        let free = self.free.iter().flat_map(|f| f.failures.iter().map(move |e| format!("free {}: {e}", f.label)));
+        let frc = self
+            .model1
+            .iter()
+            .chain(&self.model2)
+            .flat_map(|c| c.notes.iter().filter(|n| n.starts_with("FRC failed")).map(move |n| format!("{}: {n}", c.label)));
+        free.chain(frc).collect()
+    }
+}
+
 fn frc(osc: &Oscillator, model: &str, label: String, level: f64, omega: [f64; 2], points: usize) -> Result<FrcCurve> {
     let mut s =
         FrcSettings { method: Method::Continuation, omega_min: omega[0], omega_max: omega[1], ..Default::default() };

@@ -10,6 +10,7 @@
 pub mod locate;
 pub mod schema;
 pub mod validate;
+mod validate_more;
 
 pub use locate::{parse_toml, KeyPart};
 pub use schema::*;

@@ -74,6 +74,15 @@ pub fn fit(f: &FitOptions, loc: &Locator) -> Result<()> {
     Ok(())
 }
 
+/// A name that becomes part of a file name: letters, digits, '-', '_', '.', not starting
+/// with '.' (so never `..` or a path), at most 100 characters.
+pub fn file_name_ok(name: &str) -> bool {
+    !name.is_empty()
+        && name.len() <= 100
+        && !name.starts_with('.')
+        && name.chars().all(|ch| ch.is_ascii_alphanumeric() || "-_.".contains(ch))
+}
+
 /// Unique, non-empty names of `table`'s entries.
 fn names<'a>(table: &str, what: &str, names: impl Iterator<Item = &'a String>, loc: &Locator) -> Result<()> {
     let mut seen = HashSet::new();
@@ -83,6 +92,12 @@ fn names<'a>(table: &str, what: &str, names: impl Iterator<Item = &'a String>, l
         }
         if name.is_empty() {
             return Err(loc.error(&item(table, i), "missing value `name`"));
+        }
+        if !file_name_ok(name) {
+            return Err(loc.error(
+                &at(table, i, "name"),
+                &format!("'{name}': use letters, digits, '-', '_', '.' only, not starting with '.' (it names files)"),
+            ));
         }
     }
     Ok(())
@@ -103,6 +118,7 @@ pub fn study(cfg: &StudyConfig, loc: &Locator) -> Result<()> {
     }
     cases(cfg, loc)?;
     statics(&cfg.statics, loc)?;
+    super::validate_more::study(cfg, loc)?;
     fit(&cfg.fit, loc)?;
     let is_case = |c: &String| cfg.case.iter().any(|k| &k.name == c);
     if let Some(c) = cfg.quick.dynamics_cases.iter().flatten().find(|c| !is_case(c)) {
@@ -121,10 +137,10 @@ fn cases(cfg: &StudyConfig, loc: &Locator) -> Result<()> {
         if !seen.insert(&c.name) {
             return Err(loc.error(&at("case", i, "name"), &format!("duplicate case name '{}'", c.name)));
         }
-        if !c.name.chars().all(|ch| ch.is_ascii_alphanumeric() || "-_.".contains(ch)) {
+        if !file_name_ok(&c.name) {
             return Err(loc.error(
                 &at("case", i, "name"),
-                &format!("'{}': use letters, digits, '-', '_', '.' only (it names files)", c.name),
+                &format!("'{}': use letters, digits, '-', '_', '.' only, not starting with '.' (it names files)", c.name),
             ));
         }
         if !cfg.surface.iter().any(|s| s.name == c.surface) {
@@ -145,24 +161,24 @@ fn dynamics(d: &DynamicsSpec, is_case: &dyn Fn(&String) -> bool, loc: &Locator) 
     if d.u0_points < 3 {
         return Err(loc.error(&key(&["dynamics", "u0_points"]), "must be >= 3"));
     }
-    let omega_ok = |o: [f64; 2]| o[0] > 0.0 && o[1] > o[0];
+    let omega_ok = |o: [f64; 2]| o[0] > 0.0 && o[1] > o[0] && o[1].is_finite();
     if let Some(m1) = &d.model1 {
         if !omega_ok(m1.omega) {
-            return Err(loc.error(&key(&["dynamics", "model1", "omega"]), "need 0 < omega[0] < omega[1]"));
+            return Err(loc.error(&key(&["dynamics", "model1", "omega"]), "need 0 < omega[0] < omega[1], finite"));
         }
-        if let Some(f) = m1.forcing.iter().find(|f| f.is_nan() || **f <= 0.0) {
-            return Err(loc.error(&key(&["dynamics", "model1", "forcing"]), &format!("{f}: F̂ must be > 0")));
+        if let Some(f) = m1.forcing.iter().find(|f| !(f.is_finite() && **f > 0.0)) {
+            return Err(loc.error(&key(&["dynamics", "model1", "forcing"]), &format!("{f}: F̂ must be finite and > 0")));
         }
     }
     if let Some(m2) = &d.model2 {
         if !omega_ok(m2.omega) {
-            return Err(loc.error(&key(&["dynamics", "model2", "omega"]), "need 0 < omega[0] < omega[1]"));
+            return Err(loc.error(&key(&["dynamics", "model2", "omega"]), "need 0 < omega[0] < omega[1], finite"));
         }
         for (i, r) in m2.run.iter().enumerate() {
             let mut run = key(&["dynamics", "model2", "run"]);
             run.push(KeyPart::Index(i));
-            if r.z.is_nan() || r.z <= 0.0 {
-                return Err(loc.error(&child(&run, "z"), &format!("{}: Z must be > 0", r.z)));
+            if !(r.z.is_finite() && r.z > 0.0) {
+                return Err(loc.error(&child(&run, "z"), &format!("{}: Z must be finite and > 0", r.z)));
             }
             if let Some(c) = r.cases.iter().find(|c| !is_case(c)) {
                 return Err(loc.error(&child(&run, "cases"), &format!("no [[case]] named '{c}'")));
