@@ -10,6 +10,9 @@ use roughcontact::external::{gmsh, CalculiX, Deck, FenicsX, FreeFem, Gmsh};
 use roughcontact::fe::case::{MeshSpec, Mesher};
 use serde_json::json;
 
+/// The most MPI ranks of a FEniCSx deck.
+pub const MAX_RANKS: usize = 1024;
+
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DeckSolver {
     /// Only the geometry (block.geo) and the Gmsh command that meshes it.
@@ -38,6 +41,14 @@ pub struct DeckCmd {
 
 pub fn run(a: DeckCmd) -> Result<()> {
     a.out.check()?;
+    if let Some(r) = a.ranks {
+        if !(2..=MAX_RANKS).contains(&r) {
+            anyhow::bail!(
+                "invalid parameter --ranks = {r}: need 2 <= ranks <= {MAX_RANKS} (omit --ranks for a serial run; \
+                 more ranks than this leave most of them without cells of the mesh)"
+            );
+        }
+    }
     let (case, _) = a.case.case(Mesher::Gmsh, 1, a.order)?;
     let out = a.out.create()?;
     let dir = out.path().to_path_buf();

@@ -18,6 +18,10 @@ use rand_core::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
+/// The most plane waves a surface may have (each costs O(N²) per grid; 10⁶ is far beyond any
+/// meaningful W-M surface).
+pub const MAX_WAVES: f64 = 1e6;
+
 /// Which ridges the sum runs over.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -88,6 +92,15 @@ impl WmParams {
                 "the height scale L (G/L)^(D-2) = {:e} m is not a finite positive number for L = {:e} m",
                 self.prefactor(),
                 self.length
+            ),
+        )?;
+        require(
+            self.waves() <= MAX_WAVES,
+            "gamma",
+            self.gamma,
+            &format!(
+                "{:.1e} plane waves (M × (f_max + 1)) exceed {MAX_WAVES:e}: γ is too close to 1, L/L_s or M too large",
+                self.waves()
             ),
         )?;
         Ok(())
