@@ -72,7 +72,8 @@ pub fn parse_positive(s: &str) -> std::result::Result<f64, String> {
 /// The estimate of a generated or read surface.
 fn surface(s: &SurfaceArgs) -> Estimate {
     let waves = match (s.kind, s.kind()) {
-        (KindArg::Wm, SurfaceKind::Wm(p)) if p.validate().is_ok() => p.waves(),
+        // Invalid parameters are left to the command's own validation, which names them.
+        (KindArg::Wm, SurfaceKind::Wm(p)) if p.waves().is_finite() => p.waves(),
         _ => 1.0,
     };
     budget::surface(s.grid as f64, waves)
@@ -165,7 +166,7 @@ pub fn study(cfg: &roughcontact::study::StudyConfig, seeds: usize, quick: bool) 
         let Ok(i) = cfg.surface_index(&spec.surface) else { continue };
         let n = cfg.grid(i, quick) as f64;
         let waves = match cfg.surface_kind(i, 0) {
-            Ok(SurfaceKind::Wm(p)) if p.validate().is_ok() => p.waves(),
+            Ok(SurfaceKind::Wm(p)) if p.waves().is_finite() => p.waves(),
             _ => 1.0,
         };
         let dim = if cfg.statics.space == roughcontact::study::config::SpaceName::TwoD { 2.0 } else { 3.0 };

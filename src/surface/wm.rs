@@ -94,10 +94,12 @@ impl WmParams {
                 self.length
             ),
         )?;
+        let per_ridge = self.waves() / self.ridges as f64;
+        let (name, value) = if per_ridge > self.ridges as f64 { ("gamma", self.gamma) } else { ("ridges", self.ridges as f64) };
         require(
             self.waves() <= MAX_WAVES,
-            "gamma",
-            self.gamma,
+            name,
+            value,
             &format!(
                 "{:.1e} plane waves (M × (f_max + 1)) exceed {MAX_WAVES:e}: γ is too close to 1, L/L_s or M too large",
                 self.waves()
