@@ -4,13 +4,22 @@
 //! Every estimate is an order of magnitude (a factor of a few either way), computed in
 //! floating point so that absurd sizes (`--grid 100000`, `--steps 1e11`, a WM surface with
 //! 10⁹ ridges) overflow nothing. A run whose estimate exceeds a limit is refused with
-//! [`Error::Budget`], which says what it would need and which flag raises the limit.
+//! [`Exceeded`], which says what it would need and which flag raises the limit.
 //! Work is counted in elementary floating-point operations (flops).
 //!
 //! The estimators take plain numbers (this module sits at the bottom layer); the commands
 //! translate their inputs into them.
 
-use crate::error::{Error, Result};
+/// A run that would not fit: what it is, what it would need and the limit (with the flag
+/// that raises it). Its own type, so that this module depends on nothing (`anyhow` and the
+/// library's callers take it as any error).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{what} would need {needed}, more than the limit of {limit}")]
+pub struct Exceeded {
+    pub what: String,
+    pub needed: String,
+    pub limit: String,
+}
 
 /// The default memory limit when the machine's memory is unknown (bytes): 4 GiB.
 pub const DEFAULT_MEMORY: f64 = 4.0 * GIB;
@@ -64,24 +73,24 @@ impl Default for Budget {
 
 impl Budget {
     /// Refuse `e` when it exceeds a limit; `what` names the run (e.g. `surface --grid 100000`).
-    pub fn check(&self, what: &str, e: Estimate) -> Result<()> {
+    pub fn check(&self, what: &str, e: Estimate) -> Result<(), Exceeded> {
         let bad = |v: f64, max: f64| !(v <= max);
         if bad(e.bytes, self.max_bytes) {
-            return Err(Error::Budget {
+            return Err(Exceeded {
                 what: what.into(),
                 needed: format!("about {} of memory", bytes(e.bytes)),
                 limit: format!("{} (raise it with --max-memory)", bytes(self.max_bytes)),
             });
         }
         if bad(e.flops, self.max_flops) {
-            return Err(Error::Budget {
+            return Err(Exceeded {
                 what: what.into(),
                 needed: format!("about {:.1e} floating-point operations", e.flops),
                 limit: format!("{:.1e} (raise it with --max-work)", self.max_flops),
             });
         }
         if bad(e.files, MAX_FILES) {
-            return Err(Error::Budget {
+            return Err(Exceeded {
                 what: what.into(),
                 needed: format!("{:.1e} output files", e.files),
                 limit: format!("{MAX_FILES:.0} files per run"),

@@ -58,11 +58,6 @@ pub enum Error {
     #[error("{program} failed ({status}); command: {command}; work dir: {workdir}\n--- log tail ---\n{log_tail}")]
     External { program: String, command: String, workdir: PathBuf, status: String, log_tail: String },
 
-    /// A run that would not fit the machine ([`crate::budget`]): what it is, what it would
-    /// need and the limit (with the flag that raises it).
-    #[error("{what} would need {needed}, more than the limit of {limit}")]
-    Budget { what: String, needed: String, limit: String },
-
     /// Anything else, with an explanation.
     #[error("{0}")]
     Other(String),
@@ -70,11 +65,12 @@ pub enum Error {
 
 impl Error {
     /// Convenience constructor for [`Error::InvalidParameter`].
-    /// A number in `value` prints in its shorter form, plain or scientific ([`number`]).
+    /// A number in `value` whose plain form is unreadably long (`1e308` as 309 digits)
+    /// prints in scientific form ([`number`]).
     pub fn param(name: &str, value: impl std::fmt::Display, reason: &str) -> Error {
         let value = value.to_string();
         let value = match value.parse::<f64>() {
-            Ok(v) if value.len() > 10 || value.contains('.') => number(v),
+            Ok(v) if value.len() > 16 => number(v),
             _ => value,
         };
         Error::InvalidParameter { name: name.to_string(), value, reason: reason.to_string() }
@@ -125,5 +121,6 @@ mod tests {
         assert_eq!(super::number(1e308), "1e308");
         assert_eq!(super::Error::param("young", 1e308, "x").to_string(), "invalid parameter young = 1e308: x");
         assert_eq!(super::Error::param("grid", 100000, "x").to_string(), "invalid parameter grid = 100000: x");
+        assert_eq!(super::Error::param("g", 1e-20, "x").to_string(), "invalid parameter g = 1e-20: x");
     }
 }

@@ -24,14 +24,17 @@ fn refused(args: &[&str]) -> String {
 
 #[test]
 fn validation_names_the_flag_and_the_reason() {
-    // Negative numbers reach the range check on every flag, in scientific form.
+    // Negative numbers reach the range check on every flag (a long plain form prints in
+    // scientific form: -1e-20, not twenty zeros).
     let e = refused(&["surface", "--roughness", "-1e-11"]);
-    assert!(e.contains("roughness = -1e-11") && e.contains("G must be > 0"), "{e}");
+    assert!(e.contains("roughness = -0.00000000001") && e.contains("G must be > 0"), "{e}");
+    let e = refused(&["surface", "--roughness", "-1e-20"]);
+    assert!(e.contains("roughness = -1e-20"), "{e}");
     let e = refused(&["surface", "--cutoff", "-1.5e-7"]);
     assert!(e.contains("cutoff"), "{e}");
     // δ_max deeper than the block.
     let e = refused(&["static", "--delta-max", "2e-6"]);
-    assert!(e.contains("delta-max = 2e-6") && e.contains("block edge"), "{e}");
+    assert!(e.contains("delta-max = 0.000002") && e.contains("block edge"), "{e}");
     // Plane strain on a surface that varies in y: refused, saying why and what to do.
     let e = refused(&["static", "--delta-max", "1e-8", "--space", "2d", "--ridges", "3", "--grid", "8"]);
     assert!(e.contains("varies in y") && e.contains("--space 3d"), "{e}");
@@ -73,8 +76,32 @@ fn the_size_budget_refuses_what_cannot_fit_before_starting() {
         &["static", "--delta-max", "1e-8", "--layers", "100000000"],
         &["static", "--delta-max", "1e-8", "--refine", "100000"],
         &["free", "--exponent", "1.5", "--points", "100000000000"],
-        &["response", "--exponent", "1.5", "--damping", "0.05", "--force", "0.1", "--omega", "1", "--periods", "1000000000"],
-        &["frc", "--exponent", "1.5", "--damping", "0.05", "--force", "0.1", "--method", "sweep", "--sweep-points", "100000000000"],
+        &[
+            "response",
+            "--exponent",
+            "1.5",
+            "--damping",
+            "0.05",
+            "--force",
+            "0.1",
+            "--omega",
+            "1",
+            "--periods",
+            "1000000000",
+        ],
+        &[
+            "frc",
+            "--exponent",
+            "1.5",
+            "--damping",
+            "0.05",
+            "--force",
+            "0.1",
+            "--method",
+            "sweep",
+            "--sweep-points",
+            "100000000000",
+        ],
     ];
     for args in cases {
         let e = refused(args);

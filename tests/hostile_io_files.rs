@@ -79,7 +79,12 @@ fn the_base_study_is_valid() {
 fn values_that_failed_in_the_report_are_named_with_file_line_and_key() {
     // (replace, by, key named, text on the line named)
     let cases: &[(&str, &str, &str, &str)] = &[
-        ("omega = [0.8, 1.2]\npoints = 20\n\n[dynamics.model2]", "omega = [0.8, inf]\npoints = 20\n\n[dynamics.model2]", "model1.omega", "inf"),
+        (
+            "omega = [0.8, 1.2]\npoints = 20\n\n[dynamics.model2]",
+            "omega = [0.8, inf]\npoints = 20\n\n[dynamics.model2]",
+            "model1.omega",
+            "inf",
+        ),
         ("forcing = [0.1]", "forcing = [inf]", "forcing", "forcing = [inf]"),
         ("exponents = [1.5]\n\n[dynamics.phase]", "exponents = [-1.5, 0]\n\n[dynamics.phase]", "exponents", "-1.5"),
         ("points = 20\n\n[dynamics.model2]", "points = 0\n\n[dynamics.model2]", "model1.points", "points = 0"),
@@ -101,10 +106,9 @@ fn values_that_failed_in_the_report_are_named_with_file_line_and_key() {
 #[test]
 fn names_that_become_paths_are_refused() {
     for bad in ["../../../../tmp/x", "a/b", "..", ".hidden", ""] {
-        let text = STUDY.replace("name = \"D2.4\"\ndimension", &format!("name = \"{bad}\"\ndimension")).replace(
-            "surface = \"D2.4\"",
-            &format!("surface = \"{bad}\""),
-        );
+        let text = STUDY
+            .replace("name = \"D2.4\"\ndimension", &format!("name = \"{bad}\"\ndimension"))
+            .replace("surface = \"D2.4\"", &format!("surface = \"{bad}\""));
         let e = error_of(&text);
         assert!(e.contains("surface[0]") && e.contains("bad.toml:"), "{bad}: {e}");
     }
@@ -175,4 +179,32 @@ fn inconsistent_meshes_are_errors() {
     assert!(e.contains("node tag 2 appears twice"), "{e}");
     let e = parse_msh(one_tet([10, 20, 20, 40], [10, 20, 40], [10, 20, 40]).as_bytes(), p).unwrap_err().to_string();
     assert!(e.contains("twice"), "{e}");
+}
+
+#[test]
+fn a_failed_stage_is_a_failure_and_a_partial_curve_a_warning() {
+    use roughcontact::study::dynamics::{DynamicsResults, FrcCurve, FreeCurve};
+    let free = |points: Vec<(f64, f64)>| FreeCurve {
+        label: "D2.4".into(),
+        n: 1.5,
+        u_max: 0.8,
+        points,
+        failures: vec!["u0 = 1e-5: did not converge".into()],
+    };
+    let frc = FrcCurve {
+        model: "I".into(),
+        label: "D2.4 F̂=0.1".into(),
+        n: 1.5,
+        level: 0.1,
+        points: vec![],
+        jump_up: None,
+        jump_down: None,
+        notes: vec!["FRC failed: no convergence".into()],
+    };
+    let d =
+        DynamicsResults { free: vec![free(vec![]), free(vec![(0.5, 1.0)])], model1: vec![frc], ..Default::default() };
+    let failures = d.failures();
+    assert_eq!(failures.len(), 2, "{failures:?}");
+    assert!(failures[0].contains("no point computed") && failures[1].contains("FRC failed"), "{failures:?}");
+    assert_eq!(d.partial_failures().len(), 1);
 }

@@ -55,7 +55,8 @@ fn valid_surface_csv() -> String {
     map.to_csv()
 }
 
-const STUDY: &str = "[study]\nname = \"s\"\n\n[[surface]]\nname = \"a\"\ndimension = 2.4\nroughness = 1.36e-11\ngrid = 6\n\n\
+const STUDY: &str =
+    "[study]\nname = \"s\"\n\n[[surface]]\nname = \"a\"\ndimension = 2.4\nroughness = 1.36e-11\ngrid = 6\n\n\
 [[material]]\nname = \"m\"\nkind = \"elastic\"\nyoung = 200e9\npoisson = 0.3\n\n\
 [[case]]\nname = \"c\"\nsurface = \"a\"\nmaterial = \"m\"\n\n\
 [static]\nsolver = \"winkler\"\nspace = \"2d\"\nsteps = 5\ndelta_max = 1e-8\n\n\

@@ -3,8 +3,8 @@
 //! plot with the fit.
 
 use super::case_args::{inputs, CaseArgs, TimeoutArgs};
-use anyhow::Context;
 use super::OutputArgs;
+use anyhow::Context;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
 use roughcontact::fe::{ContactCase, ForceCurve, MeshSpec, Mesher, Space};

@@ -121,6 +121,9 @@ pub fn run(a: StudyCmd, limits: &super::limits::LimitArgs) -> Result<()> {
         report.display()
     ));
     a.out.emit(&json, &human);
+    for w in dynamics.as_ref().map(|d| d.partial_failures()).unwrap_or_default() {
+        eprintln!("warning: {w}");
+    }
     let failures = dynamics.as_ref().map(|d| d.failures()).unwrap_or_default();
     if let Some(first) = failures.first() {
         anyhow::bail!("{} stage(s) failed (listed in {}); the first: {first}", failures.len(), report.display());

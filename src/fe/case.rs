@@ -115,7 +115,10 @@ impl ContactCase {
             self.delta_max < self.surface.length,
             "delta-max",
             self.delta_max,
-            &format!("must be < the block edge L = {:e} m (the flat would pass through the block)", self.surface.length),
+            &format!(
+                "must be < the block edge L = {:e} m (the flat would pass through the block)",
+                self.surface.length
+            ),
         )?;
         require(self.steps >= 1, "steps", self.steps, "must be >= 1")?;
         require(self.mesh.refinement >= 1, "refinement", self.mesh.refinement, "must be >= 1")?;

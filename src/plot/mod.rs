@@ -305,7 +305,11 @@ pub fn heatmap(path: &Path, title: &str, x: &[f64], y: &[f64], z: &[Vec<f64>]) -
 pub fn heatmap_svg(title: &str, x: &[f64], y: &[f64], z: &[Vec<f64>]) -> Result<String> {
     let fail = |detail: String| Error::Numerical { context: format!("figure '{title}'"), detail };
     if x.len() < 2 || y.len() < 2 || z.len() != x.len() || z.iter().any(|r| r.len() != y.len()) {
-        return Err(fail(format!("a height map needs at least 2 x 2 points and one z per (x, y), got {} x {}", x.len(), y.len())));
+        return Err(fail(format!(
+            "a height map needs at least 2 x 2 points and one z per (x, y), got {} x {}",
+            x.len(),
+            y.len()
+        )));
     }
     if let Some(v) = z.iter().flatten().find(|v| !v.is_finite()) {
         return Err(fail(format!("a height is {v}; nothing was written")));
@@ -314,7 +318,9 @@ pub fn heatmap_svg(title: &str, x: &[f64], y: &[f64], z: &[Vec<f64>]) -> Result<
     let zmax = z.iter().flatten().cloned().fold(f64::NEG_INFINITY, f64::max);
     let (xb, zb) = (x.iter().chain(y).fold(0.0, |m: f64, v| m.max(v.abs())), zmin.abs().max(zmax.abs()));
     if !(xb <= AXIS_LIMIT * 1e-6 && zb <= AXIS_LIMIT * 1e-9) {
-        return Err(fail(format!("coordinates up to {xb:e} m and heights up to {zb:e} m cannot be plotted; nothing was written")));
+        return Err(fail(format!(
+            "coordinates up to {xb:e} m and heights up to {zb:e} m cannot be plotted; nothing was written"
+        )));
     }
     let flat = !(zmax - zmin > 1e-12 * zmax.abs().max(zmin.abs()) && zmax - zmin > 1.0 / AXIS_LIMIT);
     let span = if flat { zmax.abs().max(1e-9) } else { zmax - zmin };

@@ -18,8 +18,8 @@ pub use winkler::WinklerSolver;
 
 use crate::error::{Error, Result};
 use crate::external::{CalculiX, FenicsX, FreeFem, Gmsh};
-use std::time::Duration;
 use crate::fe::{BuiltinSolver, ContactSolver, Mesher};
+use std::time::Duration;
 
 /// One registered solver.
 pub struct Entry {

@@ -71,16 +71,24 @@ pub struct DynamicsResults {
 }
 
 impl DynamicsResults {
-    /// Every stage that failed (a free-vibration point, a frequency-response curve), one line
-    /// each: the study reports them in report.md and then exits non-zero.
+    /// Every stage that failed (a free-vibration curve without a point, a frequency-response
+    /// curve), one line each: the study reports them in report.md and then exits non-zero.
     pub fn failures(&self) -> Vec<String> {
-        let free = self.free.iter().flat_map(|f| f.failures.iter().map(move |e| format!("free {}: {e}", f.label)));
-        let frc = self
-            .model1
+        let free = self
+            .free
             .iter()
-            .chain(&self.model2)
-            .flat_map(|c| c.notes.iter().filter(|n| n.starts_with("FRC failed")).map(move |n| format!("{}: {n}", c.label)));
+            .filter(|f| f.points.is_empty() && !f.failures.is_empty())
+            .map(|f| format!("free {}: no point computed ({})", f.label, f.failures[0]));
+        let frc = self.model1.iter().chain(&self.model2).flat_map(|c| {
+            c.notes.iter().filter(|n| n.starts_with("FRC failed")).map(move |n| format!("{}: {n}", c.label))
+        });
         free.chain(frc).collect()
+    }
+
+    /// Points left out of a curve that was computed (listed in report.md): one line each.
+    pub fn partial_failures(&self) -> Vec<String> {
+        let partial = self.free.iter().filter(|f| !f.points.is_empty());
+        partial.flat_map(|f| f.failures.iter().map(move |e| format!("free {}: point left out: {e}", f.label))).collect()
     }
 }
 

@@ -111,7 +111,9 @@ impl HeightMap {
             return Err(crate::error::Error::param(
                 name,
                 format!("{value:e}"),
-                &format!("the heights overflow (a height is {bad}); the surface cannot be represented in double precision"),
+                &format!(
+                    "the heights overflow (a height is {bad}); the surface cannot be represented in double precision"
+                ),
             ));
         }
         Ok(HeightMap { length, n, z, source: Some(kind.clone()) })

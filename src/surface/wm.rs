@@ -95,7 +95,8 @@ impl WmParams {
             ),
         )?;
         let per_ridge = self.waves() / self.ridges as f64;
-        let (name, value) = if per_ridge > self.ridges as f64 { ("gamma", self.gamma) } else { ("ridges", self.ridges as f64) };
+        let (name, value) =
+            if per_ridge > self.ridges as f64 { ("gamma", self.gamma) } else { ("ridges", self.ridges as f64) };
         require(
             self.waves() <= MAX_WAVES,
             name,
@@ -157,7 +158,7 @@ pub struct WmSurface {
 /// so that M = 1 gives a surface that varies in x only.
 fn direction(alpha_num: usize, m_total: usize) -> (f64, f64) {
     // α = π m / M; exact cases where 2m/M is an integer.
-    if (2 * alpha_num) % m_total == 0 {
+    if (2 * alpha_num).is_multiple_of(m_total) {
         match (2 * alpha_num / m_total) % 4 {
             0 => return (1.0, 0.0),
             1 => return (0.0, 1.0),

@@ -140,7 +140,10 @@ fn cases(cfg: &StudyConfig, loc: &Locator) -> Result<()> {
         if !file_name_ok(&c.name) {
             return Err(loc.error(
                 &at("case", i, "name"),
-                &format!("'{}': use letters, digits, '-', '_', '.' only, not starting with '.' (it names files)", c.name),
+                &format!(
+                    "'{}': use letters, digits, '-', '_', '.' only, not starting with '.' (it names files)",
+                    c.name
+                ),
             ));
         }
         if !cfg.surface.iter().any(|s| s.name == c.surface) {

@@ -13,7 +13,9 @@ pub fn study(cfg: &StudyConfig, loc: &Locator) -> Result<()> {
     quick(cfg, loc)?;
     let d = &cfg.surface_defaults;
     if d.ridge_start > 1 {
-        return Err(loc.error(&key(&["surface_defaults", "ridge_start"]), &format!("{}: must be 0 or 1", d.ridge_start)));
+        return Err(
+            loc.error(&key(&["surface_defaults", "ridge_start"]), &format!("{}: must be 0 or 1", d.ridge_start))
+        );
     }
     if d.grid < 2 {
         return Err(loc.error(&key(&["surface_defaults", "grid"]), &format!("{}: need >= 2 points per side", d.grid)));
