@@ -40,7 +40,9 @@ pub fn skip(what: &str, package: &str) {
     if std::env::var(REQUIRE_EXTERNAL).is_ok_and(|v| v == "1") {
         panic!("{notice}, and {REQUIRE_EXTERNAL}=1 makes a skip a failure");
     }
-    eprintln!("{notice}");
+    // Straight to stderr, past the test harness's capture: the notice shows in `cargo test`.
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "{notice}");
 }
 
 /// True when every external program named in `names` (see [`EXTERNALS`]: gmsh, freefem,
