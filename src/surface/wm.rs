@@ -204,7 +204,7 @@ impl WmSurface {
         self.waves.iter().map(|w| w.amplitude * (w.phase.cos() - (w.kx * x + w.ky * y + w.phase).cos())).sum()
     }
 
-    /// Heights on the grid `xs × ys`, row-major z[i * ys.len() + j] = z(xs[i], ys[j]).
+    /// Heights on the grid `xs × ys`, row-major `z[i * ys.len() + j] = z(xs[i], ys[j])`.
     /// Rows are computed in parallel on the available cores; each row stays in cache while
     /// every wave is added to it.
     pub fn grid(&self, xs: &[f64], ys: &[f64]) -> Vec<f64> {
