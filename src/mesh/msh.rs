@@ -8,7 +8,7 @@
 //! 2D). The contract with the `.geo` templates: physical tag 1 = "bottom" (fixed), 2 = "top"
 //! (candidate contact nodes), 3 = "sides"; the body itself is physical tag 10 = "block". A name
 //! in `$PhysicalNames` (which `mshio` skips, so it is read here) overrides the tag's default;
-//! other unnamed groups become "physical_&lt;tag&gt;". "bottom" and "top" must be present.
+//! other unnamed groups become `physical_<tag>`. "bottom" and "top" must be present.
 //!
 //! Orientation: 2D meshes are plane-strain sections in the x-z plane (z up). Draw them either in
 //! the file's x-y plane (all z equal; the file's y is taken as the vertical z) or in the x-z
