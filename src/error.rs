@@ -69,8 +69,15 @@ pub enum Error {
 
 impl Error {
     /// Convenience constructor for [`Error::InvalidParameter`].
+    /// A number in `value` whose plain form is unreadably long (`1e308` as 309 digits)
+    /// prints in scientific form ([`number`]).
     pub fn param(name: &str, value: impl std::fmt::Display, reason: &str) -> Error {
-        Error::InvalidParameter { name: name.to_string(), value: value.to_string(), reason: reason.to_string() }
+        let value = value.to_string();
+        let value = match value.parse::<f64>() {
+            Ok(v) if value.len() > 16 => number(v),
+            _ => value,
+        };
+        Error::InvalidParameter { name: name.to_string(), value, reason: reason.to_string() }
     }
     /// Convenience constructor for [`Error::BadFile`].
     pub fn bad_file(path: impl Into<PathBuf>, message: impl Into<String>) -> Error {
@@ -93,11 +100,35 @@ impl Error {
     }
 }
 
+/// A float for a message: the shorter of its plain and scientific forms (`0.3`, `1.36e-11`,
+/// `1e308`, never 309 digits).
+pub fn number(v: f64) -> String {
+    let (plain, sci) = (format!("{v}"), format!("{v:e}"));
+    if plain.len() <= sci.len() {
+        plain
+    } else {
+        sci
+    }
+}
+
 /// Check a condition on a parameter, returning [`Error::InvalidParameter`] when it fails.
 pub fn require(ok: bool, name: &str, value: impl std::fmt::Display, reason: &str) -> Result<()> {
     if ok {
         Ok(())
     } else {
         Err(Error::param(name, value, reason))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn numbers_print_in_their_shorter_form() {
+        assert_eq!(super::number(0.3), "0.3");
+        assert_eq!(super::number(1.36e-11), "1.36e-11");
+        assert_eq!(super::number(1e308), "1e308");
+        assert_eq!(super::Error::param("young", 1e308, "x").to_string(), "invalid parameter young = 1e308: x");
+        assert_eq!(super::Error::param("grid", 100000, "x").to_string(), "invalid parameter grid = 100000: x");
+        assert_eq!(super::Error::param("g", 1e-20, "x").to_string(), "invalid parameter g = 1e-20: x");
     }
 }

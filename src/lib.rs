@@ -10,6 +10,7 @@
 //! [`docs::solvers`].
 
 pub mod bench;
+pub mod budget;
 pub mod docs;
 pub mod dynamics;
 pub mod error;

@@ -8,13 +8,11 @@
 
 mod cli;
 
-use clap::Parser;
-
 /// The environment variable that sets the thread count.
 const THREADS_VAR: &str = "ROUGHCONTACT_THREADS";
 
 fn main() {
-    let args = cli::Cli::parse();
+    let args = cli::parse();
     if let Err(e) = setup() {
         eprintln!("error: {e}");
         std::process::exit(1);

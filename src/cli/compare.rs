@@ -13,7 +13,7 @@ use roughcontact::external::Provenance;
 use roughcontact::fe::ForceCurve;
 use roughcontact::plot::{LinePlot, Style};
 use roughcontact::report::{markdown_table, RunInfo};
-use roughcontact::solvers::solver_by_name;
+use roughcontact::solvers::solver_with_timeout;
 use roughcontact::study::compare::{compare, SolverRow, MIN_LOAD_FRACTION};
 use roughcontact::study::config::CaseFile;
 use std::path::PathBuf;
@@ -40,15 +40,30 @@ pub struct CompareCmd {
     #[arg(long, requires = "baseline")]
     pub force: bool,
     #[command(flatten)]
+    pub timeout: super::case_args::TimeoutArgs,
+    #[command(flatten)]
     pub out: super::OutputArgs,
 }
 
-pub fn run(a: CompareCmd) -> Result<()> {
+pub fn run(a: CompareCmd, limits: &super::limits::LimitArgs) -> Result<()> {
     a.out.check()?;
     if a.tolerance.is_nan() || a.tolerance <= 0.0 {
         bail!("invalid parameter tolerance = {}: must be > 0", a.tolerance);
     }
     let file = CaseFile::read(&a.case)?;
+    let n = file.surface.grid(&file.surface_defaults) as f64;
+    let m = &file.statics.mesh;
+    let dim = if file.statics.space == roughcontact::study::config::SpaceName::TwoD { 2.0 } else { 3.0 };
+    let solve = roughcontact::budget::contact(
+        dim,
+        n,
+        m.refinement as f64,
+        m.layers as f64,
+        m.order as f64,
+        file.statics.steps as f64,
+    );
+    let per_solver = roughcontact::budget::surface(n, 1.0).then(solve).times(a.solvers.len() as f64);
+    super::limits::check_estimate(&format!("compare {}", a.case.display()), per_solver, limits)?;
     let case = file.contact_case()?;
     let fit = file.fit;
     // The baseline is read and its case checked before anything is solved.
@@ -71,7 +86,7 @@ pub fn run(a: CompareCmd) -> Result<()> {
     let solvers = a
         .solvers
         .iter()
-        .map(|s| solver_by_name(s.trim(), case.mesh.mesher))
+        .map(|s| solver_with_timeout(s.trim(), case.mesh.mesher, a.timeout.duration()))
         .collect::<roughcontact::Result<Vec<_>>>()?;
     let out = a.out.create()?;
     let mut run = RunInfo::start();

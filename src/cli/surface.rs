@@ -68,8 +68,6 @@ pub fn run(a: SurfaceCmd) -> Result<()> {
         _ => None,
     };
     let formats = formats(&a.format, a.surface.grid)?;
-    let dir = a.out.create()?;
-    let topo = Topography::from_height_map(&map);
     let title = match a.surface.kind {
         super::KindArg::Wm => format!(
             "WM surface D = {}, G = {:e} m, M = {}, seed {}",
@@ -78,6 +76,16 @@ pub fn run(a: SurfaceCmd) -> Result<()> {
         super::KindArg::Paraboloid => format!("paraboloid R = {:e} m", a.surface.radius),
         super::KindArg::Flat => "flat surface".to_string(),
     };
+    // The figure first (its data checked), then every file.
+    let svg_text = if formats.iter().any(|f| f == "svg") {
+        let xs = map.coords();
+        let rows: Vec<Vec<f64>> = map.z.chunks(map.n).map(|r| r.to_vec()).collect();
+        Some(roughcontact::plot::heatmap_svg(&title, &xs, &xs, &rows)?)
+    } else {
+        None
+    };
+    let dir = a.out.create()?;
+    let topo = Topography::from_height_map(&map);
     let mut files = Vec::new();
     for f in &formats {
         let path = match f.as_str() {
@@ -88,11 +96,7 @@ pub fn run(a: SurfaceCmd) -> Result<()> {
             "vtk" => dir.write("surface.vtk", map.to_vtk().as_bytes())?,
             "vti" => dir.write("surface.vti", &roughcontact::topography::vti::write(&topo))?,
             "png" => dir.write("surface.png", &height_png(&map.z, map.n, map.n, map.spacing(), map.spacing())?)?,
-            "svg" => {
-                let xs = map.coords();
-                let rows: Vec<Vec<f64>> = map.z.chunks(map.n).map(|r| r.to_vec()).collect();
-                dir.write("surface.svg", roughcontact::plot::heatmap_svg(&title, &xs, &xs, &rows)?.as_bytes())?
-            }
+            "svg" => dir.write("surface.svg", svg_text.as_deref().unwrap_or_default().as_bytes())?,
             other => {
                 let fmt = Format::parse(other)?;
                 dir.write(&format!("surface.{}", fmt.extension()), &format::write(&topo, fmt)?)?

@@ -70,6 +70,28 @@ pub struct DynamicsResults {
     pub reused: usize,
 }
 
+impl DynamicsResults {
+    /// Every stage that failed (a free-vibration curve without a point, a frequency-response
+    /// curve), one line each: the study reports them in report.md and then exits non-zero.
+    pub fn failures(&self) -> Vec<String> {
+        let free = self
+            .free
+            .iter()
+            .filter(|f| f.points.is_empty() && !f.failures.is_empty())
+            .map(|f| format!("free {}: no point computed ({})", f.label, f.failures[0]));
+        let frc = self.model1.iter().chain(&self.model2).flat_map(|c| {
+            c.notes.iter().filter(|n| n.starts_with("FRC failed")).map(move |n| format!("{}: {n}", c.label))
+        });
+        free.chain(frc).collect()
+    }
+
+    /// Points left out of a curve that was computed (listed in report.md): one line each.
+    pub fn partial_failures(&self) -> Vec<String> {
+        let partial = self.free.iter().filter(|f| !f.points.is_empty());
+        partial.flat_map(|f| f.failures.iter().map(move |e| format!("free {}: point left out: {e}", f.label))).collect()
+    }
+}
+
 fn frc(osc: &Oscillator, model: &str, label: String, level: f64, omega: [f64; 2], points: usize) -> Result<FrcCurve> {
     let mut s =
         FrcSettings { method: Method::Continuation, omega_min: omega[0], omega_max: omega[1], ..Default::default() };

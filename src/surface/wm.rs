@@ -18,6 +18,10 @@ use rand_core::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
+/// The most plane waves a surface may have (each costs O(N²) per grid; 10⁶ is far beyond any
+/// meaningful W-M surface).
+pub const MAX_WAVES: f64 = 1e6;
+
 /// Which ridges the sum runs over.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -71,10 +75,47 @@ impl WmParams {
         require(self.roughness.is_finite() && self.roughness > 0.0, "roughness", self.roughness, "G must be > 0 (m)")?;
         require(self.length.is_finite() && self.length > 0.0, "length", self.length, "L must be > 0 (m)")?;
         require(self.cutoff > 0.0, "cutoff", self.cutoff, "L_s must be > 0 (m)")?;
-        require(self.cutoff < self.length, "cutoff", self.cutoff, &format!("L_s must be < L = {}", self.length))?;
+        require(self.cutoff < self.length, "cutoff", self.cutoff, &format!("L_s must be < L = {:e}", self.length))?;
+        require(
+            (2.0 * PI / self.cutoff).is_finite() && (self.length / self.cutoff).is_finite(),
+            "cutoff",
+            self.cutoff,
+            &format!("L/L_s = {:e}: the highest frequency 2π/L_s overflows", self.length / self.cutoff),
+        )?;
         require(self.gamma.is_finite() && self.gamma > 1.0, "gamma", self.gamma, "γ must be > 1")?;
         require(self.ridges >= 1, "ridges", self.ridges, "M must be >= 1")?;
+        require(
+            self.prefactor().is_finite() && self.prefactor() > 0.0,
+            "roughness",
+            self.roughness,
+            &format!(
+                "the height scale L (G/L)^(D-2) = {:e} m is not a finite positive number for L = {:e} m",
+                self.prefactor(),
+                self.length
+            ),
+        )?;
+        let per_ridge = self.waves() / self.ridges as f64;
+        let (name, value) =
+            if per_ridge > self.ridges as f64 { ("gamma", self.gamma) } else { ("ridges", self.ridges as f64) };
+        require(
+            self.waves() <= MAX_WAVES,
+            name,
+            value,
+            &format!(
+                "{:.1e} plane waves (M × (f_max + 1)) exceed {MAX_WAVES:e}: γ is too close to 1, L/L_s or M too large",
+                self.waves()
+            ),
+        )?;
         Ok(())
+    }
+
+    /// The number of plane waves (ridges × frequencies), as a float so that absurd
+    /// parameters (γ → 1, huge L/L_s) give a large number rather than an overflow; call after
+    /// [`WmParams::validate`] for a meaningful value.
+    pub fn waves(&self) -> f64 {
+        let freqs = ((self.length / self.cutoff).ln() / self.gamma.ln()).floor() + 1.0;
+        let ridges = self.ridges as f64 + if self.indexing == RidgeIndexing::FromZero { 1.0 } else { 0.0 };
+        ridges * freqs.max(1.0)
     }
 
     /// f_max = floor(ln(L/L_s) / ln γ).
