@@ -32,9 +32,12 @@ fn case(surface: HeightMap, space: Space, delta_max: f64, steps: usize) -> Conta
     }
 }
 
+/// Tamaas with an explicit interpreter: $TAMAAS_PYTHON (as .ci/run sets it), else the
+/// development venv /work/venvs/tamaas; None leaves the PATH search to the solver.
 fn tamaas() -> Tamaas {
     let venv = PathBuf::from("/work/venvs/tamaas/bin/python3");
-    Tamaas { python: venv.exists().then_some(venv), ..Tamaas::default() }
+    let python = std::env::var_os("TAMAAS_PYTHON").map(PathBuf::from).or_else(|| venv.exists().then_some(venv));
+    Tamaas { python, ..Tamaas::default() }
 }
 
 /// Westergaard (1939); Johnson, Greenwood & Higginson (1985), "The contact of elastic regular
@@ -109,7 +112,7 @@ fn a_missing_tamaas_names_the_pip_command() {
 fn static_and_deck_with_tamaas() {
     // `static --solver tamaas --python P` on a 3D surface, and its deck run by run.sh alone.
     let Some(python) = tamaas().python else {
-        eprintln!("skipped: /work/venvs/tamaas not there");
+        eprintln!("skipped: neither TAMAAS_PYTHON nor /work/venvs/tamaas is set up");
         return;
     };
     let dir = tempfile::tempdir().unwrap();
