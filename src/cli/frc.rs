@@ -7,6 +7,7 @@ use clap::{Args, ValueEnum};
 use roughcontact::dynamics::branches::stretches;
 use roughcontact::dynamics::frc::{frequency_response, Frc, FrcSettings, Method};
 use roughcontact::dynamics::free;
+use roughcontact::dynamics::map::auto::{auto_frc, AutoFrc};
 use roughcontact::dynamics::model::Oscillator;
 use roughcontact::plot::{Arrow, LinePlot, Style};
 use serde_json::json;
@@ -58,6 +59,9 @@ pub struct FrcCmd {
     pub method: MethodArg,
     #[arg(long, value_enum, default_value_t = RestoringArg::Exact)]
     pub restoring: RestoringArg,
+    /// --restoring auto: largest relative amplitude error |A_taylor − A_exact|/A_exact of the Taylor model.
+    #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
+    pub tolerance: f64,
     /// Harmonic balance: number of harmonics H (default: adapted).
     #[arg(long)]
     pub harmonics: Option<usize>,
@@ -114,6 +118,27 @@ fn curve_json(n: f64, frc: &Frc) -> serde_json::Value {
         "harmonics": frc.harmonics,
         "notes": frc.notes,
     })
+}
+
+/// --restoring auto: the law of each point, the Taylor error there and the Taylor Ω ranges.
+fn auto_json(value: &mut serde_json::Value, auto: &AutoFrc, tolerance: f64) {
+    value["restoring"] = json!("auto");
+    value["tolerance"] = json!(tolerance);
+    value["point_restoring"] = json!(auto.choices.iter().map(|c| c.restoring).collect::<Vec<_>>());
+    value["point_taylor_error"] = json!(auto.choices.iter().map(|c| c.taylor_error).collect::<Vec<_>>());
+    value["taylor_ranges"] = json!(auto.taylor_ranges().iter().map(|r| json!({"omega_from": r.0, "omega_to": r.1})).collect::<Vec<_>>());
+}
+
+fn human_auto(auto: &AutoFrc, tolerance: f64) -> String {
+    let taylor = auto.choices.iter().filter(|c| c.taylor()).count();
+    let mut h = format!(
+        "  restoring auto (tolerance {tolerance}): Taylor at {taylor} of {} points, exact at the rest\n",
+        auto.choices.len()
+    );
+    for (w0, w1) in auto.taylor_ranges() {
+        h.push_str(&format!("    Taylor for Ω from {w0:.6} to {w1:.6}\n"));
+    }
+    h
 }
 
 fn settings(a: &FrcCmd) -> Result<FrcSettings> {
@@ -223,6 +248,9 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
         if a.method != MethodArg::Continuation {
             bail!("--continue force supports --method continuation only");
         }
+        if a.restoring == RestoringArg::Auto {
+            bail!("--restoring auto is not supported with --continue force (use exact or taylor)");
+        }
         let exponents = a.exponent.clone();
         return super::frc_force::run(a, &exponents, from_fit);
     }
@@ -232,9 +260,16 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
     let bar = a.out.progress(oscillators.len() as u64, "frequency-response curves");
     let start = Instant::now();
     let mut curves = Vec::new();
+    let mut autos = Vec::new();
     for osc in &oscillators {
-        let frc = frequency_response(osc, &settings).with_context(|| format!("FRC for n = {}", osc.exponent))?;
-        curves.push(frc);
+        let context = || format!("FRC for n = {}", osc.exponent);
+        if a.restoring == RestoringArg::Auto {
+            let auto = auto_frc(osc, &settings, a.tolerance).with_context(context)?;
+            curves.push(auto.frc.clone());
+            autos.push(auto);
+        } else {
+            curves.push(frequency_response(osc, &settings).with_context(context)?);
+        }
         bar.inc(1);
     }
     bar.finish_and_clear();
@@ -252,20 +287,32 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
     plot.save(&svg)?;
 
     let mut value = curve_json(oscillators[0].exponent, &curves[0]);
+    if let Some(auto) = autos.first() {
+        auto_json(&mut value, auto, a.tolerance);
+    }
     value["method"] = json!(method);
     value["seconds"] = json!(seconds);
     if let Some(f) = &from_fit {
         value["from_fit"] = f.json();
     }
     if curves.len() > 1 {
-        value["curves"] =
-            json!(curves.iter().zip(&oscillators).map(|(f, o)| curve_json(o.exponent, f)).collect::<Vec<_>>());
+        let all = curves.iter().zip(&oscillators).enumerate().map(|(k, (f, o))| {
+            let mut v = curve_json(o.exponent, f);
+            if let Some(auto) = autos.get(k) {
+                auto_json(&mut v, auto, a.tolerance);
+            }
+            v
+        });
+        value["curves"] = json!(all.collect::<Vec<_>>());
     }
     dir.write("frc.json", serde_json::to_string_pretty(&value)?.as_bytes())?;
 
     let mut human = from_fit.as_ref().map(|f| f.human()).unwrap_or_default();
-    for (frc, osc) in curves.iter().zip(&oscillators) {
+    for (k, (frc, osc)) in curves.iter().zip(&oscillators).enumerate() {
         human.push_str(&human_curve(osc.exponent, frc));
+        if let Some(auto) = autos.get(k) {
+            human.push_str(&human_auto(auto, a.tolerance));
+        }
     }
     human.push_str(&format!("{seconds:.3} s; wrote {}, {}\n", csv.display(), svg.display()));
     a.out.emit(&value, &human);

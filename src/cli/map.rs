@@ -5,7 +5,7 @@
 use super::oscillator_args::{ModelArg, RestoringArg};
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use roughcontact::dynamics::map::{compute_map, Map, MapCurve, MapSettings};
+use roughcontact::dynamics::map::{compute_auto_map, compute_map, Map, MapCurve, MapSettings};
 use roughcontact::dynamics::model::{Excitation, Oscillator};
 use roughcontact::plot::map::{save_map, MapBox};
 use serde_json::json;
@@ -34,7 +34,8 @@ pub struct MapCmd {
     /// Highest forcing F̂ (Model I) or base amplitude Z (Model II).
     #[arg(long, alias = "base-max", default_value_t = 0.3, allow_negative_numbers = true)]
     pub force_max: f64,
-    /// Restoring law of the map (the Taylor boundary always compares Taylor with exact).
+    /// Restoring law of the map (the Taylor boundary always compares Taylor with exact; auto:
+    /// the Taylor law's fold curves where adequate at the point, the exact law's elsewhere).
     #[arg(long, value_enum, default_value_t = RestoringArg::Exact)]
     pub restoring: RestoringArg,
     /// Relative amplitude difference Taylor vs exact bounding the Taylor-adequate region.
@@ -62,6 +63,18 @@ fn human(map: &Map, seconds: f64) -> String {
     let mut h = String::new();
     let count = |c: &[MapCurve]| c.iter().map(|c| c.points.len()).sum::<usize>();
     h.push_str(&format!("fold curves: {} ({} points)\n", map.fold_curves.len(), count(&map.fold_curves)));
+    for c in map.fold_curves.iter().filter(|c| c.restoring.is_some()) {
+        let (a, b) = (&c.points[0], &c.points[c.points.len() - 1]);
+        h.push_str(&format!(
+            "  {} law from (Ω, F̂) = ({:.4}, {:.4}) to ({:.4}, {:.4}), {} points\n",
+            c.restoring.unwrap_or("exact"),
+            a.omega,
+            a.force,
+            b.omega,
+            b.force,
+            c.points.len()
+        ));
+    }
     for c in &map.cusps {
         h.push_str(&format!(
             "  {:?} at Ω = {:.6}, F̂ = {:.6}, amplitude {:.4}\n",
@@ -104,7 +117,11 @@ pub fn run(a: MapCmd) -> Result<()> {
         ..Default::default()
     };
     let start = Instant::now();
-    let map = compute_map(&osc, &s).context("map")?;
+    let map = if a.restoring == RestoringArg::Auto {
+        compute_auto_map(&osc, &s).context("map (restoring auto)")?
+    } else {
+        compute_map(&osc, &s).context("map")?
+    };
     let seconds = start.elapsed().as_secs_f64();
 
     let dir = a.out.create()?;
@@ -123,6 +140,11 @@ pub fn run(a: MapCmd) -> Result<()> {
     value["exponent"] = json!(n);
     value["damping"] = json!(a.damping);
     value["tolerance"] = json!(a.tolerance);
+    value["restoring"] = json!(match a.restoring {
+        RestoringArg::Exact => "exact",
+        RestoringArg::Taylor => "taylor",
+        RestoringArg::Auto => "auto",
+    });
     value["csv"] = json!(csv.display().to_string());
     value["figure"] = json!(svg.display().to_string());
     if let Some(f) = &from_fit {

@@ -1,4 +1,4 @@
-//! Excitation-model and restoring-law flags shared by `response` and `frc`.
+//! Excitation-model and restoring-law flags shared by `response`, `frc` and `map`.
 
 use anyhow::{bail, Result};
 use clap::ValueEnum;
@@ -20,6 +20,8 @@ pub enum RestoringArg {
     Exact,
     /// Cubic Taylor form u + α₂u² + α₃u³.
     Taylor,
+    /// Taylor where its amplitude error against the exact law is within --tolerance, exact elsewhere.
+    Auto,
 }
 
 impl ModelArg {
@@ -35,10 +37,11 @@ impl ModelArg {
     }
 }
 
+/// Auto maps to the exact law: the one the auto drivers start from and fall back on.
 impl From<RestoringArg> for Restoring {
     fn from(r: RestoringArg) -> Restoring {
         match r {
-            RestoringArg::Exact => Restoring::Exact,
+            RestoringArg::Exact | RestoringArg::Auto => Restoring::Exact,
             RestoringArg::Taylor => Restoring::Taylor,
         }
     }

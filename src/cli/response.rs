@@ -5,6 +5,7 @@
 use super::oscillator_args::{ModelArg, RestoringArg};
 use anyhow::{Context, Result};
 use clap::{ArgGroup, Args};
+use roughcontact::dynamics::map::auto::auto_response;
 use roughcontact::dynamics::model::{Oscillator, Restoring};
 use roughcontact::dynamics::ode::Options;
 use roughcontact::dynamics::response::{time_history, ResponseOptions};
@@ -37,6 +38,9 @@ pub struct ResponseCmd {
     /// Restoring force law.
     #[arg(long, value_enum, default_value_t = RestoringArg::Exact)]
     pub restoring: RestoringArg,
+    /// --restoring auto: largest relative amplitude error |A_taylor − A_exact|/A_exact of the Taylor model.
+    #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
+    pub tolerance: f64,
     /// Initial displacement u(0).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub u0: f64,
@@ -80,7 +84,17 @@ pub fn run(a: ResponseCmd) -> Result<()> {
         ode: Options { rtol: a.rtol, atol: a.rtol * 1e-2, max_steps: a.max_steps, ..Default::default() },
         periodic_tolerance: a.periodic_tol,
     };
-    let th = time_history(&osc, a.u0, a.v0, &opts).context("time history")?;
+    let (th, auto) = if a.restoring == RestoringArg::Auto {
+        let (th, choice) = auto_response(&osc, a.u0, a.v0, &opts, a.tolerance).context("time histories")?;
+        (th, Some(choice))
+    } else {
+        (time_history(&osc, a.u0, a.v0, &opts).context("time history")?, None)
+    };
+    let restoring_used = match &auto {
+        Some(c) => c.restoring,
+        None if restoring == Restoring::Exact => "exact",
+        None => "taylor",
+    };
 
     let dir = a.out.create()?;
     let rows: Vec<Vec<f64>> = (0..th.tau.len()).map(|i| vec![th.tau[i], th.u[i], th.v[i]]).collect();
@@ -118,7 +132,7 @@ pub fn run(a: ResponseCmd) -> Result<()> {
         "damping": a.damping,
         "excitation_amplitude": excitation.amplitude(),
         "omega": a.omega,
-        "restoring": if restoring == Restoring::Exact { "exact" } else { "taylor" },
+        "restoring": restoring_used,
         "periods": a.periods,
         "max": th.max,
         "min": th.min,
@@ -131,6 +145,17 @@ pub fn run(a: ResponseCmd) -> Result<()> {
         "files": files,
     });
     let mut human = from_fit.as_ref().map(|f| f.human()).unwrap_or_default();
+    if let Some(c) = &auto {
+        value["restoring_requested"] = json!("auto");
+        value["tolerance"] = json!(a.tolerance);
+        value["taylor_error"] = json!(c.taylor_error);
+        human += &format!(
+            "restoring auto: {} law used (Taylor amplitude error {:+.3e} at the reached amplitude, tolerance {})\n",
+            c.restoring,
+            c.taylor_error.unwrap_or(f64::NAN),
+            a.tolerance
+        );
+    }
     human += &format!(
         "{model} model, {label}: over the last period max = {:.8}, min = {:.8}, amplitude = {:.8}; contact loss: {}; periodic: {} (Poincaré mismatch {:.2e})\nwrote {}\n",
         th.max,

@@ -53,6 +53,8 @@ fn to_curve(orbit: &Orbit, j: &Joined, iw: usize, with_stability: bool, seed: St
         start: j.start.clone(),
         end: j.end.clone(),
         seed,
+        restoring: None,
+        taylor_error: vec![],
     }
 }
 

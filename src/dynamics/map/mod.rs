@@ -16,6 +16,8 @@
 //! inside the box) are not found from these seeds; the map says which seeds it used. Every
 //! curve end carries a [`StopReason`].
 
+pub mod auto;
+pub mod auto_map;
 pub mod build;
 pub mod folds;
 pub mod force_curve;
@@ -24,6 +26,7 @@ pub mod orbit;
 pub mod taylor;
 pub mod tracer;
 
+pub use auto_map::compute_auto_map;
 pub use build::{compute_map, fold_points_at_force, grazing_point_at_omega};
 pub use tracer::StopReason;
 
@@ -92,6 +95,12 @@ pub struct MapCurve {
     pub end: StopReason,
     /// Where it was seeded: "frc F̂ = …, Ω = …" or "line Ω = …".
     pub seed: String,
+    /// `--restoring auto`: the law of this piece ("taylor" or "exact").
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub restoring: Option<&'static str>,
+    /// `--restoring auto`: d = (A_taylor − A_exact)/A_exact at each point (NaN: other law not found).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub taylor_error: Vec<f64>,
 }
 
 impl MapCurve {

@@ -20,6 +20,18 @@ use crate::dynamics::model::Oscillator;
 use crate::error::Result;
 use nalgebra::{DMatrix, DVector};
 
+/// The Taylor model's relative amplitude error d = (A_t − A_e)/A_e against the exact law: the
+/// one criterion of the map's Taylor boundary and of `--restoring auto`.
+pub fn relative_difference(exact_amplitude: f64, taylor_amplitude: f64) -> f64 {
+    (taylor_amplitude - exact_amplitude) / exact_amplitude
+}
+
+/// The Taylor model is adequate where |d| ≤ ε (d from [`relative_difference`]; a non-finite d,
+/// e.g. A_e = 0, is not adequate).
+pub fn taylor_adequate(d: f64, tolerance: f64) -> bool {
+    d.is_finite() && d.abs() <= tolerance
+}
+
 pub struct TaylorSystem {
     pub exact: Orbit,
     pub taylor: Orbit,
@@ -33,7 +45,7 @@ impl TaylorSystem {
     pub fn relative_difference(&self, z: &DVector<f64>) -> Result<f64> {
         let e = self.exact.summary(&[z[0], z[1]], z[4], z[5])?.amplitude;
         let t = self.taylor.summary(&[z[2], z[3]], z[4], z[5])?.amplitude;
-        Ok((t - e) / e)
+        Ok(relative_difference(e, t))
     }
 }
 
@@ -97,11 +109,11 @@ pub fn seed_on_line(system: &TaylorSystem, omega: f64, levels: &[f64], cs: &Sett
         let z = DVector::from_vec(vec![xe[0], xe[1], xt[0], xt[1], omega, f]);
         let d = system.relative_difference(&z).ok()?;
         if let Some((zp, dp)) = &previous {
-            if dp.abs() < system.tolerance && d.abs() >= system.tolerance {
+            if taylor_adequate(*dp, system.tolerance) && !taylor_adequate(d, system.tolerance) {
                 let w = (system.tolerance - dp.abs()) / (d.abs() - dp.abs());
                 return Some((zp + w * (&z - zp), d.signum()));
             }
-        } else if d.abs() >= system.tolerance {
+        } else if !taylor_adequate(d, system.tolerance) {
             return None; // already beyond ε at F̂_min: the boundary lies below the range here
         }
         previous = Some((z, d));
