@@ -67,7 +67,7 @@ fn human(map: &Map, seconds: f64) -> String {
         let (a, b) = (&c.points[0], &c.points[c.points.len() - 1]);
         h.push_str(&format!(
             "  {} law from (Ω, F̂) = ({:.4}, {:.4}) to ({:.4}, {:.4}), {} points\n",
-            c.restoring.unwrap_or("exact"),
+            c.restoring.as_deref().unwrap_or("exact"),
             a.omega,
             a.force,
             b.omega,

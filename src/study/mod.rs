@@ -1,7 +1,7 @@
 //! End-to-end studies from a TOML configuration: [`config`] (the study file, strict parsing
 //! with errors naming key and line), [`run`] (the stages: surfaces, static contact, fits, ...),
 //! [`cache`] (resumable stages by input hash), [`report`] (figures, report.md), [`tables`] (the tables),
-//! [`fit_output`] (the files of one fit).
+//! [`fit_output`] (the files of one fit), [`map`](mod@map) (the (Ω, F̂) maps).
 //! Solvers are built by name with `crate::solvers::solver_by_name`.
 
 pub mod cache;
@@ -9,6 +9,7 @@ pub mod compare;
 pub mod config;
 pub mod dynamics;
 pub mod fit_output;
+pub mod map;
 pub mod report;
 pub mod run;
 pub mod tables;

@@ -37,6 +37,10 @@ pub fn write_report(
     if let Some(d) = dynamics {
         md.push_str(&dynamics_section(cfg, d, out)?);
     }
+    if let Some(spec) = &cfg.map {
+        let maps = super::map::run_maps(cfg, spec, res, out)?;
+        md.push_str(&super::map::map_section(&maps, spec.damping(cfg), out)?);
+    }
 
     md.push_str(&surfaces(cfg, res, out)?);
     md.push_str(&format!("\n## Study file\n\n```toml\n{}\n```\n", config_text.trim_end()));

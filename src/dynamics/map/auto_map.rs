@@ -64,7 +64,7 @@ fn runs(curve: &MapCurve, d: &[f64], keep_adequate: bool, tolerance: f64, law: &
             start: if i == 0 { curve.start.clone() } else { switch(d[i]) },
             end: if whole || j + 1 == keep.len() { curve.end.clone() } else { switch(d[j]) },
             seed: curve.seed.clone(),
-            restoring: Some(law),
+            restoring: Some(law.to_string()),
             taylor_error: d[i..=j].to_vec(),
         });
         i = j + 1;
@@ -96,12 +96,12 @@ pub fn compute_auto_map(osc: &Oscillator, s: &MapSettings) -> Result<Map> {
         for cusp in list {
             let nearest = folds
                 .iter()
-                .flat_map(|c| c.points.iter().map(move |p| (c.restoring, p)))
+                .flat_map(|c| c.points.iter().map(move |p| (&c.restoring, p)))
                 .min_by(|a, b| {
                     let dist = |p: &super::MapPoint| (p.omega - cusp.omega).hypot(p.force - cusp.force);
                     dist(a.1).total_cmp(&dist(b.1))
                 });
-            if nearest.is_some_and(|(law, _)| (law == Some("taylor")) == from_taylor) {
+            if nearest.is_some_and(|(law, _)| (law.as_deref() == Some("taylor")) == from_taylor) {
                 cusps.push(cusp.clone());
             }
         }

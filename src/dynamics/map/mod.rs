@@ -72,7 +72,7 @@ impl Default for MapSettings {
 }
 
 /// One point of a map curve.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MapPoint {
     pub omega: f64,
     /// F̂ (Model I) or Z (Model II).
@@ -80,7 +80,7 @@ pub struct MapPoint {
     /// (max u − min u)/2 of the orbit there (the exact law's, for the Taylor boundary).
     pub amplitude: f64,
     /// Stability of the orbit (contact-loss curve only: folds sit at a multiplier +1).
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stable: Option<bool>,
     /// The extended system's unknowns (Poincaré point(s), Ω, F̂).
     #[serde(skip)]
@@ -88,7 +88,7 @@ pub struct MapPoint {
 }
 
 /// A curve of the map: a polyline with the reasons it starts and ends where it does.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct MapCurve {
     pub points: Vec<MapPoint>,
     pub start: StopReason,
@@ -96,10 +96,10 @@ pub struct MapCurve {
     /// Where it was seeded: "frc F̂ = …, Ω = …" or "line Ω = …".
     pub seed: String,
     /// `--restoring auto`: the law of this piece ("taylor" or "exact").
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub restoring: Option<&'static str>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub restoring: Option<String>,
     /// `--restoring auto`: d = (A_taylor − A_exact)/A_exact at each point (NaN: other law not found).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub taylor_error: Vec<f64>,
 }
 
@@ -110,7 +110,7 @@ impl MapCurve {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CuspKind {
     /// Two fold branches meet with a common tangent, F̂ minimal: the onset of bistability.
@@ -120,7 +120,7 @@ pub enum CuspKind {
 }
 
 /// A point where two fold branches meet.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Cusp {
     pub omega: f64,
     pub force: f64,
@@ -131,7 +131,7 @@ pub struct Cusp {
 }
 
 /// The map.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Map {
     pub fold_curves: Vec<MapCurve>,
     pub cusps: Vec<Cusp>,

@@ -61,7 +61,7 @@ impl Default for TraceSettings {
 }
 
 /// Why a curve ends (each end of every curve of the map carries one).
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(tag = "reason", rename_all = "snake_case")]
 pub enum StopReason {
     /// The curve leaves the parameter box through `parameter` = `value`.

@@ -40,6 +40,8 @@ pub struct StudyConfig {
     pub dynamics: Option<DynamicsSpec>,
     #[serde(default)]
     pub quick: QuickSpec,
+    /// The (Ω, F̂) maps of the cases (`[map]`, see [`crate::study::map`]).
+    pub map: Option<crate::study::map::MapSpec>,
 }
 
 impl StudyConfig {

@@ -108,8 +108,11 @@ pub fn study(cfg: &StudyConfig, loc: &Locator) -> Result<()> {
     if let Some(c) = cfg.quick.dynamics_cases.iter().flatten().find(|c| !is_case(c)) {
         return Err(loc.error(&key(&["quick", "dynamics_cases"]), &format!("no [[case]] named '{c}'")));
     }
-    match &cfg.dynamics {
-        Some(d) => dynamics(d, &is_case, loc),
+    if let Some(d) = &cfg.dynamics {
+        dynamics(d, &is_case, loc)?;
+    }
+    match &cfg.map {
+        Some(m) => crate::study::map::validate(m, cfg, loc),
         None => Ok(()),
     }
 }
