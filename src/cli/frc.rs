@@ -126,7 +126,8 @@ fn auto_json(value: &mut serde_json::Value, auto: &AutoFrc, tolerance: f64) {
     value["tolerance"] = json!(tolerance);
     value["point_restoring"] = json!(auto.choices.iter().map(|c| c.restoring).collect::<Vec<_>>());
     value["point_taylor_error"] = json!(auto.choices.iter().map(|c| c.taylor_error).collect::<Vec<_>>());
-    value["taylor_ranges"] = json!(auto.taylor_ranges().iter().map(|r| json!({"omega_from": r.0, "omega_to": r.1})).collect::<Vec<_>>());
+    value["taylor_ranges"] =
+        json!(auto.taylor_ranges().iter().map(|r| json!({"omega_from": r.0, "omega_to": r.1})).collect::<Vec<_>>());
 }
 
 fn human_auto(auto: &AutoFrc, tolerance: f64) -> String {

@@ -192,7 +192,14 @@ pub fn map_section(r: &MapResults, damping: Option<f64>, out: &OutputDir) -> Res
             ]);
         }
         if m.map.cusps.is_empty() {
-            rows.push(vec![m.case.clone(), format!("{:.4}", m.n), "none in the box".into(), "".into(), "".into(), "".into()]);
+            rows.push(vec![
+                m.case.clone(),
+                format!("{:.4}", m.n),
+                "none in the box".into(),
+                "".into(),
+                "".into(),
+                "".into(),
+            ]);
         }
     }
     let header = ["case", "n", "kind", "Ω", "F̂", "amplitude"].map(String::from).to_vec();

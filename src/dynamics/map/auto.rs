@@ -12,10 +12,10 @@
 //! fails the point stays exact. Folds and jumps are those of the exact curve.
 
 use super::taylor::{relative_difference, taylor_adequate};
+use crate::dynamics::continuation::correct_at;
 use crate::dynamics::frc::{frequency_response, Frc, FrcSettings, Method};
 use crate::dynamics::model::{Oscillator, Restoring};
 use crate::dynamics::response::{time_history, ResponseOptions, TimeHistory};
-use crate::dynamics::continuation::correct_at;
 use crate::dynamics::shooting::{OrbitSummary, Shooting};
 use crate::error::{require, Result};
 use nalgebra::DVector;
@@ -88,7 +88,12 @@ impl AutoFrc {
 }
 
 /// The Taylor orbit at Ω by Newton from `guess`: summary, stability, Poincaré point.
-fn taylor_orbit(taylor: &Oscillator, omega: f64, guess: Vec<f64>, s: &FrcSettings) -> Result<(OrbitSummary, bool, Vec<f64>)> {
+fn taylor_orbit(
+    taylor: &Oscillator,
+    omega: f64,
+    guess: Vec<f64>,
+    s: &FrcSettings,
+) -> Result<(OrbitSummary, bool, Vec<f64>)> {
     let sh = Shooting { oscillator: Oscillator { omega, ..*taylor }, options: s.shooting };
     let p = correct_at(&sh, &DVector::from_vec(guess), omega, &s.continuation)?;
     Ok((sh.summary(p.x.as_slice(), omega)?, p.stable, p.x.as_slice().to_vec()))

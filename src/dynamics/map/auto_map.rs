@@ -94,13 +94,10 @@ pub fn compute_auto_map(osc: &Oscillator, s: &MapSettings) -> Result<Map> {
     // A cusp is kept from the law of the nearest kept fold point.
     for (from_taylor, list) in [(true, &taylor_map.cusps), (false, &map.cusps)] {
         for cusp in list {
-            let nearest = folds
-                .iter()
-                .flat_map(|c| c.points.iter().map(move |p| (&c.restoring, p)))
-                .min_by(|a, b| {
-                    let dist = |p: &super::MapPoint| (p.omega - cusp.omega).hypot(p.force - cusp.force);
-                    dist(a.1).total_cmp(&dist(b.1))
-                });
+            let nearest = folds.iter().flat_map(|c| c.points.iter().map(move |p| (&c.restoring, p))).min_by(|a, b| {
+                let dist = |p: &super::MapPoint| (p.omega - cusp.omega).hypot(p.force - cusp.force);
+                dist(a.1).total_cmp(&dist(b.1))
+            });
             if nearest.is_some_and(|(law, _)| (law.as_deref() == Some("taylor")) == from_taylor) {
                 cusps.push(cusp.clone());
             }
