@@ -8,6 +8,8 @@ use roughcontact::dynamics::branches::stretches;
 use roughcontact::dynamics::frc::{frequency_response, Frc, FrcSettings, Method};
 use roughcontact::dynamics::free;
 use roughcontact::dynamics::map::auto::{auto_frc, AutoFrc};
+use roughcontact::dynamics::map::isolas::{find_isolas, IsolaSearch};
+use roughcontact::dynamics::map::{compute_map, MapSettings};
 use roughcontact::dynamics::model::Oscillator;
 use roughcontact::plot::{Arrow, LinePlot, Style};
 use serde_json::json;
@@ -83,6 +85,13 @@ pub struct FrcCmd {
     /// --continue force: highest F̂ (or Z for Model II).
     #[arg(long, allow_negative_numbers = true)]
     pub force_max: Option<f64>,
+    /// Look for isolas (branches detached from the main curve) from an (Ω, F̂) map over the
+    /// Ω range, seeded at its folds at this F̂ that are not on the main curve.
+    #[arg(long)]
+    pub isolas: bool,
+    /// --isolas: top of the map's forcing range (default 2 × the forcing).
+    #[arg(long, allow_negative_numbers = true)]
+    pub isola_force_max: Option<f64>,
     #[command(flatten)]
     pub out: super::OutputArgs,
 }
@@ -140,6 +149,36 @@ fn human_auto(auto: &AutoFrc, tolerance: f64) -> String {
         h.push_str(&format!("    Taylor for Ω from {w0:.6} to {w1:.6}\n"));
     }
     h
+}
+
+/// --isolas: one map per exponent over the FRC's Ω range and F̂ in [F̂/10, top], then the
+/// detached branches at F̂.
+fn isola_searches(a: &FrcCmd, oscillators: &[Oscillator], curves: &[Frc]) -> Result<Vec<IsolaSearch>> {
+    if a.method != MethodArg::Continuation {
+        bail!("--isolas needs --method continuation");
+    }
+    let level = oscillators[0].excitation.amplitude();
+    let top = a.isola_force_max.unwrap_or(2.0 * level);
+    if !(top.is_finite() && top > level && level > 0.0) {
+        bail!("--isola-force-max {top}: must be > the forcing {level} (> 0)");
+    }
+    let s = MapSettings {
+        omega_min: a.omega_min,
+        omega_max: a.omega_max,
+        force_min: 0.1 * level,
+        force_max: top,
+        frc_max_step: a.max_step,
+        taylor_lines: 0,
+        ..Default::default()
+    };
+    oscillators
+        .iter()
+        .zip(curves)
+        .map(|(o, c)| {
+            let map = compute_map(o, &s).context("map for --isolas")?;
+            Ok(find_isolas(o, &s, &map, c, level)?)
+        })
+        .collect()
 }
 
 fn settings(a: &FrcCmd) -> Result<FrcSettings> {
@@ -274,6 +313,7 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
         bar.inc(1);
     }
     bar.finish_and_clear();
+    let isolas = if a.isolas { Some(isola_searches(&a, &oscillators, &curves)?) } else { None };
     let seconds = start.elapsed().as_secs_f64();
 
     let dir = a.out.create()?;
@@ -292,6 +332,9 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
         auto_json(&mut value, auto, a.tolerance);
     }
     value["method"] = json!(method);
+    if let Some(list) = &isolas {
+        value["isolas"] = json!(list[0]);
+    }
     value["seconds"] = json!(seconds);
     if let Some(f) = &from_fit {
         value["from_fit"] = f.json();
@@ -313,6 +356,19 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
         human.push_str(&human_curve(osc.exponent, frc));
         if let Some(auto) = autos.get(k) {
             human.push_str(&human_auto(auto, a.tolerance));
+        }
+    }
+    for search in isolas.iter().flatten() {
+        human.push_str(&format!("  isolas: {}\n", search.note));
+        for i in &search.isolas {
+            let (lo, hi) =
+                i.points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |m, p| (m.0.min(p.0), m.1.max(p.0)));
+            human.push_str(&format!(
+                "    branch from the fold at Ω = {:.6}: Ω in [{lo:.6}, {hi:.6}], {} points, end {:?}\n",
+                i.seed_omega,
+                i.points.len(),
+                i.end
+            ));
         }
     }
     human.push_str(&format!("{seconds:.3} s; wrote {}, {}\n", csv.display(), svg.display()));

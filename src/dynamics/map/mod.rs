@@ -22,6 +22,7 @@ pub mod build;
 pub mod folds;
 pub mod force_curve;
 pub mod grazing;
+pub mod isolas;
 pub mod orbit;
 pub mod taylor;
 pub mod tracer;
