@@ -181,6 +181,21 @@ fn isola_searches(a: &FrcCmd, oscillators: &[Oscillator], curves: &[Frc]) -> Res
         .collect()
 }
 
+fn human_isolas(search: &IsolaSearch) -> String {
+    let mut h = String::new();
+    h.push_str(&format!("  isolas: {}\n", search.note));
+    for i in &search.isolas {
+        let (lo, hi) = i.points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |m, p| (m.0.min(p.0), m.1.max(p.0)));
+        h.push_str(&format!(
+            "    branch from the fold at Ω = {:.6}: Ω in [{lo:.6}, {hi:.6}], {} points, end {:?}\n",
+            i.seed_omega,
+            i.points.len(),
+            i.end
+        ));
+    }
+    h
+}
+
 fn settings(a: &FrcCmd) -> Result<FrcSettings> {
     let method = match a.method {
         MethodArg::Continuation => Method::Continuation,
@@ -359,17 +374,7 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
         }
     }
     for search in isolas.iter().flatten() {
-        human.push_str(&format!("  isolas: {}\n", search.note));
-        for i in &search.isolas {
-            let (lo, hi) =
-                i.points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |m, p| (m.0.min(p.0), m.1.max(p.0)));
-            human.push_str(&format!(
-                "    branch from the fold at Ω = {:.6}: Ω in [{lo:.6}, {hi:.6}], {} points, end {:?}\n",
-                i.seed_omega,
-                i.points.len(),
-                i.end
-            ));
-        }
+        human.push_str(&human_isolas(search));
     }
     human.push_str(&format!("{seconds:.3} s; wrote {}, {}\n", csv.display(), svg.display()));
     a.out.emit(&value, &human);

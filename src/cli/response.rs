@@ -5,7 +5,7 @@
 use super::oscillator_args::{ModelArg, RestoringArg};
 use anyhow::{Context, Result};
 use clap::{ArgGroup, Args};
-use roughcontact::dynamics::map::auto::auto_response;
+use roughcontact::dynamics::map::auto::{auto_response, AutoChoice};
 use roughcontact::dynamics::model::{Oscillator, Restoring};
 use roughcontact::dynamics::ode::Options;
 use roughcontact::dynamics::response::{time_history, ResponseOptions};
@@ -67,6 +67,18 @@ pub struct ResponseCmd {
     pub periodic_tol: f64,
     #[command(flatten)]
     pub out: super::OutputArgs,
+}
+
+/// --restoring auto: the law used and the Taylor error in the JSON; returns the human line.
+fn auto_json(value: &mut serde_json::Value, c: &AutoChoice, tolerance: f64) -> String {
+    value["restoring_requested"] = json!("auto");
+    value["tolerance"] = json!(tolerance);
+    value["taylor_error"] = json!(c.taylor_error);
+    format!(
+        "restoring auto: {} law used (Taylor amplitude error {:+.3e} at the reached amplitude, tolerance {tolerance})\n",
+        c.restoring,
+        c.taylor_error.unwrap_or(f64::NAN),
+    )
 }
 
 pub fn run(a: ResponseCmd) -> Result<()> {
@@ -146,15 +158,7 @@ pub fn run(a: ResponseCmd) -> Result<()> {
     });
     let mut human = from_fit.as_ref().map(|f| f.human()).unwrap_or_default();
     if let Some(c) = &auto {
-        value["restoring_requested"] = json!("auto");
-        value["tolerance"] = json!(a.tolerance);
-        value["taylor_error"] = json!(c.taylor_error);
-        human += &format!(
-            "restoring auto: {} law used (Taylor amplitude error {:+.3e} at the reached amplitude, tolerance {})\n",
-            c.restoring,
-            c.taylor_error.unwrap_or(f64::NAN),
-            a.tolerance
-        );
+        human += &auto_json(&mut value, c, a.tolerance);
     }
     human += &format!(
         "{model} model, {label}: over the last period max = {:.8}, min = {:.8}, amplitude = {:.8}; contact loss: {}; periodic: {} (Poincaré mismatch {:.2e})\nwrote {}\n",

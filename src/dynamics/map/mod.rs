@@ -14,7 +14,9 @@
 //!
 //! Curves that reach neither the top of the box nor one of the seed lines (isolas entirely
 //! inside the box) are not found from these seeds; the map says which seeds it used. Every
-//! curve end carries a [`StopReason`].
+//! curve end carries a [`StopReason`]. [`auto_map`] pieces the fold curves of both laws by the
+//! Taylor criterion of [`taylor`] (`--restoring auto`, with [`auto`] for one response or FRC);
+//! [`isolas`] finds detached FRC branches from the map's folds at one F̂.
 
 pub mod auto;
 pub mod auto_map;
