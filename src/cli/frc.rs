@@ -7,6 +7,9 @@ use clap::{Args, ValueEnum};
 use roughcontact::dynamics::branches::stretches;
 use roughcontact::dynamics::frc::{frequency_response, Frc, FrcSettings, Method};
 use roughcontact::dynamics::free;
+use roughcontact::dynamics::map::auto::{auto_frc, AutoFrc};
+use roughcontact::dynamics::map::isolas::{find_isolas, IsolaSearch};
+use roughcontact::dynamics::map::{compute_map, MapSettings};
 use roughcontact::dynamics::model::Oscillator;
 use roughcontact::plot::{Arrow, LinePlot, Style};
 use roughcontact::report::RunInfo;
@@ -59,6 +62,9 @@ pub struct FrcCmd {
     pub method: MethodArg,
     #[arg(long, value_enum, default_value_t = RestoringArg::Exact)]
     pub restoring: RestoringArg,
+    /// --restoring auto: largest relative amplitude error |A_taylor − A_exact|/A_exact of the Taylor model.
+    #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
+    pub tolerance: f64,
     /// Harmonic balance: number of harmonics H (default: adapted).
     #[arg(long)]
     pub harmonics: Option<usize>,
@@ -80,6 +86,13 @@ pub struct FrcCmd {
     /// --continue force: highest F̂ (or Z for Model II).
     #[arg(long, allow_negative_numbers = true)]
     pub force_max: Option<f64>,
+    /// Look for isolas (branches detached from the main curve) from an (Ω, F̂) map over the
+    /// Ω range, seeded at its folds at this F̂ that are not on the main curve.
+    #[arg(long)]
+    pub isolas: bool,
+    /// --isolas: top of the map's forcing range (default 2 × the forcing).
+    #[arg(long, allow_negative_numbers = true)]
+    pub isola_force_max: Option<f64>,
     #[command(flatten)]
     pub out: super::OutputArgs,
 }
@@ -115,6 +128,73 @@ fn curve_json(n: f64, frc: &Frc) -> serde_json::Value {
         "harmonics": frc.harmonics,
         "notes": frc.notes,
     })
+}
+
+/// --restoring auto: the law of each point, the Taylor error there and the Taylor Ω ranges.
+fn auto_json(value: &mut serde_json::Value, auto: &AutoFrc, tolerance: f64) {
+    value["restoring"] = json!("auto");
+    value["tolerance"] = json!(tolerance);
+    value["point_restoring"] = json!(auto.choices.iter().map(|c| c.restoring).collect::<Vec<_>>());
+    value["point_taylor_error"] = json!(auto.choices.iter().map(|c| c.taylor_error).collect::<Vec<_>>());
+    value["taylor_ranges"] =
+        json!(auto.taylor_ranges().iter().map(|r| json!({"omega_from": r.0, "omega_to": r.1})).collect::<Vec<_>>());
+}
+
+fn human_auto(auto: &AutoFrc, tolerance: f64) -> String {
+    let taylor = auto.choices.iter().filter(|c| c.taylor()).count();
+    let mut h = format!(
+        "  restoring auto (tolerance {tolerance}): Taylor at {taylor} of {} points, exact at the rest\n",
+        auto.choices.len()
+    );
+    for (w0, w1) in auto.taylor_ranges() {
+        h.push_str(&format!("    Taylor for Ω from {w0:.6} to {w1:.6}\n"));
+    }
+    h
+}
+
+/// --isolas: one map per exponent over the FRC's Ω range and F̂ in [F̂/10, top], then the
+/// detached branches at F̂.
+fn isola_searches(a: &FrcCmd, oscillators: &[Oscillator], curves: &[Frc]) -> Result<Vec<IsolaSearch>> {
+    if a.method != MethodArg::Continuation {
+        bail!("--isolas needs --method continuation");
+    }
+    let level = oscillators[0].excitation.amplitude();
+    let top = a.isola_force_max.unwrap_or(2.0 * level);
+    if !(top.is_finite() && top > level && level > 0.0) {
+        bail!("--isola-force-max {top}: must be > the forcing {level} (> 0)");
+    }
+    let s = MapSettings {
+        omega_min: a.omega_min,
+        omega_max: a.omega_max,
+        force_min: 0.1 * level,
+        force_max: top,
+        frc_max_step: a.max_step,
+        taylor_lines: 0,
+        ..Default::default()
+    };
+    oscillators
+        .iter()
+        .zip(curves)
+        .map(|(o, c)| {
+            let map = compute_map(o, &s).context("map for --isolas")?;
+            Ok(find_isolas(o, &s, &map, c, level)?)
+        })
+        .collect()
+}
+
+fn human_isolas(search: &IsolaSearch) -> String {
+    let mut h = String::new();
+    h.push_str(&format!("  isolas: {}\n", search.note));
+    for i in &search.isolas {
+        let (lo, hi) = i.points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |m, p| (m.0.min(p.0), m.1.max(p.0)));
+        h.push_str(&format!(
+            "    branch from the fold at Ω = {:.6}: Ω in [{lo:.6}, {hi:.6}], {} points, end {:?}\n",
+            i.seed_omega,
+            i.points.len(),
+            i.end
+        ));
+    }
+    h
 }
 
 fn settings(a: &FrcCmd) -> Result<FrcSettings> {
@@ -224,6 +304,9 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
         if a.method != MethodArg::Continuation {
             bail!("--continue force supports --method continuation only");
         }
+        if a.restoring == RestoringArg::Auto {
+            bail!("--restoring auto is not supported with --continue force (use exact or taylor)");
+        }
         let exponents = a.exponent.clone();
         return super::frc_force::run(a, &exponents, from_fit);
     }
@@ -235,12 +318,20 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
     let bar = a.out.progress(oscillators.len() as u64, "frequency-response curves");
     let start = Instant::now();
     let mut curves = Vec::new();
+    let mut autos = Vec::new();
     for osc in &oscillators {
-        let frc = frequency_response(osc, &settings).with_context(|| format!("FRC for n = {}", osc.exponent))?;
-        curves.push(frc);
+        let context = || format!("FRC for n = {}", osc.exponent);
+        if a.restoring == RestoringArg::Auto {
+            let auto = auto_frc(osc, &settings, a.tolerance).with_context(context)?;
+            curves.push(auto.frc.clone());
+            autos.push(auto);
+        } else {
+            curves.push(frequency_response(osc, &settings).with_context(context)?);
+        }
         bar.inc(1);
     }
     bar.finish_and_clear();
+    let isolas = if a.isolas { Some(isola_searches(&a, &oscillators, &curves)?) } else { None };
     let seconds = start.elapsed().as_secs_f64();
 
     let mut rows = Vec::new();
@@ -254,13 +345,25 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
     plot.save(&svg)?;
 
     let mut value = curve_json(oscillators[0].exponent, &curves[0]);
+    if let Some(auto) = autos.first() {
+        auto_json(&mut value, auto, a.tolerance);
+    }
     value["method"] = json!(method);
+    if let Some(list) = &isolas {
+        value["isolas"] = json!(list[0]);
+    }
     if let Some(f) = &from_fit {
         value["from_fit"] = f.json();
     }
     if curves.len() > 1 {
-        value["curves"] =
-            json!(curves.iter().zip(&oscillators).map(|(f, o)| curve_json(o.exponent, f)).collect::<Vec<_>>());
+        let all = curves.iter().zip(&oscillators).enumerate().map(|(k, (f, o))| {
+            let mut v = curve_json(o.exponent, f);
+            if let Some(auto) = autos.get(k) {
+                auto_json(&mut v, auto, a.tolerance);
+            }
+            v
+        });
+        value["curves"] = json!(all.collect::<Vec<_>>());
     }
     dir.write("frc.json", serde_json::to_string_pretty(&value)?.as_bytes())?;
     // The wall time varies from run to run: in run.json and on stdout, not in frc.json.
@@ -268,8 +371,14 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
     value["seconds"] = json!(seconds);
 
     let mut human = from_fit.as_ref().map(|f| f.human()).unwrap_or_default();
-    for (frc, osc) in curves.iter().zip(&oscillators) {
+    for (k, (frc, osc)) in curves.iter().zip(&oscillators).enumerate() {
         human.push_str(&human_curve(osc.exponent, frc));
+        if let Some(auto) = autos.get(k) {
+            human.push_str(&human_auto(auto, a.tolerance));
+        }
+    }
+    for search in isolas.iter().flatten() {
+        human.push_str(&human_isolas(search));
     }
     human.push_str(&format!("{seconds:.3} s; wrote {}, {}\n", csv.display(), svg.display()));
     a.out.emit(&value, &human);

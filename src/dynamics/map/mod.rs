@@ -14,16 +14,22 @@
 //!
 //! Curves that reach neither the top of the box nor one of the seed lines (isolas entirely
 //! inside the box) are not found from these seeds; the map says which seeds it used. Every
-//! curve end carries a [`StopReason`].
+//! curve end carries a [`StopReason`]. [`auto_map`] pieces the fold curves of both laws by the
+//! Taylor criterion of [`taylor`] (`--restoring auto`, with [`auto`] for one response or FRC);
+//! [`isolas`] finds detached FRC branches from the map's folds at one F̂.
 
+pub mod auto;
+pub mod auto_map;
 pub mod build;
 pub mod folds;
 pub mod force_curve;
 pub mod grazing;
+pub mod isolas;
 pub mod orbit;
 pub mod taylor;
 pub mod tracer;
 
+pub use auto_map::compute_auto_map;
 pub use build::{compute_map, fold_points_at_force, grazing_point_at_omega};
 pub use tracer::StopReason;
 
@@ -69,7 +75,7 @@ impl Default for MapSettings {
 }
 
 /// One point of a map curve.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MapPoint {
     pub omega: f64,
     /// F̂ (Model I) or Z (Model II).
@@ -77,7 +83,7 @@ pub struct MapPoint {
     /// (max u − min u)/2 of the orbit there (the exact law's, for the Taylor boundary).
     pub amplitude: f64,
     /// Stability of the orbit (contact-loss curve only: folds sit at a multiplier +1).
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stable: Option<bool>,
     /// The extended system's unknowns (Poincaré point(s), Ω, F̂).
     #[serde(skip)]
@@ -85,13 +91,19 @@ pub struct MapPoint {
 }
 
 /// A curve of the map: a polyline with the reasons it starts and ends where it does.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct MapCurve {
     pub points: Vec<MapPoint>,
     pub start: StopReason,
     pub end: StopReason,
     /// Where it was seeded: "frc F̂ = …, Ω = …" or "line Ω = …".
     pub seed: String,
+    /// `--restoring auto`: the law of this piece ("taylor" or "exact").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub restoring: Option<String>,
+    /// `--restoring auto`: d = (A_taylor − A_exact)/A_exact at each point (NaN: other law not found).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub taylor_error: Vec<f64>,
 }
 
 impl MapCurve {
@@ -101,7 +113,7 @@ impl MapCurve {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CuspKind {
     /// Two fold branches meet with a common tangent, F̂ minimal: the onset of bistability.
@@ -111,7 +123,7 @@ pub enum CuspKind {
 }
 
 /// A point where two fold branches meet.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Cusp {
     pub omega: f64,
     pub force: f64,
@@ -122,7 +134,7 @@ pub struct Cusp {
 }
 
 /// The map.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Map {
     pub fold_curves: Vec<MapCurve>,
     pub cusps: Vec<Cusp>,
