@@ -43,7 +43,7 @@ pub fn run(mut a: FreeCmd) -> Result<()> {
         };
         let curve = u0s
             .iter()
-            .map(|&u0| orbit(n, u0).with_context(|| format!("free vibration n = {n}, u0 = {u0}")))
+            .map(|&u0| orbit(n, u0).with_context(|| format!("free vibration n = {n}, u0 = {u0:e}")))
             .collect::<Result<Vec<_>>>()?;
         orbits.push(curve);
     }

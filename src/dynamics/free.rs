@@ -12,10 +12,16 @@
 //!
 //! Method: on [u_lo, u_hi] the substitution u = c + r sin θ (c, r the midpoint and half-width)
 //! turns the two inverse-square-root endpoint singularities into a smooth integrand
-//! r cos θ / √(2(E - V)); E - V is evaluated near each end from that end's turning point with
-//! ln_1p/expm1 and the distance to it as r cos²θ/(1 ± sin θ), so there is no cancellation. The
-//! θ-integral uses adaptive Gauss-Kronrod 7/15 (Piessens et al. 1983, QUADPACK `qk15`), which
-//! also resolves the weak singularity of (1+u)^(n+1) at u = -1 when a turning point approaches it.
+//! r cos θ / √(2(E - V)); E - V is evaluated near each end from that end's turning point
+//! ([`crate::dynamics::restoring::potential_difference`], a sum of two terms of one sign) and
+//! the distance to it as r cos²θ/(1 ± sin θ), so there is no cancellation at any amplitude. The
+//! θ-integral uses adaptive Gauss-Kronrod 7/15 ([`crate::dynamics::quadrature`]), which also
+//! resolves the weak singularity of (1+u)^(n+1) at u = -1 when a turning point approaches it.
+//!
+//! Small amplitudes, |u₀| < [`series_amplitude`] (1e-4/max(1, |n-1|)): the Lindstedt-Poincaré
+//! series Ω₀ = 1 + ω₂u₀² + ω₃u₀³ ([`lindstedt_series`]), whose truncation error there is below
+//! 1e-15 and which is continuous through the equilibrium u₀ = 0 (Ω₀ = 1). Above it the
+//! quadrature agrees with the series to 1e-13 (tests/hostile_num_free.rs).
 //!
 //! Contact loss (beyond the thesis): the orbit through u₀ ≥ u_max = (n+1)^(1/n) - 1 (or through
 //! any u₀ ≤ -1) leaves contact. Out of contact only the normalised static load acts, u'' = 1/n,
@@ -28,7 +34,10 @@
 use crate::dynamics::brent::brent;
 use crate::dynamics::model::{Excitation, Oscillator, Restoring};
 use crate::dynamics::ode::{Direction, Dopri5, Event, Options};
-use crate::dynamics::restoring::{exact_force as force, exact_potential as potential};
+use crate::dynamics::quadrature::{integrate, QUAD_TOL};
+use crate::dynamics::restoring::{
+    exact_force as force, exact_potential as potential, potential_difference, taylor_coefficients,
+};
 use crate::error::{require, Error, Result};
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -64,41 +73,69 @@ impl FreeOrbit {
     }
 }
 
-/// V(x) - V(w) for x, w ≥ -1 with dx = x - w given exactly.
-fn potential_drop(n: f64, w: f64, dx: f64) -> f64 {
-    let m = n + 1.0;
-    let base = 1.0 + w;
-    if base > 2.0 * dx.abs() {
-        (base.powf(m) * (m * (dx / base).ln_1p()).exp_m1() - m * dx) / (n * m)
-    } else {
-        (((1.0 + w + dx).max(0.0)).powf(m) - base.max(0.0).powf(m)) / (n * m) - dx / n
-    }
-}
-
 fn check_exponent(n: f64) -> Result<()> {
     require(n.is_finite() && n > 0.0, "exponent", n, "the exponent n must be finite and > 0")
 }
 
-/// The free orbit through (u₀, 0) and its period.
+/// Below this |u₀| Ω₀ comes from the Lindstedt-Poincaré series: there the series' truncation
+/// error, of order ((n-1)u₀)⁴, is below 1e-15, while the quadrature keeps full accuracy down to it.
+pub fn series_amplitude(n: f64) -> f64 {
+    1e-4 / (n - 1.0).abs().max(1.0)
+}
+
+/// The Lindstedt-Poincaré series of the small-amplitude orbit through (u₀, 0) for
+/// u'' + u + α₂u² + α₃u³ + ... = 0 (α₂ = (n-1)/2, α₃ = (n-1)(n-2)/6), expanded in u₀ itself
+/// (u(0) = u₀ at every order): Ω₀ = 1 + ω₂u₀² + ω₃u₀³ + O(u₀⁴) with ω₂ = 3α₃/8 - 5α₂²/12
+/// (the Helmholtz-Duffing coefficient; Nayfeh & Mook 1979, *Nonlinear Oscillations*, §4.1)
+/// and ω₃ = 2α₂ω₂/3 = α₂α₃/4 - 5α₂³/18 (from u₀ = A - α₂A²/3 + O(A³), A the first-harmonic
+/// amplitude), and the other turning point u(π) = -u₀ - (2α₂/3)u₀² - (4α₂²/9)u₀³ + O(u₀⁴).
+/// Returns (Ω₀, other turning point).
+pub fn lindstedt_series(n: f64, u0: f64) -> (f64, f64) {
+    let (a2, a3) = taylor_coefficients(n);
+    let w2 = 3.0 * a3 / 8.0 - 5.0 * a2 * a2 / 12.0;
+    let w3 = a2 * a3 / 4.0 - 5.0 * a2.powi(3) / 18.0;
+    let omega = 1.0 + u0 * u0 * (w2 + w3 * u0);
+    let other = -u0 * (1.0 + u0 * (2.0 * a2 / 3.0 + 4.0 * a2 * a2 / 9.0 * u0));
+    (omega, other)
+}
+
+/// The small-amplitude orbit from the series ([`lindstedt_series`]); u₀ = 0 is the equilibrium.
+fn series_orbit(n: f64, u0: f64) -> FreeOrbit {
+    let (omega0, other) = lindstedt_series(n, u0);
+    let period = 2.0 * PI / omega0;
+    FreeOrbit {
+        exponent: n,
+        u0,
+        u_low: u0.min(other),
+        u_high: u0.max(other),
+        energy: potential(n, u0),
+        contact_loss: false,
+        contact_time: period,
+        flight_time: 0.0,
+        period,
+        omega0,
+    }
+}
+
+/// The free orbit through (u₀, 0) and its period. Errors name u₀ when the orbit does not fit
+/// in double precision (its energy or turning point overflows).
 pub fn orbit(n: f64, u0: f64) -> Result<FreeOrbit> {
     check_exponent(n)?;
     require(u0.is_finite(), "u0", u0, "the initial displacement must be finite")?;
-    if u0 == 0.0 {
-        // The equilibrium: the small-amplitude limit, τ₀ = 2π (ω_s is the linearised frequency).
-        return Ok(FreeOrbit {
-            exponent: n,
-            u0,
-            u_low: 0.0,
-            u_high: 0.0,
-            energy: 0.0,
-            contact_loss: false,
-            contact_time: 2.0 * PI,
-            flight_time: 0.0,
-            period: 2.0 * PI,
-            omega0: 1.0,
-        });
+    if u0.abs() < series_amplitude(n) {
+        return Ok(series_orbit(n, u0));
     }
+    let overflow = |what: &str| {
+        Error::param(
+            "u0",
+            format!("{u0:e}"),
+            &format!("the free orbit for n = {n} overflows double precision ({what}); use a smaller |u0|"),
+        )
+    };
     let e = potential(n, u0);
+    if !(e.is_finite() && e * n * (n + 1.0) < 1e300) {
+        return Err(overflow("its energy V(u0)"));
+    }
     let gap = |x: f64| potential(n, x) - e;
     // E - V(-1) ≥ 0 means contact loss; in closed form, V(u₀) - V(-1).
     let above_touch = if u0 > 0.0 {
@@ -118,12 +155,9 @@ pub fn orbit(n: f64, u0: f64) -> Result<FreeOrbit> {
         let mut x = 1.0;
         while gap(x) <= 0.0 {
             x *= 2.0;
-            if x > 1e150 {
-                return Err(Error::Numerical {
-                    context: "free::orbit".into(),
-                    detail: format!("no upper turning point for u0 = {u0}"),
-                });
-            }
+        }
+        if !gap(x).is_finite() {
+            return Err(overflow("its upper turning point"));
         }
         (u0, brent(gap, 0.0, x, -e, gap(x), 0.0))
     };
@@ -135,18 +169,11 @@ pub fn orbit(n: f64, u0: f64) -> Result<FreeOrbit> {
         (2.0 * touching_integral(n, u_high, above_touch.max(0.0))?, 2.0 * n * vc)
     };
     let period = contact_time + flight_time;
-    Ok(FreeOrbit {
-        exponent: n,
-        u0,
-        u_low,
-        u_high,
-        energy: e,
-        contact_loss,
-        contact_time,
-        flight_time,
-        period,
-        omega0: 2.0 * PI / period,
-    })
+    let omega0 = 2.0 * PI / period;
+    if !(period.is_finite() && omega0.is_finite() && omega0 > 0.0 && u_low.is_finite()) {
+        return Err(overflow("its period"));
+    }
+    Ok(FreeOrbit { exponent: n, u0, u_low, u_high, energy: e, contact_loss, contact_time, flight_time, period, omega0 })
 }
 
 /// Ω₀(u₀).
@@ -163,10 +190,10 @@ fn full_orbit_integral(n: f64, a: f64, b: f64) -> Result<f64> {
         let (drop, g_end) = if th >= 0.0 {
             // u = b - d, d = r(1 - sin θ): V(b) - V(u).
             let d = r * co * co / (1.0 + s);
-            (potential_drop(n, b - d, d), gb)
+            (potential_difference(n, b - d, d), gb)
         } else {
             let d = r * co * co / (1.0 - s);
-            (potential_drop(n, a + d, -d), ga)
+            (potential_difference(n, a + d, -d), ga)
         };
         if drop > 0.0 {
             r * co / (2.0 * drop).sqrt()
@@ -189,7 +216,7 @@ fn touching_integral(n: f64, b: f64, above: f64) -> Result<f64> {
     let upper = |th: f64| {
         let (s, co) = th.sin_cos();
         let d = r * co * co / (1.0 + s);
-        let drop = potential_drop(n, b - d, d);
+        let drop = potential_difference(n, b - d, d);
         if drop > 0.0 {
             r * co / (2.0 * drop).sqrt()
         } else {
@@ -206,95 +233,6 @@ fn touching_integral(n: f64, b: f64, above: f64) -> Result<f64> {
         }
     };
     Ok(integrate(upper, 0.0, FRAC_PI_2, QUAD_TOL)? + integrate(lower, 0.0, (c + 1.0).sqrt(), QUAD_TOL)?)
-}
-
-/// Bound on |K15 - G7| per unit length of θ. K15's own error is far smaller (about
-/// |K15 - G7|^1.5 for smooth pieces); pieces where it is not (near the non-analytic point u = -1)
-/// need the tight bound. Ω₀ comes out to ≈1e-13 (checked against the
-/// integrator in tests/dynamics_free.rs and bench::dynamics).
-const QUAD_TOL: f64 = 1e-13;
-
-// Gauss-Kronrod 7/15 nodes and weights (QUADPACK qk15), to the 33 digits QUADPACK prints them
-// (kept as published; the compiler rounds them to the nearest f64).
-#[allow(clippy::excessive_precision)]
-const XGK: [f64; 8] = [
-    0.991455371120812639206854697526329,
-    0.949107912342758524526189684047851,
-    0.864864423359769072789712788640926,
-    0.741531185599394439863864773280788,
-    0.586087235467691130294144845693013,
-    0.405845151377397166906606412076961,
-    0.207784955007898467600689403773245,
-    0.0,
-];
-#[allow(clippy::excessive_precision)]
-const WGK: [f64; 8] = [
-    0.022935322010529224963732008058970,
-    0.063092092629978553290700663189204,
-    0.104790010322250183839876322541518,
-    0.140653259715525918745189590510238,
-    0.169004726639267902826583426598550,
-    0.190350578064785409913256402421014,
-    0.204432940075298892414161999234649,
-    0.209482141084727828012999174891714,
-];
-/// 7-point Gauss weights at XGK[1], XGK[3], XGK[5], XGK[7].
-#[allow(clippy::excessive_precision)]
-const WG: [f64; 4] = [
-    0.129484966168869693270611432679082,
-    0.279705391489276667901467771423780,
-    0.381830050505118944950369775488975,
-    0.417959183673469387755102040816327,
-];
-
-/// (Kronrod estimate, |Kronrod - Gauss|) on [a, b].
-fn gk15(f: &impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
-    let (c, h) = ((a + b) / 2.0, (b - a) / 2.0);
-    let fc = f(c);
-    let (mut k, mut g) = (WGK[7] * fc, WG[3] * fc);
-    for j in 0..7 {
-        let x = h * XGK[j];
-        let s = f(c - x) + f(c + x);
-        k += WGK[j] * s;
-        if j % 2 == 1 {
-            g += WG[j / 2] * s;
-        }
-    }
-    (k * h, ((k - g) * h).abs())
-}
-
-/// Adaptive Gauss-Kronrod: bisect until |K15 - G7| ≤ tol·(b-a)/(b0-a0) on every piece,
-/// a conservative bound (the K15 error is far below |K15 - G7| for smooth pieces), or until
-/// the difference is at the rounding level of the piece. At most 20 000 pieces (then an error).
-pub fn integrate(f: impl Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> Result<f64> {
-    let width = b - a;
-    let mut stack = vec![(a, b)];
-    let mut total = 0.0;
-    let mut pieces = 0;
-    while let Some((lo, hi)) = stack.pop() {
-        pieces += 1;
-        if pieces > 20_000 {
-            return Err(Error::NotConverged {
-                method: "adaptive Gauss-Kronrod".into(),
-                detail: format!("more than 20000 pieces on [{a}, {b}]"),
-            });
-        }
-        let (k, err) = gk15(&f, lo, hi);
-        if !k.is_finite() {
-            return Err(Error::Numerical {
-                context: "Gauss-Kronrod quadrature".into(),
-                detail: format!("non-finite integrand on [{lo}, {hi}]"),
-            });
-        }
-        if err <= tol * (hi - lo) / width || err <= 100.0 * f64::EPSILON * k.abs() {
-            total += k;
-        } else {
-            let mid = (lo + hi) / 2.0;
-            stack.push((lo, mid));
-            stack.push((mid, hi));
-        }
-    }
-    Ok(total)
 }
 
 /// The period of the free orbit through (u₀, 0) measured with the integrator: the time to the
@@ -332,17 +270,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn gauss_kronrod_is_exact_for_degree_22() {
-        let (k, _) = gk15(&|x: f64| x.powi(22) + x.powi(21), -1.0, 1.0);
-        assert!((k - 2.0 / 23.0).abs() < 1e-15);
-    }
-
-    #[test]
-    fn potential_drop_matches_difference() {
+    fn potential_difference_matches_difference() {
         let n = 1.5372;
         for (w, dx) in [(0.3, 0.2), (-0.9, 0.5), (-0.99, 1.7), (0.5, -1.3)] {
             let direct = potential(n, w + dx) - potential(n, w);
-            assert!((potential_drop(n, w, dx) - direct).abs() < 1e-14);
+            assert!((potential_difference(n, w, dx) - direct).abs() < 1e-14);
         }
     }
 }

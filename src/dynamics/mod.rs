@@ -11,6 +11,7 @@ pub mod free;
 pub mod hbm;
 pub mod model;
 pub mod ode;
+pub mod quadrature;
 pub mod response;
 pub mod restoring;
 pub mod samples;

@@ -6,8 +6,11 @@
 //!   Surfaces", eq. 3.4 with its misprint corrected; `docs/theory.md` §3):
 //!   g(u) = (1/n)[(1+u)_+^n - 1], so g = -1/n out of contact (u < -1, only the static load acts);
 //!   V(u) = [(1+u)^(n+1) - 1 - (n+1)u] / (n(n+1)) for u ≥ -1, continued linearly with slope
-//!   -1/n below (V = 1/(n+1) - (u+1)/n). V is evaluated with the binomial series of
-//!   (1+u)^m - 1 - m u for |u| < 1/8, so there is no cancellation near the equilibrium.
+//!   -1/n below (V = 1/(n+1) - (u+1)/n). g is evaluated as expm1(n ln1p u)/n and V with the
+//!   binomial series of (1+u)^m - 1 - m u for |u| < 1/8, so neither cancels near the
+//!   equilibrium; differences V(w + Δ) - V(w) ([`potential_difference`]) are written as
+//!   (1+w)[Q_m(r) + n g(w) ((1+r)^m - 1)] / (n m), r = Δ/(1+w), Q_m(r) = (1+r)^m - 1 - m r,
+//!   a sum of two terms of one sign wherever the orbit of the free vibration evaluates it.
 //! - Cubic Taylor form (thesis eq. 3.5): g(u) = u + α₂u² + α₃u³, α₂ = (n-1)/2,
 //!   α₃ = (n-1)(n-2)/6 (small |u| only, no contact loss).
 
@@ -67,13 +70,28 @@ impl Restoring {
     }
 }
 
-/// g(u) of the exact law: (1/n)[(1+u)_+^n - 1].
+/// g(u) of the exact law: (1/n)[(1+u)_+^n - 1], as expm1(n ln1p u)/n (relative accuracy
+/// near u = 0 too).
 pub fn exact_force(n: f64, u: f64) -> f64 {
-    let c = 1.0 + u;
-    if c > 0.0 {
-        (c.powf(n) - 1.0) / n
+    if u > -1.0 {
+        (n * u.ln_1p()).exp_m1() / n
     } else {
         -1.0 / n
+    }
+}
+
+/// V(w + dx) - V(w) of the exact law for w, w + dx ≥ -1, without the cancellation of the
+/// difference of two nearly equal potentials (module doc).
+pub fn potential_difference(n: f64, w: f64, dx: f64) -> f64 {
+    let m = n + 1.0;
+    let base = 1.0 + w;
+    if base > 2.0 * dx.abs() {
+        let r = dx / base;
+        let grow = (m * r.ln_1p()).exp_m1();
+        base * (q(m, r) + n * exact_force(n, w) * grow) / (n * m)
+    } else {
+        // Near contact loss (1 + w small against dx): the terms are not nearly equal.
+        (((1.0 + w + dx).max(0.0)).powf(m) - base.max(0.0).powf(m)) / (n * m) - dx / n
     }
 }
 
@@ -114,6 +132,28 @@ mod tests {
             for u in [-0.124, -0.05, 0.03, 0.1249] {
                 let direct = (1.0f64 + u).powf(m) - 1.0 - m * u;
                 assert!((q(m, u) - direct).abs() < 1e-15, "m={m} u={u}");
+            }
+        }
+    }
+
+    #[test]
+    fn potential_difference_is_relatively_accurate_at_small_amplitude() {
+        // Against the series V = u²/2 + α₂u³/3 + α₃u⁴/4 + α₄u⁵/5 (α_k = C(n,k)/n), whose
+        // truncation error at |u| ≤ 2e-6 is below 1e-30 relative to u².
+        for n in [0.6914, 1.0, 1.5372, 3.0] {
+            let (a2, a3) = taylor_coefficients(n);
+            let a4 = a3 * (n - 3.0) / 4.0;
+            let coef = [0.5, a2 / 3.0, a3 / 4.0, a4 / 5.0];
+            for (w, dx) in [(1e-6, -2e-7), (-1e-6, 1.5e-6), (1e-9, -1e-12), (2e-7, -1e-7)] {
+                // (w+dx)^k - w^k = dx Σ_j (w+dx)^j w^(k-1-j): no cancellation in the reference.
+                let x = w + dx;
+                let exact: f64 = (2..=5)
+                    .map(|k| {
+                        coef[k - 2] * dx * (0..k).map(|j| x.powi(j as i32) * w.powi((k - 1 - j) as i32)).sum::<f64>()
+                    })
+                    .sum();
+                let got = potential_difference(n, w, dx);
+                assert!(((got - exact) / exact).abs() < 1e-9, "n={n} w={w} dx={dx}: {got} vs {exact}");
             }
         }
     }
