@@ -2,9 +2,14 @@
 //! P* = k δ*^n over a fit window ([`super::window`]; log-log and linear-scale least squares,
 //! 95 % intervals, R², residuals), the local exponent n_loc(δ*) = d ln P*/d ln δ* over the
 //! whole curve, and the continuous piecewise power law. When the whole curve is not one law
-//! within the n_loc tolerance, a warning says so, with the range of n_loc.
+//! (some n_loc outside its band: tolerance plus the noise of n_loc, [`super::noise`]), a
+//! warning says so, with the range of n_loc. Every number of the report is finite: a fit
+//! that is not (overflow on extreme data) is an error naming the curve, or, for the optional
+//! parts (the linear-scale fit under `method = loglog`, the piecewise law under
+//! `law = single`), left out with a warning.
 
-use super::local::local_exponent;
+use super::local::{local_exponent_gains, LocalExponent};
+use super::noise::{bonferroni_z, noise_sigma, Noise, FALSE_ALARM};
 use super::nonlinear::power_law_nonlinear;
 use super::options::{FitOptions, Law, Method, WindowChoice};
 use super::piecewise::piecewise_power_law;
@@ -20,33 +25,78 @@ pub fn analyse(curve: &[(f64, f64)], opts: &FitOptions) -> Result<FitReport> {
     let mut warnings = Vec::new();
     let rows = usable_rows(curve, &mut warnings)?;
     let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.delta_star, r.force_star)).collect();
-    let nloc = local_exponent(&pts, opts.smoothing);
+    let logs: Vec<(f64, f64)> = pts.iter().map(|p| (p.0.ln(), p.1.ln())).collect();
+    let sigma = noise_sigma(&logs);
+    let z = bonferroni_z(pts.len(), FALSE_ALARM);
+    let nloc: Vec<LocalExponent> = local_exponent_gains(&pts, opts.smoothing)
+        .into_iter()
+        .zip(&pts)
+        .map(|((n_loc, gain), p)| LocalExponent { delta_star: p.0, n_loc, se: sigma * gain })
+        .collect();
     let nl: Vec<f64> = nloc.iter().map(|e| e.n_loc).collect();
+    let band: Vec<f64> = nloc.iter().map(|e| opts.tolerance + z * e.se).collect();
 
-    let (lo, hi) = window::select(opts.window, &rows, &nl, opts.tolerance)?;
+    let (lo, hi) = window::select(opts.window, &rows, &nl, &band)?;
     let wpts = &pts[lo..=hi];
-    let loglog = power_law(wpts)
-        .ok_or_else(|| Error::Numerical { context: "log-log fit".into(), detail: "degenerate window".into() })?;
+    let loglog = power_law(wpts).filter(finite_law).ok_or_else(|| Error::Numerical {
+        context: "log-log fit".into(),
+        detail: format!("degenerate or overflowing window (delta* in [{:e}, {:e}])", wpts[0].0, wpts[wpts.len() - 1].0),
+    })?;
     let nonlinear = power_law_nonlinear(wpts);
-    let single = match (opts.method, nonlinear) {
+    let nonlinear_ok = nonlinear.filter(|f| finite_law(&f.law) && f.sse.is_finite());
+    let single = match (opts.method, nonlinear_ok) {
         (Method::Nonlinear, Some(f)) => f.law,
         (Method::Nonlinear, None) => {
-            return Err(Error::NotConverged { method: "Levenberg-Marquardt".into(), detail: "no fit".into() })
+            return Err(Error::NotConverged {
+                method: "Levenberg-Marquardt".into(),
+                detail: format!(
+                    "no finite linear-scale fit of the curve (P* in [{:e}, {:e}]); use --method loglog",
+                    wpts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min),
+                    wpts.iter().map(|p| p.1).fold(0.0, f64::max)
+                ),
+            })
         }
         (Method::Loglog, _) => loglog,
     };
+    if nonlinear.is_some() && nonlinear_ok.is_none() {
+        warnings.push("the linear-scale (Levenberg-Marquardt) fit is not finite on this curve: left out".into());
+    }
+    let nonlinear = nonlinear_ok;
     let window = window::describe(opts.window, &rows, (lo, hi), opts.tolerance);
-    let residuals = rows[lo..=hi].iter().map(|r| residual(r, &single)).collect();
-    warnings.extend(shape_warnings(&pts, &nl, &window, &single, opts));
+    let residuals: Vec<Residual> = rows[lo..=hi].iter().map(|r| residual(r, &single)).collect();
+    warnings.extend(shape_warnings(&pts, &nl, &band, &window, &single, opts, sigma));
+    let window_rms =
+        (residuals.iter().map(|r| r.log_residual * r.log_residual).sum::<f64>() / residuals.len() as f64).sqrt();
+    let noise = Noise {
+        sigma_ln_force: sigma,
+        window_rms,
+        z,
+        false_alarm: FALSE_ALARM,
+        used_for: "n_loc agrees with one law n where |n_loc - n| <= tolerance + z*se, se = sigma*gain of the \
+                   n_loc stencil (automatic window and the not-one-power-law warning)"
+            .into(),
+    };
 
     let piecewise = piecewise_power_law(&pts, opts.segments);
-    if piecewise.is_none() {
-        let msg = format!("{} points are too few for a {}-segment piecewise law", pts.len(), opts.segments);
-        if opts.law == Law::Piecewise {
-            return Err(Error::param("segments", opts.segments, &msg));
+    let piecewise = match piecewise {
+        Some(p) if !p.is_finite() => {
+            let msg = "the piecewise law is not finite on this curve (overflow)".to_string();
+            if opts.law == Law::Piecewise {
+                return Err(Error::param("segments", opts.segments, &msg));
+            }
+            warnings.push(msg);
+            None
         }
-        warnings.push(msg);
-    }
+        Some(p) => Some(p),
+        None => {
+            let msg = format!("{} points are too few for a {}-segment piecewise law", pts.len(), opts.segments);
+            if opts.law == Law::Piecewise {
+                return Err(Error::param("segments", opts.segments, &msg));
+            }
+            warnings.push(msg);
+            None
+        }
+    };
     let (segments, breakpoints, breakpoint_ci, piecewise_r2) = match piecewise {
         Some(p) => (p.segments, p.breakpoints, p.breakpoint_ci, Some(p.r2)),
         None => (vec![], vec![], vec![], None),
@@ -65,6 +115,7 @@ pub fn analyse(curve: &[(f64, f64)], opts: &FitOptions) -> Result<FitReport> {
         breakpoints,
         breakpoint_ci,
         piecewise_r2,
+        noise: Some(noise),
         warnings,
     })
 }
@@ -102,6 +153,11 @@ fn usable_rows(curve: &[(f64, f64)], warnings: &mut Vec<String>) -> Result<Vec<R
     Ok(rows)
 }
 
+/// Every number of the law is finite (the 95 % intervals may be wide, not infinite).
+fn finite_law(l: &PowerLaw) -> bool {
+    [l.k, l.n, l.r2, l.k_ci[0], l.k_ci[1], l.n_ci[0], l.n_ci[1]].iter().all(|v| v.is_finite()) && l.k > 0.0
+}
+
 fn residual(r: &Row, law: &PowerLaw) -> Residual {
     let fitted = law.eval(r.delta_star);
     Residual {
@@ -113,17 +169,26 @@ fn residual(r: &Row, law: &PowerLaw) -> Residual {
     }
 }
 
-/// Warnings on the curve's shape: not one law over the whole curve; no automatic run long
-/// enough.
-fn shape_warnings(pts: &[(f64, f64)], nl: &[f64], w: &FitWindow, law: &PowerLaw, opts: &FitOptions) -> Vec<String> {
+/// Warnings on the curve's shape: not one law over the whole curve (some n_loc outside its
+/// band around the all-points slope); no automatic run long enough.
+fn shape_warnings(
+    pts: &[(f64, f64)],
+    nl: &[f64],
+    band: &[f64],
+    w: &FitWindow,
+    law: &PowerLaw,
+    opts: &FitOptions,
+    sigma: f64,
+) -> Vec<String> {
     let mut warnings = Vec::new();
     if let Some(all) = power_law(pts) {
-        let worst = nl.iter().map(|v| (v - all.n).abs()).fold(0.0, f64::max);
-        if worst > opts.tolerance {
+        let outside = nl.iter().zip(band).filter(|(v, b)| (*v - all.n).abs() > **b).count();
+        if outside > 0 {
             let (nmin, nmax) = nl.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
             warnings.push(format!(
-                "the whole curve is not one power law: n_loc ranges from {nmin:.3} to {nmax:.3} (tolerance +/-{}); \
-                 one law over all points gives n = {:.4}, the window (steps {}-{}) n = {:.4}",
+                "the whole curve is not one power law: n_loc ranges from {nmin:.3} to {nmax:.3} and {outside} point(s) \
+                 lie outside +/-({} + noise band) of one law (noise of ln P* {sigma:.2e}); one law over all points gives \
+                 n = {:.4}, the window (steps {}-{}) n = {:.4}",
                 opts.tolerance, all.n, w.first_step, w.last_step, law.n
             ));
         }

@@ -10,21 +10,25 @@
 //! [`local`] (the local exponent d ln P*/d ln δ*), [`piecewise`] (continuous piecewise power
 //! law with least-squares breakpoints), [`options`] (the settings), [`window`] (the fit
 //! window), [`analyse`](mod@analyse) (the full fit), [`report`] (its result), [`io`] (CSV in,
-//! JSON out), [`operating`] (the law at the static operating point).
+//! JSON out), [`operating`] (the law at the static operating point), [`noise`] (the noise of
+//! ln P* and when a change of law is significant), [`sums`] (prefix sums: O(1) line fits).
 
 pub mod analyse;
 pub mod io;
 pub mod local;
+pub mod noise;
 pub mod nonlinear;
 pub mod operating;
 pub mod options;
 pub mod piecewise;
 pub mod report;
+pub mod sums;
 pub mod window;
 
 pub use analyse::analyse;
 pub use io::{read_curve_csv, read_fit};
 pub use local::{local_exponent, LocalExponent};
+pub use noise::Noise;
 pub use nonlinear::{power_law_nonlinear, NonlinearFit};
 pub use operating::{operating_law, OperatingLaw, OperatingPoint};
 pub use options::{FitOptions, Law, Method, WindowChoice};

@@ -8,7 +8,10 @@
 //! Method: Levenberg-Marquardt (Marquardt 1963, with the diagonal scaling λ diag(JᵀJ)),
 //! started from the log-log fit. Confidence intervals: the asymptotic covariance
 //! s² (JᵀJ)⁻¹ at the optimum, s² = SSE / (m - 2), with Student's t_{0.975, m-2}
-//! (e.g. Seber & Wild 1989, §5.1).
+//! (e.g. Seber & Wild 1989, §5.1). The iteration runs on x/X, y/Y (X, Y the largest δ*, P*),
+//! so data spanning hundreds of decades do not overflow the sums of squares; (k, n) and their
+//! covariance are mapped back (k = k' Y / X^n; delta method for the interval of k). `None` when
+//! the result is not finite.
 
 use super::{power_law, t_quantile_975, PowerLaw};
 use serde::{Deserialize, Serialize};
@@ -71,23 +74,26 @@ fn solve2(a: [[f64; 2]; 2], b: [f64; 2]) -> Option<[f64; 2]> {
 pub fn power_law_nonlinear(points: &[(f64, f64)]) -> Option<NonlinearFit> {
     let pts: Vec<(f64, f64)> =
         points.iter().copied().filter(|p| p.0 > 0.0 && p.1 > 0.0 && p.0.is_finite() && p.1.is_finite()).collect();
-    let start = power_law(&pts)?;
+    let xs = pts.iter().map(|p| p.0).fold(0.0, f64::max);
+    let ys = pts.iter().map(|p| p.1).fold(0.0, f64::max);
+    let scaled: Vec<(f64, f64)> = pts.iter().map(|p| (p.0 / xs, p.1 / ys)).collect();
+    let start = power_law(&scaled)?;
     let (mut k, mut n) = (start.k, start.n);
     let mut lambda = 1e-3;
     let mut iterations = 0;
-    let (mut a, mut g, mut sse) = normal_equations(&pts, k, n);
+    let (mut a, mut g, mut sse) = normal_equations(&scaled, k, n);
     for it in 1..=200 {
         iterations = it;
         let damped = [[a[0][0] * (1.0 + lambda), a[0][1]], [a[1][0], a[1][1] * (1.0 + lambda)]];
         let Some(step) = solve2(damped, g) else { break };
         let (k_try, n_try) = (k + step[0], n + step[1]);
-        let sse_try = sse_at(&pts, k_try, n_try);
+        let sse_try = sse_at(&scaled, k_try, n_try);
         if sse_try.is_finite() && k_try > 0.0 && sse_try <= sse {
             let small = step[0].abs() <= 1e-15 * k.abs() && step[1].abs() <= 1e-15 * n.abs().max(1.0);
             k = k_try;
             n = n_try;
             let prev = sse;
-            (a, g, sse) = normal_equations(&pts, k, n);
+            (a, g, sse) = normal_equations(&scaled, k, n);
             lambda = (lambda * 0.3).max(1e-12);
             if small || prev - sse <= 1e-15 * prev || sse == 0.0 {
                 break;
@@ -103,13 +109,24 @@ pub fn power_law_nonlinear(points: &[(f64, f64)]) -> Option<NonlinearFit> {
     let dof = m.saturating_sub(2);
     let s2 = if dof > 0 { sse / dof as f64 } else { 0.0 };
     let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
-    let (var_k, var_n) =
-        if det.abs() > 0.0 { (s2 * a[1][1] / det, s2 * a[0][0] / det) } else { (f64::INFINITY, f64::INFINITY) };
+    // Covariance of the scaled (k', n).
+    let (var_k, var_n, cov_kn) = if det.abs() > 0.0 {
+        (s2 * a[1][1] / det, s2 * a[0][0] / det, -s2 * a[0][1] / det)
+    } else {
+        (f64::INFINITY, f64::INFINITY, 0.0)
+    };
+    // Back to the data's units: k = k' s(n), s(n) = Y X^(-n); dk = s dk' - k s ln X dn.
+    let unit = ys * xs.powf(-n);
+    let k_data = k * unit;
+    let lx = xs.ln();
+    let var_k_data = unit * unit * var_k + (k_data * lx).powi(2) * var_n - 2.0 * unit * k_data * lx * cov_kn;
     let t = t_quantile_975(dof);
-    let (dk, dn) = (t * var_k.max(0.0).sqrt(), t * var_n.max(0.0).sqrt());
-    let ym = pts.iter().map(|p| p.1).sum::<f64>() / m as f64;
-    let sst: f64 = pts.iter().map(|p| (p.1 - ym).powi(2)).sum();
+    let (dk, dn) = (t * var_k_data.max(0.0).sqrt(), t * var_n.max(0.0).sqrt());
+    let ym = scaled.iter().map(|p| p.1).sum::<f64>() / m as f64;
+    let sst: f64 = scaled.iter().map(|p| (p.1 - ym).powi(2)).sum();
     let r2 = if sst > 0.0 { 1.0 - sse / sst } else { 1.0 };
-    let law = PowerLaw { k, n, k_ci: [k - dk, k + dk], n_ci: [n - dn, n + dn], r2, points: m };
-    Some(NonlinearFit { law, sse, iterations })
+    let law = PowerLaw { k: k_data, n, k_ci: [k_data - dk, k_data + dk], n_ci: [n - dn, n + dn], r2, points: m };
+    let fit = NonlinearFit { law, sse: sse * ys * ys, iterations };
+    let finite = [law.k, law.n, law.r2, law.k_ci[0], law.k_ci[1], law.n_ci[0], law.n_ci[1], fit.sse];
+    finite.iter().all(|v| v.is_finite()).then_some(fit)
 }

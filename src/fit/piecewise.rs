@@ -7,10 +7,15 @@
 //! segments meet at δ* = e^{c_l}. Given points (δ*_i, P*_i) and S, the breakpoints and
 //! coefficients minimise Σ (v_i - v(u_i))².
 //!
-//! Method: for fixed breakpoints the problem is linear (hinge basis, solved by SVD). The
-//! breakpoints are first searched over all placements at data abscissae (each segment keeping
-//! at least three points), then refined continuously by golden-section search on each
-//! breakpoint in turn between its neighbouring data points, until no breakpoint moves.
+//! Method: for fixed breakpoints the problem is linear (hinge basis; normal equations of the
+//! centred, O(1)-scaled basis accumulated in one pass and solved by SVD, residuals summed
+//! directly). The breakpoints are first searched over placements at data abscissae (each
+//! segment keeping at least three points), with the normal equations of each placement from
+//! prefix sums of 1, u, u², v, uv, v² (O(1) per placement, [`HingePrefix`]): every placement
+//! while there are at most [`SEARCH_BUDGET`], else a grid of them followed by coordinate
+//! descent over single data steps. Then each breakpoint is refined continuously by
+//! golden-section search between its neighbouring data points, in turn, until none moves.
+//! Two segments on m points cost O(m) for the search and O(m) per refinement step.
 //! Confidence intervals: the Gauss-Newton covariance s² (JᵀJ)⁻¹ of the full nonlinear
 //! problem (coefficients and breakpoints; ∂v/∂c_l = -d_l 1(u > c_l)), s² = SSE / (m - 2S),
 //! Student's t_{0.975, m-2S}; k_j and n_j are linear in the parameters (delta method).
@@ -70,18 +75,133 @@ impl PiecewiseFit {
     }
 }
 
+impl PiecewiseFit {
+    /// Every number of the fit is finite.
+    pub fn is_finite(&self) -> bool {
+        let seg_ok = self.segments.iter().all(|s| {
+            [s.k, s.n, s.k_ci[0], s.k_ci[1], s.n_ci[0], s.n_ci[1], s.delta_star[0], s.delta_star[1]]
+                .iter()
+                .all(|v| v.is_finite())
+        });
+        seg_ok
+            && self.breakpoints.iter().all(|v| v.is_finite())
+            && self.breakpoint_ci.iter().flatten().all(|v| v.is_finite())
+            && self.r2.is_finite()
+            && self.sse.is_finite()
+    }
+}
+
+/// Most breakpoint placements tried one by one in the search.
+pub const SEARCH_BUDGET: usize = 2_000_000;
+
+/// The hinge basis 1, u, (u - c_1)_+, ... at u.
+fn basis(u: f64, knots: &[f64], row: &mut [f64]) {
+    row[0] = 1.0;
+    row[1] = u;
+    for (l, c) in knots.iter().enumerate() {
+        row[2 + l] = (u - c).max(0.0);
+    }
+}
+
+/// Solve the normal equations G x = r by SVD (singular directions, e.g. a hinge beyond the
+/// data, dropped).
+fn solve_normal(g: &DMatrix<f64>, r: &DVector<f64>) -> Option<DVector<f64>> {
+    let scale = g.diagonal().iter().fold(0.0f64, |a, &b| a.max(b.abs()));
+    g.clone().svd(true, true).solve(r, 1e-13 * scale.max(f64::MIN_POSITIVE)).ok()
+}
+
 /// The linear least-squares solution for fixed (centred) breakpoints: (coefficients, SSE).
 fn solve_fixed(u: &[f64], v: &[f64], knots: &[f64]) -> Option<(DVector<f64>, f64)> {
     let p = 2 + knots.len();
-    let a = DMatrix::from_fn(u.len(), p, |r, c| match c {
-        0 => 1.0,
-        1 => u[r],
-        _ => (u[r] - knots[c - 2]).max(0.0),
-    });
-    let b = DVector::from_column_slice(v);
-    let coef = a.clone().svd(true, true).solve(&b, 1e-13).ok()?;
-    let sse = (&a * &coef - &b).norm_squared();
+    let mut g = DMatrix::zeros(p, p);
+    let mut r = DVector::zeros(p);
+    let mut row = vec![0.0; p];
+    for (&ui, &vi) in u.iter().zip(v) {
+        basis(ui, knots, &mut row);
+        for a in 0..p {
+            r[a] += row[a] * vi;
+            for b in 0..=a {
+                g[(a, b)] += row[a] * row[b];
+            }
+        }
+    }
+    for a in 0..p {
+        for b in 0..a {
+            g[(b, a)] = g[(a, b)];
+        }
+    }
+    let coef = solve_normal(&g, &r)?;
+    let sse = u
+        .iter()
+        .zip(v)
+        .map(|(&ui, &vi)| {
+            basis(ui, knots, &mut row);
+            let fit: f64 = row.iter().zip(coef.iter()).map(|(a, b)| a * b).sum();
+            (vi - fit).powi(2)
+        })
+        .sum();
     Some((coef, sse))
+}
+
+/// Prefix sums of 1, u, u², v, uv, v² (v centred): the hinge normal equations for breakpoints
+/// at data abscissae in O(p³), independent of the number of points.
+struct HingePrefix {
+    /// [Σ1, Σu, Σu², Σv, Σuv, Σv²] over the first k points, k = 0..=m.
+    s: Vec<[f64; 6]>,
+}
+
+impl HingePrefix {
+    fn new(u: &[f64], v: &[f64]) -> HingePrefix {
+        let vm = v.iter().sum::<f64>() / v.len().max(1) as f64;
+        let mut acc = [0.0f64; 6];
+        let mut s = Vec::with_capacity(u.len() + 1);
+        s.push(acc);
+        for (&x, &y) in u.iter().zip(v) {
+            let y = y - vm;
+            for (a, t) in acc.iter_mut().zip([1.0, x, x * x, y, x * y, y * y]) {
+                *a += t;
+            }
+            s.push(acc);
+        }
+        HingePrefix { s }
+    }
+
+    /// Sums over points after index i (those with u > u_i).
+    fn right(&self, i: usize) -> [f64; 6] {
+        let (a, b) = (&self.s[i + 1], &self.s[self.s.len() - 1]);
+        std::array::from_fn(|k| b[k] - a[k])
+    }
+
+    /// SSE of the hinge fit with breakpoints at u[idx[l]] (idx increasing).
+    fn sse(&self, u: &[f64], idx: &[usize]) -> Option<f64> {
+        let p = 2 + idx.len();
+        let all = self.s[self.s.len() - 1];
+        let mut g = DMatrix::zeros(p, p);
+        let mut r = DVector::zeros(p);
+        g[(0, 0)] = all[0];
+        g[(0, 1)] = all[1];
+        g[(1, 1)] = all[2];
+        r[0] = all[3];
+        r[1] = all[4];
+        for (l, &il) in idx.iter().enumerate() {
+            let (c, rl) = (u[il], self.right(il));
+            g[(0, 2 + l)] = rl[1] - c * rl[0];
+            g[(1, 2 + l)] = rl[2] - c * rl[1];
+            r[2 + l] = rl[4] - c * rl[3];
+            for (k, &ik) in idx.iter().enumerate().skip(l) {
+                let (ck, rk) = (u[ik], self.right(ik));
+                g[(2 + l, 2 + k)] = rk[2] - (c + ck) * rk[1] + c * ck * rk[0];
+            }
+        }
+        for a in 0..p {
+            for b in 0..a {
+                g[(a, b)] = g[(b, a)];
+            }
+        }
+        let coef = solve_normal(&g, &r)?;
+        // Not clamped at 0: near an exact fit the rounding still orders the placements.
+        Some(all[5] - coef.dot(&r))
+    }
 }
 
 /// Fit a continuous piecewise power law with `segments` ≥ 2 segments to `points` (δ*, P* > 0,
@@ -127,10 +247,23 @@ pub fn piecewise_power_law(points: &[(f64, f64)], segments: usize) -> Option<Pie
 /// neighbours), refined continuously one breakpoint at a time between neighbouring data points.
 fn place_breakpoints(u: &[f64], v: &[f64], count: usize) -> Option<Vec<f64>> {
     let m = u.len();
+    let gap = MIN_SEGMENT_POINTS - 1;
+    let prefix = HingePrefix::new(u, v);
+    // Placements: C(free + count, count) with `free` spare positions; a grid of stride
+    // `stride` when that exceeds the budget.
+    let span = m - 1 - gap * (count + 1); // spare indices beyond the minimum spacing
+    let mut stride = 1usize;
+    while placements(span / stride + 1, count) > SEARCH_BUDGET as f64 {
+        stride *= 2;
+    }
     let mut best: Option<(Vec<usize>, f64)> = None;
     let mut idx = Vec::with_capacity(count);
-    search(u, v, count, MIN_SEGMENT_POINTS - 1, &mut idx, &mut best);
-    let (idx, _) = best?;
+    search(&prefix, u, count, gap, stride, &mut idx, &mut best);
+    let (mut idx, mut best_sse) = best?;
+    if stride > 1 {
+        descend(&prefix, u, gap, stride, &mut idx, &mut best_sse);
+    }
+    polish(u, v, gap, &mut idx);
     let mut knots: Vec<f64> = idx.iter().map(|&i| u[i]).collect();
     for _sweep in 0..20 {
         let mut moved = 0.0_f64;
@@ -161,24 +294,23 @@ fn place_breakpoints(u: &[f64], v: &[f64], count: usize) -> Option<Vec<f64>> {
     Some(knots)
 }
 
-/// Gauss-Newton covariance s² (JᵀJ)⁻¹ of (a, b, d_1.., c_1..).
+/// Gauss-Newton covariance s² (JᵀJ)⁻¹ of (a, b, d_1.., c_1..), JᵀJ accumulated row by row.
 fn covariance(u: &[f64], knots: &[f64], coef: &DVector<f64>, s2: f64) -> DMatrix<f64> {
     let nk = knots.len();
     let p = 2 + 2 * nk;
-    let j = DMatrix::from_fn(u.len(), p, |r, c| match c {
-        0 => 1.0,
-        1 => u[r],
-        c if c < 2 + nk => (u[r] - knots[c - 2]).max(0.0),
-        c => {
-            let l = c - 2 - nk;
-            if u[r] > knots[l] {
-                -coef[2 + l]
-            } else {
-                0.0
+    let mut jtj = DMatrix::zeros(p, p);
+    let mut row = vec![0.0; p];
+    for &ur in u {
+        basis(ur, knots, &mut row[..2 + nk]);
+        for l in 0..nk {
+            row[2 + nk + l] = if ur > knots[l] { -coef[2 + l] } else { 0.0 };
+        }
+        for a in 0..p {
+            for b in 0..p {
+                jtj[(a, b)] += row[a] * row[b];
             }
         }
-    });
-    let jtj = j.transpose() * &j;
+    }
     // A breakpoint without a change of slope makes JᵀJ singular: fall back to the
     // pseudo-inverse (that breakpoint's own interval is then meaningless, the slopes' are not).
     match jtj.clone().try_inverse() {
@@ -242,20 +374,25 @@ fn segment(u: &[f64], knots: &[f64], coef: &DVector<f64>, shift: f64, seg: usize
     }
 }
 
-/// Exhaustive search over breakpoint indices (each breakpoint at a data abscissa, consecutive
-/// breakpoints and the ends at least `gap` indices apart).
+/// C(k + count - 1, count): the number of placements of `count` ordered breakpoints on k slots.
+fn placements(k: usize, count: usize) -> f64 {
+    (0..count).fold(1.0, |acc, j| acc * (k + j) as f64 / (j + 1) as f64)
+}
+
+/// Search over breakpoint indices (each at a data abscissa, consecutive breakpoints and the
+/// ends at least `gap` indices apart; every `stride`-th admissible index).
 fn search(
+    prefix: &HingePrefix,
     u: &[f64],
-    v: &[f64],
     remaining: usize,
     gap: usize,
+    stride: usize,
     idx: &mut Vec<usize>,
     best: &mut Option<(Vec<usize>, f64)>,
 ) {
     let m = u.len();
     if remaining == 0 {
-        let knots: Vec<f64> = idx.iter().map(|&i| u[i]).collect();
-        if let Some((_, sse)) = solve_fixed(u, v, &knots) {
+        if let Some(sse) = prefix.sse(u, idx) {
             if best.as_ref().is_none_or(|b| sse < b.1) {
                 *best = Some((idx.clone(), sse));
             }
@@ -264,10 +401,73 @@ fn search(
     }
     let first = idx.last().map_or(gap, |&i| i + gap);
     let last = m - 1 - gap * remaining;
-    for i in first..=last {
+    for i in (first..=last).step_by(stride) {
         idx.push(i);
-        search(u, v, remaining - 1, gap, idx, best);
+        search(prefix, u, remaining - 1, gap, stride, idx, best);
         idx.pop();
+    }
+}
+
+/// Coordinate descent after a grid search: each breakpoint in turn over every admissible index
+/// within `stride` of its place, until none moves.
+fn descend(prefix: &HingePrefix, u: &[f64], gap: usize, stride: usize, idx: &mut [usize], best: &mut f64) {
+    let m = u.len();
+    for _round in 0..50 {
+        let mut moved = false;
+        for l in 0..idx.len() {
+            let lo = if l == 0 { gap } else { idx[l - 1] + gap };
+            let hi = if l + 1 == idx.len() { m - 1 - gap } else { idx[l + 1] - gap };
+            let (from, to) = (idx[l].saturating_sub(stride).max(lo), (idx[l] + stride).min(hi));
+            let keep = idx[l];
+            let mut choice = keep;
+            for i in from..=to {
+                idx[l] = i;
+                if let Some(sse) = prefix.sse(u, idx) {
+                    if sse < *best {
+                        *best = sse;
+                        choice = i;
+                    }
+                }
+            }
+            idx[l] = choice;
+            moved |= choice != keep;
+        }
+        if !moved {
+            break;
+        }
+    }
+}
+
+/// Single index steps of each breakpoint with the direct (two-pass) SSE, until none helps: the
+/// prefix-sum SSE can misorder placements at the rounding level of an almost exact fit.
+fn polish(u: &[f64], v: &[f64], gap: usize, idx: &mut [usize]) {
+    let m = u.len();
+    let sse_of = |idx: &[usize]| {
+        let knots: Vec<f64> = idx.iter().map(|&i| u[i]).collect();
+        solve_fixed(u, v, &knots).map_or(f64::INFINITY, |r| r.1)
+    };
+    let mut best = sse_of(idx);
+    for _round in 0..20 {
+        let mut moved = false;
+        for l in 0..idx.len() {
+            let lo = if l == 0 { gap } else { idx[l - 1] + gap };
+            let hi = if l + 1 == idx.len() { m - 1 - gap } else { idx[l + 1] - gap };
+            for step in [-1isize, 1] {
+                let keep = idx[l];
+                let Some(i) = keep.checked_add_signed(step).filter(|&i| i >= lo && i <= hi) else { continue };
+                idx[l] = i;
+                let sse = sse_of(idx);
+                if sse < best {
+                    best = sse;
+                    moved = true;
+                } else {
+                    idx[l] = keep;
+                }
+            }
+        }
+        if !moved {
+            break;
+        }
     }
 }
 

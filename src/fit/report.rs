@@ -3,6 +3,7 @@
 //! [`FitReport::law_at`]). Made by [`super::analyse()`].
 
 use super::local::LocalExponent;
+use super::noise::Noise;
 use super::nonlinear::NonlinearFit;
 use super::options::{Law, Method};
 use super::piecewise::{segment_index, Segment};
@@ -55,6 +56,10 @@ pub struct FitReport {
     pub breakpoints: Vec<f64>,
     pub breakpoint_ci: Vec<[f64; 2]>,
     pub piecewise_r2: Option<f64>,
+    /// The noise of ln P* and its use in the tests of "one law holds" (absent in fit reports
+    /// written before it was recorded).
+    #[serde(default)]
+    pub noise: Option<Noise>,
     pub warnings: Vec<String>,
 }
 

@@ -2,16 +2,28 @@
 //! fitted, chosen by a [`WindowChoice`].
 //!
 //! Automatic window: the longest run of consecutive points (at least [`MIN_WINDOW_POINTS`])
-//! over which every n_loc lies within ± `tolerance` of the run's own log-log slope; among
-//! runs of equal length the one with the smallest largest deviation. When no run holds, the
-//! shortest run with the smallest largest deviation.
+//! over which every n_loc_i lies within its band ± (tolerance + z·se_i) of the run's own
+//! log-log slope ([`super::noise`]: the band widens with the noise of n_loc); among runs of
+//! equal length the one with the smallest largest excess |n_loc_i - slope| - band_i. When no
+//! run holds, the shortest run with the smallest largest excess.
+//!
+//! Cost: for one run length, every start is tried in O(1) each (the run's slope from prefix
+//! sums, [`super::sums`]; the band limits max(n_loc - band), min(n_loc + band) from monotone
+//! deques), O(m) per length. Up to [`EXACT_SCAN_POINTS`] points every length is tried from the
+//! longest down (O(m²)); beyond, the longest length that holds is found by bisection on the
+//! length (O(m log m)), exact when a run that holds contains shorter runs that hold (true up
+//! to the drift of a sub-run's own slope).
 
 use super::options::WindowChoice;
+use super::sums::LinePrefix;
 use crate::error::{require, Result};
 use serde::{Deserialize, Serialize};
 
 /// Fewest points an automatic window may hold.
 pub const MIN_WINDOW_POINTS: usize = 5;
+
+/// Curves up to this many points try every run length (see the module doc).
+pub const EXACT_SCAN_POINTS: usize = 4096;
 
 /// The window actually used.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -39,8 +51,8 @@ pub struct Row {
 }
 
 /// Indices (into `rows`, inclusive) of the window `choice` selects; `nloc` holds n_loc at
-/// every row and `tol` the n_loc tolerance of the automatic rule.
-pub fn select(choice: WindowChoice, rows: &[Row], nloc: &[f64], tol: f64) -> Result<(usize, usize)> {
+/// every row and `band` the half-width of its band (tolerance + z·se) for the automatic rule.
+pub fn select(choice: WindowChoice, rows: &[Row], nloc: &[f64], band: &[f64]) -> Result<(usize, usize)> {
     let inside = |keep: &dyn Fn(&Row) -> bool| -> Result<(usize, usize)> {
         let idx: Vec<usize> = (0..rows.len()).filter(|&i| keep(&rows[i])).collect();
         require(idx.len() >= 3, "window", choice, "holds fewer than 3 usable points")?;
@@ -48,7 +60,7 @@ pub fn select(choice: WindowChoice, rows: &[Row], nloc: &[f64], tol: f64) -> Res
     };
     match choice {
         WindowChoice::All => Ok((0, rows.len() - 1)),
-        WindowChoice::Auto => Ok(auto(rows, nloc, tol)),
+        WindowChoice::Auto => Ok(auto(rows, nloc, band)),
         WindowChoice::Steps { first, last } => inside(&|r| r.step >= first && r.step <= last),
         WindowChoice::Delta { lo, hi } => inside(&|r| r.delta_star >= lo && r.delta_star <= hi),
     }
@@ -68,32 +80,99 @@ pub fn describe(choice: WindowChoice, rows: &[Row], (lo, hi): (usize, usize), to
 }
 
 /// The automatic window (see the module doc).
-fn auto(rows: &[Row], nloc: &[f64], tol: f64) -> (usize, usize) {
+fn auto(rows: &[Row], nloc: &[f64], band: &[f64]) -> (usize, usize) {
     let m = rows.len();
     let logs: Vec<(f64, f64)> = rows.iter().map(|r| (r.delta_star.ln(), r.force_star.ln())).collect();
+    let runs = Runs::new(&logs, nloc, band);
     let min_len = MIN_WINDOW_POINTS.min(m);
-    for len in (min_len..=m).rev() {
-        if let Some((lo, worst)) = best_run(&logs, nloc, len) {
-            if worst <= tol {
-                return (lo, lo + len - 1);
+    let holds = |len: usize| runs.best(len).filter(|b| b.1 <= 0.0);
+    let found = if m <= EXACT_SCAN_POINTS {
+        (min_len..=m).rev().find_map(|len| holds(len).map(|b| (b.0, len)))
+    } else if let Some(b) = holds(m) {
+        Some((b.0, m))
+    } else if let Some(mut good) = holds(min_len).map(|b| (b.0, min_len)) {
+        let mut bad = m; // holds(good.1), not holds(bad)
+        while bad - good.1 > 1 {
+            let mid = good.1 + (bad - good.1) / 2;
+            match holds(mid) {
+                Some(b) => good = (b.0, mid),
+                None => bad = mid,
             }
         }
-    }
-    // Nothing holds: the shortest window with the smallest deviation.
-    let lo = best_run(&logs, nloc, min_len).map_or(0, |b| b.0);
-    (lo, lo + min_len - 1)
+        Some(good)
+    } else {
+        None
+    };
+    let (lo, len) = found.unwrap_or_else(|| (runs.best(min_len).map_or(0, |b| b.0), min_len));
+    (lo, lo + len - 1)
 }
 
-/// Among the runs of `len` consecutive points, the first with the smallest largest deviation
-/// of n_loc from the run's own log-log slope: (start, deviation).
-fn best_run(logs: &[(f64, f64)], nloc: &[f64], len: usize) -> Option<(usize, f64)> {
-    let mut best: Option<(usize, f64)> = None;
-    for lo in 0..=logs.len() - len {
-        let Some(f) = super::line(&logs[lo..lo + len]) else { continue };
-        let worst = nloc[lo..lo + len].iter().map(|v| (v - f.slope).abs()).fold(0.0, f64::max);
-        if best.is_none_or(|b| worst < b.1) {
-            best = Some((lo, worst));
+/// The runs of consecutive points: slopes from prefix sums, band limits from sliding extrema.
+struct Runs {
+    prefix: LinePrefix,
+    /// n_loc - band and n_loc + band at every point.
+    low: Vec<f64>,
+    high: Vec<f64>,
+}
+
+impl Runs {
+    fn new(logs: &[(f64, f64)], nloc: &[f64], band: &[f64]) -> Runs {
+        Runs {
+            prefix: LinePrefix::new(logs),
+            low: nloc.iter().zip(band).map(|(v, b)| v - b).collect(),
+            high: nloc.iter().zip(band).map(|(v, b)| v + b).collect(),
         }
     }
-    best
+
+    /// Among the runs of `len` points, the first with the smallest largest excess of
+    /// |n_loc - slope| over the band: (start, excess); the run holds when excess ≤ 0.
+    fn best(&self, len: usize) -> Option<(usize, f64)> {
+        let m = self.low.len();
+        if len == 0 || len > m {
+            return None;
+        }
+        let mut max_low = SlidingExtremum::new(len, |a, b| a >= b);
+        let mut min_high = SlidingExtremum::new(len, |a, b| a <= b);
+        let mut best: Option<(usize, f64)> = None;
+        for i in 0..m {
+            max_low.push(i, self.low[i]);
+            min_high.push(i, self.high[i]);
+            if i + 1 < len {
+                continue;
+            }
+            let lo = i + 1 - len;
+            let Some(f) = self.prefix.line(lo, i) else { continue };
+            let excess = (max_low.value() - f.slope).max(f.slope - min_high.value());
+            if best.is_none_or(|b| excess < b.1) {
+                best = Some((lo, excess));
+            }
+        }
+        best
+    }
+}
+
+/// The extremum (by `keep(a, b)`: a dominates b) of the last `width` values pushed, by a
+/// monotone deque: O(1) amortised per push.
+struct SlidingExtremum<F: Fn(f64, f64) -> bool> {
+    width: usize,
+    keep: F,
+    deque: std::collections::VecDeque<(usize, f64)>,
+}
+
+impl<F: Fn(f64, f64) -> bool> SlidingExtremum<F> {
+    fn new(width: usize, keep: F) -> Self {
+        SlidingExtremum { width, keep, deque: std::collections::VecDeque::new() }
+    }
+    fn push(&mut self, i: usize, v: f64) {
+        while self.deque.back().is_some_and(|&(_, b)| (self.keep)(v, b)) {
+            self.deque.pop_back();
+        }
+        self.deque.push_back((i, v));
+        while self.deque.front().is_some_and(|&(j, _)| j + self.width <= i) {
+            self.deque.pop_front();
+        }
+    }
+    fn value(&self) -> f64 {
+        self.deque.front().map_or(f64::NAN, |&(_, v)| v)
+    }
 }
