@@ -503,3 +503,29 @@ fn golden_min(f: impl Fn(f64) -> f64, lo: f64, hi: f64, start: f64) -> f64 {
         start
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn prefix_sum_sse_equals_direct_sse() {
+        // A curved noisy-looking set (deterministic): the hinge SSE for every placement of one
+        // and of two breakpoints from prefix sums equals the two-pass SSE to 1e-12 relative
+        // to the total sum of squares of the centred v.
+        let u: Vec<f64> = (0..40).map(|i| -2.0 + 0.1 * i as f64).collect();
+        let v: Vec<f64> =
+            u.iter().enumerate().map(|(i, x)| 1.5 * x + 0.3 * x * x + 0.01 * ((i * 7) % 5) as f64).collect();
+        let vm = v.iter().sum::<f64>() / 40.0;
+        let sst: f64 = v.iter().map(|y| (y - vm).powi(2)).sum();
+        let prefix = HingePrefix::new(&u, &v);
+        for i in 2..38 {
+            for idx in [vec![i], vec![2, i.max(4)], vec![i.min(35), 37]] {
+                let knots: Vec<f64> = idx.iter().map(|&k| u[k]).collect();
+                let direct = solve_fixed(&u, &v, &knots).unwrap().1;
+                let fast = prefix.sse(&u, &idx).unwrap();
+                assert!((direct - fast).abs() < 1e-12 * sst, "{idx:?}: {direct} vs {fast}");
+            }
+        }
+    }
+}

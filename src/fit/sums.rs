@@ -3,10 +3,17 @@
 //! y = a + b x over any run lo..=hi ([`super::line`] on that run) costs O(1) instead of O(run).
 //!
 //! Method: x and y are centred on their means over all points first (the sums then hold no
-//! large common offset), each prefix sum is accumulated with Neumaier's compensated summation
-//! (Neumaier 1974, ZAMM 54, 39), and the run's centred moments are formed as
-//! Sxx = Σx² - (Σx)²/m etc., so the slope equals the direct two-pass fit to ~1e-13 relative
-//! for well-spread runs (tests/hostile_num_fit.rs).
+//! large common offset), and each prefix sum is kept unrounded as Neumaier's compensated pair
+//! (sum, compensation) (Neumaier 1974, ZAMM 54, 39): the sum over a run, the difference of two
+//! prefixes taken part by part, is then good to the rounding of the run's own sum, not of the
+//! prefix. The run's centred moments Sxx = Σx² - (Σx)²/m etc. lose about log10(m x̄²/Sxx)
+//! digits more; runs of at most [`DIRECT_POINTS`] points (where that loss is largest) are
+//! fitted directly in two passes. Every run's line equals the direct fit to ~1e-13 on curves
+//! spanning a few decades (tests/hostile_num_fit.rs); the window's reported fit is computed
+//! directly in any case.
+
+/// Runs of at most this many points are fitted directly.
+pub const DIRECT_POINTS: usize = 16;
 
 /// Compensated running sum (Neumaier): the value is `sum + comp`.
 #[derive(Debug, Clone, Copy, Default)]
@@ -25,8 +32,9 @@ impl Neumaier {
         }
         self.sum = t;
     }
-    fn value(&self) -> f64 {
-        self.sum + self.comp
+    /// self - other, part by part.
+    fn minus(&self, other: &Neumaier) -> f64 {
+        (self.sum - other.sum) + (self.comp - other.comp)
     }
 }
 
@@ -35,8 +43,10 @@ impl Neumaier {
 pub struct LinePrefix {
     x0: f64,
     y0: f64,
-    /// [Σx, Σy, Σx², Σxy, Σy²] over the first k points, k = 0..=m.
-    s: Vec<[f64; 5]>,
+    /// The centred points.
+    xy: Vec<(f64, f64)>,
+    /// [Σx, Σy, Σx², Σxy, Σy²] over the first k points, k = 0..=m, as compensated pairs.
+    s: Vec<[Neumaier; 5]>,
 }
 
 /// The least-squares line over a run: slope, intercept (in the original x, y) and SSE.
@@ -54,32 +64,41 @@ impl LinePrefix {
         let y0 = points.iter().map(|p| p.1).sum::<f64>() / m;
         let mut acc = [Neumaier::default(); 5];
         let mut s = Vec::with_capacity(points.len() + 1);
-        s.push([0.0; 5]);
-        for p in points {
-            let (x, y) = (p.0 - x0, p.1 - y0);
+        let xy: Vec<(f64, f64)> = points.iter().map(|p| (p.0 - x0, p.1 - y0)).collect();
+        s.push(acc);
+        for &(x, y) in &xy {
             for (a, v) in acc.iter_mut().zip([x, y, x * x, x * y, y * y]) {
                 a.add(v);
             }
-            s.push([acc[0].value(), acc[1].value(), acc[2].value(), acc[3].value(), acc[4].value()]);
+            s.push(acc);
         }
-        LinePrefix { x0, y0, s }
+        LinePrefix { x0, y0, xy, s }
     }
 
     /// The line over points lo..=hi; `None` for fewer than 2 points or no spread in x.
     pub fn line(&self, lo: usize, hi: usize) -> Option<RunLine> {
-        if hi <= lo || hi + 1 >= self.s.len() + 1 {
+        if hi <= lo || hi + 1 >= self.s.len() {
             return None;
         }
-        let (a, b) = (&self.s[lo], &self.s[hi + 1]);
-        let d: Vec<f64> = (0..5).map(|k| b[k] - a[k]).collect();
         let m = (hi - lo + 1) as f64;
-        let (xm, ym) = (d[0] / m, d[1] / m);
-        let sxx = d[2] - d[0] * xm;
-        let sxy = d[3] - d[0] * ym;
-        let syy = d[4] - d[1] * ym;
-        if sxx.is_nan() || sxx <= 0.0 {
-            return None;
-        }
+        let (xm, ym, sxx, sxy, syy) = if hi - lo < DIRECT_POINTS {
+            let run = &self.xy[lo..=hi];
+            let xm = run.iter().map(|p| p.0).sum::<f64>() / m;
+            let ym = run.iter().map(|p| p.1).sum::<f64>() / m;
+            let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+            for &(x, y) in run {
+                let (dx, dy) = (x - xm, y - ym);
+                sxx += dx * dx;
+                sxy += dx * dy;
+                syy += dy * dy;
+            }
+            (xm, ym, sxx, sxy, syy)
+        } else {
+            let (a, b) = (&self.s[lo], &self.s[hi + 1]);
+            let d: [f64; 5] = std::array::from_fn(|k| b[k].minus(&a[k]));
+            let (xm, ym) = (d[0] / m, d[1] / m);
+            (xm, ym, d[2] - d[0] * xm, d[3] - d[0] * ym, d[4] - d[1] * ym)
+        };
         let slope = sxy / sxx;
         let intercept = (ym + self.y0) - slope * (xm + self.x0);
         Some(RunLine { intercept, slope, sse: (syy - slope * sxy).max(0.0) })
