@@ -31,7 +31,7 @@ pub struct ResponseCmd {
     /// Normalised base amplitude Z = Y/z_s (models base, base-thesis).
     #[arg(long, allow_negative_numbers = true)]
     pub base: Option<f64>,
-    /// Normalised excitation frequency Ω > 0.
+    /// Normalised excitation frequency 0 < Ω ≤ 1e4.
     #[arg(long, allow_negative_numbers = true)]
     pub omega: f64,
     /// Restoring force law.
@@ -52,7 +52,7 @@ pub struct ResponseCmd {
     /// Samples per forcing period in the CSV and plots.
     #[arg(long, default_value_t = 100)]
     pub samples_per_period: usize,
-    /// Relative tolerance of the integrator (atol = rtol/100).
+    /// Relative tolerance of the integrator (atol = rtol/100), in [1e-13, 1e-2].
     #[arg(long, default_value_t = 1e-9)]
     pub rtol: f64,
     /// Most integrator steps before giving up with an error.
@@ -71,6 +71,14 @@ pub fn run(a: ResponseCmd) -> Result<()> {
     let exponent = a.fit.exponent(&from_fit, a.exponent)?;
     let excitation = a.model.excitation(a.force, a.base)?;
     let restoring = a.restoring.into();
+    // Looser than 1e-2 the trajectory is not a solution; tighter than 1e-13 the steps stall at
+    // the rounding level of τ.
+    roughcontact::error::require(
+        a.rtol.is_finite() && (1e-13..=1e-2).contains(&a.rtol),
+        "rtol",
+        format!("{:e}", a.rtol),
+        "the integrator's relative tolerance must be in [1e-13, 1e-2]",
+    )?;
     let osc = Oscillator { exponent, damping_ratio: a.damping, excitation, restoring, omega: a.omega };
     osc.validate()?;
     let opts = ResponseOptions {

@@ -20,6 +20,9 @@ pub use crate::dynamics::restoring::{taylor_coefficients, Restoring};
 use crate::error::{require, Result};
 use std::f64::consts::PI;
 
+/// Largest normalised excitation frequency Ω = ω/ω_s accepted ([`Oscillator::validate`]).
+pub const MAX_OMEGA: f64 = 1e4;
+
 /// The excitation and its normalised amplitude.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Excitation {
@@ -68,6 +71,13 @@ impl Oscillator {
         require(z.is_finite() && z >= 0.0, "damping_ratio", z, "the damping ratio ζ must be finite and >= 0")?;
         let w = self.omega;
         require(w.is_finite() && w > 0.0, "omega", w, "the frequency Ω must be finite and > 0")?;
+        require(
+            w <= MAX_OMEGA,
+            "omega",
+            format!("{w:e}"),
+            "Ω must be at most 1e4 (ω/ω_s): far above resonance the response is the high-frequency limit \
+             u ≈ -p/Ω², below any meaningful integrator tolerance",
+        )?;
         let a = self.excitation.amplitude();
         require(a.is_finite() && a >= 0.0, "amplitude", a, "the excitation amplitude must be finite and >= 0")?;
         Ok(())
@@ -139,6 +149,8 @@ mod tests {
         assert!(e.contains("exponent") && e.contains("-1"), "{e}");
         let e = Oscillator { exponent: 1.5, damping_ratio: -0.1, ..osc }.validate().unwrap_err().to_string();
         assert!(e.contains("damping_ratio"), "{e}");
+        let e = Oscillator { omega: 1e308, ..osc }.validate().unwrap_err().to_string();
+        assert!(e.contains("omega") && e.contains("1e308"), "{e}");
     }
 
     #[test]
