@@ -12,6 +12,7 @@
 pub mod dynamics;
 pub mod external;
 pub mod fe;
+pub mod fit;
 pub mod frc;
 pub mod material;
 pub mod surface;

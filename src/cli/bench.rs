@@ -14,7 +14,7 @@ pub struct BenchCmd {
     /// Reduced sizes and repetitions (about a minute; what CI runs).
     #[arg(long)]
     pub quick: bool,
-    /// Run only these sections (repeatable): surface, material, dynamics, frc, fe, external.
+    /// Run only these sections (repeatable): surface, material, dynamics, frc, fit, fe, external.
     #[arg(long = "section", value_name = "NAME")]
     pub sections: Vec<String>,
     #[command(flatten)]
@@ -30,6 +30,7 @@ fn sections() -> Vec<(&'static str, Section)> {
         ("material", |q| Ok(bench::material::rows(q))),
         ("dynamics", |q| Ok(bench::dynamics::run(q))),
         ("frc", |q| Ok(bench::frc::rows(q))),
+        ("fit", |q| Ok(bench::fit::rows(q))),
         ("fe", bench::fe::run),
         ("external", |q| Ok(bench::external::external_solvers(q))),
     ]

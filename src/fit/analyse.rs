@@ -80,7 +80,19 @@ pub fn analyse(curve: &[(f64, f64)], opts: &FitOptions) -> Result<FitReport> {
     let piecewise = piecewise_power_law(&pts, opts.segments);
     let piecewise = match piecewise {
         Some(p) if !p.is_finite() => {
-            let msg = "the piecewise law is not finite on this curve (overflow)".to_string();
+            let bad = p.segments.iter().enumerate().find(|(_, s)| !(s.k.is_finite() && s.k_ci[1].is_finite()));
+            let msg = match bad {
+                Some((i, s)) => format!(
+                    "the piecewise law is left out: its segment {} (n = {:.4} over {} points) has an unbounded k \
+                     (k = {:e}, 95 % interval up to {:e}), i.e. no determinable change of law there",
+                    i + 1,
+                    s.n,
+                    s.points,
+                    s.k,
+                    s.k_ci[1]
+                ),
+                None => "the piecewise law is left out: a non-finite number (overflow)".to_string(),
+            };
             if opts.law == Law::Piecewise {
                 return Err(Error::param("segments", opts.segments, &msg));
             }

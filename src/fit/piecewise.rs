@@ -176,32 +176,62 @@ impl HingePrefix {
     fn sse(&self, u: &[f64], idx: &[usize]) -> Option<f64> {
         let p = 2 + idx.len();
         let all = self.s[self.s.len() - 1];
-        let mut g = DMatrix::zeros(p, p);
-        let mut r = DVector::zeros(p);
-        g[(0, 0)] = all[0];
-        g[(0, 1)] = all[1];
-        g[(1, 1)] = all[2];
+        let mut g = vec![0.0; p * p];
+        let mut r = vec![0.0; p];
+        g[0] = all[0];
+        g[1] = all[1];
+        g[p + 1] = all[2];
         r[0] = all[3];
         r[1] = all[4];
         for (l, &il) in idx.iter().enumerate() {
             let (c, rl) = (u[il], self.right(il));
-            g[(0, 2 + l)] = rl[1] - c * rl[0];
-            g[(1, 2 + l)] = rl[2] - c * rl[1];
+            g[2 + l] = rl[1] - c * rl[0];
+            g[p + 2 + l] = rl[2] - c * rl[1];
             r[2 + l] = rl[4] - c * rl[3];
             for (k, &ik) in idx.iter().enumerate().skip(l) {
                 let (ck, rk) = (u[ik], self.right(ik));
-                g[(2 + l, 2 + k)] = rk[2] - (c + ck) * rk[1] + c * ck * rk[0];
+                g[(2 + l) * p + 2 + k] = rk[2] - (c + ck) * rk[1] + c * ck * rk[0];
             }
         }
         for a in 0..p {
             for b in 0..a {
-                g[(a, b)] = g[(b, a)];
+                g[a * p + b] = g[b * p + a];
             }
         }
-        let coef = solve_normal(&g, &r)?;
+        let coef = solve_dense(&mut g, r.clone(), p)?;
         // Not clamped at 0: near an exact fit the rounding still orders the placements.
-        Some(all[5] - coef.dot(&r))
+        Some(all[5] - coef.iter().zip(&r).map(|(a, b)| a * b).sum::<f64>())
     }
+}
+
+/// Gaussian elimination with partial pivoting on the p×p row-major `g` (overwritten);
+/// `None` when a pivot vanishes against the matrix's scale (a placement with an empty hinge).
+fn solve_dense(g: &mut [f64], mut r: Vec<f64>, p: usize) -> Option<Vec<f64>> {
+    let scale = g.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
+    for col in 0..p {
+        let piv = (col..p).max_by(|&a, &b| g[a * p + col].abs().total_cmp(&g[b * p + col].abs()))?;
+        if !(g[piv * p + col].abs() > 1e-14 * scale) {
+            return None;
+        }
+        if piv != col {
+            for k in 0..p {
+                g.swap(piv * p + k, col * p + k);
+            }
+            r.swap(piv, col);
+        }
+        for row in col + 1..p {
+            let f = g[row * p + col] / g[col * p + col];
+            for k in col..p {
+                g[row * p + k] -= f * g[col * p + k];
+            }
+            r[row] -= f * r[col];
+        }
+    }
+    for col in (0..p).rev() {
+        let s: f64 = (col + 1..p).map(|k| g[col * p + k] * r[k]).sum();
+        r[col] = (r[col] - s) / g[col * p + col];
+    }
+    Some(r)
 }
 
 /// Fit a continuous piecewise power law with `segments` ≥ 2 segments to `points` (δ*, P* > 0,
@@ -225,8 +255,10 @@ pub fn piecewise_power_law(points: &[(f64, f64)], segments: usize) -> Option<Pie
         .map(|l| {
             let mut g = DVector::zeros(2 + 2 * nk);
             g[2 + nk + l] = 1.0;
+            // An unidentifiable breakpoint (no change of slope) has an unbounded interval: the
+            // data range, where it may lie.
             let c = stats.ci(knots[l], &g);
-            [(c[0] + shift).exp(), (c[1] + shift).exp()]
+            [(c[0].max(u[0]) + shift).exp(), (c[1].min(u[m - 1]) + shift).exp()]
         })
         .collect();
     let total_ss: f64 = {
