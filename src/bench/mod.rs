@@ -13,6 +13,7 @@ pub mod dynamics;
 pub mod external;
 pub mod external_scale;
 pub mod fe;
+pub mod fit;
 pub mod frc;
 pub mod map;
 pub mod material;

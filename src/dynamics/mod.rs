@@ -12,6 +12,7 @@ pub mod hbm;
 pub mod map;
 pub mod model;
 pub mod ode;
+pub mod quadrature;
 pub mod response;
 pub mod restoring;
 pub mod samples;
