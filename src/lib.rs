@@ -5,6 +5,7 @@
 //! `dynamics` (the nonlinear contact oscillator: free vibration, time histories, FRCs).
 //! Equations and symbols: `shared/spec/SPEC.md`.
 
+pub mod bem;
 pub mod bench;
 pub mod dynamics;
 pub mod error;

@@ -1,4 +1,7 @@
 //! Closed-form solutions used by tests, benchmarks and `verify`.
 
+pub mod hertz;
+pub mod love;
 pub mod oscillator;
 pub mod samples;
+pub mod westergaard;

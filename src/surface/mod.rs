@@ -1,11 +1,14 @@
-//! Rough surfaces: the Weierstrass-Mandelbrot fractal ([`wm`]) and analytic test surfaces
+//! Rough surfaces: the Weierstrass-Mandelbrot fractal ([`wm`]), spectral self-affine surfaces
+//! ([`spectral`]) and analytic test surfaces
 //! (a paraboloidal asperity for Hertz, a flat top), sampled as a [`HeightMap`] on an N × N
 //! grid over [0, L]², with statistics, CSV/VTK input and output, and estimators of D.
 
 pub mod estimate;
 pub mod io;
+pub mod spectral;
 pub mod wm;
 
+pub use spectral::{SpectralAmplitude, SpectralParams};
 pub use wm::{RidgeIndexing, WmParams, WmSurface};
 
 use crate::error::{require, Result};
@@ -27,6 +30,8 @@ pub enum SurfaceKind {
     },
     /// A flat top z = 0.
     Flat { length: f64 },
+    /// Isotropic self-affine surface from a PSD with random phases, periodic with period L.
+    Spectral(SpectralParams),
 }
 
 impl SurfaceKind {
@@ -34,6 +39,7 @@ impl SurfaceKind {
         match self {
             SurfaceKind::Wm(p) => p.length,
             SurfaceKind::Paraboloid { length, .. } | SurfaceKind::Flat { length } => *length,
+            SurfaceKind::Spectral(p) => p.length,
         }
     }
     pub fn validate(&self) -> Result<()> {
@@ -46,6 +52,7 @@ impl SurfaceKind {
             SurfaceKind::Flat { length } => {
                 require(length.is_finite() && *length > 0.0, "length", length, "L must be > 0 (m)")
             }
+            SurfaceKind::Spectral(p) => p.validate(),
         }
     }
 }
@@ -101,6 +108,7 @@ impl HeightMap {
                 z
             }
             SurfaceKind::Flat { .. } => vec![0.0; n * n],
+            SurfaceKind::Spectral(p) => spectral::generate(p, n)?,
         };
         Ok(HeightMap { length, n, z, source: Some(kind.clone()) })
     }
