@@ -68,8 +68,6 @@ impl Problem {
     ) -> Result<Problem> {
         require(e_star.is_finite() && e_star > 0.0, "young", e_star, "E* = E/(1-ν²) must be > 0 (Pa)")?;
         require(rows >= 1 && cols >= 2, "grid", format!("{rows} x {cols}"), "need at least 2 cells")?;
-        require(z.len() == rows * cols, "grid", z.len(), &format!("expected {rows} x {cols} heights"))?;
-        require(z.iter().all(|v| v.is_finite()), "heights", "NaN", "heights must be finite")?;
         let need = estimate_bytes(rows, cols, boundary);
         if need > MEMORY_LIMIT {
             return Err(Error::param(
@@ -78,6 +76,8 @@ impl Problem {
                 &format!("needs about {:.1} GiB, more than the {} GiB limit", need as f64 / (1u64 << 30) as f64, MEMORY_LIMIT >> 30),
             ));
         }
+        require(z.len() == rows * cols, "grid", z.len(), &format!("expected {rows} x {cols} heights"))?;
+        require(z.iter().all(|v| v.is_finite()), "heights", "NaN", "heights must be finite")?;
         let influence = match boundary {
             Boundary::Periodic => periodic(rows, cols, spacing.0, spacing.1, e_star)?,
             Boundary::Free => free(rows, cols, spacing.0, spacing.1, e_star, datum)?,

@@ -8,7 +8,8 @@
 //!
 //!   K(x, y) = 1/(π E*) ∫∫_cell dx' dy' / √((x-x')² + (y-y')²)
 //!           = 1/(π E*) [f(x+a, y+b) - f(x-a, y+b) - f(x+a, y-b) + f(x-a, y-b)],
-//!   f(X, Y) = X asinh(Y/|X|) + Y asinh(X/|Y|)   (a term is 0 where its X or Y is 0).
+//!   f(X, Y) = X asinh(Y/|X|) + Y asinh(X/|Y|)   (a term is 0 where its X or Y is 0),
+//! with the differences of asinh paired without cancellation far from the cell.
 //!
 //! The linear convolution is computed exactly by a cyclic one on a zero-padded grid of at least
 //! (2N - 1) per side (DC-FFT: Liu, Wang & Liu 2000, "A versatile method of discrete
@@ -24,15 +25,26 @@ use super::Influence;
 use crate::error::Result;
 use std::f64::consts::PI;
 
-fn corner(x: f64, y: f64) -> f64 {
-    let a = if x == 0.0 { 0.0 } else { x * (y / x.abs()).asinh() };
-    let b = if y == 0.0 { 0.0 } else { y * (x / y.abs()).asinh() };
-    a + b
+/// X [asinh(Y₁/|X|) - asinh(Y₂/|X|)], 0 when X = 0. For Y₁, Y₂ of one sign the difference is
+/// asinh((Y₁ - Y₂)(Y₁ + Y₂) / (Y₁ r₂ + Y₂ r₁)), r = √(X² + Y²) (from asinh u - asinh v =
+/// asinh(u √(1+v²) - v √(1+u²))): no cancellation, and Y₁ - Y₂ rounds alike in every pair.
+fn pair(x: f64, y1: f64, y2: f64) -> f64 {
+    if x == 0.0 {
+        return 0.0;
+    }
+    if y1 * y2 <= 0.0 {
+        return x * ((y1 / x.abs()).asinh() - (y2 / x.abs()).asinh());
+    }
+    let (r1, r2) = (y1.hypot(x), y2.hypot(x));
+    let sign = y1.signum();
+    let (a1, a2) = (y1.abs(), y2.abs());
+    sign * x * ((a1 - a2) * (a1 + a2) / (a1 * r2 + a2 * r1)).asinh()
 }
 
 /// Deflection at (x, y) from a unit pressure on the rectangle |x'| ≤ a, |y'| ≤ b.
 pub fn love_coefficient(x: f64, y: f64, a: f64, b: f64, e_star: f64) -> f64 {
-    (corner(x + a, y + b) - corner(x - a, y + b) - corner(x + a, y - b) + corner(x - a, y - b)) / (PI * e_star)
+    let (xp, xm, yp, ym) = (x + a, x - a, y + b, y - b);
+    (pair(xp, yp, ym) - pair(xm, yp, ym) + pair(yp, xp, xm) - pair(ym, xp, xm)) / (PI * e_star)
 }
 
 /// Plane-strain deflection at x from a unit pressure on |x'| ≤ a, datum at distance `datum`.
