@@ -1,6 +1,7 @@
 //! Work-precision measurements shared by `roughcontact bench` and the benchmarks: every
 //! numerical method reports rows of (work, error) on a sample problem with a known answer.
 
+pub mod bem;
 pub mod dynamics;
 pub mod external;
 pub mod fe;

@@ -4,6 +4,8 @@
 //! with markers and arrows) and [`heatmap`] (a height map with a colour bar). Files are
 //! written atomically through [`crate::report::write_atomic`].
 
+pub mod png_map;
+
 use crate::error::{Error, Result};
 use plotters::prelude::*;
 use std::path::Path;
