@@ -1,10 +1,10 @@
-//! Forced time histories (SPEC.md §3): closed forms for n = 1, hard cases, and the CLI
+//! Forced time histories (docs/theory.md, the contact oscillator): closed forms for n = 1, hard cases, and the CLI
 //! commands `free` and `response` (flags and JSON keys of issue 3).
 
 use roughcontact::dynamics::model::{Excitation, Oscillator, Restoring};
 use roughcontact::dynamics::response::{time_history, ResponseOptions};
+use roughcontact::dynamics::samples::linear_forced;
 use roughcontact::reference::oscillator::LinearOscillator;
-use roughcontact::reference::samples::linear_forced;
 use std::process::Command;
 
 fn linear(excitation: Excitation) -> Oscillator {

@@ -1,6 +1,8 @@
 //! Built-in FE contact solver, linear elastic: patch test, uniaxial strain, Hertz, the
 //! condensed solve against Newton, and the hard cases.
 
+mod common;
+
 use roughcontact::fe::assembly::Assembler;
 use roughcontact::fe::material::MaterialState;
 use roughcontact::fe::samples::{constrained_modulus, uniaxial_block, HertzSample};
@@ -11,7 +13,7 @@ use roughcontact::mesh::{builder, CellKind, Mesh};
 use roughcontact::surface::{HeightMap, SurfaceKind, WmParams};
 use std::collections::HashMap;
 
-const STEEL: Material = Material::Elastic { young: 200e9, poisson: 0.3 };
+use common::STEEL;
 
 /// A distorted structured mesh of the unit-ish block in the requested cell kind.
 fn patch_mesh(kind: CellKind) -> Mesh {
@@ -37,7 +39,6 @@ fn patch_mesh(kind: CellKind) -> Mesh {
         CellKind::Tet10 | CellKind::Tri6 => {
             add_midside_nodes(if dim == 3 { split_hexes(mesh) } else { split_quads(mesh) })
         }
-        _ => unreachable!(),
     }
 }
 
@@ -202,7 +203,7 @@ fn uniaxial_strain_matches_closed_form() {
     }
 }
 
-/// Hertz (SPEC.md §2): P = (4/3) E' R^(1/2) δ^(3/2) for a ≪ L. Quarter model refined at the
+/// Hertz (docs/theory.md, the static contact problem): P = (4/3) E' R^(1/2) δ^(3/2) for a ≪ L. Quarter model refined at the
 /// apex (HertzSample), a_max = 0.04 L. Measured on this mesh family (fine = 8, 12, 16 cells
 /// over 1.25 a_max): largest deviation over the curve 3.5 %, 2.0 %, 1.5 %.
 #[test]

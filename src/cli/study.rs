@@ -3,9 +3,10 @@
 
 use anyhow::Result;
 use clap::Args;
+use roughcontact::solvers::solver_by_name;
 use roughcontact::study::dynamics::run_dynamics;
 use roughcontact::study::report::write_report;
-use roughcontact::study::{run_static, solver_by_name, Progress, RunOptions, StudyConfig};
+use roughcontact::study::{run_static, Progress, RunOptions, StudyConfig};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -60,6 +61,7 @@ pub fn run(a: StudyCmd) -> Result<()> {
     let cfg = StudyConfig::parse(&text, &a.config)?;
     let solver = solver_by_name(a.solver.as_deref().unwrap_or(&cfg.statics.solver), cfg.statics.mesh.mesher)?;
     let out = a.out.create()?;
+    let mut run = roughcontact::report::RunInfo::start();
     let mut bars = Bars { out: &a.out, bar: None };
     let res = run_static(&cfg, &out, RunOptions { quick: a.quick, seeds: a.seeds }, solver.as_ref(), &mut bars)?;
     let dynamics = match &cfg.dynamics {
@@ -68,6 +70,9 @@ pub fn run(a: StudyCmd) -> Result<()> {
     };
     write_report(&cfg, &text, &res, dynamics.as_ref(), &out)?;
     let report = out.file("report.md");
+    run.set("stages_computed", res.computed + dynamics.as_ref().map_or(0, |d| d.computed))
+        .set("stages_reused", res.reused + dynamics.as_ref().map_or(0, |d| d.reused))
+        .write(&out)?;
 
     let cases: Vec<serde_json::Value> = (0..cfg.case.len())
         .map(|c| {

@@ -1,5 +1,6 @@
 //! Closed-form solutions used by tests, benchmarks and `verify`.
 
+pub mod helmholtz_duffing;
 pub mod hertz;
 pub mod love;
 pub mod oscillator;
