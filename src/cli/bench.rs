@@ -32,6 +32,7 @@ fn sections() -> Vec<(&'static str, Section)> {
         ("frc", |q| Ok(bench::frc::rows(q))),
         ("map", |q| Ok(bench::map::rows(q))),
         ("fe", bench::fe::run),
+        ("bem", bench::bem::run),
         ("external", |q| Ok(bench::external::external_solvers(q))),
     ]
 }

@@ -1,5 +1,6 @@
 //! Subcommands and the flags they share.
 
+pub mod bem_args;
 pub mod bench;
 pub mod case_args;
 pub mod compare;
@@ -19,7 +20,7 @@ use anyhow::Result;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use roughcontact::report::OutputDir;
 use roughcontact::study::config::{ridge_start, DEFAULT_GRID};
-use roughcontact::surface::{HeightMap, RidgeIndexing, SurfaceKind, WmParams};
+use roughcontact::surface::{HeightMap, RidgeIndexing, SpectralAmplitude, SpectralParams, SurfaceKind, WmParams};
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
@@ -154,6 +155,9 @@ pub enum KindArg {
     Paraboloid,
     /// A flat top.
     Flat,
+    /// Isotropic self-affine surface from a PSD with random phases, periodic (--hurst or
+    /// --dimension, --rolloff, --cutoff, --rq).
+    Spectral,
 }
 
 /// The surface flags, the same wherever a command takes a surface. Defaults: the library's
@@ -193,6 +197,15 @@ pub struct SurfaceArgs {
     /// Apex radius of curvature R (m) for --kind paraboloid.
     #[arg(long, default_value_t = 1e-5, allow_negative_numbers = true)]
     pub radius: f64,
+    /// Hurst exponent H for --kind spectral (default 3 - --dimension).
+    #[arg(long, allow_negative_numbers = true)]
+    pub hurst: Option<f64>,
+    /// Roll-off wavelength λ_r (m) for --kind spectral (default L: no roll-off).
+    #[arg(long, allow_negative_numbers = true)]
+    pub rolloff: Option<f64>,
+    /// Rms height Rq (m) of a --kind spectral surface.
+    #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
+    pub rq: f64,
 }
 
 impl SurfaceArgs {
@@ -210,6 +223,14 @@ impl SurfaceArgs {
             }),
             KindArg::Paraboloid => SurfaceKind::Paraboloid { radius: self.radius, length: self.length },
             KindArg::Flat => SurfaceKind::Flat { length: self.length },
+            KindArg::Spectral => SurfaceKind::Spectral(SpectralParams {
+                hurst: self.hurst.unwrap_or(3.0 - self.dimension),
+                length: self.length,
+                rolloff: self.rolloff.unwrap_or(self.length),
+                cutoff: self.cutoff,
+                amplitude: SpectralAmplitude::Rq(self.rq),
+                seed: self.seed,
+            }),
         }
     }
     pub fn height_map(&self) -> Result<HeightMap> {

@@ -2,6 +2,7 @@
 //! rigid flat, its power-law fit P* = k (δ*)^n over a stated window, force.csv and a log-log
 //! plot with the fit.
 
+use super::bem_args::{self, BemArgs};
 use super::case_args::CaseArgs;
 use super::OutputArgs;
 use anyhow::{bail, Result};
@@ -23,6 +24,8 @@ pub enum SolverArg {
     Freefem,
     /// CalculiX, always on the Gmsh mesh.
     Calculix,
+    /// FFT boundary elements on an elastic half-space (--boundary, --tolerance, --load, --hardness).
+    Bem,
 }
 
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -49,6 +52,8 @@ pub struct StaticCmd {
     #[arg(long, default_value_t = 1.0)]
     pub fit_to: f64,
     #[command(flatten)]
+    pub bem: BemArgs,
+    #[command(flatten)]
     pub out: OutputArgs,
 }
 
@@ -65,9 +70,20 @@ pub fn run(a: StaticCmd) -> Result<()> {
     // Locked before the solve: DIR/work-<solver> is in it.
     let dir = a.out.create()?;
     let mut run = RunInfo::start();
-    let curve = solve(&a, &case, mesher)?;
+    let (curve, bem) = if a.solver == SolverArg::Bem {
+        let (r, maps, note) = bem_args::solve(&a.bem, &case, &dir)?;
+        (r.curve.clone(), Some((r, maps, note)))
+    } else {
+        (solve(&a, &case, mesher)?, None)
+    };
     let norm = curve.normalized();
-    let window = (a.fit_from * case.delta_max, a.fit_to * case.delta_max);
+    // Load control: the window is over the δ the loads reached.
+    let top = if a.bem.load.is_some() && bem.is_some() {
+        curve.points.iter().map(|p| p.delta).fold(0.0, f64::max)
+    } else {
+        case.delta_max
+    };
+    let window = (a.fit_from * top, a.fit_to * top);
     let fitted: Vec<(f64, f64)> = curve
         .points
         .iter()
@@ -76,14 +92,29 @@ pub fn run(a: StaticCmd) -> Result<()> {
         .map(|(_, n)| *n)
         .collect();
     let fit = roughcontact::fit::power_law(&fitted);
-    let files = write_files(&dir, &curve, &norm, &fitted, fit.as_ref())?;
+    let extra: Option<Vec<[f64; 2]>> = bem.as_ref().map(|(r, _, _)| {
+        r.steps.iter().map(|s| [s.contact_fraction, s.iterations as f64]).collect()
+    });
+    let mut files = write_files(&dir, &curve, &norm, &fitted, fit.as_ref(), extra.as_deref())?.to_vec();
+    if let Some((_, maps, _)) = &bem {
+        files.extend(maps.iter().cloned());
+    }
     // Timings and memory vary from run to run: run.json, not the result files.
     run.set("solve_seconds", curve.seconds).set("peak_memory_bytes", curve.peak_memory_bytes).write(&dir)?;
     let curve_json: Vec<serde_json::Value> = curve
         .points
         .iter()
         .zip(&norm)
-        .map(|(p, n)| json!({"delta": p.delta, "force": p.force, "delta_star": n.0, "force_star": n.1, "contact_nodes": p.contact_nodes, "contact_area": p.contact_area}))
+        .enumerate()
+        .map(|(i, (p, n))| {
+            let mut v = json!({"delta": p.delta, "force": p.force, "delta_star": n.0, "force_star": n.1, "contact_nodes": p.contact_nodes, "contact_area": p.contact_area});
+            if let (Some((r, _, _)), Some(o)) = (&bem, v.as_object_mut()) {
+                if let Some(extra) = bem_args::step_json(r, i).as_object() {
+                    o.extend(extra.clone());
+                }
+            }
+            v
+        })
         .collect();
     let fit_json = fit
         .as_ref()
@@ -99,6 +130,7 @@ pub fn run(a: StaticCmd) -> Result<()> {
         "space_note": space_note,
         "peak_memory_bytes": curve.peak_memory_bytes,
         "files": files,
+        "bem": bem.as_ref().map(|(r, _, note)| json!({"boundary": format!("{:?}", a.bem.boundary).to_lowercase(), "tolerance": a.bem.tolerance, "hardness": if r.hardness.is_finite() { Some(r.hardness) } else { None }, "plastic_model": note})),
     });
     a.out.emit(&v, &human(&curve, &space_note, window, fit.as_ref(), &files));
     Ok(())
@@ -136,24 +168,31 @@ fn write_files(
     norm: &[(f64, f64)],
     fitted: &[(f64, f64)],
     fit: Option<&PowerLaw>,
+    extra: Option<&[[f64; 2]]>,
 ) -> Result<[String; 2]> {
     let rows: Vec<Vec<f64>> = curve
         .points
         .iter()
         .zip(norm)
-        .map(|(p, n)| {
-            vec![p.delta, p.force, n.0, n.1, p.contact_nodes.unwrap_or(0) as f64, p.contact_area.unwrap_or(0.0)]
+        .enumerate()
+        .map(|(i, (p, n))| {
+            let mut row =
+                vec![p.delta, p.force, n.0, n.1, p.contact_nodes.unwrap_or(0) as f64, p.contact_area.unwrap_or(0.0)];
+            if let Some(e) = extra {
+                row.extend_from_slice(&e[i]);
+            }
+            row
         })
         .collect();
-    let csv = dir.write_csv(
-        "force.csv",
-        &["delta", "force", "delta_star", "force_star", "contact_nodes", "contact_area"],
-        &rows,
-    )?;
+    let mut header = vec!["delta", "force", "delta_star", "force_star", "contact_nodes", "contact_area"];
+    if extra.is_some() {
+        header.extend(["contact_fraction", "cg_iterations"]);
+    }
+    let csv = dir.write_csv("force.csv", &header, &rows)?;
     let positive: Vec<(f64, f64)> = norm.iter().cloned().filter(|p| p.0 > 0.0 && p.1 > 0.0).collect();
     let mut plot =
         LinePlot::new(&format!("P*(δ*), {} solver", curve.solver), "δ* = δ / L", "P* = P / (A₀ E')").log_log();
-    plot.add("FE", positive, Style::Points, 0);
+    plot.add(if curve.solver == "bem" { "BEM" } else { "FE" }, positive, Style::Points, 0);
     if let Some(f) = fit {
         let line: Vec<(f64, f64)> = fitted.iter().map(|p| (p.0, f.eval(p.0))).collect();
         plot.add(&format!("fit k = {:.4}, n = {:.4}", f.k, f.n), line, Style::Solid, 1);

@@ -36,6 +36,12 @@ pub fn run(a: SurfaceCmd) -> Result<()> {
         ),
         super::KindArg::Paraboloid => format!("paraboloid R = {:e} m", a.surface.radius),
         super::KindArg::Flat => "flat surface".to_string(),
+        super::KindArg::Spectral => format!(
+            "spectral surface H = {}, Rq = {:e} m, seed {}",
+            a.surface.hurst.unwrap_or(3.0 - a.surface.dimension),
+            a.surface.rq,
+            a.surface.seed
+        ),
     };
     roughcontact::plot::heatmap(&svg, &title, &xs, &xs, &rows)?;
     let files: Vec<String> = [csv, vtk, svg].iter().map(|p| p.display().to_string()).collect();

@@ -4,7 +4,8 @@
 //! The solvers: `builtin` (the built-in FE solver, `crate::fe`, on the built-in mesh or, with
 //! the Gmsh mesher, on exactly the Gmsh mesh the external solvers get: [`BuiltinOnGmsh`]),
 //! `fenicsx`, `freefem`, `calculix` (external programs, `crate::external`, always on the Gmsh
-//! mesh) and `winkler` (the elastic-foundation estimate, [`WinklerSolver`]).
+//! mesh), `bem` (the FFT boundary-element solver on a half-space, `crate::bem`, periodic
+//! boundary by default) and `winkler` (the elastic-foundation estimate, [`WinklerSolver`]).
 //!
 //! To add a solver: implement [`ContactSolver`] (in its own room or a file here) and add one
 //! [`Entry`] to [`REGISTRY`]; [`solver_by_name`], [`names`] and the error listing the names
@@ -44,6 +45,11 @@ pub const REGISTRY: &[Entry] = &[
     },
     Entry { name: "freefem", description: "FreeFEM, on the Gmsh mesh", build: |_| Box::new(FreeFem::default()) },
     Entry { name: "calculix", description: "CalculiX, on the Gmsh mesh", build: |_| Box::new(CalculiX::default()) },
+    Entry {
+        name: "bem",
+        description: "FFT boundary elements on an elastic half-space (periodic boundary), no mesh",
+        build: |_| Box::new(crate::bem::BemSolver::default()),
+    },
     Entry {
         name: "winkler",
         description: "elastic-foundation (Winkler) estimate, elastic only",
