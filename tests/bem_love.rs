@@ -65,4 +65,3 @@ fn dc_fft_of_a_uniform_block_is_love_for_the_block() {
     }
     assert!(worst / umax < 1e-12, "worst {:e} of max u", worst / umax);
 }
-

@@ -95,13 +95,21 @@ fn result_does_not_depend_on_the_thread_count() {
 }
 
 fn case(material: Material, delta: f64) -> ContactCase {
-    ContactCase { surface: rough(33), space: Space::ThreeD, mesh: MeshSpec::default(), material, delta_max: delta, steps: 2 }
+    ContactCase {
+        surface: rough(33),
+        space: Space::ThreeD,
+        mesh: MeshSpec::default(),
+        material,
+        delta_max: delta,
+        steps: 2,
+    }
 }
 
 #[test]
 fn bad_input_gives_one_line_errors() {
     let solver = BemSolver::default();
-    let msg = |r: roughcontact::Result<_>| -> String { r.map(|_: roughcontact::bem::BemResult| ()).unwrap_err().to_string() };
+    let msg =
+        |r: roughcontact::Result<_>| -> String { r.map(|_: roughcontact::bem::BemResult| ()).unwrap_err().to_string() };
     let e = msg(solver.solve_detailed(&case(Material::Elastic { young: -1.0, poisson: 0.3 }, 1e-6), None));
     assert!(e.contains("young") && !e.contains('\n'), "{e}");
     let capped = BemSolver::new(BemOptions { hardness: Some(0.0), ..BemOptions::default() });

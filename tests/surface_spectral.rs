@@ -7,7 +7,14 @@ use std::f64::consts::PI;
 const L: f64 = 1e-4;
 
 fn params(seed: u64) -> SpectralParams {
-    SpectralParams { hurst: 0.7, length: L, rolloff: L / 8.0, cutoff: L / 64.0, amplitude: SpectralAmplitude::Rq(1e-7), seed }
+    SpectralParams {
+        hurst: 0.7,
+        length: L,
+        rolloff: L / 8.0,
+        cutoff: L / 64.0,
+        amplitude: SpectralAmplitude::Rq(1e-7),
+        seed,
+    }
 }
 
 fn map(p: &SpectralParams, n: usize) -> HeightMap {

@@ -114,7 +114,13 @@ fn is_free(p: f64, h: f64) -> bool {
 }
 
 /// Solve one contact state; `state.p` is the warm start (all zero: a cold start).
-pub fn solve(op: &mut Influence, s: &[f64], control: Control, set: &CgSettings, state: &mut CgState) -> Result<CgReport> {
+pub fn solve(
+    op: &mut Influence,
+    s: &[f64],
+    control: Control,
+    set: &CgSettings,
+    state: &mut CgState,
+) -> Result<CgReport> {
     let n = s.len();
     let h = set.hardness;
     let area = op.cell_area;
@@ -140,20 +146,33 @@ pub fn solve(op: &mut Influence, s: &[f64], control: Control, set: &CgSettings, 
         let g = &state.g;
         let [gg, res, uu] = reduce(n, |i| {
             let (pi, gi) = (p[i], g[i]);
-            let r = if is_free(pi, h) { gi } else if pi <= 0.0 { gi.min(0.0) } else { gi.max(0.0) };
+            let r = if is_free(pi, h) {
+                gi
+            } else if pi <= 0.0 {
+                gi.min(0.0)
+            } else {
+                gi.max(0.0)
+            };
             [if is_free(pi, h) { gi * gi } else { 0.0 }, r * r, u[i] * u[i]]
         });
         let scale = uu.sqrt() + s_norm;
         let residual = if scale > 0.0 { res.sqrt() / scale } else { res.sqrt() };
         if !residual.is_finite() {
-            return Err(Error::Numerical { context: "bem constrained CG".into(), detail: format!("residual {residual}") });
+            return Err(Error::Numerical {
+                context: "bem constrained CG".into(),
+                detail: format!("residual {residual}"),
+            });
         }
         if residual <= set.tolerance {
             return Ok(report(state, h, area, it, residual, approach));
         }
         let beta = if restart { 0.0 } else { gg / g_old };
         g_old = gg;
-        state.t.par_iter_mut().enumerate().for_each(|(i, t)| *t = if is_free(p[i], h) { g[i] + beta * *t } else { 0.0 });
+        state
+            .t
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, t)| *t = if is_free(p[i], h) { g[i] + beta * *t } else { 0.0 });
         op.conv.apply(&state.t, &mut state.r)?;
         let (t, r) = (&state.t, &state.r);
         let [sr, sgt, srt, st] =
@@ -228,8 +247,15 @@ fn step(p: &mut [f64], g: &[f64], t: &[f64], tau: f64, h: f64) -> bool {
 fn rescale(p: &mut [f64], target: f64, h: f64) {
     let n = p.len();
     let pr = &*p;
-    let [free_sum, capped] =
-        reduce(n, |i| if is_free(pr[i], h) { [pr[i], 0.0] } else if pr[i] >= h { [0.0, 1.0] } else { [0.0; 2] });
+    let [free_sum, capped] = reduce(n, |i| {
+        if is_free(pr[i], h) {
+            [pr[i], 0.0]
+        } else if pr[i] >= h {
+            [0.0, 1.0]
+        } else {
+            [0.0; 2]
+        }
+    });
     let want = target - if capped > 0.0 { capped * h } else { 0.0 };
     if free_sum > 0.0 {
         let f = (want / free_sum).max(0.0);

@@ -73,7 +73,11 @@ impl Problem {
             return Err(Error::param(
                 "grid",
                 format!("{rows} x {cols}"),
-                &format!("needs about {:.1} GiB, more than the {} GiB limit", need as f64 / (1u64 << 30) as f64, MEMORY_LIMIT >> 30),
+                &format!(
+                    "needs about {:.1} GiB, more than the {} GiB limit",
+                    need as f64 / (1u64 << 30) as f64,
+                    MEMORY_LIMIT >> 30
+                ),
             ));
         }
         require(z.len() == rows * cols, "grid", z.len(), &format!("expected {rows} x {cols} heights"))?;

@@ -143,14 +143,17 @@ impl Convolver {
         let (cols, half, rows) = (self.cols, self.half, self.rows);
         let r2c = &self.r2c;
         let failed = std::sync::atomic::AtomicBool::new(false);
-        self.real[..nonzero * cols].par_chunks_mut(cols).zip(self.spec[..nonzero * half].par_chunks_mut(half)).for_each_init(
-            || r2c.make_scratch_vec(),
-            |scratch, (row, out)| {
-                if r2c.process_with_scratch(row, out, scratch).is_err() {
-                    failed.store(true, std::sync::atomic::Ordering::Relaxed);
-                }
-            },
-        );
+        self.real[..nonzero * cols]
+            .par_chunks_mut(cols)
+            .zip(self.spec[..nonzero * half].par_chunks_mut(half))
+            .for_each_init(
+                || r2c.make_scratch_vec(),
+                |scratch, (row, out)| {
+                    if r2c.process_with_scratch(row, out, scratch).is_err() {
+                        failed.store(true, std::sync::atomic::Ordering::Relaxed);
+                    }
+                },
+            );
         self.spec[nonzero * half..].fill(Complex::new(0.0, 0.0));
         if failed.into_inner() {
             return Err(Error::Numerical { context: "bem fft".into(), detail: "real FFT buffer size".into() });
@@ -173,19 +176,22 @@ impl Convolver {
         let c2r = &self.c2r;
         let even = cols % 2 == 0;
         let failed = std::sync::atomic::AtomicBool::new(false);
-        self.spec[..needed * half].par_chunks_mut(half).zip(self.real[..needed * cols].par_chunks_mut(cols)).for_each_init(
-            || c2r.make_scratch_vec(),
-            |scratch, (spec, row)| {
-                // The zero (and Nyquist) column of a real field is real: drop round-off.
-                spec[0].im = 0.0;
-                if even {
-                    spec[half - 1].im = 0.0;
-                }
-                if c2r.process_with_scratch(spec, row, scratch).is_err() {
-                    failed.store(true, std::sync::atomic::Ordering::Relaxed);
-                }
-            },
-        );
+        self.spec[..needed * half]
+            .par_chunks_mut(half)
+            .zip(self.real[..needed * cols].par_chunks_mut(cols))
+            .for_each_init(
+                || c2r.make_scratch_vec(),
+                |scratch, (spec, row)| {
+                    // The zero (and Nyquist) column of a real field is real: drop round-off.
+                    spec[0].im = 0.0;
+                    if even {
+                        spec[half - 1].im = 0.0;
+                    }
+                    if c2r.process_with_scratch(spec, row, scratch).is_err() {
+                        failed.store(true, std::sync::atomic::Ordering::Relaxed);
+                    }
+                },
+            );
         if failed.into_inner() {
             return Err(Error::Numerical { context: "bem fft".into(), detail: "inverse real FFT input".into() });
         }

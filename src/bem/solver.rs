@@ -104,9 +104,12 @@ impl BemSolver {
         let length = map.length;
         let (mut problem, depth) = match case.space {
             Space::ThreeD => (surface_problem(map, self.options.boundary, e_star)?, 1.0),
-            Space::TwoD => (profile_problem(&mid_profile(map), map.spacing(), self.options.boundary, e_star, length)?, length),
+            Space::TwoD => {
+                (profile_problem(&mid_profile(map), map.spacing(), self.options.boundary, e_star, length)?, length)
+            }
         };
-        let set = CgSettings { tolerance: self.options.tolerance, max_iterations: self.options.max_iterations, hardness };
+        let set =
+            CgSettings { tolerance: self.options.tolerance, max_iterations: self.options.max_iterations, hardness };
         let (steps, state) = match loads {
             None => {
                 case.validate()?;
@@ -133,7 +136,15 @@ impl BemSolver {
             seconds: start.elapsed().as_secs_f64(),
             peak_memory_bytes: Some(super::drivers::estimate_bytes(problem.rows, problem.cols, problem.boundary)),
         };
-        Ok(BemResult { curve, steps, pressure: state.p, gap: state.g, rows: problem.rows, cols: problem.cols, hardness })
+        Ok(BemResult {
+            curve,
+            steps,
+            pressure: state.p,
+            gap: state.g,
+            rows: problem.rows,
+            cols: problem.cols,
+            hardness,
+        })
     }
 }
 

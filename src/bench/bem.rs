@@ -132,8 +132,7 @@ fn profile(quick: bool) -> Result<Vec<BenchRow>> {
     let exact = westergaard::half_width(0.5 * p_star, p_star, lambda);
     let mut rows = Vec::new();
     for &g in grids {
-        let z: Vec<f64> =
-            (0..=g).map(|i| amp * (2.0 * std::f64::consts::PI * i as f64 / g as f64).cos()).collect();
+        let z: Vec<f64> = (0..=g).map(|i| amp * (2.0 * std::f64::consts::PI * i as f64 / g as f64).cos()).collect();
         let h = lambda / g as f64;
         let start = Instant::now();
         let mut problem = profile_problem(&z, h, Boundary::Periodic, E_STAR, lambda)?;

@@ -55,11 +55,13 @@ pub fn solve(a: &BemArgs, case: &ContactCase, dir: &OutputDir) -> Result<(BemRes
     };
     let mut files = Vec::new();
     if result.rows > 1 {
-        for (name, values, title, unit) in
-            [("pressure.png", &result.pressure, "pressure at the last step", "Pa"), ("gap.png", &result.gap, "gap at the last step", "m")]
-        {
+        for (name, values, title, unit) in [
+            ("pressure.png", &result.pressure, "pressure at the last step", "Pa"),
+            ("gap.png", &result.gap, "gap at the last step", "m"),
+        ] {
             let path = dir.file(name);
-            heat_map_png(&path, result.rows, result.cols, values, title, unit).with_context(|| format!("writing {name}"))?;
+            heat_map_png(&path, result.rows, result.cols, values, title, unit)
+                .with_context(|| format!("writing {name}"))?;
             files.push(path.display().to_string());
         }
     }

@@ -92,9 +92,8 @@ pub fn run(a: StaticCmd) -> Result<()> {
         .map(|(_, n)| *n)
         .collect();
     let fit = roughcontact::fit::power_law(&fitted);
-    let extra: Option<Vec<[f64; 2]>> = bem.as_ref().map(|(r, _, _)| {
-        r.steps.iter().map(|s| [s.contact_fraction, s.iterations as f64]).collect()
-    });
+    let extra: Option<Vec<[f64; 2]>> =
+        bem.as_ref().map(|(r, _, _)| r.steps.iter().map(|s| [s.contact_fraction, s.iterations as f64]).collect());
     let mut files = write_files(&dir, &curve, &norm, &fitted, fit.as_ref(), extra.as_deref())?.to_vec();
     if let Some((_, maps, _)) = &bem {
         files.extend(maps.iter().cloned());

@@ -36,8 +36,7 @@ fn mixed_log(v1: f64, v2: f64, w: f64) -> f64 {
         return -mixed_log(v2, v1, w);
     }
     let (r1, r2, w2) = (v1.hypot(w), v2.hypot(w), w * w);
-    let excess =
-        v1 * r2 - r1 * v2 - v1 * v2 + (w2 * (v1 * v1 + v2 * v2) + v1 * v1 * v2 * v2) / (r1 * r2 + w2);
+    let excess = v1 * r2 - r1 * v2 - v1 * v2 + (w2 * (v1 * v1 + v2 * v2) + v1 * v1 * v2 * v2) / (r1 * r2 + w2);
     (excess / w2).ln_1p()
 }
 

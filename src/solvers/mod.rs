@@ -51,6 +51,16 @@ pub const REGISTRY: &[Entry] = &[
         build: |_| Box::new(crate::bem::BemSolver::default()),
     },
     Entry {
+        name: "bem-free",
+        description: "FFT boundary elements, an isolated patch on a half-space (DC-FFT)",
+        build: |_| {
+            Box::new(crate::bem::BemSolver::new(crate::bem::BemOptions {
+                boundary: crate::bem::Boundary::Free,
+                ..crate::bem::BemOptions::default()
+            }))
+        },
+    },
+    Entry {
         name: "winkler",
         description: "elastic-foundation (Winkler) estimate, elastic only",
         build: |_| Box::new(WinklerSolver),

@@ -60,6 +60,11 @@ impl Ctx<'_> {
             let (k, n) = self.res.spread(c);
             v.push(format!("{:.4} ± {:.4}", k.mean, k.std));
             v.push(format!("{:.4} ± {:.4}", n.mean, n.std));
+            // 95 % CI of the mean: t_{0.975, K-1} sd / √K (realisations independent).
+            let half =
+                |s: &super::run::Spread| crate::fit::t_quantile_975(s.count - 1) * s.std / (s.count as f64).sqrt();
+            v.push(format!("{:.4} ± {:.4}", k.mean, half(&k)));
+            v.push(format!("{:.4} ± {:.4}", n.mean, half(&n)));
         }
         v
     }
@@ -68,6 +73,8 @@ impl Ctx<'_> {
         if self.res.seeds > 1 {
             h.push(format!("k mean ± sd ({} seeds)", self.res.seeds));
             h.push(format!("n mean ± sd ({} seeds)", self.res.seeds));
+            h.push("k mean ± 95 % CI".into());
+            h.push("n mean ± 95 % CI".into());
         }
         h
     }

@@ -106,7 +106,9 @@ impl SpectralParams {
     /// 2π ∫ q C(q) dq over [q_L, q_s] with plateau C₀: the continuous Rq².
     pub fn rq_integral(&self, c0: f64) -> f64 {
         let (ql, qr, qs, h) = (self.wave_numbers().0, self.wave_numbers().1, self.wave_numbers().2, self.hurst);
-        2.0 * PI * c0 * ((qr * qr - ql * ql) / 2.0 + qr.powf(2.0 + 2.0 * h) * (qr.powf(-2.0 * h) - qs.powf(-2.0 * h)) / (2.0 * h))
+        2.0 * PI
+            * c0
+            * ((qr * qr - ql * ql) / 2.0 + qr.powf(2.0 + 2.0 * h) * (qr.powf(-2.0 * h) - qs.powf(-2.0 * h)) / (2.0 * h))
     }
 
     /// 2π ∫ q³ C(q) dq: the continuous mean squared gradient ⟨|∇z|²⟩.
