@@ -9,6 +9,7 @@
 //! rooms, layers and conventions: [`docs::architecture`]; the external solvers:
 //! [`docs::solvers`].
 
+pub mod bem;
 pub mod bench;
 pub mod budget;
 pub mod docs;

@@ -33,6 +33,7 @@ fn sections() -> Vec<(&'static str, Section)> {
         ("map", |q| Ok(bench::map::rows(q))),
         ("fit", |q| Ok(bench::fit::rows(q))),
         ("fe", bench::fe::run),
+        ("bem", bench::bem::run),
         ("external", |q| Ok(bench::external::external_solvers(q))),
     ]
 }

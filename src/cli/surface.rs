@@ -75,6 +75,12 @@ pub fn run(a: SurfaceCmd) -> Result<()> {
         ),
         super::KindArg::Paraboloid => format!("paraboloid R = {:e} m", a.surface.radius),
         super::KindArg::Flat => "flat surface".to_string(),
+        super::KindArg::Spectral => format!(
+            "spectral surface H = {}, Rq = {:e} m, seed {}",
+            a.surface.hurst.unwrap_or(3.0 - a.surface.dimension),
+            a.surface.rq,
+            a.surface.seed
+        ),
     };
     // The figure first (its data checked), then every file.
     let svg_text = if formats.iter().any(|f| f == "svg") {

@@ -6,6 +6,7 @@
 
 pub mod height_png;
 pub mod map;
+pub mod png_map;
 
 use crate::error::{Error, Result};
 use plotters::prelude::*;
