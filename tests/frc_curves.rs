@@ -66,7 +66,7 @@ fn linear_closed_form() {
 
 /// Interpolated amplitude of the stable continuation stretches at Ω, nearest to `a`, and the
 /// unknowns of the curve point nearest to it (a Newton guess).
-fn nearest_stable<'a>(points: &'a [FrcPoint], w: f64, a: f64) -> Option<&'a FrcPoint> {
+fn nearest_stable(points: &[FrcPoint], w: f64, a: f64) -> Option<&FrcPoint> {
     points
         .windows(2)
         .filter(|q| q[0].stable && q[1].stable && (q[0].omega - w) * (q[1].omega - w) <= 0.0)

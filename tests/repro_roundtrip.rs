@@ -80,7 +80,7 @@ proptest! {
     fn csv_numbers_round_trip(row in proptest::collection::vec(any_f64(), 1..8)) {
         let header: Vec<String> = (0..row.len()).map(|i| format!("c{i}")).collect();
         let h: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
-        let text = csv_string(&h, &[row.clone()]);
+        let text = csv_string(&h, std::slice::from_ref(&row));
         let line = text.lines().nth(1).unwrap();
         for (v, cell) in row.iter().zip(line.split(',')) {
             let b: f64 = cell.parse().unwrap();

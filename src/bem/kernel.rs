@@ -31,7 +31,7 @@ pub fn periodic(rows: usize, cols: usize, hr: f64, hc: f64, e_star: f64) -> Resu
     let half = cols / 2 + 1;
     let mut diagonal = 0.0;
     for kc in 0..half {
-        let weight = if kc == 0 || (cols % 2 == 0 && kc == half - 1) { 1.0 } else { 2.0 };
+        let weight = if kc == 0 || (cols.is_multiple_of(2) && kc == half - 1) { 1.0 } else { 2.0 };
         let col: f64 = (0..rows).map(|kr| conv.multiplier_at(kr, kc)).sum();
         diagonal += weight * col;
     }
