@@ -1,4 +1,4 @@
-//! Cost of the force-curve fit ([`crate::fit::analyse`], automatic window, two-segment
+//! Cost of the force-curve fit ([`crate::fit::analyse()`], automatic window, two-segment
 //! piecewise law) against the number of rows: a noisy pure power law P* = k δ*^n e^{σε}
 //! (k = 2.7927, n = 1.5372, σ = 2 %), δ* uniform in steps. Each row: rows, seconds, and the error
 //! |n - 1.5372| of the fitted exponent (the statistical error, ~σ/√rows; not a timing test).

@@ -11,7 +11,7 @@
 //! centred, O(1)-scaled basis accumulated in one pass and solved by SVD, residuals summed
 //! directly). The breakpoints are first searched over placements at data abscissae (each
 //! segment keeping at least three points), with the normal equations of each placement from
-//! prefix sums of 1, u, u², v, uv, v² (O(1) per placement, [`HingePrefix`]): every placement
+//! prefix sums of 1, u, u², v, uv, v² (O(1) per placement, `HingePrefix`): every placement
 //! while there are at most [`SEARCH_BUDGET`], else a grid of them followed by coordinate
 //! descent over single data steps. Then each breakpoint is refined continuously by
 //! golden-section search between its neighbouring data points, in turn, until none moves.
