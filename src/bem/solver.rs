@@ -150,7 +150,10 @@ impl BemSolver {
 
 impl ContactSolver for BemSolver {
     fn name(&self) -> &str {
-        "bem"
+        match self.options.boundary {
+            Boundary::Periodic => "bem",
+            Boundary::Free => "bem-free",
+        }
     }
     fn solve(&self, case: &ContactCase, _work: &WorkDir) -> Result<ForceCurve> {
         Ok(self.solve_detailed(case, None)?.curve)

@@ -149,7 +149,7 @@ mod tests {
         assert!(e.contains("exponent") && e.contains("-1"), "{e}");
         let e = Oscillator { exponent: 1.5, damping_ratio: -0.1, ..osc }.validate().unwrap_err().to_string();
         assert!(e.contains("damping_ratio"), "{e}");
-        let e = Oscillator { omega: 1e308, ..osc }.validate().unwrap_err().to_string();
+        let e = Oscillator { exponent: 1.5, omega: 1e308, ..osc }.validate().unwrap_err().to_string();
         assert!(e.contains("omega") && e.contains("1e308"), "{e}");
     }
 
