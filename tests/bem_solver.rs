@@ -116,7 +116,7 @@ fn bad_input_gives_one_line_errors() {
     let e = msg(capped.solve_detailed(&case(Material::Elastic { young: 2e11, poisson: 0.3 }, 1e-6), None));
     assert!(e.contains("hardness"), "{e}");
     // δ beyond z_max - z_mean needs more than full contact on a periodic surface.
-    let e = msg(solver.solve_detailed(&case(Material::Elastic { young: 2e11, poisson: 0.3 }, 1e-3), None));
+    let e = msg(solver.solve_detailed(&case(Material::Elastic { young: 2e11, poisson: 0.3 }, 5e-4), None));
     assert!(e.contains("full contact") && e.contains("delta"), "{e}");
     // Heights that do not fill the grid, and a grid too large for memory.
     let e = Problem::new(&[0.0; 10], 3, 4, (1.0, 1.0), Boundary::Free, E_STAR, 1.0).err().unwrap().to_string();

@@ -48,6 +48,11 @@ pub const REGISTRY: &[Entry] = &[
     Entry { name: "freefem", description: "FreeFEM, on the Gmsh mesh", build: |_| Box::new(FreeFem::default()) },
     Entry { name: "calculix", description: "CalculiX, on the Gmsh mesh", build: |_| Box::new(CalculiX::default()) },
     Entry {
+        name: "winkler",
+        description: "elastic-foundation (Winkler) estimate, elastic only",
+        build: |_| Box::new(WinklerSolver),
+    },
+    Entry {
         name: "bem",
         description: "FFT boundary elements on an elastic half-space (periodic boundary), no mesh",
         build: |_| Box::new(crate::bem::BemSolver::default()),
@@ -61,11 +66,6 @@ pub const REGISTRY: &[Entry] = &[
                 ..crate::bem::BemOptions::default()
             }))
         },
-    },
-    Entry {
-        name: "winkler",
-        description: "elastic-foundation (Winkler) estimate, elastic only",
-        build: |_| Box::new(WinklerSolver),
     },
     Entry {
         name: "tamaas",
