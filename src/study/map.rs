@@ -173,13 +173,12 @@ pub fn map_section(r: &MapResults, damping: Option<f64>, out: &OutputDir) -> Res
         let title = format!("{}: n = {:.4}, ζ = {}", m.case, m.n, damping.unwrap_or(f64::NAN));
         save_map(&out.file(&file), &m.map, bx, &title, "F̂ = F/W")?;
         md.push_str(&format!(
-            "![map {}]({file})\n\n{}: {} fold curve(s), {} contact-loss curve(s), {} Taylor boundary curve(s); {:.2} s.\n\n",
+            "![map {}]({file})\n\n{}: {} fold curve(s), {} contact-loss curve(s), {} Taylor boundary curve(s).\n\n",
             m.case,
             m.case,
             m.map.fold_curves.len(),
             m.map.contact_loss_curve.len(),
             m.map.taylor_boundary.len(),
-            m.seconds
         ));
         for c in &m.map.cusps {
             rows.push(vec![
