@@ -12,11 +12,13 @@ mod cli;
 const THREADS_VAR: &str = "ROUGHCONTACT_THREADS";
 
 fn main() {
-    let args = cli::parse();
+    // Signal handlers first: a signal that arrives while the flags are parsed is then an
+    // orderly interruption too.
     if let Err(e) = setup() {
         eprintln!("error: {e}");
         std::process::exit(1);
     }
+    let args = cli::parse();
     let result = cli::run(args);
     if let Some(sig) = roughcontact::runctl::interrupted() {
         roughcontact::runctl::exit_interrupted(sig);

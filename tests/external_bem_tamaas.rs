@@ -40,6 +40,8 @@ fn bem_and_tamaas_agree_on_a_periodic_256_grid() {
         "1e-6",
         "--max-memory",
         "64G",
+        "--max-work",
+        "1e16",
         "--json",
         "-o",
     ]);
