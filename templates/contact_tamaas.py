@@ -20,7 +20,7 @@
 # Output: CSV (step, delta, force, contact_nodes, iterations, dofs): contact_nodes = grid
 # points with p > 1e-10 max p, iterations 0 (Tamaas does not report it), dofs = grid points;
 # written only when every step converged (Tamaas's error <= 10 TOL within MAX_ITER
-# iterations; 1e-8 for gap control, see below). Exit status 2: no convergence.
+# iterations, and delta met to DELTA_RTOL, see pressure_of). Exit status 2: no convergence.
 import os
 import sys
 
@@ -56,6 +56,32 @@ capped = np.isfinite(PMAX)
 
 
 MAX_ITER = 100000
+# Gap-control iterations that give the starting pressure of the load-controlled refinement
+# (gap control converges slowly on rough grids with few contact points: 2000 iterations of a
+# 256^2 grid take 30 s and stall near 1e-8, while each load-controlled solve converges to TOL
+# in well under a second), and the relative accuracy of delta that refinement reaches (the
+# force then to about n x DELTA_RTOL).
+GAP_ITER = 100
+DELTA_RTOL = 1e-11
+
+
+def secant(delta, p):
+    """The mean pressure whose load-controlled approach is delta (secant in log-log)."""
+    d, err = approach_of(p)
+    prev = None
+    for _ in range(60):
+        if not (err <= 10 * TOL) or not (d > 0):
+            return p, err
+        if abs(d - delta) <= DELTA_RTOL * delta:
+            return p, err
+        # Local exponent of P ~ delta^n from the last two solves (n = 1.5 to start: Hertz).
+        n = 1.5 if prev is None else np.log(p / prev[0]) / np.log(d / prev[1])
+        if not np.isfinite(n) or n <= 0:
+            n = 1.5
+        prev = (p, d)
+        p = p * (delta / d) ** n
+        d, err = approach_of(p)
+    return p, float("inf")
 
 
 def approach_of(mean_pressure):
@@ -70,13 +96,23 @@ def approach_of(mean_pressure):
 
 
 def pressure_of(delta):
-    """Mean pressure at an approach delta: gap control (elastic), or the load that gives it
-    (capped: secant iteration on load control, to 1e-12 of delta)."""
+    """Mean pressure at an approach delta. Elastic: gap control (its error measure stalls near
+    1e-8 on rough grids with few contact points) for GAP_ITER iterations, then, unless it
+    converged to TOL, a secant iteration on load control (each solve converged to TOL) in
+    log p against log delta, from the gap-control pressure, until delta is met to DELTA_RTOL. Capped: bisection on load
+    control to 1e-12 of the load."""
     if not capped:
         solver = tm.PolonskyKeerRey(model, h, TOL, tm.PolonskyKeerRey.gap, tm.PolonskyKeerRey.gap)
-        solver.max_iter = MAX_ITER
+        solver.max_iter = GAP_ITER
         err = solver.solve(full_contact - delta)
-        return float(np.mean(model.traction)), err
+        p = float(np.mean(model.traction))
+        if err <= 10 * TOL:
+            return p, err
+        if not (p > 0):
+            # No usable start: a pressure of the right order (the full-contact pressure scale
+            # of a surface with slopes of order delta / LENGTH, in units of E).
+            p = delta
+        return secant(delta, p)
     lo, hi = 0.0, PMAX / E
     d_hi, err = approach_of(hi * (1 - 1e-9))
     if d_hi < delta:
@@ -103,10 +139,7 @@ for step, value in enumerate(VALUES, start=1):
         p_mean = value / AREA
         delta, err = approach_of(p_mean / E)
         delta *= LENGTH
-    # Gap control's error measure stalls near 1e-10..1e-9 on rough grids while the pressure
-    # it finds gives the same delta back by load control to ~1e-10 (measured): accept 1e-8.
-    accept = 1e-8 if (MODE == "displacement" and not capped) else 10 * TOL
-    if not (err <= accept) or not np.isfinite(p_mean):
+    if not (err <= 10 * TOL) or not np.isfinite(p_mean):
         print(f"roughcontact: Tamaas did not converge at step {step} (error {err:e})", file=sys.stderr, flush=True)
         sys.exit(2)
     p = np.asarray(model.traction)

@@ -33,18 +33,7 @@ fn bem_and_tamaas_agree_on_a_periodic_256_grid() {
     let p = dir.path().join("case.toml");
     std::fs::write(&p, CASE).unwrap();
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_roughcontact"));
-    cmd.arg("compare").arg(&p).args([
-        "--solvers",
-        "bem,tamaas",
-        "--tolerance",
-        "1e-6",
-        "--max-memory",
-        "64G",
-        "--max-work",
-        "1e16",
-        "--json",
-        "-o",
-    ]);
+    cmd.arg("compare").arg(&p).args(["--solvers", "bem,tamaas", "--tolerance", "1e-6", "--json", "-o"]);
     cmd.arg(dir.path().join("out"));
     if venv.exists() && std::env::var_os("TAMAAS_PYTHON").is_none() {
         cmd.env("TAMAAS_PYTHON", venv);

@@ -77,8 +77,14 @@ fn signal(child: &Child, sig: &str) {
     assert!(ok, "kill {sig} {}", child.id());
 }
 
+/// True once the run `pid` holds the lock of `out` (its signal handlers are installed before
+/// it takes the lock: a signal sent earlier, while the process is still being exec'd, meets the
+/// kernel's default disposition, which no program can handle).
+fn holds_lock(out: &Path, pid: u32) -> bool {
+    std::fs::read_to_string(out.join(".roughcontact.lock")).is_ok_and(|s| s.trim() == pid.to_string())
+}
+
 #[test]
-#[ignore = "races with process start-up after the issue-14/18 merges: a SIGTERM can end the run by default disposition (exit None); to be fixed next session"]
 fn study_killed_at_random_points_and_resumed_equals_a_fresh_run() {
     let (_keep, want) = fresh();
     let dir = tempfile::tempdir().unwrap();
@@ -89,8 +95,13 @@ fn study_killed_at_random_points_and_resumed_equals_a_fresh_run() {
     let mut points: Vec<usize> = (0..5).map(|_| 1 + (rng.next_u32() % 40) as usize).collect();
     points.sort_unstable();
     for (i, &k) in points.iter().enumerate() {
+        let before = stage_count(&out);
         let mut child = study(&out, 2).spawn().unwrap();
-        assert!(wait_for(|| stage_count(&out) >= k || matches!(child.try_wait(), Ok(Some(_)))));
+        let pid = child.id();
+        // Killed once it runs and has stored at least one new stage (and k in all).
+        assert!(wait_for(|| {
+            (holds_lock(&out, pid) && stage_count(&out) >= k.max(before + 1)) || matches!(child.try_wait(), Ok(Some(_)))
+        }));
         let sig = if i % 2 == 0 { "-KILL" } else { "-TERM" };
         signal(&child, sig);
         let o = child.wait_with_output().unwrap();

@@ -33,7 +33,7 @@ pub struct BemOptions {
 
 impl Default for BemOptions {
     fn default() -> Self {
-        BemOptions { boundary: Boundary::Periodic, tolerance: 1e-9, max_iterations: 20_000, hardness: None }
+        BemOptions { boundary: Boundary::Periodic, tolerance: 1e-11, max_iterations: 20_000, hardness: None }
     }
 }
 

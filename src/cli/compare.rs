@@ -54,16 +54,22 @@ pub fn run(a: CompareCmd, limits: &super::limits::LimitArgs) -> Result<()> {
     let n = file.surface.grid(&file.surface_defaults) as f64;
     let m = &file.statics.mesh;
     let dim = if file.statics.space == roughcontact::study::config::SpaceName::TwoD { 2.0 } else { 3.0 };
-    let solve = roughcontact::budget::contact(
-        dim,
-        n,
-        m.refinement as f64,
-        m.layers as f64,
-        m.order as f64,
-        file.statics.steps as f64,
-    );
-    let per_solver = roughcontact::budget::surface(n, 1.0).then(solve).times(a.solvers.len() as f64);
-    super::limits::check_estimate(&format!("compare {}", a.case.display()), per_solver, limits)?;
+    // Each solver in turn, as it discretises the case (a half-space solver has no mesh).
+    let mut estimate = roughcontact::budget::Estimate::default();
+    for name in &a.solvers {
+        let model = roughcontact::solvers::model(name.trim());
+        let solve = super::limits::solve(
+            model,
+            dim,
+            n,
+            m.refinement as f64,
+            m.layers as f64,
+            m.order as f64,
+            file.statics.steps as f64,
+        );
+        estimate = estimate.then(roughcontact::budget::surface(n, 1.0).then(solve));
+    }
+    super::limits::check_estimate(&format!("compare {}", a.case.display()), estimate, limits)?;
     let case = file.contact_case()?;
     let fit = file.fit;
     // The baseline is read and its case checked before anything is solved.

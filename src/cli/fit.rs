@@ -5,7 +5,7 @@
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use roughcontact::fit::{analyse, read_curve_csv, FitOptions, Law, Method, WindowChoice};
-use roughcontact::study::fit_output::write_fit_files;
+use roughcontact::study::fit_output::{report_json, write_fit_files};
 use std::path::PathBuf;
 
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -68,7 +68,7 @@ pub fn run(a: FitCmd) -> Result<()> {
     let title = a.file.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
     let files = write_fit_files(&out, "", &curve, &report, &title)?;
 
-    let mut json = serde_json::to_value(&report)?;
+    let mut json = report_json(&report)?;
     json["files"] = serde_json::json!(files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>());
     let w = &report.window;
     let mut human = format!(

@@ -6,6 +6,7 @@ use super::{Command, KindArg, SurfaceArgs};
 use anyhow::Result;
 use clap::Args;
 use roughcontact::budget::{self, Budget, Estimate};
+use roughcontact::solvers::Model;
 use roughcontact::surface::SurfaceKind;
 
 /// The limits of the size budget (global flags).
@@ -88,8 +89,27 @@ fn case_grid(c: &CaseArgs) -> f64 {
     }
 }
 
-/// A contact case: its surface, then the solve.
-fn case(c: &CaseArgs, layers: usize, order: usize) -> Estimate {
+/// The solve of a contact case by a solver of `model`: a meshed block (FE), or the surface of
+/// a half-space only.
+pub fn solve(model: Model, dim: f64, n: f64, refine: f64, layers: f64, order: f64, steps: f64) -> Estimate {
+    match model {
+        Model::Mesh => budget::contact(dim, n, refine, layers, order, steps),
+        Model::HalfSpace { padded } => budget::half_space(dim, n, steps, padded),
+    }
+}
+
+/// The model of `static`'s solver (`--solver`, and `--boundary` for the BEM).
+fn static_model(a: &super::static_cmd::StaticCmd) -> Model {
+    use super::static_cmd::SolverArg;
+    match a.solver {
+        SolverArg::Bem => Model::HalfSpace { padded: a.bem.boundary == super::bem_args::BoundaryArg::Free },
+        SolverArg::Tamaas => Model::HalfSpace { padded: false },
+        _ => Model::Mesh,
+    }
+}
+
+/// A contact case: its surface, then the solve by a solver of `model` over `steps` steps.
+fn case(c: &CaseArgs, model: Model, layers: usize, order: usize, steps: usize) -> Estimate {
     let dim = match c.space {
         SpaceArg::TwoD => 2.0,
         SpaceArg::ThreeD => 3.0,
@@ -98,8 +118,7 @@ fn case(c: &CaseArgs, layers: usize, order: usize) -> Estimate {
     };
     let n = case_grid(c);
     let surf = if c.surface_file.is_some() { budget::surface(n, 1.0) } else { surface(&c.surface) };
-    let solve = budget::contact(dim, n, c.refine as f64, layers as f64, order as f64, c.steps as f64);
-    surf.then(solve)
+    surf.then(solve(model, dim, n, c.refine as f64, layers as f64, order as f64, steps as f64))
 }
 
 /// The command line as the user would name the run in an error (`static`, `surface`, ...).
@@ -125,7 +144,10 @@ fn name(cmd: &Command) -> &'static str {
 fn estimate(cmd: &Command) -> Estimate {
     match cmd {
         Command::Surface(a) => surface(&a.surface),
-        Command::Static(a) => case(&a.case, a.layers, 1),
+        Command::Static(a) => {
+            let steps = a.bem.load.as_ref().map_or(a.case.steps, |l| l.len().max(a.case.steps));
+            case(&a.case, static_model(a), a.layers, 1, steps)
+        }
         Command::Deck(a) => surface(&a.case.surface).then(budget::rows(case_grid(&a.case).powi(2), 400.0, 10.0)),
         Command::Free(a) => {
             let per_curve = a.u0.as_ref().map_or(a.points as f64, |u| u.len() as f64);
@@ -183,7 +205,9 @@ pub fn study(cfg: &roughcontact::study::StudyConfig, seeds: usize, quick: bool) 
         } else {
             (m.layers, cfg.statics.steps)
         };
-        let one = budget::surface(n, waves).then(budget::contact(
+        let model = roughcontact::solvers::model(&cfg.statics.solver);
+        let one = budget::surface(n, waves).then(solve(
+            model,
             dim,
             n,
             m.refinement as f64,

@@ -252,36 +252,16 @@ fn locate<P: Problem + ?Sized>(
     test: fn(&Point) -> f64,
     s: &Settings,
 ) -> Result<Point> {
-    let (mut lo, mut hi) = (0.0, h);
-    let (mut flo, mut fhi) = (test(a), fb);
-    let mut side = 0;
-    let mut best: Option<Point> = None;
-    for _ in 0..40 {
-        let c = (lo * fhi - hi * flo) / (fhi - flo);
-        let c = if c.is_finite() && c > lo && c < hi { c } else { 0.5 * (lo + hi) };
-        let (p, _) = step(problem, a, c, s)?;
-        let fc = test(&p);
-        let done = fc.abs() < 1e-12 || (hi - lo) < 1e-13;
-        best = Some(p);
-        if done {
-            break;
-        }
-        if fc.signum() == flo.signum() {
-            lo = c;
-            flo = fc;
-            if side == -1 {
-                fhi *= 0.5;
-            }
-            side = -1;
-        } else {
-            hi = c;
-            fhi = fc;
-            if side == 1 {
-                flo *= 0.5;
-            }
-            side = 1;
-        }
-    }
+    let best = super::illinois::illinois(
+        |c| {
+            let (p, _) = step(problem, a, c, s)?;
+            Ok((test(&p), p))
+        },
+        (0.0, h),
+        (test(a), fb),
+        1e-12,
+        1e-13,
+    )?;
     best.ok_or_else(|| Error::Other("bifurcation location made no step".into()))
 }
 

@@ -9,6 +9,7 @@ pub mod continuation;
 pub mod frc;
 pub mod free;
 pub mod hbm;
+pub mod illinois;
 pub mod map;
 pub mod model;
 pub mod ode;

@@ -1,7 +1,7 @@
 //! FEniCSx (dolfinx 0.5.2, Debian's python3-dolfinx): the contact case by
 //! `templates/contact_fenicsx.py`, serially or under `mpirun -n N`.
 //!
-//! Solves the linear-elastic (3D or plane-strain) block of SPEC.md §2 on the Gmsh MSH 4.1
+//! Solves the linear-elastic (3D or plane-strain) block of docs/theory.md §2 on the Gmsh MSH 4.1
 //! mesh, elements P1 or P2; contact by a nodal primal-dual active set on the top nodes
 //! (gap tolerance 1e-10 δ_max, reaction tolerance 1e-10 max λ), each linear solve by MUMPS
 //! LU. P = Σ λ_i over the top nodes (2D: per unit depth × L). Elastic-plastic (3D or plane

@@ -193,10 +193,18 @@ impl Tamaas {
         let deck = self.prepare(case, control, dir)?;
         let run = deck.run.run(dir)?;
         let out = dir.join(OUTPUT);
-        let (points, dofs) = match control {
+        let (mut points, dofs) = match control {
             Control::Displacement => parse_curve_csv(&out, case, &deck.run, dir)?,
             Control::Load(w) => parse_load_csv(&out, w, &deck.run, dir)?,
         };
+        // The contact area: the grid points in contact times a cell (3D: h², a profile: h × L,
+        // for the full depth L, as the bem solver reports it).
+        let l = case.surface.length;
+        let h = l / (case.surface.n - 1) as f64;
+        let cell = if case.space == Space::TwoD { h * l } else { h * h };
+        for p in &mut points {
+            p.contact_area = p.contact_nodes.map(|n| n as f64 * cell);
+        }
         Ok(curve("tamaas", case, points, dofs, &run))
     }
 

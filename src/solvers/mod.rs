@@ -31,6 +31,22 @@ pub struct Entry {
     pub description: &'static str,
     /// The solver with default settings for the case's mesher.
     pub build: fn(Mesher) -> Box<dyn ContactSolver>,
+    /// What it discretises (for the size budget, before it runs).
+    pub model: Model,
+}
+
+/// What a solver discretises: a meshed block (FE), or only the surface of a half-space
+/// (boundary elements), on the grid itself or on the zero-padded grid of an isolated patch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Model {
+    Mesh,
+    HalfSpace { padded: bool },
+}
+
+/// The model of the solver `name` ([`Model::Mesh`] for a name not registered: the larger
+/// estimate, and the name is refused when the solver is built).
+pub fn model(name: &str) -> Model {
+    REGISTRY.iter().find(|e| e.name == name).map_or(Model::Mesh, |e| e.model)
 }
 
 /// The registered solvers, in the order they are listed to users.
@@ -39,23 +55,37 @@ pub const REGISTRY: &[Entry] = &[
         name: "builtin",
         description: "built-in FE solver (on the Gmsh mesh when the mesher is gmsh)",
         build: builtin,
+        model: Model::Mesh,
     },
     Entry {
         name: "fenicsx",
         description: "FEniCSx (dolfinx), on the Gmsh mesh",
         build: |_| Box::new(FenicsX::default()),
+        model: Model::Mesh,
     },
-    Entry { name: "freefem", description: "FreeFEM, on the Gmsh mesh", build: |_| Box::new(FreeFem::default()) },
-    Entry { name: "calculix", description: "CalculiX, on the Gmsh mesh", build: |_| Box::new(CalculiX::default()) },
+    Entry {
+        name: "freefem",
+        description: "FreeFEM, on the Gmsh mesh",
+        build: |_| Box::new(FreeFem::default()),
+        model: Model::Mesh,
+    },
+    Entry {
+        name: "calculix",
+        description: "CalculiX, on the Gmsh mesh",
+        build: |_| Box::new(CalculiX::default()),
+        model: Model::Mesh,
+    },
     Entry {
         name: "winkler",
         description: "elastic-foundation (Winkler) estimate, elastic only",
         build: |_| Box::new(WinklerSolver),
+        model: Model::HalfSpace { padded: false },
     },
     Entry {
         name: "bem",
         description: "FFT boundary elements on an elastic half-space (periodic boundary), no mesh",
         build: |_| Box::new(crate::bem::BemSolver::default()),
+        model: Model::HalfSpace { padded: false },
     },
     Entry {
         name: "bem-free",
@@ -66,11 +96,13 @@ pub const REGISTRY: &[Entry] = &[
                 ..crate::bem::BemOptions::default()
             }))
         },
+        model: Model::HalfSpace { padded: true },
     },
     Entry {
         name: "tamaas",
         description: "Tamaas, the periodic FFT-BEM half-space (Polonsky-Keer), no mesh",
         build: |_| Box::new(Tamaas::default()),
+        model: Model::HalfSpace { padded: false },
     },
 ];
 

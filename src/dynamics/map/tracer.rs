@@ -297,36 +297,18 @@ pub fn locate(
 ) -> Result<(DVector<f64>, DVector<f64>)> {
     let (z, t) = (&curve.points[k], &curve.tangents[k]);
     let h = t.dot(&(&curve.points[k + 1] - z));
-    let (mut lo, mut hi) = (0.0, h);
-    let (mut flo, mut fhi) = (test(z, t), test(&curve.points[k + 1], &curve.tangents[k + 1]));
-    let mut best = (curve.points[k + 1].clone(), curve.tangents[k + 1].clone());
-    let mut side = 0;
-    for _ in 0..40 {
-        let c = (lo * fhi - hi * flo) / (fhi - flo);
-        let c = if c.is_finite() && c > lo && c < hi { c } else { 0.5 * (lo + hi) };
-        let (zc, tc, _) = step(system, z, t, c, s)?;
-        let fc = test(&zc, &tc);
-        best = (zc, tc);
-        if fc.abs() < 1e-12 || (hi - lo) < 1e-12 {
-            break;
-        }
-        if fc.signum() == flo.signum() {
-            lo = c;
-            flo = fc;
-            if side == -1 {
-                fhi *= 0.5;
-            }
-            side = -1;
-        } else {
-            hi = c;
-            fhi = fc;
-            if side == 1 {
-                flo *= 0.5;
-            }
-            side = 1;
-        }
-    }
-    Ok(best)
+    let (flo, fhi) = (test(z, t), test(&curve.points[k + 1], &curve.tangents[k + 1]));
+    let best = crate::dynamics::illinois::illinois(
+        |c| {
+            let (zc, tc, _) = step(system, z, t, c, s)?;
+            Ok((test(&zc, &tc), (zc, tc)))
+        },
+        (0.0, h),
+        (flo, fhi),
+        1e-12,
+        1e-12,
+    )?;
+    Ok(best.unwrap_or_else(|| (curve.points[k + 1].clone(), curve.tangents[k + 1].clone())))
 }
 
 #[cfg(test)]
