@@ -1,7 +1,9 @@
 //! The Illinois variant of regula falsi: the root of a continuous scalar f(c) on a bracket
 //! [lo, hi] with f(lo), f(hi) of opposite signs. Each step takes the secant root
 //!
-//!     c = (lo f(hi) − hi f(lo)) / (f(hi) − f(lo))
+//! ```text
+//! c = (lo f(hi) − hi f(lo)) / (f(hi) − f(lo))
+//! ```
 //!
 //! (bisection where that falls outside the bracket) and, when the same end is kept twice in a
 //! row, halves the stored value at the other end, which restores superlinear convergence
