@@ -31,7 +31,8 @@ pub struct CaseArgs {
     #[command(flatten)]
     pub surface: SurfaceArgs,
     /// Read the surface from a file instead of generating it: X3P, GSF, height matrix or
-    /// x,y,z table (a non-square grid is resampled to --grid points per side; the output says so).
+    /// x,y,z table (a non-square grid is resampled to --grid points per side, for --solver bem to
+    /// square cells of its finer pixel size; the output says so).
     #[arg(long = "surface", value_name = "FILE")]
     pub surface_file: Option<PathBuf>,
     #[command(flatten)]
@@ -102,9 +103,22 @@ impl CaseArgs {
     /// The validated case for the given mesher, layers and element order, and a sentence
     /// saying which model space was chosen and why.
     pub fn case(&self, mesher: Mesher, layers: usize, order: usize) -> Result<(ContactCase, String)> {
+        self.case_for(mesher, layers, order, false)
+    }
+
+    /// [`CaseArgs::case`] for a half-space solver (`half_space`, the BEM), which takes a
+    /// measured file on its native grid, or on square cells of its finer pixel size when the
+    /// grid is not square (instead of `--grid`).
+    pub fn case_for(
+        &self,
+        mesher: Mesher,
+        layers: usize,
+        order: usize,
+        half_space: bool,
+    ) -> Result<(ContactCase, String)> {
         let (surface, file_note) = match &self.surface_file {
             Some(p) => {
-                let (map, note) = super::surface_file::load(p, &self.surface_file_args, self.surface.grid)
+                let (map, note) = super::surface_file::load(p, &self.surface_file_args, self.surface.grid, half_space)
                     .with_context(|| format!("reading --surface {}", p.display()))?;
                 (map, Some(note))
             }

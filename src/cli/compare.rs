@@ -20,7 +20,8 @@ use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct CompareCmd {
-    /// The case file: [surface], [material], [static] (keys as in a study file).
+    /// The case file: [surface], [material], [static] (keys as in a study file; [surface] may
+    /// be a measured file, `file = "..."`, the same for every solver).
     pub case: PathBuf,
     /// Comma-separated solvers; the first that runs is the reference.
     #[arg(long, default_value = "builtin,fenicsx,freefem,calculix", value_delimiter = ',')]
@@ -72,6 +73,7 @@ pub fn run(a: CompareCmd, limits: &super::limits::LimitArgs) -> Result<()> {
     super::limits::check_estimate(&format!("compare {}", a.case.display()), estimate, limits)?;
     let case = file.contact_case()?;
     let fit = file.fit;
+    let surface_note = file.surface_note()?;
     // The baseline is read and its case checked before anything is solved.
     let baseline = match &a.baseline {
         Some(p) => {
@@ -171,6 +173,7 @@ pub fn run(a: CompareCmd, limits: &super::limits::LimitArgs) -> Result<()> {
         .collect();
     let json = serde_json::json!({
         "case": a.case.display().to_string(),
+        "surface_note": surface_note,
         "reference": rows.iter().find(|r| r.status == "ok").map(|r| r.name.clone()),
         "tolerance": a.tolerance,
         "min_load_fraction": MIN_LOAD_FRACTION,
@@ -183,7 +186,7 @@ pub fn run(a: CompareCmd, limits: &super::limits::LimitArgs) -> Result<()> {
         "provenance": provenance,
         "files": files,
     });
-    let mut human = md.clone();
+    let mut human = surface_note.as_ref().map_or(String::new(), |n| format!("{n}\n")) + &md;
     for r in &rows {
         human.push_str(&format!(
             "{}: {} s, peak {} MiB\n",

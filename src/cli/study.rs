@@ -84,11 +84,14 @@ pub fn run(a: StudyCmd, limits: &super::limits::LimitArgs) -> Result<()> {
         .map(|c| {
             let f = &res.runs[c][0].fit;
             let (k, n) = res.spread(c);
+            let note =
+                cfg.surface_index(&cfg.case[c].surface).ok().and_then(|i| res.surface_notes.get(i).cloned().flatten());
             serde_json::json!({
                 "name": cfg.case[c].name, "k": f.k, "n": f.n, "k_ci": f.k_ci, "n_ci": f.n_ci, "r2": f.r2,
                 "window": f.window, "warnings": f.warnings,
                 "k_mean": k.mean, "k_std": k.std, "n_mean": n.mean, "n_std": n.std,
                 "thesis_k": cfg.case[c].thesis_k, "thesis_n": cfg.case[c].thesis_n,
+                "surface_note": note,
             })
         })
         .collect();

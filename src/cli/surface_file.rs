@@ -1,14 +1,15 @@
 //! `--surface FILE` for the commands that solve a contact case: a measured topography (X3P,
 //! GSF, height matrix, x y z table) read in SI units, its missing points filled, detrended, and
 //! taken as it is when it already is a square grid of square pixels, else resampled to the
-//! solver's square `--grid` N × N — the returned note says which.
+//! solver's square `--grid` N × N (the BEM: to square cells of the finer pixel size) — the
+//! returned note says which ([`roughcontact::topography::prepare`]).
 
 use super::analyse::TopographyReadArgs;
 use anyhow::{Context, Result};
 use clap::Args;
 use roughcontact::surface::HeightMap;
-use roughcontact::topography::detrend::{self, Detrend};
-use roughcontact::topography::{missing, resample};
+use roughcontact::topography::detrend::Detrend;
+use roughcontact::topography::prepare::{Measured, Preparation};
 use std::path::Path;
 
 /// How `--surface FILE` is read and prepared.
@@ -32,33 +33,18 @@ pub struct SurfaceFileArgs {
 }
 
 /// The height map of `path` for a solver whose grid is `grid` points per side, and a sentence
-/// saying what was done to it.
-pub fn load(path: &Path, a: &SurfaceFileArgs, grid: usize) -> Result<(HeightMap, String)> {
+/// saying what was done to it. `half_space` (the BEM): a grid that is not square with square
+/// pixels becomes square cells of its finer pixel size instead of `grid` points per side.
+pub fn load(path: &Path, a: &SurfaceFileArgs, grid: usize, half_space: bool) -> Result<(HeightMap, String)> {
     let read = TopographyReadArgs {
         input_format: a.surface_format.clone(),
         pixel_size: a.surface_pixel_size.clone(),
         unit: a.surface_unit.clone(),
         missing: a.surface_missing.clone(),
     };
-    let rule = read.fill_rule()?;
-    let how = Detrend::parse(&a.surface_detrend)?;
-    let loaded = read.read(path)?;
-    let mut t = loaded.topography;
-    let filled = missing::fill(&mut t, rule).with_context(|| format!("--surface {}", path.display()))?;
-    let removed = detrend::apply(&mut t, how);
-    let target = if t.nx == t.ny && t.square_pixels() { None } else { Some(grid) };
-    let (map, how_grid) =
-        resample::to_height_map(&t, target).with_context(|| format!("--surface {}", path.display()))?;
-    let mut note = format!("surface {} ({}): {how_grid}", path.display(), loaded.format.name());
-    if filled > 0 {
-        note.push_str(&format!("; {filled} missing points {}", rule.describe()));
-    }
-    match how {
-        Detrend::Plane => {
-            note.push_str(&format!("; tilt removed (plane, slopes {:.3e}, {:.3e})", removed.slope_x, removed.slope_y))
-        }
-        Detrend::Mean => note.push_str("; mean removed"),
-        Detrend::None => {}
-    }
-    Ok((map, note))
+    let p =
+        Preparation { read: read.options()?, missing: read.fill_rule()?, detrend: Detrend::parse(&a.surface_detrend)? };
+    let m = Measured::read(path, &path.display().to_string(), &p)?;
+    let target = if m.native_square() || half_space { None } else { Some(grid) };
+    Ok(m.height_map(target).with_context(|| format!("--surface {}", path.display()))?)
 }

@@ -60,7 +60,7 @@ fn header(cfg: &StudyConfig, res: &StudyResults) -> Result<String> {
         cfg.surface_defaults.seed + res.seeds as u64 - 1
     ));
     if let Some(spec) = cfg.case.first() {
-        let grid = cfg.grid(cfg.surface_index(&spec.surface)?, res.quick);
+        let grid = cfg.grid_for(cfg.surface_index(&spec.surface)?, res.quick, &res.solver);
         let flat = crate::surface::HeightMap {
             length: cfg.surface_defaults.length,
             n: grid,
@@ -140,13 +140,20 @@ fn case_fits(cfg: &StudyConfig, res: &StudyResults, out: &OutputDir) -> Result<S
     Ok(md)
 }
 
-/// A height-map figure and the statistics of every surface (first realisation).
+/// A height-map figure and the statistics of every surface (first realisation); for a
+/// measured one, what was done to its file.
 fn surfaces(cfg: &StudyConfig, res: &StudyResults, out: &OutputDir) -> Result<String> {
     let mut md = String::new();
     md.push_str("## Surfaces\n\n");
     for (i, s) in cfg.surface.iter().enumerate() {
-        let kind = cfg.surface_kind(i, 0)?;
-        let map = crate::surface::HeightMap::generate(&kind, cfg.grid(i, res.quick))?;
+        let map = match cfg.measured_map(i, res.quick, &res.solver) {
+            Some(m) => {
+                let (map, note) = m?;
+                md.push_str(&format!("- {}: measured, {note}\n", s.name));
+                map
+            }
+            None => crate::surface::HeightMap::generate(&cfg.surface_kind(i, 0)?, cfg.grid(i, res.quick))?,
+        };
         let xs = map.coords();
         let z: Vec<Vec<f64>> = (0..map.n).map(|a| (0..map.n).map(|b| map.at(a, b)).collect()).collect();
         let file = format!("figures/surface_{}.svg", s.name);

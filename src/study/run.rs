@@ -1,7 +1,8 @@
 //! Running a study: config → surfaces → static force curves → fits → dynamics → report.
 //! Every stage's typed result is stored as JSON under `DIR/stages/` with the hash of its
 //! inputs ([`super::cache`]), so rerunning an unchanged study reuses it, and a changed input
-//! recomputes only the stages downstream of the change.
+//! recomputes only the stages downstream of the change. A measured surface (`file = "..."`)
+//! is one realisation: its cases are solved once and stand for every seed.
 
 use super::cache::{cached, Outcome};
 use super::config::StudyConfig;
@@ -10,6 +11,7 @@ use crate::fe::{ContactSolver, ForceCurve, WorkDir};
 use crate::fit::{analyse, FitReport};
 use crate::report::OutputDir;
 use crate::surface::HeightMap;
+use crate::topography::prepare::Measured;
 use serde::{Deserialize, Serialize};
 
 /// How to run a study.
@@ -84,6 +86,10 @@ pub struct StudyResults {
     pub solver: String,
     /// Per case (config order), per realisation.
     pub runs: Vec<Vec<CaseRun>>,
+    /// Per `[[surface]]` (config order): what was done to a measured surface's file (None for
+    /// a generated surface).
+    #[serde(default)]
+    pub surface_notes: Vec<Option<String>>,
     /// Stages computed and reused in this invocation.
     pub computed: usize,
     pub reused: usize,
@@ -113,12 +119,37 @@ pub fn run_static(
         Outcome::Reused => reused += 1,
     };
 
-    // Surfaces: one per (surface, realisation).
+    // Surfaces: one per (surface, realisation); a measured surface is one realisation, the
+    // same for every seed.
     progress.start("surfaces", cfg.surface.len() * seeds);
     let mut maps: Vec<Vec<HeightMap>> = Vec::new();
+    let mut notes: Vec<Option<String>> = Vec::new();
+    let mut measured_keys: Vec<Option<String>> = Vec::new();
     for (i, s) in cfg.surface.iter().enumerate() {
-        let mut per = Vec::new();
+        let mut per: Vec<HeightMap> = Vec::new();
+        let mut note = None;
+        let mut measured_key = None;
         for r in 0..seeds {
+            if let Some(m) = &s.measured {
+                if let Some(first) = per.first().cloned() {
+                    per.push(first);
+                    progress.item(&s.name, true);
+                    continue;
+                }
+                let target = cfg.measured_target(i, opts.quick, solver.name());
+                let key = measured_hash(m, target);
+                let ((map, n), o) =
+                    cached(out, &format!("stages/surface-{}-r0.json", s.name), "measured surface", &key, || {
+                        cfg.measured_map(i, opts.quick, solver.name())
+                            .unwrap_or_else(|| Err(crate::error::Error::Other("not a measured surface".into())))
+                    })?;
+                count(o);
+                progress.item(&s.name, o == Outcome::Reused);
+                per.push(map);
+                note = Some(n);
+                measured_key = Some(key);
+                continue;
+            }
             let kind = cfg.surface_kind(i, r)?;
             let grid = cfg.grid(i, opts.quick);
             let (map, o) =
@@ -130,6 +161,8 @@ pub fn run_static(
             per.push(map);
         }
         maps.push(per);
+        notes.push(note);
+        measured_keys.push(measured_key);
     }
     progress.finish();
 
@@ -139,18 +172,31 @@ pub fn run_static(
     let mut runs = Vec::new();
     for (c, spec) in cfg.case.iter().enumerate() {
         let si = cfg.surface_index(&spec.surface)?;
-        let mut per = Vec::new();
+        let mut per: Vec<CaseRun> = Vec::new();
         for (r, map) in maps[si].iter().enumerate() {
+            // A measured surface: every realisation is the first.
+            if let (Some(_), Some(first)) = (&measured_keys[si], per.first().cloned()) {
+                per.push(CaseRun { realisation: r, ..first });
+                progress.item(&spec.name, true);
+                continue;
+            }
             let case = cfg.contact_case(c, map.clone(), opts.quick)?;
             // The surface enters the hash through its own inputs (heights read back from JSON
             // may differ from freshly computed ones in the last bit).
             let mut key_case = case.clone();
             key_case.surface.z.clear();
-            let key = (solver.name(), &key_case, cfg.surface_kind(si, r)?, cfg.grid(si, opts.quick));
-            let (curve, o) = cached(out, &format!("stages/static-{}-r{r}.json", spec.name), "static", &key, || {
+            let file = format!("stages/static-{}-r{r}.json", spec.name);
+            let solve = || {
                 let work = WorkDir::temporary()?;
                 solver.solve(&case, &work)
-            })?;
+            };
+            let (curve, o) = match &measured_keys[si] {
+                Some(m) => cached(out, &file, "static", &(solver.name(), &key_case, m), solve)?,
+                None => {
+                    let key = (solver.name(), &key_case, cfg.surface_kind(si, r)?, cfg.grid(si, opts.quick));
+                    cached(out, &file, "static", &key, solve)?
+                }
+            };
             count(o);
             progress.item(&spec.name, o == Outcome::Reused);
             let pts = curve.normalized();
@@ -167,7 +213,21 @@ pub fn run_static(
         seeds,
         solver: solver.name().to_string(),
         runs,
+        surface_notes: notes,
         computed,
         reused,
     })
+}
+
+/// The inputs of a measured surface's height map, as a hash: the prepared heights and grid
+/// (bit for bit), how they were prepared and the points per side wanted.
+fn measured_hash(m: &Measured, target: Option<usize>) -> String {
+    let t = &m.topography;
+    let mut bytes = Vec::with_capacity(8 * (t.z.len() + 8));
+    for v in [t.nx as f64, t.ny as f64, t.dx, t.dy].iter().chain(&t.z) {
+        bytes.extend_from_slice(&v.to_bits().to_le_bytes());
+    }
+    let heights = super::cache::fnv1a(&bytes);
+    let inputs = (&m.label, heights, m.format, m.missing, m.detrend, target);
+    super::cache::input_hash("measured surface", &inputs)
 }

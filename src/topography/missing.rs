@@ -52,7 +52,7 @@ pub fn fill(t: &mut Topography, rule: FillRule) -> Result<usize> {
             "missing",
             "refuse",
             &format!(
-                "{missing} of {} points are missing (NaN or invalid); choose --missing mean or neighbours",
+                "{missing} of {} points are missing (NaN or invalid); choose the rule mean or neighbours",
                 t.z.len()
             ),
         )),

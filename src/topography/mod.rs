@@ -24,6 +24,7 @@ pub mod hurst;
 pub mod matrix;
 pub mod missing;
 pub mod moments;
+pub mod prepare;
 pub mod psd;
 pub mod resample;
 pub mod units;

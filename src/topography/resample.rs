@@ -19,10 +19,7 @@ pub fn to_height_map(t: &Topography, n: Option<usize>) -> Result<(HeightMap, Str
         return Ok((map, note));
     }
     let length = ((t.nx - 1) as f64 * t.dx).min((t.ny - 1) as f64 * t.dy);
-    let n = match n {
-        Some(n) => n,
-        None => (length / t.dx.min(t.dy) * (1.0 + 1e-12)).floor() as usize + 1,
-    };
+    let n = n.unwrap_or_else(|| default_points(t));
     require(n >= 2, "grid", n, "the resampled grid needs N >= 2 points per side")?;
     let h = length / (n - 1) as f64;
     let interp = |x: f64, y: f64| -> f64 {
@@ -44,4 +41,11 @@ pub fn to_height_map(t: &Topography, n: Option<usize>) -> Result<(HeightMap, Str
         t.nx, t.ny, t.dx, t.dy
     );
     Ok((HeightMap { length, n, z, source: None }, note))
+}
+
+/// Points per side of the square cells of the finer pixel size over the largest square from
+/// the origin: N = floor(L / min(dx, dy)) + 1, L = min((nx-1) dx, (ny-1) dy).
+pub fn default_points(t: &Topography) -> usize {
+    let length = ((t.nx - 1) as f64 * t.dx).min((t.ny - 1) as f64 * t.dy);
+    (length / t.dx.min(t.dy) * (1.0 + 1e-12)).floor() as usize + 1
 }

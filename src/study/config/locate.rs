@@ -54,7 +54,17 @@ pub fn line_of(text: &str, pos: usize) -> usize {
 
 /// Line of the key at `path` (or of the deepest enclosing table that exists).
 pub fn locate(text: &str, path: &[KeyPart]) -> usize {
-    let Ok(root) = toml::de::DeTable::parse(text) else { return 1 };
+    walk(text, path).0
+}
+
+/// Whether the key at `path` is written in the file (not only defaulted).
+pub fn present(text: &str, path: &[KeyPart]) -> bool {
+    walk(text, path).1
+}
+
+/// The line of the deepest part of `path` found, and whether all of it was.
+fn walk(text: &str, path: &[KeyPart]) -> (usize, bool) {
+    let Ok(root) = toml::de::DeTable::parse(text) else { return (1, false) };
     let mut line = 1;
     let mut table = root.get_ref();
     let mut array: Option<&toml::de::DeArray> = None;
@@ -69,7 +79,7 @@ pub fn locate(text: &str, path: &[KeyPart]) -> usize {
             (KeyPart::Index(i), Some(a)) => a.get(*i).inspect(|v| line = line_of(text, v.span().start)),
             _ => None,
         };
-        let Some(v) = next else { break };
+        let Some(v) = next else { return (line, false) };
         array = None;
         match v.get_ref() {
             toml::de::DeValue::Table(t) => table = t,
@@ -77,7 +87,7 @@ pub fn locate(text: &str, path: &[KeyPart]) -> usize {
             _ => {}
         }
     }
-    line
+    (line, true)
 }
 
 /// Builds the errors of one file: `key path, message` → an error at the key's line.

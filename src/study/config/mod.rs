@@ -8,6 +8,7 @@
 //! complete example.
 
 pub mod locate;
+pub mod measured;
 pub mod schema;
 pub mod validate;
 mod validate_more;
@@ -19,7 +20,7 @@ use crate::error::{Error, Result};
 use crate::fe::{ContactCase, Material};
 use crate::fit::FitOptions;
 use crate::surface::{HeightMap, SurfaceKind};
-use locate::{key, Locator};
+use locate::{item, key, Locator};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -52,10 +53,15 @@ impl StudyConfig {
         StudyConfig::parse(&text, path)
     }
 
-    /// Parse and validate `text` (`file` names it in errors).
+    /// Parse and validate `text` (`file` names it in errors, and measured surfaces' files are
+    /// relative to its directory; they are read here).
     pub fn parse(text: &str, file: &Path) -> Result<StudyConfig> {
-        let cfg: StudyConfig = parse_toml(text, file)?;
-        validate::study(&cfg, &Locator { file, text })?;
+        let mut cfg: StudyConfig = parse_toml(text, file)?;
+        let loc = Locator { file, text };
+        for (i, s) in cfg.surface.iter_mut().enumerate() {
+            measured::load(s, &item("surface", i), &loc)?;
+        }
+        validate::study(&cfg, &loc)?;
         Ok(cfg)
     }
 
@@ -77,6 +83,34 @@ impl StudyConfig {
         } else {
             g
         }
+    }
+
+    /// Points per side of measured surface `i`'s height map for `solver`: its `grid` when
+    /// given; else a half-space solver (the BEM) takes the file's own grid (None: native when
+    /// square with square pixels, else square cells of the finer pixel size) and the others
+    /// [`StudyConfig::grid`] (the native grid when square, else the defaults' grid; `--quick`
+    /// reduces it).
+    pub fn measured_target(&self, i: usize, quick: bool, solver: &str) -> Option<usize> {
+        if self.surface[i].grid.is_none() && half_space_solver(solver) {
+            None
+        } else {
+            Some(self.grid(i, quick))
+        }
+    }
+
+    /// Grid points per side of surface `i` as `solver` gets it.
+    pub fn grid_for(&self, i: usize, quick: bool, solver: &str) -> usize {
+        match &self.surface[i].measured {
+            Some(m) => m.points(self.measured_target(i, quick, solver)),
+            None => self.grid(i, quick),
+        }
+    }
+
+    /// The height map of measured surface `i` for `solver` and the note saying what was done
+    /// to the file; None for a generated surface.
+    pub fn measured_map(&self, i: usize, quick: bool, solver: &str) -> Option<Result<(HeightMap, String)>> {
+        let m = self.surface[i].measured.as_ref()?;
+        Some(m.height_map(self.measured_target(i, quick, solver)))
     }
 
     pub fn material_of(&self, i: usize) -> Result<Material> {
@@ -106,6 +140,11 @@ impl StudyConfig {
     }
 }
 
+/// Whether `solver` is a half-space solver that takes a measured surface on its own grid.
+pub fn half_space_solver(solver: &str) -> bool {
+    matches!(solver, "bem" | "bem-free")
+}
+
 /// One contact case for `roughcontact compare`: a `[surface]`, a `[material]` and `[static]`
 /// with the keys of a study file's `[[surface]]`, `[[material]]` and `[static]`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -122,10 +161,12 @@ pub struct CaseFile {
 }
 
 impl CaseFile {
+    /// Read and validate a case file (a measured surface's file is relative to its directory).
     pub fn read(path: &Path) -> Result<CaseFile> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io("cannot read case file", path, e))?;
-        let c: CaseFile = parse_toml(&text, path)?;
+        let mut c: CaseFile = parse_toml(&text, path)?;
         let loc = Locator { file: path, text: &text };
+        measured::load(&mut c.surface, &key(&["surface"]), &loc)?;
         validate::surface(&c.surface, &c.surface_defaults, &key(&["surface"]), &loc)?;
         validate::material(&c.material, &key(&["material"]), &loc)?;
         validate::statics(&c.statics, &loc)?;
@@ -135,9 +176,30 @@ impl CaseFile {
 
     /// The contact case.
     pub fn contact_case(&self) -> Result<ContactCase> {
-        let kind = self.surface.kind(&self.surface_defaults, 0)?;
-        let map = HeightMap::generate(&kind, self.surface.grid(&self.surface_defaults))?;
-        Ok(self.statics.case(map, self.surface_material()?, None))
+        Ok(self.contact_case_noted()?.0)
+    }
+
+    /// For a measured surface, the note saying what was done to its file.
+    pub fn surface_note(&self) -> Result<Option<String>> {
+        match &self.surface.measured {
+            Some(m) => Ok(Some(m.height_map(Some(self.surface.grid(&self.surface_defaults)))?.1)),
+            None => Ok(None),
+        }
+    }
+
+    /// The contact case and, for a measured surface, the note saying what was done to its
+    /// file. Every solver gets this one surface (so that their curves compare): a measured
+    /// file on its native grid when square with square pixels, else resampled to `grid`.
+    pub fn contact_case_noted(&self) -> Result<(ContactCase, Option<String>)> {
+        let grid = self.surface.grid(&self.surface_defaults);
+        let (map, note) = match &self.surface.measured {
+            Some(m) => {
+                let (map, note) = m.height_map(Some(grid))?;
+                (map, Some(note))
+            }
+            None => (HeightMap::generate(&self.surface.kind(&self.surface_defaults, 0)?, grid)?, None),
+        };
+        Ok((self.statics.case(map, self.surface_material()?, None), note))
     }
 
     fn surface_material(&self) -> Result<Material> {

@@ -6,6 +6,7 @@
 use crate::error::{Error, Result};
 use crate::fe::{ContactCase, Material, MeshSpec, Mesher, Space};
 use crate::surface::{HeightMap, RidgeIndexing, SurfaceKind, WmParams};
+use crate::topography::prepare::Measured;
 use serde::{Deserialize, Serialize};
 
 fn one() -> usize {
@@ -98,6 +99,37 @@ pub struct SurfaceSpec {
     pub ridge_start: Option<u8>,
     pub grid: Option<usize>,
     pub seed: Option<u64>,
+    /// A measured topography (X3P, GSF, height matrix, x y z table), relative to the study
+    /// file's directory, instead of generated parameters; the keys below are those of
+    /// `--surface FILE` (`--surface-format`, ...) without the prefix.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// x3p, gsf, matrix, xyz (default: from the file's first bytes and extension).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub format: Option<String>,
+    /// Pixel size (m) where the file does not give it: S, or [DX, DY].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pixel_size: Option<PixelSize>,
+    /// Unit of the file's numbers where it does not give it (m, mm, µm or um, nm, Å, pm).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unit: Option<String>,
+    /// Missing points: refuse, mean, neighbours (default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub missing: Option<String>,
+    /// Detrending before solving: none, mean, plane (default, removes the tilt).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub detrend: Option<String>,
+    /// The file read and prepared when the study file was (see [`super::measured`]).
+    #[serde(skip)]
+    pub measured: Option<std::sync::Arc<Measured>>,
+}
+
+/// `pixel_size` of a measured surface: one size for square pixels, or [dx, dy] (m).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum PixelSize {
+    Square(f64),
+    Rect([f64; 2]),
 }
 
 /// The value a kind requires, or [`Error::MissingValue`].
@@ -106,8 +138,12 @@ fn required(v: Option<f64>, name: &str, kind: &str) -> Result<f64> {
 }
 
 impl SurfaceSpec {
-    /// The surface, with `d` for what it leaves out, realisation `r` (seed + r).
+    /// The surface, with `d` for what it leaves out, realisation `r` (seed + r). A measured
+    /// surface has none: an error on `file`.
     pub fn kind(&self, d: &SurfaceDefaults, r: usize) -> Result<SurfaceKind> {
+        if let Some(f) = &self.file {
+            return Err(Error::param("file", f, "a measured surface is read from its file, not generated"));
+        }
         let length = self.length.unwrap_or(d.length);
         Ok(match self.kind {
             SurfaceKindName::Wm => SurfaceKind::Wm(WmParams {
@@ -131,9 +167,14 @@ impl SurfaceSpec {
         })
     }
 
-    /// Grid points per side (the surface's, else the defaults').
+    /// Grid points per side (the surface's, else a measured file's own when it is a square grid
+    /// of square pixels, else the defaults').
     pub fn grid(&self, d: &SurfaceDefaults) -> usize {
-        self.grid.unwrap_or(d.grid)
+        match (self.grid, &self.measured) {
+            (Some(g), _) => g,
+            (None, Some(m)) if m.native_square() => m.topography.nx,
+            _ => d.grid,
+        }
     }
 
     /// The file's key for a field of the library's surface types.

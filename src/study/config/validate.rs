@@ -17,14 +17,18 @@ fn missing_here(e: Error, loc: &Locator, here: &[KeyPart]) -> Error {
 }
 
 /// The values the surface's kind requires and their ranges, at `here` (`surface[i]`).
+/// A measured surface (read by [`super::measured::load`]) has only its grid to check here.
 pub fn surface(s: &SurfaceSpec, d: &SurfaceDefaults, here: &[KeyPart], loc: &Locator) -> Result<()> {
-    let kind = s.kind(d, 0).map_err(|e| missing_here(e, loc, here))?;
-    if s.ridge_start.is_some_and(|r| r > 1) {
-        return Err(loc.error(&child(here, "ridge_start"), "must be 0 or 1"));
-    }
     let grid = s.grid(d);
     if grid < 2 {
         return Err(loc.error(&child(here, "grid"), &format!("{grid}: need >= 2 points per side")));
+    }
+    if s.measured.is_some() {
+        return Ok(());
+    }
+    let kind = s.kind(d, 0).map_err(|e| missing_here(e, loc, here))?;
+    if s.ridge_start.is_some_and(|r| r > 1) {
+        return Err(loc.error(&child(here, "ridge_start"), "must be 0 or 1"));
     }
     kind.validate().map_err(|e| loc.relay(e, here, &SurfaceSpec::file_key))
 }

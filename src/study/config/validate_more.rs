@@ -3,7 +3,7 @@
 //! counts and exponents. A value that passes here runs through every stage; each error names
 //! the key and its line (through [`Locator`]).
 
-use super::locate::{child, key, KeyPart, Locator};
+use super::locate::{child, item, key, KeyPart, Locator};
 use super::schema::{SpaceName, SurfaceKindName};
 use super::StudyConfig;
 use crate::error::Result;
@@ -49,7 +49,14 @@ fn space_and_depth(cfg: &StudyConfig, loc: &Locator) -> Result<()> {
             continue;
         }
         let ridges = s.ridges.unwrap_or(cfg.surface_defaults.ridges);
-        let varies_in_y = s.kind == SurfaceKindName::Paraboloid || (s.kind == SurfaceKindName::Wm && ridges > 1);
+        let varies_in_y = match &s.measured {
+            Some(_) => match cfg.measured_map(i, false, &cfg.statics.solver) {
+                Some(Ok((map, _))) => !map.is_extruded_in_y(),
+                Some(Err(e)) => return Err(loc.error(&item("surface", i), &e.to_string())),
+                None => true,
+            },
+            None => s.kind == SurfaceKindName::Paraboloid || (s.kind == SurfaceKindName::Wm && ridges > 1),
+        };
         if cfg.statics.space == SpaceName::TwoD && varies_in_y {
             return Err(loc.error(
                 &key(&["static", "space"]),
@@ -60,7 +67,7 @@ fn space_and_depth(cfg: &StudyConfig, loc: &Locator) -> Result<()> {
                 ),
             ));
         }
-        let length = s.length.unwrap_or(cfg.surface_defaults.length);
+        let length = s.measured.as_ref().map_or(s.length.unwrap_or(cfg.surface_defaults.length), |m| m.length());
         if !(cfg.statics.delta_max < length) {
             return Err(loc.error(
                 &key(&["static", "delta_max"]),
