@@ -46,5 +46,5 @@ pub fn load(path: &Path, a: &SurfaceFileArgs, grid: usize, half_space: bool) -> 
         Preparation { read: read.options()?, missing: read.fill_rule()?, detrend: Detrend::parse(&a.surface_detrend)? };
     let m = Measured::read(path, &path.display().to_string(), &p)?;
     let target = if m.native_square() || half_space { None } else { Some(grid) };
-    Ok(m.height_map(target).with_context(|| format!("--surface {}", path.display()))?)
+    m.height_map(target).with_context(|| format!("--surface {}", path.display()))
 }

@@ -3,7 +3,7 @@
 //! `unit`, `missing`, `detrend`). The keys are checked and the file is read, filled and
 //! detrended once, when the study file is parsed, so that a bad entry is an error naming its
 //! key and value before anything is written; the solver's height map is made from it later
-//! ([`crate::study::StudyConfig::surface_map`]).
+//! ([`crate::study::StudyConfig::measured_map`]).
 
 use super::locate::{child, present, KeyPart, Locator};
 use super::schema::{PixelSize, SurfaceSpec};
