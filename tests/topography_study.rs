@@ -112,6 +112,13 @@ fn a_study_on_a_measured_file_gives_the_k_and_n_of_static_and_fit() {
     let v = json(&run(&["study", toml.to_str().unwrap(), "--no-dynamics", "--json", "-o", out.to_str().unwrap()]));
     assert_eq!((v["stages_computed"].as_u64(), v["stages_reused"].as_u64()), (Some(0), Some(2)), "{v}");
     assert_eq!(v["cases"][0]["k"], case["k"]);
+    // A changed file (its missing point given a height) recomputes both.
+    let scan = dir.path().join("data/scan.txt");
+    let text = std::fs::read_to_string(&scan).unwrap().replacen("NaN", "1.0", 1);
+    std::fs::write(&scan, text).unwrap();
+    let v = json(&run(&["study", toml.to_str().unwrap(), "--no-dynamics", "--json", "-o", out.to_str().unwrap()]));
+    assert_eq!((v["stages_computed"].as_u64(), v["stages_reused"].as_u64()), (Some(2), Some(0)), "{v}");
+    assert!(!v["cases"][0]["surface_note"].as_str().unwrap().contains("missing"), "{v}");
 }
 
 #[test]
