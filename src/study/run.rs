@@ -131,8 +131,8 @@ pub fn run_static(
         let mut measured_key = None;
         for r in 0..seeds {
             if let Some(m) = &s.measured {
-                if let Some(first) = per.first().cloned() {
-                    per.push(first);
+                if r > 0 {
+                    per.push(per[0].clone());
                     progress.item(&s.name, true);
                     continue;
                 }
@@ -175,8 +175,8 @@ pub fn run_static(
         let mut per: Vec<CaseRun> = Vec::new();
         for (r, map) in maps[si].iter().enumerate() {
             // A measured surface: every realisation is the first.
-            if let (Some(_), Some(first)) = (&measured_keys[si], per.first().cloned()) {
-                per.push(CaseRun { realisation: r, ..first });
+            if measured_keys[si].is_some() && r > 0 {
+                per.push(CaseRun { realisation: r, ..per[0].clone() });
                 progress.item(&spec.name, true);
                 continue;
             }
