@@ -267,10 +267,6 @@ fn compare_runs_builtin_and_bem_on_a_measured_case_file() {
         // tests/bem_*.rs's); here both must run on the one measured surface.
         "--tolerance",
         "2",
-        "--max-memory",
-        "64G",
-        "--max-work",
-        "1e16",
         "--json",
         "-o",
         out.to_str().unwrap(),

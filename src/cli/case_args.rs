@@ -31,7 +31,7 @@ pub struct CaseArgs {
     #[command(flatten)]
     pub surface: SurfaceArgs,
     /// Read the surface from a file instead of generating it: X3P, GSF, height matrix or
-    /// x,y,z table (a non-square grid is resampled to --grid points per side, for --solver bem to
+    /// x,y,z table (a non-square grid is resampled to --grid points per side, for --solver bem or tamaas to
     /// square cells of its finer pixel size; the output says so).
     #[arg(long = "surface", value_name = "FILE")]
     pub surface_file: Option<PathBuf>,
@@ -106,7 +106,7 @@ impl CaseArgs {
         self.case_for(mesher, layers, order, false)
     }
 
-    /// [`CaseArgs::case`] for a half-space solver (`half_space`, the BEM), which takes a
+    /// [`CaseArgs::case`] for a solver without a mesh (`half_space`: the BEM, Tamaas), which takes a
     /// measured file on its native grid, or on square cells of its finer pixel size when the
     /// grid is not square (instead of `--grid`).
     pub fn case_for(

@@ -76,7 +76,8 @@ pub fn run(a: StaticCmd) -> Result<()> {
         MesherArg::Builtin => Mesher::Builtin,
         MesherArg::Gmsh => Mesher::Gmsh,
     };
-    let (case, space_note) = a.case.case_for(mesher, a.layers, 1, a.solver == SolverArg::Bem)?;
+    let (case, space_note) =
+        a.case.case_for(mesher, a.layers, 1, matches!(a.solver, SolverArg::Bem | SolverArg::Tamaas))?;
     // Locked before the solve: DIR/work-<solver> is in it.
     let dir = a.out.create()?;
     let mut run = RunInfo::start();

@@ -1,7 +1,7 @@
 //! `--surface FILE` for the commands that solve a contact case: a measured topography (X3P,
 //! GSF, height matrix, x y z table) read in SI units, its missing points filled, detrended, and
 //! taken as it is when it already is a square grid of square pixels, else resampled to the
-//! solver's square `--grid` N × N (the BEM: to square cells of the finer pixel size) — the
+//! solver's square `--grid` N × N (the BEM, Tamaas: to square cells of the finer pixel size) — the
 //! returned note says which ([`roughcontact::topography::prepare`]).
 
 use super::analyse::TopographyReadArgs;
@@ -33,7 +33,7 @@ pub struct SurfaceFileArgs {
 }
 
 /// The height map of `path` for a solver whose grid is `grid` points per side, and a sentence
-/// saying what was done to it. `half_space` (the BEM): a grid that is not square with square
+/// saying what was done to it. `half_space` (a solver without a mesh: the BEM, Tamaas): a grid that is not square with square
 /// pixels becomes square cells of its finer pixel size instead of `grid` points per side.
 pub fn load(path: &Path, a: &SurfaceFileArgs, grid: usize, half_space: bool) -> Result<(HeightMap, String)> {
     let read = TopographyReadArgs {

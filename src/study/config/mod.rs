@@ -86,7 +86,7 @@ impl StudyConfig {
     }
 
     /// Points per side of measured surface `i`'s height map for `solver`: its `grid` when
-    /// given; else a half-space solver (the BEM) takes the file's own grid (None: native when
+    /// given; else a solver without a mesh (the BEM, Tamaas, Winkler) takes the file's own grid (None: native when
     /// square with square pixels, else square cells of the finer pixel size) and the others
     /// [`StudyConfig::grid`] (the native grid when square, else the defaults' grid; `--quick`
     /// reduces it).
@@ -140,9 +140,10 @@ impl StudyConfig {
     }
 }
 
-/// Whether `solver` is a half-space solver that takes a measured surface on its own grid.
+/// Whether `solver` has no mesh (a half-space solver: bem, bem-free, tamaas, winkler), so that
+/// it takes a measured surface on its own grid.
 pub fn half_space_solver(solver: &str) -> bool {
-    matches!(solver, "bem" | "bem-free")
+    matches!(crate::solvers::model(solver), crate::solvers::Model::HalfSpace { .. })
 }
 
 /// One contact case for `roughcontact compare`: a `[surface]`, a `[material]` and `[static]`
