@@ -193,7 +193,8 @@ pub fn study(cfg: &roughcontact::study::StudyConfig, seeds: usize, quick: bool) 
     let seeds = seeds as f64;
     for spec in &cfg.case {
         let Ok(i) = cfg.surface_index(&spec.surface) else { continue };
-        let n = cfg.grid(i, quick) as f64;
+        // The grid the solver gets (a measured file may keep its own grid for a half-space solver).
+        let n = cfg.grid_for(i, quick, &cfg.statics.solver) as f64;
         let waves = match cfg.surface_kind(i, 0) {
             Ok(SurfaceKind::Wm(p)) if p.waves().is_finite() => p.waves(),
             _ => 1.0,
