@@ -1,23 +1,42 @@
-//! Constrained conjugate gradient with an active set for the elastic (or pressure-capped)
-//! contact of a rigid flat with a half-space (Polonsky & Keer 1999, "A numerical method for
+//! Constrained conjugate gradient for the elastic (or pressure-capped, elastic-perfectly-plastic)
+//! contact of a rigid flat with a half-space: Polonsky & Keer 1999 ("A numerical method for
 //! solving rough contact problems based on the multi-level multi-summation and conjugate
-//! gradient techniques", Wear 231, §3; the cap as in Almqvist, Sahlin, Larsson & Lundberg 2007,
-//! "On the dry elasto-plastic contact of nominally flat surfaces", Tribol. Int. 40).
+//! gradient techniques", Wear 231, §3), generalised to the box 0 ≤ p ≤ H as a projected CG on
+//! the bounded quadratic programme (Moré & Toraldo 1991, "On the solution of large quadratic
+//! programming problems with bound constraints", SIAM J. Optim. 1; the cap as in Almqvist,
+//! Sahlin, Larsson & Lundberg 2007, Tribol. Int. 40).
 //!
 //! Given the separation at first touch s_i = z_max - z_i ≥ 0, the compliance K (u = K p) and
-//! either the approach δ (displacement control) or the total force W = A_cell Σ p_i (load
-//! control, δ unknown), find the cell pressures p with
+//! the approach δ, the cell pressures p minimise
 //!
-//!   g_i = u_i + s_i - δ,   0 ≤ p_i ≤ H,   g_i ≥ 0 and p_i g_i = 0 where p_i < H,
+//!   f(p) = ½ pᵀK p + pᵀ(s - δ)   on the box 0 ≤ p ≤ H   (H = ∞: elastic),
 //!
-//! i.e. the minimiser of ½ pᵀK p + pᵀ(s - δ) on the box 0 ≤ p ≤ H (H = ∞: elastic). Points at
-//! the cap may penetrate (g < 0): the surface there has flowed plastically.
+//! whose gradient is the gap g = u + s - δ. Its optimality conditions are the three sets of
+//! the capped contact: p = 0 with g ≥ 0 (open), 0 < p < H with g = 0 (elastic contact),
+//! p = H with g ≤ 0 (at the cap: the surface there has flowed plastically and may penetrate).
 //!
-//! Method: CG on the free set F = {0 < p < H}; in load control the gap and the search
-//! direction are projected on Σ_F = 0 (the mean gap over F is the approach δ) and the pressure
-//! is rescaled to W after each step. Points at a bound whose gap has the wrong sign re-enter
-//! with a steepest-descent step and the CG recursion restarts. Stopping test: the relative
-//! residual ‖(g on F, min(g, 0) at p = 0, max(g, 0) at p = H)‖₂ / (‖u‖₂ + ‖s‖₂) ≤ tolerance.
+//! Method (displacement control). The working set W holds the free points 0 < p < H and the
+//! bound points whose gap points into the box (p = 0 with g < 0, p = H with g > 0). CG runs on
+//! W: t = g + β t (β = ΣW g² / previous ΣW g²), exact step τ = gᵀt / tᵀK t, then the projection
+//! p ← clamp(p - τ t, 0, H). The recursion restarts (β = 0) when a bound point enters W, so CG
+//! works on one face of the box at a time, and whenever the projected step failed to lower f:
+//! the step is then halved from the previous iterate and the direction becomes the projected
+//! steepest descent, so f decreases monotonically and the method converges (a projected
+//! gradient method with backtracking is globally convergent for a convex quadratic on a box;
+//! between set changes CG converges on the face). When the projection clipped nothing the
+//! deflection is updated as u ← u - τ K t (one FFT product per iteration instead of two), with
+//! a fresh u = K p every [`REFRESH`] iterations and before the answer is accepted.
+//!
+//! Load control (the total force W = A_cell Σ p given, δ unknown). Elastic: Polonsky & Keer's
+//! own scheme (CG on the contact set with the gap and direction projected on Σ = 0 there, the
+//! pressure rescaled to W after each step; the force is W exactly). Capped: the force F(δ) of
+//! the displacement solution is continuous and non-decreasing in δ, so δ is found by a
+//! bracketed secant (Illinois) iteration on F(δ) = W, each evaluation warm-started from the
+//! last (the rescaling would push points through the cap).
+//!
+//! Stopping test: the relative residual ‖(g on the free set, min(g, 0) at p = 0, max(g, 0) at
+//! p = H)‖₂ / (‖u‖₂ + ‖s‖₂) ≤ tolerance, checked on a freshly computed u; in capped load
+//! control also |F - W| ≤ tolerance · W.
 //!
 //! Every reduction is a sum of fixed chunks in a fixed order, so the result does not depend on
 //! the number of threads.
@@ -40,6 +59,8 @@ pub enum Control {
 pub struct CgSettings {
     /// Relative residual to stop at.
     pub tolerance: f64,
+    /// Iterations (FFT products of the search direction) allowed per solve; in load control,
+    /// for all the evaluations of F(δ) of one load together.
     pub max_iterations: usize,
     /// Pressure cap H (Pa); `f64::INFINITY` for an elastic solid.
     pub hardness: f64,
@@ -54,17 +75,28 @@ pub struct CgState {
     pub u: Vec<f64>,
     /// Gaps g = u + s - δ (m).
     pub g: Vec<f64>,
+    /// The approach of the last solve (m); 0 before the first.
+    pub approach: f64,
     t: Vec<f64>,
     r: Vec<f64>,
+    previous: Vec<f64>,
 }
 
 impl CgState {
     pub fn new(n: usize) -> CgState {
-        CgState { p: vec![0.0; n], u: vec![0.0; n], g: vec![0.0; n], t: vec![0.0; n], r: vec![0.0; n] }
+        CgState {
+            p: vec![0.0; n],
+            u: vec![0.0; n],
+            g: vec![0.0; n],
+            approach: 0.0,
+            t: vec![0.0; n],
+            r: vec![0.0; n],
+            previous: vec![0.0; n],
+        }
     }
     /// Bytes held by a state of n cells.
     pub fn bytes(n: usize) -> u64 {
-        5 * 8 * n as u64
+        6 * 8 * n as u64
     }
 }
 
@@ -84,6 +116,10 @@ pub struct CgReport {
 }
 
 const CHUNK: usize = 4096;
+/// Iterations between fresh products u = K p when u is updated incrementally.
+pub const REFRESH: usize = 32;
+/// Consecutive step halvings before a non-decreasing step is accepted (round-off level).
+const MAX_HALVINGS: usize = 40;
 
 /// Σ over fixed chunks of `f(i)` (K sums at once), added in chunk order.
 fn reduce<const K: usize>(n: usize, f: impl Fn(usize) -> [f64; K] + Sync) -> [f64; K] {
@@ -113,6 +149,22 @@ fn is_free(p: f64, h: f64) -> bool {
     p > 0.0 && p < h
 }
 
+/// A bound point whose gap points into the box (it may leave its bound).
+fn enters(p: f64, g: f64, h: f64) -> bool {
+    (p <= 0.0 && g < 0.0) || (p >= h && g > 0.0)
+}
+
+/// The optimality residual of one point (zero when its condition holds).
+fn point_residual(p: f64, g: f64, h: f64) -> f64 {
+    if is_free(p, h) {
+        g
+    } else if p <= 0.0 {
+        g.min(0.0)
+    } else {
+        g.max(0.0)
+    }
+}
+
 /// Solve one contact state; `state.p` is the warm start (all zero: a cold start).
 pub fn solve(
     op: &mut Influence,
@@ -122,38 +174,260 @@ pub fn solve(
     state: &mut CgState,
 ) -> Result<CgReport> {
     let n = s.len();
-    let h = set.hardness;
-    let area = op.cell_area;
     if state.p.len() != n {
         *state = CgState::new(n);
     }
-    initial_guess(op, s, control, h, &mut state.p)?;
+    match control {
+        Control::Approach(d) => {
+            let (iterations, residual) = solve_approach(op, s, d, set, set.max_iterations, state)?;
+            Ok(report(state, set.hardness, op.cell_area, iterations, residual, d))
+        }
+        Control::Load(w) if set.hardness.is_infinite() => solve_load_elastic(op, s, w, set, state),
+        Control::Load(w) => solve_load(op, s, w, set, state),
+    }
+}
+
+/// Displacement control: the projected CG of the module doc at the approach `delta`, from the
+/// warm start in `state.p` (clamped into the box). Returns (iterations, residual).
+fn solve_approach(
+    op: &mut Influence,
+    s: &[f64],
+    delta: f64,
+    set: &CgSettings,
+    max_iterations: usize,
+    state: &mut CgState,
+) -> Result<(usize, f64)> {
+    let n = s.len();
+    let h = set.hardness;
+    state.approach = delta;
+    let total = reduce(n, |i| [state.p[i]])[0];
+    if total > 0.0 {
+        state.p.par_iter_mut().for_each(|p| *p = p.clamp(0.0, h));
+    } else {
+        let k = op.diagonal;
+        state.p.par_iter_mut().zip(s.par_iter()).for_each(|(p, &s)| *p = ((delta - s).max(0.0) / k).min(h));
+    }
+    state.t.par_iter_mut().for_each(|t| *t = 0.0);
+    let s_norm = reduce(n, |i| [s[i] * s[i]])[0].sqrt();
+    let (mut gg_old, mut restart, mut tau) = (1.0, true, 0.0);
+    // `fresh`: u must be recomputed as K p; `since`: iterations since the last fresh u.
+    let (mut fresh, mut since) = (true, 0usize);
+    let (mut f_old, mut halvings) = (f64::INFINITY, 0usize);
+    let mut iterations = 0;
+    loop {
+        if fresh || since >= REFRESH {
+            op.conv.apply(&state.p, &mut state.u)?;
+            (fresh, since) = (false, 0);
+        }
+        let (p, u) = (&state.p, &state.u);
+        state.g.par_iter_mut().enumerate().for_each(|(i, g)| *g = u[i] + s[i] - delta);
+        let g = &state.g;
+        let [f, fscale, res, uu] = reduce(n, |i| {
+            let (pi, gi) = (p[i], g[i]);
+            let r = point_residual(pi, gi, h);
+            let b = s[i] - delta;
+            [pi * (0.5 * u[i] + b), pi.abs() * (0.5 * u[i].abs() + b.abs()), r * r, u[i] * u[i]]
+        });
+        let scale = uu.sqrt() + s_norm;
+        let residual = if scale > 0.0 { res.sqrt() / scale } else { res.sqrt() };
+        if !residual.is_finite() || !f.is_finite() {
+            return Err(Error::Numerical {
+                context: "bem constrained CG".into(),
+                detail: format!("residual {residual}, objective {f}"),
+            });
+        }
+        // The safeguard: a projected step that raised f is halved from the previous iterate.
+        if f > f_old + 1e-13 * fscale && halvings < MAX_HALVINGS && tau > 0.0 {
+            halvings += 1;
+            tau *= 0.5;
+            let (prev, t) = (&state.previous, &state.t);
+            state.p.par_iter_mut().enumerate().for_each(|(i, p)| *p = (prev[i] - tau * t[i]).clamp(0.0, h));
+            (fresh, restart) = (true, true);
+            iterations += 1;
+            if iterations > max_iterations {
+                return Err(not_converged(set, residual));
+            }
+            continue;
+        }
+        halvings = 0;
+        if residual <= set.tolerance {
+            if since == 0 {
+                return Ok((iterations, residual));
+            }
+            // Accept only on a fresh product.
+            fresh = true;
+            continue;
+        }
+        if iterations >= max_iterations {
+            return Err(not_converged(set, residual));
+        }
+        iterations += 1;
+        f_old = f;
+        let [gg, entering] = reduce(n, |i| {
+            let (pi, gi) = (p[i], g[i]);
+            if is_free(pi, h) {
+                [gi * gi, 0.0]
+            } else if enters(pi, gi, h) {
+                [gi * gi, 1.0]
+            } else {
+                [0.0; 2]
+            }
+        });
+        let beta = if restart || entering > 0.0 { 0.0 } else { gg / gg_old };
+        gg_old = gg;
+        state.t.par_iter_mut().enumerate().for_each(|(i, t)| {
+            let (pi, gi) = (p[i], g[i]);
+            *t = if is_free(pi, h) || enters(pi, gi, h) { gi + beta * *t } else { 0.0 };
+        });
+        op.conv.apply(&state.t, &mut state.r)?;
+        let (t, r) = (&state.t, &state.r);
+        let [gt, tkt] = reduce(n, |i| [g[i] * t[i], r[i] * t[i]]);
+        tau = if tkt > 0.0 && gt.is_finite() {
+            gt / tkt
+        } else {
+            // No curvature along t (the mean mode of a periodic surface): f is linear there,
+            // so go as far as the box allows.
+            t.par_iter()
+                .zip(p.par_iter())
+                .map(|(&ti, &pi)| {
+                    if ti > 0.0 {
+                        pi / ti
+                    } else if ti < 0.0 && h.is_finite() {
+                        (pi - h) / ti
+                    } else {
+                        0.0
+                    }
+                })
+                .reduce(|| 0.0, f64::max)
+        };
+        state.previous.par_iter_mut().zip(state.p.par_iter()).for_each(|(q, p)| *q = *p);
+        let clipped = AtomicFlag::default();
+        state.p.par_iter_mut().enumerate().for_each(|(i, pi)| {
+            if t[i] != 0.0 {
+                let v = *pi - tau * t[i];
+                let c = v.clamp(0.0, h);
+                if c != v {
+                    clipped.set();
+                }
+                *pi = c;
+            }
+        });
+        restart = false;
+        if clipped.get() {
+            fresh = true;
+        } else {
+            state.u.par_iter_mut().zip(r.par_iter()).for_each(|(u, r)| *u -= tau * r);
+            since += 1;
+        }
+    }
+}
+
+/// Load control: δ from F(δ) = W by the bracketed secant (Illinois) iteration of the module doc.
+fn solve_load(op: &mut Influence, s: &[f64], w: f64, set: &CgSettings, state: &mut CgState) -> Result<CgReport> {
+    let n = s.len();
+    let h = set.hardness;
+    let area = op.cell_area;
+    let target = w / area;
+    if target > h * n as f64 {
+        return Err(Error::param(
+            "load",
+            w,
+            &format!("exceeds the fully plastic load H A_0 = {:e} N", h * area * n as f64),
+        ));
+    }
+    if target <= 0.0 {
+        state.p.par_iter_mut().for_each(|p| *p = 0.0);
+        let (iterations, residual) = solve_approach(op, s, 0.0, set, set.max_iterations, state)?;
+        return Ok(report(state, h, area, iterations, residual, 0.0));
+    }
+    // A periodic elastic surface is in full contact at δ = mean(s), where F → ∞.
+    let periodic = op.conv.multiplier_at(0, 0) == 0.0;
+    let ceiling = if periodic && h.is_infinite() { reduce(n, |i| [s[i]])[0] / n as f64 } else { f64::INFINITY };
+    let mut hi = if state.approach > 0.0 { state.approach } else { op.diagonal * target };
+    hi = hi.min(0.5 * ceiling);
+    let mut used = 0;
+    // F(δ) - target and the residual of the displacement solve at δ.
+    let mut eval = |delta: f64, state: &mut CgState, used: &mut usize| -> Result<(f64, f64)> {
+        let (it, res) = solve_approach(op, s, delta, set, set.max_iterations.saturating_sub(*used), state)?;
+        *used += it;
+        Ok((reduce(n, |i| [state.p[i]])[0] - target, res))
+    };
+    // Bracket: F(0) = 0 < target ≤ F(hi).
+    let (mut lo, mut f_lo) = (0.0, -target);
+    let (mut f_hi, mut res) = eval(hi, state, &mut used)?;
+    let mut expansions = 0;
+    while f_hi < 0.0 {
+        (lo, f_lo) = (hi, f_hi);
+        hi = if ceiling.is_finite() { 0.5 * (hi + ceiling) } else { 2.0 * hi };
+        (f_hi, res) = eval(hi, state, &mut used)?;
+        expansions += 1;
+        if expansions > 200 {
+            return Err(not_converged(set, res));
+        }
+    }
+    let mut delta = hi;
+    let mut f_delta = f_hi;
+    // Illinois: a regula falsi whose retained end's value is halved when it is kept twice.
+    let mut side = 0i8;
+    for _ in 0..200 {
+        if f_delta.abs() <= set.tolerance * target || (hi - lo) <= 1e-15 * hi {
+            return Ok(report(state, h, area, used, res, delta));
+        }
+        delta = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+        if !(delta > lo && delta < hi) {
+            delta = 0.5 * (lo + hi);
+        }
+        (f_delta, res) = eval(delta, state, &mut used)?;
+        if f_delta < 0.0 {
+            (lo, f_lo) = (delta, f_delta);
+            if side == -1 {
+                f_hi *= 0.5;
+            }
+            side = -1;
+        } else {
+            (hi, f_hi) = (delta, f_delta);
+            if side == 1 {
+                f_lo *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    Err(not_converged(set, res))
+}
+
+/// Elastic load control (H = ∞), Polonsky & Keer's own scheme: CG on the contact set
+/// {p > 0} with the gap and the direction projected on Σ = 0 there (the mean gap over the
+/// contact is the approach δ), points p = 0 with g < 0 re-entering by p - τ g with a restart,
+/// and the pressure rescaled to the load after each step, so the force is the load exactly.
+fn solve_load_elastic(
+    op: &mut Influence,
+    s: &[f64],
+    w: f64,
+    set: &CgSettings,
+    state: &mut CgState,
+) -> Result<CgReport> {
+    let n = s.len();
+    let area = op.cell_area;
+    let target = w / area;
+    let total = reduce(n, |i| [state.p[i]])[0];
+    if total <= 0.0 {
+        state.p.par_iter_mut().for_each(|p| *p = target / n as f64);
+    }
+    rescale(&mut state.p, target);
     let s_norm = reduce(n, |i| [s[i] * s[i]])[0].sqrt();
     let (mut g_old, mut restart, mut tau) = (1.0, true, 1.0 / op.diagonal);
-    let mut approach = if let Control::Approach(d) = control { d } else { 0.0 };
+    let mut approach = 0.0;
     for it in 0..=set.max_iterations {
         op.conv.apply(&state.p, &mut state.u)?;
         let (p, u) = (&state.p, &state.u);
-        let delta0 = approach;
-        state.g.par_iter_mut().enumerate().for_each(|(i, g)| *g = u[i] + s[i] - delta0);
-        if let Control::Load(_) = control {
-            let g = &state.g;
-            let [sum, count] = reduce(n, |i| if is_free(p[i], h) { [g[i], 1.0] } else { [0.0; 2] });
-            let shift = if count > 0.0 { sum / count } else { 0.0 };
-            approach += shift;
-            state.g.par_iter_mut().for_each(|g| *g -= shift);
-        }
+        let [sum, count] = reduce(n, |i| if p[i] > 0.0 { [u[i] + s[i], 1.0] } else { [0.0; 2] });
+        approach = if count > 0.0 { sum / count } else { 0.0 };
+        let delta = approach;
+        state.g.par_iter_mut().enumerate().for_each(|(i, g)| *g = u[i] + s[i] - delta);
         let g = &state.g;
         let [gg, res, uu] = reduce(n, |i| {
-            let (pi, gi) = (p[i], g[i]);
-            let r = if is_free(pi, h) {
-                gi
-            } else if pi <= 0.0 {
-                gi.min(0.0)
-            } else {
-                gi.max(0.0)
-            };
-            [if is_free(pi, h) { gi * gi } else { 0.0 }, r * r, u[i] * u[i]]
+            let r = point_residual(p[i], g[i], f64::INFINITY);
+            [if p[i] > 0.0 { g[i] * g[i] } else { 0.0 }, r * r, u[i] * u[i]]
         });
         let scale = uu.sqrt() + s_norm;
         let residual = if scale > 0.0 { res.sqrt() / scale } else { res.sqrt() };
@@ -164,113 +438,55 @@ pub fn solve(
             });
         }
         if residual <= set.tolerance {
-            return Ok(report(state, h, area, it, residual, approach));
+            state.approach = approach;
+            return Ok(report(state, f64::INFINITY, area, it, residual, approach));
         }
         let beta = if restart { 0.0 } else { gg / g_old };
         g_old = gg;
-        state
-            .t
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, t)| *t = if is_free(p[i], h) { g[i] + beta * *t } else { 0.0 });
+        state.t.par_iter_mut().enumerate().for_each(|(i, t)| *t = if p[i] > 0.0 { g[i] + beta * *t } else { 0.0 });
         op.conv.apply(&state.t, &mut state.r)?;
         let (t, r) = (&state.t, &state.r);
-        let [sr, sgt, srt, st] =
-            reduce(n, |i| if is_free(p[i], h) { [r[i], g[i] * t[i], r[i] * t[i], t[i]] } else { [0.0; 4] });
-        let denom = match control {
-            Control::Load(_) => {
-                let [count] = reduce(n, |i| [if is_free(p[i], h) { 1.0 } else { 0.0 }]);
-                srt - if count > 0.0 { sr / count * st } else { 0.0 }
-            }
-            Control::Approach(_) => srt,
-        };
+        let [sr, sgt, srt, st, count] =
+            reduce(n, |i| if p[i] > 0.0 { [r[i], g[i] * t[i], r[i] * t[i], t[i], 1.0] } else { [0.0; 5] });
+        let denom = srt - if count > 0.0 { sr / count * st } else { 0.0 };
         if denom > 0.0 && sgt.is_finite() {
             tau = sgt / denom;
         }
-        restart = step(&mut state.p, g, t, tau, h);
-        if let Control::Load(w) = control {
-            rescale(&mut state.p, w / area, h);
-        }
+        let entered = AtomicFlag::default();
+        state.p.par_iter_mut().enumerate().for_each(|(i, pi)| {
+            if *pi > 0.0 {
+                *pi = (*pi - tau * t[i]).max(0.0);
+            } else if g[i] < 0.0 {
+                *pi = -tau * g[i];
+                entered.set();
+            }
+        });
+        restart = entered.get();
+        rescale(&mut state.p, target);
     }
-    Err(Error::NotConverged {
+    state.approach = approach;
+    Err(not_converged(set, f64::NAN))
+}
+
+/// Scale the pressures so that Σ p = target (a uniform pressure if all are zero).
+fn rescale(p: &mut [f64], target: f64) {
+    let sum = reduce(p.len(), |i| [p[i]])[0];
+    if sum > 0.0 {
+        let f = target / sum;
+        p.par_iter_mut().for_each(|v| *v *= f);
+    } else {
+        let mean = target / p.len() as f64;
+        p.par_iter_mut().for_each(|v| *v = mean);
+    }
+}
+
+fn not_converged(set: &CgSettings, residual: f64) -> Error {
+    Error::NotConverged {
         method: "bem constrained CG".into(),
-        detail: format!("{} iterations, tolerance {}", set.max_iterations, set.tolerance),
-    })
-}
-
-/// A start where the warm start is empty: δ - s over the diagonal (displacement control) or a
-/// uniform pressure (load control).
-fn initial_guess(op: &Influence, s: &[f64], control: Control, h: f64, p: &mut [f64]) -> Result<()> {
-    let total: f64 = p.iter().sum();
-    match control {
-        Control::Approach(d) => {
-            if total <= 0.0 {
-                let k = op.diagonal;
-                p.par_iter_mut().zip(s.par_iter()).for_each(|(p, &s)| *p = ((d - s).max(0.0) / k).min(h));
-            }
-        }
-        Control::Load(w) => {
-            let target = w / op.cell_area;
-            if target > h * p.len() as f64 {
-                return Err(Error::param(
-                    "load",
-                    w,
-                    &format!("exceeds the fully plastic load H A_0 = {:e} N", h * op.cell_area * p.len() as f64),
-                ));
-            }
-            if total <= 0.0 {
-                let mean = target / p.len() as f64;
-                p.par_iter_mut().for_each(|p| *p = mean);
-            }
-            rescale(p, target, h);
-        }
-    }
-    Ok(())
-}
-
-/// p ← clamp(p - τ t) on the free set; bound points with a wrong-sign gap take p - τ g.
-/// Returns true when some bound point re-entered (the CG recursion restarts).
-fn step(p: &mut [f64], g: &[f64], t: &[f64], tau: f64, h: f64) -> bool {
-    let entered = AtomicFlag::default();
-    p.par_iter_mut().enumerate().for_each(|(i, pi)| {
-        if is_free(*pi, h) {
-            *pi = (*pi - tau * t[i]).clamp(0.0, h);
-        } else if (*pi <= 0.0 && g[i] < 0.0) || (*pi >= h && g[i] > 0.0) {
-            *pi = (*pi - tau * g[i]).clamp(0.0, h);
-            entered.set();
-        }
-    });
-    entered.get()
-}
-
-/// Scale the free pressures so that Σ p = target (capped points stay at H).
-fn rescale(p: &mut [f64], target: f64, h: f64) {
-    let n = p.len();
-    let pr = &*p;
-    let [free_sum, capped] = reduce(n, |i| {
-        if is_free(pr[i], h) {
-            [pr[i], 0.0]
-        } else if pr[i] >= h {
-            [0.0, 1.0]
-        } else {
-            [0.0; 2]
-        }
-    });
-    let want = target - if capped > 0.0 { capped * h } else { 0.0 };
-    if free_sum > 0.0 {
-        let f = (want / free_sum).max(0.0);
-        p.par_iter_mut().for_each(|v| {
-            if is_free(*v, h) {
-                *v = (*v * f).min(h);
-            }
-        });
-    } else if want > 0.0 {
-        let open = n as f64 - capped;
-        p.par_iter_mut().for_each(|v| {
-            if *v < h {
-                *v = (want / open).min(h);
-            }
-        });
+        detail: format!(
+            "{} iterations, tolerance {}, residual reached {residual:e}",
+            set.max_iterations, set.tolerance
+        ),
     }
 }
 
