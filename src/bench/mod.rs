@@ -10,6 +10,7 @@
 //! the CLI only formats them (bench.csv, bench.md, plots).
 
 pub mod bem;
+pub mod bem_fe;
 pub mod dynamics;
 pub mod external;
 pub mod external_scale;

@@ -14,7 +14,7 @@ pub struct BenchCmd {
     /// Reduced sizes and repetitions (about a minute; what CI runs).
     #[arg(long)]
     pub quick: bool,
-    /// Run only these sections (repeatable): surface, material, dynamics, frc, map, fit, fe, external.
+    /// Run only these sections (repeatable): surface, material, dynamics, frc, map, fit, fe, bem, bem-fe, external.
     #[arg(long = "section", value_name = "NAME")]
     pub sections: Vec<String>,
     #[command(flatten)]
@@ -34,6 +34,7 @@ fn sections() -> Vec<(&'static str, Section)> {
         ("fit", |q| Ok(bench::fit::rows(q))),
         ("fe", bench::fe::run),
         ("bem", bench::bem::run),
+        ("bem-fe", bench::bem_fe::run),
         ("external", |q| Ok(bench::external::external_solvers(q))),
     ]
 }
