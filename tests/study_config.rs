@@ -163,6 +163,7 @@ fn a_small_study_runs_and_resumes() {
         "tables/table_2_1.md",
         "tables/table_3_1.csv",
         "tables/fits.csv",
+        "tables/ensemble.csv",
         "figures/force_2_1.svg",
         "figures/nloc_2_1.svg",
         "figures/contact_2_1.svg",

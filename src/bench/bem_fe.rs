@@ -90,7 +90,7 @@ fn deepen(mesh: &mut Mesh, map: &HeightMap, nx: usize, ny: usize, depth: f64) {
 }
 
 /// The FE block mesh of depth `depth` L and plan refinement `refine`.
-fn deep_block(map: &HeightMap, depth: f64, refine: usize) -> Result<Mesh> {
+pub fn deep_block(map: &HeightMap, depth: f64, refine: usize) -> Result<Mesh> {
     let spec = MeshSpec::default();
     let cells = (map.n - 1) * refine;
     let lines: Vec<f64> = (0..=cells).map(|i| map.length * i as f64 / cells as f64).collect();
@@ -106,7 +106,7 @@ fn deep_block(map: &HeightMap, depth: f64, refine: usize) -> Result<Mesh> {
 /// flat at the patch's lowest height, out of contact while δ < z_max - z_min); plan lines: the
 /// patch's grid inside, cells growing by 1.3 per cell outside; depth layers as the L-deep
 /// block's near the surface ([`deep_fractions`]).
-fn wide_block(map: &HeightMap, width: f64) -> Result<Mesh> {
+pub fn wide_block(map: &HeightMap, width: f64) -> Result<Mesh> {
     let (n, h) = (map.n, map.spacing());
     let pad = (0.5 * (width - 1.0) * (n - 1) as f64).round() as usize;
     let margin = pad as f64 * h;

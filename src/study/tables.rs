@@ -96,7 +96,8 @@ pub fn tables(cfg: &StudyConfig, res: &StudyResults) -> Result<Vec<Table>> {
     let pairs = cfg.case.iter().map(of_case).collect::<Result<Vec<_>>>()?;
     let ctx =
         Ctx { cfg, res, surface: pairs.iter().map(|p| p.0).collect(), material: pairs.iter().map(|p| p.1).collect() };
-    let mut out: Vec<Table> = [table_2_1(&ctx), table_2_2(&ctx), table_3_1(&ctx)].into_iter().flatten().collect();
+    let mut out: Vec<Table> =
+        [table_2_1(&ctx), table_2_2(&ctx), table_3_1(&ctx), ensemble(&ctx)].into_iter().flatten().collect();
     out.push(diagnostics(&ctx));
     Ok(out)
 }
@@ -183,6 +184,36 @@ fn table_3_1(ctx: &Ctx) -> Option<Table> {
     Some(Table {
         name: "table_3_1".into(),
         title: "Table 3.1: u_max = (n+1)^(1/n) - 1 before contact loss".into(),
+        header,
+        rows,
+    })
+}
+
+/// With K > 1 realisations: every case (tagged for a thesis table or not: pressure-capped
+/// variants, resolution series) with its grid, material, k and n as mean ± 95 % CI, and the
+/// thesis values where the file gives them.
+fn ensemble(ctx: &Ctx) -> Option<Table> {
+    if ctx.res.seeds <= 1 {
+        return None;
+    }
+    let mut header = vec!["case".to_string(), "G (m)".into(), "D".into(), "grid".into(), "material".into()];
+    header.extend(ctx.our_header().into_iter().skip(3));
+    header.extend(["thesis k".to_string(), "thesis n".into()]);
+    let rows = (0..ctx.cfg.case.len())
+        .map(|c| {
+            let (g, d) = ctx.wm(c);
+            let case = &ctx.cfg.case[c];
+            let si = ctx.cfg.surface_index(&case.surface).unwrap_or(0);
+            let grid = ctx.cfg.grid(si, ctx.res.quick);
+            let mut r = vec![case.name.clone(), g, d, format!("{grid}"), ctx.material[c].name.clone()];
+            r.extend(ctx.ours(c).into_iter().skip(3));
+            r.extend([opt(case.thesis_k, 4), opt(case.thesis_n, 4)]);
+            r
+        })
+        .collect();
+    Some(Table {
+        name: "ensemble".into(),
+        title: format!("k and n over {} realisations per case (mean ± sd, mean ± 95 % CI)", ctx.res.seeds),
         header,
         rows,
     })
