@@ -3,8 +3,8 @@
 //! (axes, title, colour bar drawn by plotters) that embeds that PNG as its raster, so that a
 //! 1024² map is a few MB instead of a million SVG rectangles.
 
+use super::png_map::{encode_rgb, viridis};
 use crate::error::{Error, Result};
-use plotters::style::colors::colormaps::ViridisRGB;
 
 fn png_err(e: impl std::fmt::Display) -> Error {
     Error::Other(format!("PNG encoding failed: {e}"))
@@ -15,22 +15,12 @@ fn raster(z: &[f64], nx: usize, ny: usize) -> (Vec<u8>, f64, f64) {
     let lo = z.iter().cloned().filter(|v| v.is_finite()).fold(f64::INFINITY, f64::min);
     let hi = z.iter().cloned().filter(|v| v.is_finite()).fold(f64::NEG_INFINITY, f64::max);
     let span = if hi > lo { hi - lo } else { 1.0 };
-    let lut: Vec<[u8; 3]> = (0..1024)
-        .map(|k| {
-            let c = ViridisRGB::get_color(k as f64 / 1023.0);
-            [c.0, c.1, c.2]
-        })
-        .collect();
     let mut rgb = Vec::with_capacity(nx * ny * 3);
     for row in 0..ny {
         let j = ny - 1 - row;
         for i in 0..nx {
             let v = z[i * ny + j];
-            let c = if v.is_finite() {
-                lut[(((v - lo) / span) * 1023.0).round().clamp(0.0, 1023.0) as usize]
-            } else {
-                [128; 3]
-            };
+            let c = if v.is_finite() { viridis((v - lo) / span) } else { [128; 3] };
             rgb.extend_from_slice(&c);
         }
     }
@@ -40,28 +30,16 @@ fn raster(z: &[f64], nx: usize, ny: usize) -> (Vec<u8>, f64, f64) {
 /// PNG bytes of the height map `z[i * ny + j]` with pixel size dx × dy (m).
 pub fn height_png(z: &[f64], nx: usize, ny: usize, dx: f64, dy: f64) -> Result<Vec<u8>> {
     let (rgb, lo, hi) = raster(z, nx, ny);
-    let mut out = Vec::new();
-    {
-        let mut enc = png::Encoder::new(&mut out, nx as u32, ny as u32);
-        enc.set_color(png::ColorType::Rgb);
-        enc.set_depth(png::BitDepth::Eight);
-        enc.set_compression(png::Compression::Fast);
-        // Pixel aspect ratio for non-square pixels (pixels per unit inversely to their size).
-        let (px, py) = (1.0 / dx, 1.0 / dy);
-        let s = 1e6 / px.max(py);
-        enc.set_pixel_dims(Some(png::PixelDimensions {
-            xppu: (px * s).round().max(1.0) as u32,
-            yppu: (py * s).round().max(1.0) as u32,
-            unit: png::Unit::Unspecified,
-        }));
-        enc.add_text_chunk("Title".into(), "roughcontact height map (viridis, low to high)".into()).map_err(png_err)?;
-        enc.add_text_chunk("z range (m)".into(), format!("{lo:e} {hi:e}")).map_err(png_err)?;
-        enc.add_text_chunk("pixel size (m)".into(), format!("{dx:e} {dy:e}")).map_err(png_err)?;
-        let mut w = enc.write_header().map_err(png_err)?;
-        w.write_image_data(&rgb).map_err(png_err)?;
-        w.finish().map_err(png_err)?;
-    }
-    Ok(out)
+    // Pixel aspect ratio for non-square pixels (pixels per unit inversely to their size).
+    let (px, py) = (1.0 / dx, 1.0 / dy);
+    let s = 1e6 / px.max(py);
+    let ppu = ((px * s).round().max(1.0) as u32, (py * s).round().max(1.0) as u32);
+    let texts = [
+        ("Title", "roughcontact height map (viridis, low to high)".to_string()),
+        ("z range (m)", format!("{lo:e} {hi:e}")),
+        ("pixel size (m)", format!("{dx:e} {dy:e}")),
+    ];
+    encode_rgb(&rgb, nx, ny, &texts, Some(ppu)).map_err(png_err)
 }
 
 /// Standard base64 (RFC 4648) of `bytes`.

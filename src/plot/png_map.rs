@@ -2,7 +2,8 @@
 //! (block means above 1024 cells per side, integer magnification below 256), the viridis
 //! colour map, and a colour bar on the right. The title, unit and value range are stored as
 //! PNG text chunks (Title, Unit, Min, Max), there being no font rasteriser here.
-//! Written atomically through [`crate::report::write_atomic`].
+//! Written atomically through [`crate::report::write_atomic`]. [`encode_rgb`] and [`viridis`]
+//! are the one PNG encoder and colour map of both map writers (also [`super::height_png`]).
 
 use crate::error::{Error, Result};
 use plotters::style::colors::colormaps::ViridisRGB;
@@ -21,20 +22,50 @@ pub fn heat_map_png(path: &Path, nx: usize, ny: usize, values: &[f64], title: &s
     }
     let (img, w, h) = raster(nx, ny, values);
     let (lo, hi) = range(values);
+    let texts = [
+        ("Title", title.to_string()),
+        ("Unit", unit.to_string()),
+        ("Min", format!("{lo:e}")),
+        ("Max", format!("{hi:e}")),
+    ];
+    let bytes = encode_rgb(&img, w, h, &texts, None)
+        .map_err(|e| Error::Other(format!("PNG encoding of {}: {e}", path.display())))?;
+    crate::report::write_atomic(path, &bytes)
+}
+
+/// The viridis colour of t ∈ [0, 1] (clamped), the one colour map of every PNG map.
+pub fn viridis(t: f64) -> [u8; 3] {
+    let c = ViridisRGB::get_color(t.clamp(0.0, 1.0));
+    [c.0, c.1, c.2]
+}
+
+/// PNG bytes of an 8-bit RGB image (w × h, row-major from the top) with text chunks and an
+/// optional pixel aspect (pixels per unit along x and y): the one PNG encoder of the map
+/// writers (this file's heat maps and [`super::height_png`]).
+pub fn encode_rgb(
+    rgb: &[u8],
+    w: usize,
+    h: usize,
+    texts: &[(&str, String)],
+    pixels_per_unit: Option<(u32, u32)>,
+) -> std::result::Result<Vec<u8>, png::EncodingError> {
     let mut bytes = Vec::new();
     {
         let mut enc = png::Encoder::new(&mut bytes, w as u32, h as u32);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        let text = |e: png::EncodingError| Error::Other(format!("PNG encoding of {}: {e}", path.display()));
-        enc.add_text_chunk("Title".into(), title.into()).map_err(text)?;
-        enc.add_text_chunk("Unit".into(), unit.into()).map_err(text)?;
-        enc.add_text_chunk("Min".into(), format!("{lo:e}")).map_err(text)?;
-        enc.add_text_chunk("Max".into(), format!("{hi:e}")).map_err(text)?;
-        let mut wr = enc.write_header().map_err(text)?;
-        wr.write_image_data(&img).map_err(text)?;
+        enc.set_compression(png::Compression::Fast);
+        if let Some((xppu, yppu)) = pixels_per_unit {
+            enc.set_pixel_dims(Some(png::PixelDimensions { xppu, yppu, unit: png::Unit::Unspecified }));
+        }
+        for (key, value) in texts {
+            enc.add_text_chunk(key.to_string(), value.clone())?;
+        }
+        let mut wr = enc.write_header()?;
+        wr.write_image_data(rgb)?;
+        wr.finish()?;
     }
-    crate::report::write_atomic(path, &bytes)
+    Ok(bytes)
 }
 
 fn range(values: &[f64]) -> (f64, f64) {
@@ -60,8 +91,7 @@ fn raster(nx: usize, ny: usize, values: &[f64]) -> (Vec<u8>, usize, usize) {
         if !v.is_finite() {
             return [255, 255, 255];
         }
-        let c = ViridisRGB::get_color(((v - lo) / span).clamp(0.0, 1.0));
-        [c.0, c.1, c.2]
+        viridis((v - lo) / span)
     };
     let mut img = vec![255u8; w * h * 3];
     for r in 0..rows {
