@@ -12,6 +12,7 @@
 //! [`interrupted`] and store nothing), then prints one line saying what was interrupted and
 //! exits with 128 + signal (130 for SIGINT, 143 for SIGTERM). Nothing here is numerical.
 
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicI32, AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -175,7 +176,10 @@ pub fn exit_interrupted(sig: i32) -> ! {
         }
     }
     terminate_children(libc::SIGKILL);
-    eprintln!("error: {}", interruption_message(sig));
+    // Not eprintln!: that panics when stderr is gone (a closed pipe, the usual case when the
+    // run was stopped with its pipeline), which would end the watcher thread and leave the
+    // run going.
+    let _ = writeln!(std::io::stderr(), "error: {}", interruption_message(sig));
     std::process::exit(128 + sig)
 }
 

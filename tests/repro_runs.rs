@@ -118,6 +118,25 @@ fn study_killed_at_random_points_and_resumed_equals_a_fresh_run() {
 }
 
 #[test]
+fn sigterm_stops_a_run_whose_stderr_pipe_is_closed() {
+    // A run stopped with its pipeline (`roughcontact study ... 2>&1 | head`): the reader of its
+    // stderr is gone when the signal arrives. The run must still stop, with 143.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("closed");
+    let mut child = study(&out, 1).spawn().unwrap();
+    let pid = child.id();
+    drop(child.stderr.take());
+    assert!(wait_for(|| holds_lock(&out, pid) || matches!(child.try_wait(), Ok(Some(_)))));
+    signal(&child, "-TERM");
+    let mut status = None;
+    assert!(wait_for(|| {
+        status = child.try_wait().unwrap();
+        status.is_some()
+    }));
+    assert_eq!(status.unwrap().code(), Some(143));
+}
+
+#[test]
 fn same_results_with_one_and_two_threads() {
     let (_keep, one) = fresh();
     let dir = tempfile::tempdir().unwrap();

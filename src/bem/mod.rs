@@ -9,7 +9,7 @@
 //! elastic-perfectly-plastic model of BEM codes; no hardening). [`drivers`] step the approach
 //! δ (displacement control, the thesis protocol) or the total force (load control);
 //! [`profile`] is the plane-strain variant for a surface that varies in x only; [`solver`] is
-//! the `ContactSolver`. Equations: docs/theory.md (BEM section); Johnson, Contact Mechanics
+//! the `ContactSolver`. Equations: docs/theory.md §2.1; Johnson, Contact Mechanics
 //! (1985), ch. 3 and 13.
 
 pub mod cg;
