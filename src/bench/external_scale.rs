@@ -5,7 +5,8 @@
 //! the Gmsh run; peak memory is the summed resident set of the solver's process tree
 //! (built-in: the whole bench process, sampled by the solver's caller). The error column is
 //! the largest relative force difference from the built-in solver on that mesh. A solver
-//! that is not installed or fails is left out (its row is missing). `quick`: 9 × 9 and
+//! that fails or hits its timeout gets a row "not finished: why" with the seconds until it
+//! stopped and no error (NaN); a built-in failure leaves the whole case out. `quick`: 9 × 9 and
 //! 13 × 13 grids, 4 steps. Each run happens once (minutes each at full size).
 
 use super::BenchRow;
@@ -13,6 +14,7 @@ use crate::external::{CalculiX, FenicsX, FreeFem};
 use crate::fe::case::{ContactCase, ContactSolver, ForceCurve, Material, MeshSpec, Mesher, Space, WorkDir};
 use crate::solvers::BuiltinOnGmsh;
 use crate::surface::{HeightMap, SurfaceKind, WmParams};
+use std::time::Instant;
 
 fn case(grid: usize, steps: usize, material: Material) -> Option<ContactCase> {
     let kind = SurfaceKind::Wm(WmParams { ridges: 10, seed: 1, ..WmParams::default() });
@@ -28,42 +30,61 @@ fn case(grid: usize, steps: usize, material: Material) -> Option<ContactCase> {
 }
 
 fn rows_for(label: &str, case: &ContactCase, solvers: &[Box<dyn ContactSolver>]) -> Vec<BenchRow> {
-    let run = |s: &dyn ContactSolver| -> Option<ForceCurve> {
-        let c = s.solve(case, &WorkDir::temporary().ok()?);
-        if let Err(e) = &c {
+    // Ok(curve), or Err((solver, seconds until it failed, the one-line reason)).
+    let run = |s: &dyn ContactSolver| -> Result<ForceCurve, (String, f64, String)> {
+        let start = Instant::now();
+        let c = WorkDir::temporary().and_then(|w| s.solve(case, &w));
+        c.map_err(|e| {
             eprintln!("bench external: {} on {label}: {e}", s.name());
-        }
-        c.ok()
-    };
-    let Some(reference) = run(&BuiltinOnGmsh::default()) else { return Vec::new() };
-    let mut curves = vec![reference.clone()];
-    curves.extend(solvers.iter().filter_map(|s| run(s.as_ref())));
-    curves
-        .into_iter()
-        .map(|c| {
-            let error = c
-                .points
-                .iter()
-                .zip(&reference.points)
-                .filter(|(_, q)| q.force > 0.0)
-                .map(|(p, q)| ((p.force - q.force) / q.force).abs())
-                .fold(0.0, f64::max);
-            eprintln!(
-                "bench external: {label} {}: {} DOFs, {:.1} s, peak {:?} B, error {error:.2e}",
-                c.solver, c.dofs, c.seconds, c.peak_memory_bytes
-            );
-            BenchRow {
-                case: format!("{label}, error vs builtin-gmsh"),
-                method: c.solver.clone(),
-                parameter: format!("dofs={}", c.dofs),
-                error,
-                seconds: c.seconds,
-                seconds_spread: 0.0,
-                evaluations: Some(c.dofs as u64),
-                peak_memory_bytes: c.peak_memory_bytes,
-            }
+            (s.name().to_string(), start.elapsed().as_secs_f64(), e.to_string())
         })
-        .collect()
+    };
+    let Ok(reference) = run(&BuiltinOnGmsh::default()) else { return Vec::new() };
+    let row =
+        |method: String, parameter: String, error: f64, seconds: f64, dofs: Option<u64>, peak: Option<u64>| BenchRow {
+            case: format!("{label}, error vs builtin-gmsh"),
+            method,
+            parameter,
+            error,
+            seconds,
+            seconds_spread: 0.0,
+            evaluations: dofs,
+            peak_memory_bytes: peak,
+        };
+    let mut rows = Vec::new();
+    let results = std::iter::once(Ok(reference.clone())).chain(solvers.iter().map(|s| run(s.as_ref())));
+    for result in results {
+        match result {
+            Ok(c) => {
+                let error = c
+                    .points
+                    .iter()
+                    .zip(&reference.points)
+                    .filter(|(_, q)| q.force > 0.0)
+                    .map(|(p, q)| ((p.force - q.force) / q.force).abs())
+                    .fold(0.0, f64::max);
+                eprintln!(
+                    "bench external: {label} {}: {} DOFs, {:.1} s, peak {:?} B, error {error:.2e}",
+                    c.solver, c.dofs, c.seconds, c.peak_memory_bytes
+                );
+                rows.push(row(
+                    c.solver.clone(),
+                    format!("dofs={}", c.dofs),
+                    error,
+                    c.seconds,
+                    Some(c.dofs as u64),
+                    c.peak_memory_bytes,
+                ));
+            }
+            // Measured, not finished (a timeout or a failure): the seconds until it stopped and
+            // why, no error (NaN) and no curve.
+            Err((name, seconds, why)) => {
+                let why: String = why.chars().take(120).collect();
+                rows.push(row(name, format!("not finished: {why}"), f64::NAN, seconds, None, None));
+            }
+        }
+    }
+    rows
 }
 
 /// The thesis-sized rows (every solver, elastic and bilinear) and the scale-out rows.

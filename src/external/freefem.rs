@@ -10,7 +10,11 @@
 //! Gmsh cells is the same discretisation as Gmsh's order-2 mesh. Contact by a nodal
 //! primal-dual active set on the top nodes (exact penalty tgv = 1e30 for the active
 //! constraints, gap tolerance 1e-10 δ_max), each solve by MUMPS. P = Σ λ_i.
-//! Elastic-plastic cases are refused (the scripts are linear elastic).
+//! Elastic-plastic (bilinear, P1 only): von Mises with linear isotropic hardening
+//! H = E E_t / (E - E_t), the plastic state one P0 value per cell (exact: a P1 cell has one
+//! strain), radial return with the consistent tangent and Newton merged with the active set
+//! (docs/theory.md; the same update as [`crate::fe::material`]). Quadratic elements with
+//! plasticity are refused (a P0 state is not exact there; FEniCSx does them).
 
 use super::gmsh::{Gmsh, MeshFormat};
 use super::process::{render, write_file, Invocation, Program};
@@ -50,13 +54,19 @@ impl FreeFem {
     /// The `.edp` script for `case`, reading `mesh_file` and writing [`OUTPUT`].
     pub fn script(case: &ContactCase, mesh_file: &str) -> Result<String> {
         case.validate()?;
-        if let Material::Bilinear { .. } = case.material {
-            return Err(Error::param(
-                "material",
-                "bilinear",
-                "the FreeFEM script is linear elastic only (use calculix for plasticity)",
-            ));
-        }
+        let (plastic, yield_strength, hardening) = match case.material {
+            Material::Elastic { .. } => (0, 0.0, 0.0),
+            Material::Bilinear { yield_strength, .. } => {
+                if case.mesh.order != 1 {
+                    return Err(Error::param(
+                        "order",
+                        case.mesh.order,
+                        "the FreeFEM script is elastic-plastic on linear elements only (use fenicsx for quadratic elastic-plastic)",
+                    ));
+                }
+                (1, yield_strength, case.material.hardening_modulus().unwrap_or(0.0))
+            }
+        };
         let (template, depth) = match case.space {
             Space::ThreeD => (TEMPLATE, 1.0),
             Space::TwoD => (TEMPLATE_2D, case.surface.length),
@@ -73,6 +83,9 @@ impl FreeFem {
                 ("flat_start", format!("{:e}", flat_start(case))),
                 ("deltas", number_list(&case.deltas())),
                 ("gap_tol", format!("{:e}", 1e-10 * case.delta_max)),
+                ("plastic", plastic.to_string()),
+                ("yield_strength", format!("{yield_strength:e}")),
+                ("hardening", format!("{hardening:e}")),
             ],
         )
     }
@@ -102,7 +115,7 @@ impl FreeFem {
             run: self.invocation(case),
             output: OUTPUT,
             tested_with: "FreeFem++ 4.9 (Debian 12 freefem++, libfreefem++), Gmsh 4.8.4",
-            description: "FreeFEM 4.9: linear elastic block (3D or plane strain), rigid frictionless flat, nodal primal-dual active set on the top nodes, MUMPS.",
+            description: "FreeFEM 4.9: elastic or elastic-plastic (P1) block (3D or plane strain), rigid frictionless flat, nodal primal-dual active set on the top nodes, MUMPS.",
         })
     }
 }

@@ -1,0 +1,105 @@
+//! FreeFEM elastic-plastic (templates/contact_2d.edp and templates/contact.edp, PLASTIC = 1:
+//! von Mises, bilinear isotropic hardening, P0 plastic state on P1 cells, radial return with
+//! the consistent tangent) against the built-in solver on the same Gmsh mesh: the default case
+//! (the thesis's M = 1 surface, which `--space auto` solves in plane strain) and a small 3D
+//! rough block. Needs gmsh and FreeFem++ (skips without them, via tests/common).
+
+mod common;
+
+use roughcontact::external::{sample_rough_case, FreeFem};
+use roughcontact::fe::case::{ContactCase, ContactSolver, ForceCurve, Material, MeshSpec, Mesher, Space, WorkDir};
+use roughcontact::solvers::BuiltinOnGmsh;
+use roughcontact::surface::{HeightMap, SurfaceKind, WmParams};
+
+/// The docs/theory.md values Y = 250 MPa, E_t = 10 GPa (strongly plastic on these surfaces).
+const BILINEAR: Material =
+    Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 250e6, tangent_modulus: 10e9 };
+
+/// The default case of `static` (as in tests/external_2d.rs): WM with the thesis parameters,
+/// M = 1, seed 1, a 50-point grid, plane strain, Gmsh mesh (refinement 1, grading 8),
+/// δ_max = 0.3 (z_max - z_min).
+fn default_case(material: Material, steps: usize) -> ContactCase {
+    let surface = HeightMap::generate(&SurfaceKind::Wm(WmParams::default()), 50).unwrap();
+    assert!(surface.is_extruded_in_y(), "M = 1 must be solved in plane strain by --space auto");
+    let s = surface.stats();
+    ContactCase {
+        surface,
+        space: Space::TwoD,
+        mesh: MeshSpec { mesher: Mesher::Gmsh, refinement: 1, layers: 1, grading: 8.0, order: 1 },
+        material,
+        delta_max: 0.3 * (s.z_max - s.z_min),
+        steps,
+    }
+}
+
+fn run(s: &dyn ContactSolver, case: &ContactCase) -> ForceCurve {
+    let c = s.solve(case, &WorkDir::temporary().unwrap()).unwrap_or_else(|e| panic!("{}: {e}", s.name()));
+    eprintln!(
+        "{}: {} dofs, {:.2} s, P = {:?}",
+        c.solver,
+        c.dofs,
+        c.seconds,
+        c.points.iter().map(|p| p.force).collect::<Vec<_>>()
+    );
+    c
+}
+
+fn max_rel_diff(a: &ForceCurve, b: &ForceCurve) -> f64 {
+    assert_eq!(a.points.len(), b.points.len());
+    a.points.iter().zip(&b.points).map(|(p, q)| ((p.force - q.force) / q.force).abs()).fold(0.0, f64::max)
+}
+
+#[test]
+fn freefem_elastic_plastic_plane_strain_agrees_with_the_builtin_solver() {
+    if !common::have(&["gmsh", "freefem"]) {
+        return;
+    }
+    let case = default_case(BILINEAR, 8);
+    let builtin = run(&BuiltinOnGmsh::default(), &case);
+    let elastic = run(&BuiltinOnGmsh::default(), &default_case(common::STEEL, 8));
+    let ff = run(&FreeFem::default(), &case);
+    assert_eq!(ff.dofs, builtin.dofs, "the same Gmsh mesh");
+    let (p, e) = (builtin.points.last().unwrap().force, elastic.points.last().unwrap().force);
+    assert!(p < 0.95 * e, "plastic {p} vs elastic {e}: the case must yield");
+    let d = max_rel_diff(&ff, &builtin);
+    eprintln!("2D plastic: freefem vs builtin {d:e}");
+    // The same return map and consistent tangent on one point per P1 triangle; the difference
+    // is the load path (the built-in solver may cut a δ step into sub-increments, the FreeFEM
+    // script never). Stated tolerance: 5e-3 (as FEniCSx, which has the same full steps).
+    assert!(d < 5e-3, "FreeFEM 2D plastic vs builtin {d}");
+}
+
+#[test]
+fn freefem_elastic_plastic_3d_agrees_with_the_builtin_solver() {
+    if !common::have(&["gmsh", "freefem"]) {
+        return;
+    }
+    // A 5 × 5 rough block (a few hundred DOFs) with Y = 1619 MPa: some tetrahedra yield, not all.
+    let material = Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 1619e6, tangent_modulus: 10e9 };
+    let case = sample_rough_case(material, 5).unwrap();
+    let elastic = run(&BuiltinOnGmsh::default(), &sample_rough_case(common::STEEL, 5).unwrap());
+    let builtin = run(&BuiltinOnGmsh::default(), &case);
+    let ff = run(&FreeFem::default(), &case);
+    assert_eq!(ff.dofs, builtin.dofs, "the same Gmsh mesh");
+    let (p, e) = (builtin.points.last().unwrap().force, elastic.points.last().unwrap().force);
+    assert!(p < 0.99 * e, "plastic {p} vs elastic {e}: the case must yield");
+    let d = max_rel_diff(&ff, &builtin);
+    eprintln!("3D plastic: freefem vs builtin {d:e}");
+    // Stated tolerance as in 2D (same update, full δ steps in FreeFEM).
+    assert!(d < 5e-3, "FreeFEM 3D plastic vs builtin {d}");
+}
+
+#[test]
+fn freefem_refuses_elastic_plastic_on_quadratic_elements_naming_the_order() {
+    // No program needed: the script is refused before anything runs.
+    let mut case = default_case(BILINEAR, 2);
+    case.mesh.order = 2;
+    let e = FreeFem::script(&case, "block22.msh").unwrap_err().to_string();
+    assert!(e.contains("order") && e.contains('2') && e.contains("fenicsx"), "{e}");
+    case.mesh.order = 1;
+    let script = FreeFem::script(&case, "block22.msh").unwrap();
+    assert!(script.contains("int PLASTIC = 1;"), "the bilinear case renders the plastic path");
+    // H = E E_t / (E - E_t) = 200e9 * 10e9 / 190e9.
+    let h = 200e9 * 10e9 / 190e9;
+    assert!(script.contains(&format!("real HARD = {h:e};")), "hardening modulus {h:e} in the script");
+}
