@@ -65,7 +65,8 @@ fn freefem_elastic_plastic_plane_strain_agrees_with_the_builtin_solver() {
     eprintln!("2D plastic: freefem vs builtin {d:e}");
     // The same return map and consistent tangent on one point per P1 triangle; the difference
     // is the load path (the built-in solver may cut a δ step into sub-increments, the FreeFEM
-    // script never). Stated tolerance: 5e-3 (as FEniCSx, which has the same full steps).
+    // script never): measured 8.5e-4 at the first plastic step, as FEniCSx (tests/external_2d.rs),
+    // which has the same full steps. Stated tolerance: 5e-3.
     assert!(d < 5e-3, "FreeFEM 2D plastic vs builtin {d}");
 }
 
@@ -85,7 +86,8 @@ fn freefem_elastic_plastic_3d_agrees_with_the_builtin_solver() {
     assert!(p < 0.99 * e, "plastic {p} vs elastic {e}: the case must yield");
     let d = max_rel_diff(&ff, &builtin);
     eprintln!("3D plastic: freefem vs builtin {d:e}");
-    // Stated tolerance as in 2D (same update, full δ steps in FreeFEM).
+    // Measured 1.8e-10 (the built-in solver takes full steps here too); stated tolerance as in
+    // 2D, since a sub-increment of the built-in solver changes the load path.
     assert!(d < 5e-3, "FreeFEM 3D plastic vs builtin {d}");
 }
 
