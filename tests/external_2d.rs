@@ -3,52 +3,23 @@
 //! solver on the same Gmsh mesh, elastic and elastic-plastic. Needs gmsh, FreeFem++, ccx and
 //! /usr/bin/python3 with dolfinx (CI installs them).
 
+mod common;
+
+use common::solver_cases::{default_case, max_rel_diff, run, BILINEAR};
+use common::STEEL;
 use roughcontact::external::{CalculiX, FenicsX, FreeFem};
-use roughcontact::fe::case::{ContactCase, ContactSolver, ForceCurve, Material, MeshSpec, Mesher, Space, WorkDir};
+use roughcontact::fe::case::{ContactCase, ContactSolver, Material};
 use roughcontact::solvers::BuiltinOnGmsh;
-use roughcontact::surface::{HeightMap, SurfaceKind, WmParams};
 
-const STEEL: Material = Material::Elastic { young: 200e9, poisson: 0.3 };
-/// The docs/theory.md values Y = 250 MPa, E_t = 10 GPa (strongly plastic on these surfaces).
-const BILINEAR: Material =
-    Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 250e6, tangent_modulus: 10e9 };
-
-/// The default case of `static`: WM with the thesis parameters, M = 1 ridge, seed 1, a 50-point
-/// grid, plane strain (the surface varies in x only), Gmsh mesh with refinement 1 and grading
-/// 8; δ_max = 0.3 (z_max - z_min).
-fn default_case(material: Material, steps: usize) -> ContactCase {
-    let surface = HeightMap::generate(&SurfaceKind::Wm(WmParams::default()), 50).unwrap();
-    assert!(surface.is_extruded_in_y(), "M = 1 must be solved in plane strain by --space auto");
-    let s = surface.stats();
-    ContactCase {
-        surface,
-        space: Space::TwoD,
-        mesh: MeshSpec { mesher: Mesher::Gmsh, refinement: 1, layers: 1, grading: 8.0, order: 1 },
-        material,
-        delta_max: 0.3 * (s.z_max - s.z_min),
-        steps,
-    }
+/// Every program these tests run (skip, saying so, when one is missing: tests/common).
+fn have_all() -> bool {
+    common::have(&["gmsh", "freefem", "calculix", "fenicsx"])
 }
-
-fn run(s: &dyn ContactSolver, case: &ContactCase) -> ForceCurve {
-    let c = s.solve(case, &WorkDir::temporary().unwrap()).unwrap_or_else(|e| panic!("{}: {e}", s.name()));
-    eprintln!(
-        "{}: {} dofs, {:.2} s, P = {:?}",
-        c.solver,
-        c.dofs,
-        c.seconds,
-        c.points.iter().map(|p| p.force).collect::<Vec<_>>()
-    );
-    c
-}
-
-fn max_rel_diff(a: &ForceCurve, b: &ForceCurve) -> f64 {
-    assert_eq!(a.points.len(), b.points.len());
-    a.points.iter().zip(&b.points).map(|(p, q)| ((p.force - q.force) / q.force).abs()).fold(0.0, f64::max)
-}
-
 #[test]
 fn every_fe_solver_agrees_with_the_builtin_one_on_the_default_plane_strain_case() {
+    if !have_all() {
+        return;
+    }
     let case = default_case(STEEL, 4);
     let builtin = run(&BuiltinOnGmsh::default(), &case);
     let (ff, fx, cx) =
@@ -73,6 +44,9 @@ fn every_fe_solver_agrees_with_the_builtin_one_on_the_default_plane_strain_case(
 
 #[test]
 fn elastic_plastic_plane_strain_agrees_with_the_builtin_solver() {
+    if !have_all() {
+        return;
+    }
     let case = default_case(BILINEAR, 8);
     let elastic = run(&BuiltinOnGmsh::default(), &default_case(STEEL, 8));
     let builtin = run(&BuiltinOnGmsh::default(), &case);
@@ -95,6 +69,9 @@ fn elastic_plastic_plane_strain_agrees_with_the_builtin_solver() {
 
 #[test]
 fn elastic_plastic_on_quadratic_elements_agrees_with_the_builtin_solver() {
+    if !have_all() {
+        return;
+    }
     // P2 / Tri6 and Tet10 with the degree-2 rule (3 / 4 points) in both codes.
     let mut plane = default_case(BILINEAR, 8);
     plane.mesh.order = 2;
@@ -124,6 +101,9 @@ fn csv_forces(path: &std::path::Path) -> Vec<f64> {
 
 #[test]
 fn plane_strain_decks_run_by_run_sh_alone_give_the_toolkit_curve() {
+    if !have_all() {
+        return;
+    }
     // `deck` on the default surface (M = 1: --space auto gives plane strain), then `sh run.sh`.
     let out = tempfile::tempdir().unwrap();
     let case = ContactCase { delta_max: 5e-9, steps: 3, ..default_case(STEEL, 3) };

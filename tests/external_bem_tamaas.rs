@@ -3,6 +3,8 @@
 //! repeat): the same kernel ũ = 2 p̃/(E* |q|) on the same grid, so the forces at equal δ agree to
 //! the solvers' tolerances. Needs a python3 that imports tamaas and the `bem` solver.
 
+mod common;
+
 use std::process::Command;
 
 const CASE: &str = r#"[surface]
@@ -28,16 +30,14 @@ fn bem_and_tamaas_agree_on_a_periodic_256_grid() {
         eprintln!("skipped: the bem solver is not registered in this build");
         return;
     }
-    let venv = std::path::Path::new("/work/venvs/tamaas/bin/python3");
+    let Some(python) = common::tamaas_python() else { return };
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("case.toml");
     std::fs::write(&p, CASE).unwrap();
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_roughcontact"));
     cmd.arg("compare").arg(&p).args(["--solvers", "bem,tamaas", "--tolerance", "1e-6", "--json", "-o"]);
     cmd.arg(dir.path().join("out"));
-    if venv.exists() && std::env::var_os("TAMAAS_PYTHON").is_none() {
-        cmd.env("TAMAAS_PYTHON", venv);
-    }
+    cmd.env("TAMAAS_PYTHON", python);
     let o = cmd.output().unwrap();
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap_or(serde_json::Value::Null);
     assert!(o.status.success(), "{}\n{v}", String::from_utf8_lossy(&o.stderr));

@@ -6,48 +6,10 @@
 
 mod common;
 
+use common::solver_cases::{default_case, max_rel_diff, run, BILINEAR};
 use roughcontact::external::{sample_rough_case, FreeFem};
-use roughcontact::fe::case::{ContactCase, ContactSolver, ForceCurve, Material, MeshSpec, Mesher, Space, WorkDir};
+use roughcontact::fe::case::Material;
 use roughcontact::solvers::BuiltinOnGmsh;
-use roughcontact::surface::{HeightMap, SurfaceKind, WmParams};
-
-/// The docs/theory.md values Y = 250 MPa, E_t = 10 GPa (strongly plastic on these surfaces).
-const BILINEAR: Material =
-    Material::Bilinear { young: 200e9, poisson: 0.3, yield_strength: 250e6, tangent_modulus: 10e9 };
-
-/// The default case of `static` (as in tests/external_2d.rs): WM with the thesis parameters,
-/// M = 1, seed 1, a 50-point grid, plane strain, Gmsh mesh (refinement 1, grading 8),
-/// δ_max = 0.3 (z_max - z_min).
-fn default_case(material: Material, steps: usize) -> ContactCase {
-    let surface = HeightMap::generate(&SurfaceKind::Wm(WmParams::default()), 50).unwrap();
-    assert!(surface.is_extruded_in_y(), "M = 1 must be solved in plane strain by --space auto");
-    let s = surface.stats();
-    ContactCase {
-        surface,
-        space: Space::TwoD,
-        mesh: MeshSpec { mesher: Mesher::Gmsh, refinement: 1, layers: 1, grading: 8.0, order: 1 },
-        material,
-        delta_max: 0.3 * (s.z_max - s.z_min),
-        steps,
-    }
-}
-
-fn run(s: &dyn ContactSolver, case: &ContactCase) -> ForceCurve {
-    let c = s.solve(case, &WorkDir::temporary().unwrap()).unwrap_or_else(|e| panic!("{}: {e}", s.name()));
-    eprintln!(
-        "{}: {} dofs, {:.2} s, P = {:?}",
-        c.solver,
-        c.dofs,
-        c.seconds,
-        c.points.iter().map(|p| p.force).collect::<Vec<_>>()
-    );
-    c
-}
-
-fn max_rel_diff(a: &ForceCurve, b: &ForceCurve) -> f64 {
-    assert_eq!(a.points.len(), b.points.len());
-    a.points.iter().zip(&b.points).map(|(p, q)| ((p.force - q.force) / q.force).abs()).fold(0.0, f64::max)
-}
 
 #[test]
 fn freefem_elastic_plastic_plane_strain_agrees_with_the_builtin_solver() {

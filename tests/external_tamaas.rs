@@ -1,12 +1,13 @@
 //! Tamaas (the periodic FFT-BEM package) run by the toolkit, verified on its own against the
 //! Westergaard wavy surface. Needs a python3 that imports tamaas (`TAMAAS_PYTHON`, or on PATH;
-//! CI: `python3 -m venv /work/venvs/tamaas && /work/venvs/tamaas/bin/pip install tamaas`).
+//! the venv .ci/run makes; skips, saying so, where none has it, see tests/common).
+
+mod common;
 
 use roughcontact::error::Error;
 use roughcontact::external::Tamaas;
 use roughcontact::fe::case::{ContactCase, ContactSolver, Material, MeshSpec, Mesher, Space, WorkDir};
 use roughcontact::surface::HeightMap;
-use std::path::PathBuf;
 
 const E: f64 = 200e9;
 const NU: f64 = 0.3;
@@ -32,12 +33,10 @@ fn case(surface: HeightMap, space: Space, delta_max: f64, steps: usize) -> Conta
     }
 }
 
-/// Tamaas with an explicit interpreter: $TAMAAS_PYTHON (as .ci/run sets it), else the
-/// development venv /work/venvs/tamaas; None leaves the PATH search to the solver.
-fn tamaas() -> Tamaas {
-    let venv = PathBuf::from("/work/venvs/tamaas/bin/python3");
-    let python = std::env::var_os("TAMAAS_PYTHON").map(PathBuf::from).or_else(|| venv.exists().then_some(venv));
-    Tamaas { python, ..Tamaas::default() }
+/// Tamaas with the interpreter the tests find (tests/common: $TAMAAS_PYTHON, the .ci/run venv,
+/// or python3); None (after the skip notice) when no Python imports tamaas.
+fn tamaas() -> Option<Tamaas> {
+    common::tamaas_python().map(|python| Tamaas { python: Some(python), ..Tamaas::default() })
 }
 
 /// Westergaard (1939); Johnson, Greenwood & Higginson (1985), "The contact of elastic regular
@@ -59,9 +58,10 @@ fn tamaas_matches_westergaard_on_the_wavy_surface_in_both_spaces() {
     let p_star = std::f64::consts::PI * e_star * a / l;
     let ratios = [0.05, 0.2, 0.5, 0.8, 1.5];
     let loads: Vec<f64> = ratios.iter().map(|r| r * p_star * l * l).collect();
+    let Some(tamaas) = tamaas() else { return };
     for space in [Space::TwoD, Space::ThreeD] {
         let c = case(wavy(n, a, l), space, a, 4);
-        let curve = tamaas().approach_at_loads(&c, &loads, &WorkDir::temporary().unwrap()).unwrap();
+        let curve = tamaas.approach_at_loads(&c, &loads, &WorkDir::temporary().unwrap()).unwrap();
         assert_eq!(curve.solver, "tamaas");
         for (r, p) in ratios.iter().zip(&curve.points) {
             let exact = westergaard_approach(*r, a);
@@ -86,10 +86,11 @@ fn displacement_control_inverts_load_control() {
     // are the same solution: each force put back by load control gives its δ to 1e-8.
     let (l, a) = (1e-6, 1e-9);
     let c = case(wavy(65, a, l), Space::ThreeD, 0.9 * a, 3);
-    let by_delta = tamaas().solve(&c, &WorkDir::temporary().unwrap()).unwrap();
+    let Some(tamaas) = tamaas() else { return };
+    let by_delta = tamaas.solve(&c, &WorkDir::temporary().unwrap()).unwrap();
     assert!(by_delta.points.windows(2).all(|w| w[1].force > w[0].force && w[0].force > 0.0));
     let loads: Vec<f64> = by_delta.points.iter().map(|p| p.force).collect();
-    let by_load = tamaas().approach_at_loads(&c, &loads, &WorkDir::temporary().unwrap()).unwrap();
+    let by_load = tamaas.approach_at_loads(&c, &loads, &WorkDir::temporary().unwrap()).unwrap();
     for (p, q) in by_delta.points.iter().zip(&by_load.points) {
         assert!((p.delta - q.delta).abs() < 1e-8 * p.delta, "delta {:e} vs {:e}", p.delta, q.delta);
     }
@@ -111,10 +112,7 @@ fn a_missing_tamaas_names_the_pip_command() {
 #[test]
 fn static_and_deck_with_tamaas() {
     // `static --solver tamaas --python P` on a 3D surface, and its deck run by run.sh alone.
-    let Some(python) = tamaas().python else {
-        eprintln!("skipped: neither TAMAAS_PYTHON nor /work/venvs/tamaas is set up");
-        return;
-    };
+    let Some(python) = common::tamaas_python() else { return };
     let dir = tempfile::tempdir().unwrap();
     let common =
         ["--ridges", "3", "--seed", "7", "--grid", "17", "--space", "3d", "--delta-max", "2e-9", "--steps", "3"];

@@ -2,7 +2,9 @@
 //! file of each format, Rq (its `Sq`), rms slope (`rms_gradient`), rms curvature
 //! (`rms_curvature_from_area`) and the isotropic PSD (`power_spectrum_from_area`, Hann window,
 //! log bins) agree to 1e-9 relative. Runs when `SURFACETOPOGRAPHY_PYTHON` names a Python with
-//! SurfaceTopography, or /work/venvs/st/bin/python has it; otherwise skips, saying so.
+//! SurfaceTopography, or the venv .ci/run makes has it; otherwise skips, saying so (tests/common).
+
+mod common;
 
 use roughcontact::topography::analysis::{analyse, Options};
 use roughcontact::topography::detrend::Detrend;
@@ -12,14 +14,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn python() -> Option<PathBuf> {
-    let candidates: Vec<PathBuf> = std::env::var_os("SURFACETOPOGRAPHY_PYTHON")
-        .map(PathBuf::from)
-        .into_iter()
-        .chain([PathBuf::from("/work/venvs/st/bin/python")])
-        .collect();
-    candidates.into_iter().find(|p| {
-        Command::new(p).args(["-c", "import SurfaceTopography"]).output().map(|o| o.status.success()).unwrap_or(false)
-    })
+    common::python_with("SurfaceTopography", "SURFACETOPOGRAPHY_PYTHON", "surfacetopography", "SurfaceTopography")
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -29,7 +24,6 @@ fn rel(a: f64, b: f64) -> f64 {
 #[test]
 fn agrees_with_surfacetopography_on_every_format() {
     let Some(py) = python() else {
-        eprintln!("SKIPPED: SurfaceTopography not found (set SURFACETOPOGRAPHY_PYTHON to a Python that has it)");
         return;
     };
     let dir = tempfile::tempdir().unwrap();

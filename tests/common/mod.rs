@@ -2,6 +2,8 @@
 // Each test crate uses only some of them.
 #![allow(dead_code)]
 
+pub mod solver_cases;
+
 use roughcontact::fe::Material;
 use std::path::PathBuf;
 use std::process::Command;
@@ -34,9 +36,14 @@ fn present(check: &str) -> bool {
 }
 
 /// The one skip of the test suite: print a notice naming what is missing and how to install
-/// it, or panic when [`REQUIRE_EXTERNAL`] is `1`.
+/// it (`apt-get install PACKAGE`), or panic when [`REQUIRE_EXTERNAL`] is `1`.
 pub fn skip(what: &str, package: &str) {
-    let notice = format!("skipped: {what} not installed (apt-get install {package})");
+    skip_with(what, &format!("apt-get install {package}"));
+}
+
+/// [`skip`] with any install hint.
+pub fn skip_with(what: &str, install: &str) {
+    let notice = format!("skipped: {what} not installed ({install})");
     if std::env::var(REQUIRE_EXTERNAL).is_ok_and(|v| v == "1") {
         panic!("{notice}, and {REQUIRE_EXTERNAL}=1 makes a skip a failure");
     }
@@ -75,4 +82,37 @@ pub fn installed(program: &str, package: &str) -> Option<PathBuf> {
             None
         }
     }
+}
+
+/// A Python interpreter that imports `module` (a peer installed with pip in a virtual
+/// environment): `$VAR` when set (as .ci/run sets TAMAAS_PYTHON and
+/// SURFACETOPOGRAPHY_PYTHON), else the venv .ci/run creates
+/// (`~/.cache/roughcontact-venvs/<venv>/bin/python`), else `python3` on the PATH. None after
+/// [`skip`] (naming the pip command) when none imports it.
+pub fn python_with(module: &str, var: &str, venv: &str, pip: &str) -> Option<PathBuf> {
+    let cache = std::env::var_os("XDG_CACHE_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")));
+    let candidates: Vec<PathBuf> = std::env::var_os(var)
+        .map(PathBuf::from)
+        .into_iter()
+        .chain(cache.map(|c| c.join("roughcontact-venvs").join(venv).join("bin/python")))
+        .chain([PathBuf::from("python3")])
+        .collect();
+    let imports = |p: &PathBuf| {
+        Command::new(p).args(["-c", &format!("import {module}")]).output().is_ok_and(|o| o.status.success())
+    };
+    if let Some(p) = candidates.into_iter().find(imports) {
+        return Some(p);
+    }
+    skip_with(
+        &format!("a Python with {module} (set {var})"),
+        &format!("python3 -m venv ~/.cache/roughcontact-venvs/{venv}, then its bin/pip install {pip}"),
+    );
+    None
+}
+
+/// The Python with Tamaas ([`python_with`]).
+pub fn tamaas_python() -> Option<PathBuf> {
+    python_with("tamaas", "TAMAAS_PYTHON", "tamaas", "'tamaas==2.9.*'")
 }
