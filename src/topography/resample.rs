@@ -12,6 +12,13 @@ use crate::surface::HeightMap;
 /// side wanted (None: native where possible, else the finer pixel size). No missing points.
 pub fn to_height_map(t: &Topography, n: Option<usize>) -> Result<(HeightMap, String)> {
     require(t.missing() == 0, "missing", t.missing(), "fill the missing points before resampling")?;
+    let (lx, ly) = ((t.nx - 1) as f64 * t.dx, (t.ny - 1) as f64 * t.dy);
+    require(
+        lx.is_finite() && ly.is_finite() && lx > 0.0 && ly > 0.0,
+        "pixel_size",
+        format!("{:e} x {:e}", t.dx, t.dy),
+        "the surface's size (points x pixel size) must be finite and > 0 m",
+    )?;
     let native = t.nx == t.ny && t.square_pixels() && n.is_none_or(|n| n == t.nx);
     if native {
         let map = HeightMap { length: (t.nx - 1) as f64 * t.dx, n: t.nx, z: t.z.clone(), source: None };
@@ -21,6 +28,14 @@ pub fn to_height_map(t: &Topography, n: Option<usize>) -> Result<(HeightMap, Str
     let length = ((t.nx - 1) as f64 * t.dx).min((t.ny - 1) as f64 * t.dy);
     let n = n.unwrap_or_else(|| default_points(t));
     require(n >= 2, "grid", n, "the resampled grid needs N >= 2 points per side")?;
+    // Before the N² heights are allocated (the run's own budget check comes later, once the
+    // case is built): refuse what the default memory budget cannot hold.
+    let points = n as f64 * n as f64;
+    if let Err(e) =
+        crate::budget::Budget::default().check("resampling", crate::budget::Estimate::new(points * 8.0, points * 20.0))
+    {
+        return Err(crate::error::Error::param("grid", n, &e.to_string()));
+    }
     let h = length / (n - 1) as f64;
     let interp = |x: f64, y: f64| -> f64 {
         let (fx, fy) = ((x / t.dx).min((t.nx - 1) as f64), (y / t.dy).min((t.ny - 1) as f64));
@@ -35,7 +50,6 @@ pub fn to_height_map(t: &Topography, n: Option<usize>) -> Result<(HeightMap, Str
             z.push(interp(i as f64 * h, j as f64 * h));
         }
     }
-    let (lx, ly) = ((t.nx - 1) as f64 * t.dx, (t.ny - 1) as f64 * t.dy);
     let note = format!(
         "resampled (bilinear) from {} x {} points of {:e} x {:e} m ({lx:e} x {ly:e} m) to a square {n} x {n} grid of spacing {h:e} m over {length:e} m",
         t.nx, t.ny, t.dx, t.dy
