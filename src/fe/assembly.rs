@@ -5,7 +5,10 @@
 //!
 //! Unknowns: `dim` displacement components per node, DOF `node * dim + component`; the
 //! vertical component (z in 3D, the second coordinate in 2D) is component `dim - 1`. The
-//! matrix pattern (lower triangle) is built once from the cell connectivity.
+//! matrix pattern (lower triangle) is built once from the cell connectivity. The element loop
+//! (stress updates, cell forces, yielding cells' corrections) runs on all cores in fixed
+//! ranges of cells; the cell results are added in cell order, so the sums do not depend on
+//! the number of threads.
 
 use super::elements::{b_block, Geometry};
 use super::material::{elastic_tangent, stress_update, MaterialState, Tangent, Voigt};
@@ -13,6 +16,8 @@ use super::sparse::LowerCsc;
 use crate::error::Result;
 use crate::fe::case::Material;
 use crate::mesh::Mesh;
+use rayon::prelude::*;
+use std::ops::Range;
 
 /// Element loops over one mesh with a fixed matrix pattern.
 pub struct Assembler {
@@ -24,6 +29,20 @@ pub struct Assembler {
     cells: Vec<Vec<usize>>,
     /// The elastic stiffness K_e and the D_e it was assembled with.
     elastic: Option<(Tangent, Vec<f64>)>,
+}
+
+/// Cells per task of the parallel element loop: fixed, so that the sums (per cell, then in
+/// cell order) and the result do not depend on the number of threads.
+const CELL_CHUNK: usize = 512;
+
+/// The element loop's output for one range of cells.
+struct Part {
+    /// Nodal internal forces, `nodes × dim` per cell.
+    forces: Vec<f64>,
+    states: Vec<MaterialState>,
+    plastic_points: usize,
+    /// (cell, correction stiffness) of the yielding cells.
+    yielding: Vec<(usize, Vec<f64>)>,
 }
 
 /// What one assembly produced besides the matrix.
@@ -86,15 +105,60 @@ impl Assembler {
             let (_, values) = self.elastic.as_ref().expect("elastic stiffness");
             self.matrix.values.copy_from_slice(values);
         }
-        let dim = self.dim;
-        let nn = self.geometry.nodes_per_cell;
-        let np = self.geometry.points_per_cell;
+        let (dim, nn) = (self.dim, self.geometry.nodes_per_cell);
+        let nd = nn * dim;
+        let ncells = self.cells.len();
+        let parts: Vec<Part> = (0..ncells.div_ceil(CELL_CHUNK))
+            .into_par_iter()
+            .map(|k| {
+                self.cell_range(k * CELL_CHUNK..ncells.min((k + 1) * CELL_CHUNK), material, u, old, &elastic, tangent)
+            })
+            .collect();
         let mut internal = vec![0.0; self.dofs];
         let mut states = Vec::with_capacity(old.len());
         let mut plastic_points = 0;
+        for (k, part) in parts.into_iter().enumerate() {
+            for (i, fe) in part.forces.chunks(nd).enumerate() {
+                for (a, &node) in self.cells[k * CELL_CHUNK + i].iter().enumerate() {
+                    for d in 0..dim {
+                        internal[node * dim + d] += fe[a * dim + d];
+                    }
+                }
+            }
+            states.extend(part.states);
+            plastic_points += part.plastic_points;
+            for (c, ke) in &part.yielding {
+                self.scatter(*c, ke);
+            }
+        }
+        Assembled { internal, states, plastic_points }
+    }
+
+    /// The element loop over `cells`: nodal internal forces, trial states and, when `tangent`,
+    /// the stiffness corrections Σ w |J| Bᵀ (D_alg - D_e) B of the yielding cells.
+    fn cell_range(
+        &self,
+        cells: Range<usize>,
+        material: &Material,
+        u: &[f64],
+        old: &[MaterialState],
+        elastic: &Tangent,
+        tangent: bool,
+    ) -> Part {
+        let dim = self.dim;
+        let nn = self.geometry.nodes_per_cell;
+        let np = self.geometry.points_per_cell;
+        let nd = nn * dim;
+        let mut part = Part {
+            forces: vec![0.0; cells.len() * nd],
+            states: Vec::with_capacity(cells.len() * np),
+            plastic_points: 0,
+            yielding: Vec::new(),
+        };
         let mut corrections: Vec<Option<Tangent>> = vec![None; np];
-        for c in 0..self.cells.len() {
+        for (i, c) in cells.enumerate() {
             let cell = &self.cells[c];
+            let fe = &mut part.forces[i * nd..(i + 1) * nd];
             let mut yielding = false;
             for (g, correction) in corrections.iter_mut().enumerate() {
                 let w = self.geometry.weight[c * np + g];
@@ -109,12 +173,12 @@ impl Assembler {
                     }
                 }
                 let up = stress_update(material, &strain, &old[c * np + g]);
-                states.push(up.state);
-                plastic_points += up.plastic as usize;
+                part.states.push(up.state);
+                part.plastic_points += up.plastic as usize;
                 for a in 0..nn {
                     let block = b_block(&grads[a], dim);
                     for d in 0..dim {
-                        internal[cell[a] * dim + d] += w * (0..6).map(|k| block[k][d] * up.stress[k]).sum::<f64>();
+                        fe[a * dim + d] += w * (0..6).map(|k| block[k][d] * up.stress[k]).sum::<f64>();
                     }
                 }
                 *correction = if up.plastic {
@@ -125,11 +189,10 @@ impl Assembler {
                 };
             }
             if tangent && yielding {
-                let ke = self.cell_stiffness(c, |g| corrections[g].as_ref());
-                self.scatter(c, &ke);
+                part.yielding.push((c, self.cell_stiffness(c, |g| corrections[g].as_ref())));
             }
         }
-        Assembled { internal, states, plastic_points }
+        part
     }
 
     /// Σ_g w_g |J_g| Bᵀ D_g B of cell `c` (row-major, `nodes × dim` square) over the points

@@ -5,9 +5,10 @@
 //! every top node under a unit upward force at one of them), the reactions λ on the active set
 //! A solve G_AA λ_A = δ - g_A, and u_z = -G λ elsewhere. Given the mesh, the material and the
 //! δ schedule, it computes λ and the contact set per step. Method: one factorisation of K with
-//! the supports imposed (`fe::constraints`), one batched solve per node that ever touches (the
-//! columns of G, computed on demand), a dense Cholesky of G_AA, and the primal-dual active-set
-//! update (Hintermüller, Ito & Kunisch 2002) until the set is unchanged.
+//! the supports imposed (`fe::constraints`), the columns of G for the nodes that touch computed
+//! on demand by batched solves (at least [`COLUMN_BLOCK`] columns each, filled with the nodes
+//! nearest to the flat), a dense Cholesky of G_AA, and the primal-dual active-set update
+//! (Hintermüller, Ito & Kunisch 2002) until the set is unchanged.
 
 use super::assembly::Assembler;
 use super::case::Material;
@@ -19,6 +20,10 @@ use super::sparse::Cholesky;
 use super::work::StepInfo;
 use crate::error::Result;
 use crate::mesh::Mesh;
+
+/// Compliance columns computed per batched solve, at least (thesis case, 40 k DOFs: a solve
+/// of 30 columns costs about five of one column).
+const COLUMN_BLOCK: usize = 32;
 
 /// Linear elastic block condensed on the top nodes' vertical DOFs.
 pub struct Condensed {
@@ -48,19 +53,32 @@ impl Condensed {
         Ok(Condensed { contact: ContactState::new(flat, delta_max), chol, dofs, top_dof, columns: vec![None; ntop] })
     }
 
-    /// Compute the compliance columns of `ts` that are missing (one batched solve).
-    fn ensure_columns(&mut self, ts: &[usize]) {
-        let missing: Vec<usize> = ts.iter().cloned().filter(|&t| self.columns[t].is_none()).collect();
-        if missing.is_empty() {
+    /// Compute the compliance columns of `ts` that are missing, in one batched solve of at
+    /// least [`COLUMN_BLOCK`] columns: the batch is filled with the nodes without a column that
+    /// are nearest to the flat (smallest clearance g - δ - u at the current iterate `u`), the
+    /// ones likely to touch next. One solve sweeps the whole factor, so a few wide batches cost
+    /// far less than many narrow ones (docs/solvers.md, built-in solver).
+    fn ensure_columns(&mut self, ts: &[usize], delta: f64, u: &[f64]) {
+        let mut batch: Vec<usize> = ts.iter().cloned().filter(|&t| self.columns[t].is_none()).collect();
+        if batch.is_empty() {
             return;
         }
+        if batch.len() < COLUMN_BLOCK {
+            let gap = &self.contact.flat.gap;
+            let mut more: Vec<(f64, usize)> = (0..self.top_dof.len())
+                .filter(|&t| self.columns[t].is_none() && !batch.contains(&t))
+                .map(|t| (gap[t] - delta - u[t], t))
+                .collect();
+            more.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            batch.extend(more.iter().take(COLUMN_BLOCK - batch.len()).map(|&(_, t)| t));
+        }
         let n = self.dofs;
-        let mut rhs = vec![0.0; n * missing.len()];
-        for (c, &t) in missing.iter().enumerate() {
+        let mut rhs = vec![0.0; n * batch.len()];
+        for (c, &t) in batch.iter().enumerate() {
             rhs[c * n + self.top_dof[t]] = 1.0;
         }
-        self.chol.solve_many(&mut rhs, n, missing.len());
-        for (c, &t) in missing.iter().enumerate() {
+        self.chol.solve_many(&mut rhs, n, batch.len());
+        for (c, &t) in batch.iter().enumerate() {
             self.columns[t] = Some(self.top_dof.iter().map(|&d| rhs[c * n + d]).collect());
         }
     }
@@ -77,10 +95,11 @@ impl Condensed {
         u
     }
 
-    /// The reactions on `set` at interference `delta`: G_AA λ = δ - g_A (None if G_AA is not
+    /// The reactions on `set` at interference `delta` (`u`: the current iterate, which picks the
+    /// columns computed ahead): G_AA λ = δ - g_A (None if G_AA is not
     /// positive definite).
-    fn reactions(&mut self, set: &[usize], delta: f64) -> Option<Vec<f64>> {
-        self.ensure_columns(set);
+    fn reactions(&mut self, set: &[usize], delta: f64, u: &[f64]) -> Option<Vec<f64>> {
+        self.ensure_columns(set, delta, u);
         let m = set.len();
         let g = nalgebra::DMatrix::from_fn(m, m, |i, j| {
             let (a, b) = (set[i], set[j]);
@@ -112,7 +131,7 @@ impl Condensed {
         for _ in 0..max_iterations {
             info.iterations += 1;
             let set: Vec<usize> = (0..ntop).filter(|&t| active[t]).collect();
-            let Some(lambda) = self.reactions(&set, delta) else { return Err(worst) };
+            let Some(lambda) = self.reactions(&set, delta, &u) else { return Err(worst) };
             u = self.displacements(&set, &lambda);
             let mut changed = false;
             let mut next = vec![false; ntop];

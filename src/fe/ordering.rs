@@ -2,17 +2,25 @@
 //!
 //! For K = L Lᵀ on a 3D mesh, approximate minimum degree (faer's default) leaves roughly twice
 //! the fill and several times the flops of nested dissection (George 1973; Lipton, Rose &
-//! Tarjan 1979): split the node set at the median coordinate of the axis giving the smallest separator, take as
-//! separator S the nodes of the lower half with a neighbour in the upper half, order the two
-//! halves (recursively) first and S last. Then no entry of L couples the halves, and the
-//! fill is confined to the separators. The node graph comes from the cell connectivity and
+//! Tarjan 1979): cut the node set by a plane normal to a coordinate axis, take as separator S
+//! the nodes on one side of the cut with a neighbour on the other, order the two parts
+//! (recursively) first and S last. Then no entry of L couples the parts, and the fill is
+//! confined to the separators. The cuts tried: each axis, planes through the 45, 50 and 55 %
+//! quantiles of the node coordinates, S taken from either side; the smallest S wins (on a
+//! graded mesh the nodes crowd near the surface, so the median cut of the longest extent is
+//! rarely the best). Entries of L, against the median cut with S on the lower side and faer's
+//! AMD: thesis Gmsh mesh (40 431 DOFs) 21.1 M (24.4 M, 24.1 M), and a numeric factorisation
+//! about a third faster; built-in 50 × 50 × 12 hex block (101 439 DOFs) 87.0 M (89.4 M,
+//! 166.6 M). The node graph comes from the cell connectivity and
 //! the coordinates from the mesh, so the order works for built-in and Gmsh meshes alike; each
 //! node's `dim` displacement DOFs stay consecutive.
 
 use crate::mesh::Mesh;
 
 /// Node sets of at most this many nodes are ordered as they come.
-const LEAF_NODES: usize = 48;
+const LEAF_NODES: usize = 16;
+/// Quantiles of the node coordinates at which a cut is tried.
+const CUTS: [f64; 3] = [0.45, 0.5, 0.55];
 
 /// DOF permutation `perm[new] = old` for the unknowns `node * dim + component` of `mesh`.
 pub fn nested_dissection(mesh: &Mesh) -> Vec<usize> {
@@ -40,38 +48,53 @@ fn dissect(set: Vec<usize>, coords: &[[f64; 3]], neighbours: &[Vec<usize>], side
         order.extend(set);
         return;
     }
-    // The median cut along the axis that gives the smallest separator (not the longest
-    // extent: on a graded mesh the nodes crowd near the surface).
-    let best = (0..3)
-        .map(|axis| bisect(&set, axis, coords, neighbours, side))
-        .min_by_key(|(separator, _, _)| separator.len())
-        .expect("three axes");
-    let (separator, lower, upper) = best;
-    dissect(lower, coords, neighbours, side, order);
-    dissect(upper, coords, neighbours, side, order);
+    let mut best: Option<Cut> = None;
+    for axis in 0..3 {
+        let mut sorted = set.clone();
+        sorted.sort_by(|&a, &b| coords[a][axis].total_cmp(&coords[b][axis]).then(a.cmp(&b)));
+        for q in CUTS {
+            // A plane cut: the nodes on the plane through the quantile node go to the upper part.
+            let plane = coords[sorted[(sorted.len() as f64 * q) as usize]][axis];
+            let k = sorted.partition_point(|&a| coords[a][axis] < plane);
+            if k == 0 {
+                continue;
+            }
+            let (lower, upper) = sorted.split_at(k);
+            for cut in [separate(lower, upper, neighbours, side), separate(upper, lower, neighbours, side)] {
+                if best.as_ref().is_none_or(|b| cut.separator.len() < b.separator.len()) {
+                    best = Some(cut);
+                }
+            }
+        }
+    }
+    let Some(Cut { separator, rest, other }) = best else {
+        // Every node at one point (duplicated nodes): no plane separates them.
+        order.extend(set);
+        return;
+    };
+    dissect(rest, coords, neighbours, side, order);
+    dissect(other, coords, neighbours, side, order);
     order.extend(separator);
 }
 
-/// (separator, lower half without it, upper half) of the median cut of `set` along `axis`.
-fn bisect(
-    set: &[usize],
-    axis: usize,
-    coords: &[[f64; 3]],
-    neighbours: &[Vec<usize>],
-    side: &mut [u8],
-) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
-    let mut sorted = set.to_vec();
-    sorted.sort_by(|&a, &b| coords[a][axis].total_cmp(&coords[b][axis]));
-    let upper = sorted.split_off(sorted.len() / 2);
-    for &a in &upper {
-        side[a] = 2;
+/// A cut of a node set: the separator, the rest of its side, the other side.
+struct Cut {
+    separator: Vec<usize>,
+    rest: Vec<usize>,
+    other: Vec<usize>,
+}
+
+/// The cut with the separator on side `a`: the nodes of `a` with a neighbour in `b`.
+fn separate(a: &[usize], b: &[usize], neighbours: &[Vec<usize>], side: &mut [u8]) -> Cut {
+    for &n in b {
+        side[n] = 1;
     }
-    let (separator, lower): (Vec<usize>, Vec<usize>) =
-        sorted.iter().partition(|&&a| neighbours[a].iter().any(|&b| side[b] == 2));
-    for &a in &upper {
-        side[a] = 0;
+    let (separator, rest): (Vec<usize>, Vec<usize>) =
+        a.iter().partition(|&&n| neighbours[n].iter().any(|&m| side[m] == 1));
+    for &n in b {
+        side[n] = 0;
     }
-    (separator, lower, upper)
+    Cut { separator, rest, other: b.to_vec() }
 }
 
 #[cfg(test)]
@@ -102,7 +125,7 @@ mod tests {
     }
 
     /// On a graded 3D block (the thesis's kind of mesh) nested dissection leaves less fill than
-    /// faer's AMD (measured 89.5M vs 137.7M entries of L at 50 × 50 × 12 cells).
+    /// faer's AMD (measured 87.0M vs 166.6M entries of L at 50 × 50 × 12 cells).
     #[test]
     fn less_fill_than_amd_on_a_block() {
         use crate::fe::assembly::Assembler;
