@@ -6,7 +6,7 @@
 //! A solve G_AA λ_A = δ - g_A, and u_z = -G λ elsewhere. Given the mesh, the material and the
 //! δ schedule, it computes λ and the contact set per step. Method: one factorisation of K with
 //! the supports imposed (`fe::constraints`), the columns of G for the nodes that touch computed
-//! on demand by batched solves (at least [`COLUMN_BLOCK`] columns each, filled with the nodes
+//! on demand by batched solves (at least 32 columns each, filled with the nodes
 //! nearest to the flat), a dense Cholesky of G_AA, and the primal-dual active-set update
 //! (Hintermüller, Ito & Kunisch 2002) until the set is unchanged.
 
