@@ -8,6 +8,7 @@ use super::OutputArgs;
 use anyhow::Context;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
+use roughcontact::external::gmsh::MeshFormat;
 use roughcontact::external::Tamaas;
 use roughcontact::fe::{ContactCase, ContactSolver, ForceCurve, MeshSpec, Mesher, Space};
 use roughcontact::fit::PowerLaw;
@@ -115,6 +116,12 @@ pub fn run(a: StaticCmd) -> Result<()> {
     match (a.solver, &a.python) {
         (SolverArg::Tamaas, Some(python)) => provenance.add_tamaas(python),
         (SolverArg::Tamaas, None) => {}
+        // builtin-gmsh and FEniCSx leave the MSH 4.1 mesh they solved on in DIR/work-<solver>.
+        (SolverArg::Builtin | SolverArg::Fenicsx, _) => {
+            let name = format!("{:?}", a.solver).to_lowercase();
+            let msh = a.out.output.join(format!("work-{name}")).join(MeshFormat::Msh41.file_name());
+            provenance.add_case_mesh_from(&case, Some(&msh))
+        }
         _ => provenance.add_case_mesh(&case),
     }
     provenance.write(dir.path())?;

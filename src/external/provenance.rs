@@ -70,7 +70,17 @@ impl Provenance {
     /// built-in mesher, of its nodes and cells (key "builtin"). Nothing when meshing fails
     /// (the solve reports that).
     pub fn add_case_mesh(&mut self, case: &ContactCase) {
+        self.add_case_mesh_from(case, None)
+    }
+
+    /// As [`Provenance::add_case_mesh`], hashing `written` (the MSH 4.1 file a solver just
+    /// wrote for `case` with the Gmsh mesher: builtin-gmsh's and FEniCSx's `block.msh`) instead
+    /// of running Gmsh again, when it exists.
+    pub fn add_case_mesh_from(&mut self, case: &ContactCase, written: Option<&Path>) {
         match case.mesh.mesher {
+            crate::fe::case::Mesher::Gmsh if written.is_some_and(|p| p.is_file()) => {
+                self.add_mesh("gmsh", written.expect("checked"));
+            }
             crate::fe::case::Mesher::Gmsh => {
                 let Ok(dir) = tempfile::tempdir() else { return };
                 let fmt = super::gmsh::MeshFormat::Msh41;

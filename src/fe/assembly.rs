@@ -93,17 +93,7 @@ impl Assembler {
     pub fn assemble(&mut self, material: &Material, u: &[f64], old: &[MaterialState], tangent: bool) -> Assembled {
         let elastic = elastic_tangent(material.young(), material.poisson());
         if tangent {
-            let stale = self.elastic.as_ref().map(|(d, _)| *d != elastic).unwrap_or(true);
-            if stale {
-                self.matrix.values.iter_mut().for_each(|v| *v = 0.0);
-                for c in 0..self.cells.len() {
-                    let ke = self.cell_stiffness(c, |_| Some(&elastic));
-                    self.scatter(c, &ke);
-                }
-                self.elastic = Some((elastic, self.matrix.values.clone()));
-            }
-            let (_, values) = self.elastic.as_ref().expect("elastic stiffness");
-            self.matrix.values.copy_from_slice(values);
+            self.stiffness(material);
         }
         let (dim, nn) = (self.dim, self.geometry.nodes_per_cell);
         let nd = nn * dim;
@@ -132,6 +122,35 @@ impl Assembler {
             }
         }
         Assembled { internal, states, plastic_points }
+    }
+
+    /// Put the elastic stiffness K_e of `material` into `self.matrix` (assembled once per
+    /// material and kept). The cell matrices are computed on all cores in fixed ranges of
+    /// cells and added in cell order (the same bits at any thread count).
+    pub fn stiffness(&mut self, material: &Material) {
+        let elastic = elastic_tangent(material.young(), material.poisson());
+        let stale = self.elastic.as_ref().map(|(d, _)| *d != elastic).unwrap_or(true);
+        if stale {
+            self.matrix.values.iter_mut().for_each(|v| *v = 0.0);
+            // A group of ranges at a time keeps the cell matrices held at once small.
+            let ncells = self.cells.len();
+            let group = 16 * CELL_CHUNK;
+            for start in (0..ncells).step_by(group) {
+                let end = ncells.min(start + group);
+                let parts: Vec<Vec<Vec<f64>>> = (start..end)
+                    .step_by(CELL_CHUNK)
+                    .collect::<Vec<_>>()
+                    .into_par_iter()
+                    .map(|s| (s..end.min(s + CELL_CHUNK)).map(|c| self.cell_stiffness(c, |_| Some(&elastic))).collect())
+                    .collect();
+                for (c, ke) in (start..end).zip(parts.iter().flatten()) {
+                    self.scatter(c, ke);
+                }
+            }
+            self.elastic = Some((elastic, self.matrix.values.clone()));
+        }
+        let (_, values) = self.elastic.as_ref().expect("elastic stiffness");
+        self.matrix.values.copy_from_slice(values);
     }
 
     /// The element loop over `cells`: nodal internal forces, trial states and, when `tangent`,

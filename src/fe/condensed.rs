@@ -6,7 +6,7 @@
 //! A solve G_AA λ_A = δ - g_A, and u_z = -G λ elsewhere. Given the mesh, the material and the
 //! δ schedule, it computes λ and the contact set per step. Method: one factorisation of K with
 //! the supports imposed (`fe::constraints`), the columns of G for the nodes that touch computed
-//! on demand by batched solves (at least 32 columns each, filled with the nodes
+//! on demand by batched solves (at least 48 columns each, filled with the nodes
 //! nearest to the flat), a dense Cholesky of G_AA, and the primal-dual active-set update
 //! (Hintermüller, Ito & Kunisch 2002) until the set is unchanged.
 
@@ -14,16 +14,17 @@ use super::assembly::Assembler;
 use super::case::Material;
 use super::constraints::{fixed_dofs, zero_constrained};
 use super::contact::{ContactState, RigidFlat};
-use super::material::MaterialState;
 use super::ordering::nested_dissection;
 use super::sparse::Cholesky;
 use super::work::StepInfo;
 use crate::error::Result;
 use crate::mesh::Mesh;
 
-/// Compliance columns computed per batched solve, at least (thesis case, 40 k DOFs: a solve
-/// of 30 columns costs about five of one column).
-const COLUMN_BLOCK: usize = 32;
+/// Compliance columns computed per batched solve, at least: two chunks of
+/// [`super::sparse::SOLVE_CHUNK`], one per core. Thesis case (40 k DOFs, 166 nodes that ever
+/// enter the active set): 5 solves of 240 columns, against 7 of 224 with 32 and 19 of 166 with
+/// 1 (docs/solvers.md, built-in solver).
+const COLUMN_BLOCK: usize = 2 * super::sparse::SOLVE_CHUNK;
 
 /// Linear elastic block condensed on the top nodes' vertical DOFs.
 pub struct Condensed {
@@ -39,13 +40,19 @@ pub struct Condensed {
 
 impl Condensed {
     pub fn new(mesh: &Mesh, material: &Material, depth: f64, delta_max: f64) -> Result<Condensed> {
-        let mut asm = Assembler::new(mesh)?;
-        let states = vec![MaterialState::default(); asm.points()];
+        let (asm, order) = rayon::join(
+            || -> Result<Assembler> {
+                let mut asm = Assembler::new(mesh)?;
+                asm.stiffness(material);
+                Ok(asm)
+            },
+            || nested_dissection(mesh),
+        );
+        let asm = asm?;
         let dofs = asm.dofs;
-        asm.assemble(material, &vec![0.0; dofs], &states, true);
         let mut k = asm.matrix;
         zero_constrained(&mut k, &fixed_dofs(mesh));
-        let mut chol = Cholesky::analyse_best(&k, &nested_dissection(mesh))?;
+        let mut chol = Cholesky::analyse_best(&k, &order)?;
         chol.factorize(&k)?;
         let flat = RigidFlat::new(mesh, depth)?;
         let top_dof = flat.nodes.iter().map(|&n| n * mesh.dim + mesh.dim - 1).collect();
@@ -73,11 +80,8 @@ impl Condensed {
             batch.extend(more.iter().take(COLUMN_BLOCK - batch.len()).map(|&(_, t)| t));
         }
         let n = self.dofs;
-        let mut rhs = vec![0.0; n * batch.len()];
-        for (c, &t) in batch.iter().enumerate() {
-            rhs[c * n + self.top_dof[t]] = 1.0;
-        }
-        self.chol.solve_many(&mut rhs, n, batch.len());
+        let dofs: Vec<usize> = batch.iter().map(|&t| self.top_dof[t]).collect();
+        let rhs = self.chol.solve_unit_columns(&dofs, n);
         for (c, &t) in batch.iter().enumerate() {
             self.columns[t] = Some(self.top_dof.iter().map(|&d| rhs[c * n + d]).collect());
         }
