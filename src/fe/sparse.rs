@@ -184,8 +184,9 @@ impl Cholesky {
     /// Solve K X = B in place for `ncols` right-hand sides stored column after column. More
     /// than [`SOLVE_CHUNK`] columns are split into chunks of that many, solved side by side on
     /// all cores, each chunk on one thread (faer's own parallel solve gains nothing at these
-    /// sizes: every sweep of the factor is one core's work). A column's arithmetic does not
-    /// depend on the other columns of its chunk, so the result is the same at any thread count.
+    /// sizes: every sweep of the factor is one core's work). The rounding of a column can depend
+    /// on the width of its chunk; the chunks are fixed, so the result is the same at any thread
+    /// count.
     pub fn solve_many(&self, b: &mut [f64], n: usize, ncols: usize) {
         assert!(!self.factor.is_empty(), "Cholesky::solve before a successful factorize");
         assert_eq!(b.len(), n * ncols, "Cholesky::solve_many: right-hand sides of the wrong size");
