@@ -118,8 +118,7 @@ pub fn run(a: StaticCmd) -> Result<()> {
         (SolverArg::Tamaas, None) => {}
         // builtin-gmsh and FEniCSx leave the MSH 4.1 mesh they solved on in DIR/work-<solver>.
         (SolverArg::Builtin | SolverArg::Fenicsx, _) => {
-            let name = format!("{:?}", a.solver).to_lowercase();
-            let msh = a.out.output.join(format!("work-{name}")).join(MeshFormat::Msh41.file_name());
+            let msh = work_path(&a, a.solver).join(MeshFormat::Msh41.file_name());
             provenance.add_case_mesh_from(&case, Some(&msh))
         }
         _ => provenance.add_case_mesh(&case),
@@ -177,7 +176,7 @@ fn solve(a: &StaticCmd, case: &ContactCase, mesher: Mesher) -> Result<ForceCurve
         // External solvers and the built-in one on the Gmsh mesh; deck and logs kept in DIR/work-<solver>.
         other => {
             let name = format!("{other:?}").to_lowercase();
-            let work = roughcontact::fe::WorkDir::at(a.out.output.join(format!("work-{name}")))?;
+            let work = roughcontact::fe::WorkDir::at(work_path(a, other))?;
             let solver: Box<dyn ContactSolver> = match other {
                 SolverArg::Tamaas => Box::new(Tamaas { python: a.python.clone(), ..Tamaas::default() }),
                 _ => roughcontact::solvers::solver_with_timeout(&name, mesher, a.timeout.duration())?,
@@ -189,6 +188,11 @@ fn solve(a: &StaticCmd, case: &ContactCase, mesher: Mesher) -> Result<ForceCurve
         curve.peak_memory_bytes = roughcontact::bench::peak_rss_bytes();
     }
     Ok(curve)
+}
+
+/// DIR/work-<solver>: where `solver` keeps its deck, mesh and logs.
+fn work_path(a: &StaticCmd, solver: SolverArg) -> std::path::PathBuf {
+    a.out.output.join(format!("work-{}", format!("{solver:?}").to_lowercase()))
 }
 
 /// force.csv and force.svg (the curve with the fit over the window points `fitted`).

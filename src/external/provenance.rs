@@ -77,18 +77,16 @@ impl Provenance {
     /// wrote for `case` with the Gmsh mesher: builtin-gmsh's and FEniCSx's `block.msh`) instead
     /// of running Gmsh again, when it exists.
     pub fn add_case_mesh_from(&mut self, case: &ContactCase, written: Option<&Path>) {
-        match case.mesh.mesher {
-            crate::fe::case::Mesher::Gmsh if written.is_some_and(|p| p.is_file()) => {
-                self.add_mesh("gmsh", written.expect("checked"));
-            }
-            crate::fe::case::Mesher::Gmsh => {
+        match (case.mesh.mesher, written.filter(|p| p.is_file())) {
+            (crate::fe::case::Mesher::Gmsh, Some(path)) => self.add_mesh("gmsh", path),
+            (crate::fe::case::Mesher::Gmsh, None) => {
                 let Ok(dir) = tempfile::tempdir() else { return };
                 let fmt = super::gmsh::MeshFormat::Msh41;
                 if let Ok((path, _)) = super::gmsh::Gmsh::default().mesh(case, dir.path(), fmt, case.mesh.order) {
                     self.add_mesh("gmsh", &path);
                 }
             }
-            crate::fe::case::Mesher::Builtin => {
+            (crate::fe::case::Mesher::Builtin, _) => {
                 if let Ok(m) = crate::fe::solver::case_mesh(case) {
                     let text = format!("{:?}{:?}{:?}", m.kind, m.nodes, m.cells);
                     self.mesh_hashes.insert("builtin".into(), format!("{:016x}", fnv1a(text.as_bytes())));

@@ -35,6 +35,11 @@ pub struct Assembler {
 /// cell order) and the result do not depend on the number of threads.
 const CELL_CHUNK: usize = 512;
 
+/// `cells` cut into consecutive ranges of [`CELL_CHUNK`] cells (the last one shorter).
+fn cell_ranges(cells: Range<usize>) -> Vec<Range<usize>> {
+    cells.clone().step_by(CELL_CHUNK).map(|s| s..cells.end.min(s + CELL_CHUNK)).collect()
+}
+
 /// The element loop's output for one range of cells.
 struct Part {
     /// Nodal internal forces, `nodes × dim` per cell.
@@ -97,12 +102,9 @@ impl Assembler {
         }
         let (dim, nn) = (self.dim, self.geometry.nodes_per_cell);
         let nd = nn * dim;
-        let ncells = self.cells.len();
-        let parts: Vec<Part> = (0..ncells.div_ceil(CELL_CHUNK))
+        let parts: Vec<Part> = cell_ranges(0..self.cells.len())
             .into_par_iter()
-            .map(|k| {
-                self.cell_range(k * CELL_CHUNK..ncells.min((k + 1) * CELL_CHUNK), material, u, old, &elastic, tangent)
-            })
+            .map(|r| self.cell_range(r, material, u, old, &elastic, tangent))
             .collect();
         let mut internal = vec![0.0; self.dofs];
         let mut states = Vec::with_capacity(old.len());
@@ -136,14 +138,12 @@ impl Assembler {
             let ncells = self.cells.len();
             let group = 16 * CELL_CHUNK;
             for start in (0..ncells).step_by(group) {
-                let end = ncells.min(start + group);
-                let parts: Vec<Vec<Vec<f64>>> = (start..end)
-                    .step_by(CELL_CHUNK)
-                    .collect::<Vec<_>>()
+                let cells = start..ncells.min(start + group);
+                let parts: Vec<Vec<Vec<f64>>> = cell_ranges(cells.clone())
                     .into_par_iter()
-                    .map(|s| (s..end.min(s + CELL_CHUNK)).map(|c| self.cell_stiffness(c, |_| Some(&elastic))).collect())
+                    .map(|r| r.map(|c| self.cell_stiffness(c, |_| Some(&elastic))).collect())
                     .collect();
-                for (c, ke) in (start..end).zip(parts.iter().flatten()) {
+                for (c, ke) in cells.zip(parts.iter().flatten()) {
                     self.scatter(c, ke);
                 }
             }

@@ -48,10 +48,15 @@ fn dissect(set: Vec<usize>, coords: &[[f64; 3]], neighbours: &[Vec<usize>], side
         order.extend(set);
         return;
     }
+    let sorted: Vec<Vec<usize>> = (0..3)
+        .map(|axis| {
+            let mut s = set.clone();
+            s.sort_by(|&a, &b| coords[a][axis].total_cmp(&coords[b][axis]).then(a.cmp(&b)));
+            s
+        })
+        .collect();
     let mut best: Option<Cut> = None;
-    for axis in 0..3 {
-        let mut sorted = set.clone();
-        sorted.sort_by(|&a, &b| coords[a][axis].total_cmp(&coords[b][axis]).then(a.cmp(&b)));
+    for (axis, sorted) in sorted.iter().enumerate() {
         for q in CUTS {
             // A plane cut: the nodes on the plane through the quantile node go to the upper part.
             let plane = coords[sorted[(sorted.len() as f64 * q) as usize]][axis];
@@ -73,19 +78,19 @@ fn dissect(set: Vec<usize>, coords: &[[f64; 3]], neighbours: &[Vec<usize>], side
         return;
     };
     dissect(rest, coords, neighbours, side, order);
-    dissect(other, coords, neighbours, side, order);
+    dissect(other.to_vec(), coords, neighbours, side, order);
     order.extend(separator);
 }
 
 /// A cut of a node set: the separator, the rest of its side, the other side.
-struct Cut {
+struct Cut<'a> {
     separator: Vec<usize>,
     rest: Vec<usize>,
-    other: Vec<usize>,
+    other: &'a [usize],
 }
 
 /// The cut with the separator on side `a`: the nodes of `a` with a neighbour in `b`.
-fn separate(a: &[usize], b: &[usize], neighbours: &[Vec<usize>], side: &mut [u8]) -> Cut {
+fn separate<'a>(a: &[usize], b: &'a [usize], neighbours: &[Vec<usize>], side: &mut [u8]) -> Cut<'a> {
     for &n in b {
         side[n] = 1;
     }
@@ -94,7 +99,7 @@ fn separate(a: &[usize], b: &[usize], neighbours: &[Vec<usize>], side: &mut [u8]
     for &n in b {
         side[n] = 0;
     }
-    Cut { separator, rest, other: b.to_vec() }
+    Cut { separator, rest, other: b }
 }
 
 #[cfg(test)]
