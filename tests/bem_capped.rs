@@ -65,7 +65,7 @@ fn solve(map: &HeightMap, boundary: Boundary, deltas: &[f64], h: f64) -> (Vec<Be
 #[test]
 fn capped_solves_converge_over_seeds_and_caps() {
     for seed in 1..=4 {
-        let map = spectral(65, seed);
+        let map = spectral(64, seed);
         for boundary in [Boundary::Periodic, Boundary::Free] {
             let delta = 1.5e-6;
             let (elastic, se, _) = solve(&map, boundary, &[0.5 * delta, delta], f64::INFINITY);
@@ -108,7 +108,7 @@ fn the_stalled_thesis_case_converges() {
 #[test]
 fn full_saturation_carries_h_times_the_bearing_area() {
     for seed in [1, 2, 3] {
-        let map = spectral(65, seed);
+        let map = spectral(64, seed);
         for boundary in [Boundary::Periodic, Boundary::Free] {
             let delta = 1.5e-6;
             // H so small that the elastic deflection (≈ H L / E* ≈ 5e-15 m) is nothing against
@@ -145,7 +145,7 @@ fn capped_load_control_finds_the_approach_of_displacement_control() {
     // Load control by the secant on F(δ): the force of a capped displacement solve, given back
     // as a load, returns the same approach and pressures (to the tolerances: a residual of
     // 1e-10 fixes the force of a solve to about 1e-8).
-    let map = spectral(65, 5);
+    let map = spectral(64, 5);
     for boundary in [Boundary::Periodic, Boundary::Free] {
         let h = 3e8;
         let delta = 1.5e-6;

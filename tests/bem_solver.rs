@@ -56,7 +56,7 @@ fn rough(n: usize) -> HeightMap {
 
 #[test]
 fn an_infinite_cap_is_the_elastic_answer_exactly() {
-    let map = rough(65);
+    let map = rough(64);
     let delta = 1.5e-6;
     let mut pr = surface_problem(&map, Boundary::Periodic, E_STAR).unwrap();
     let (elastic, se) = pr.displacement_control(&[delta], &settings(f64::INFINITY)).unwrap();
@@ -80,7 +80,7 @@ fn an_infinite_cap_is_the_elastic_answer_exactly() {
 
 #[test]
 fn result_does_not_depend_on_the_thread_count() {
-    let map = rough(129);
+    let map = rough(128);
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| {
@@ -96,7 +96,7 @@ fn result_does_not_depend_on_the_thread_count() {
 
 fn case(material: Material, delta: f64) -> ContactCase {
     ContactCase {
-        surface: rough(33),
+        surface: rough(32),
         space: Space::ThreeD,
         mesh: MeshSpec::default(),
         material,

@@ -23,7 +23,7 @@ fn settings() -> CgSettings {
 #[test]
 fn full_contact_pressure() {
     let h = LAMBDA / CELLS as f64;
-    let mut problem = profile_problem(&profile(), h, Boundary::Periodic, E_STAR, LAMBDA).unwrap();
+    let mut problem = profile_problem(&profile(), CELLS, h, Boundary::Periodic, E_STAR, LAMBDA).unwrap();
     let p_star = westergaard::full_contact_pressure(E_STAR, AMP, LAMBDA);
     let (steps, state) = problem.load_control(&[p_star * LAMBDA], &settings()).unwrap();
     // At p̄ = p* the pressure is p*(1 + cos(2πx/λ)) (full contact; Johnson eq. 13.8): 1e-3 of p*.
@@ -40,7 +40,7 @@ fn full_contact_pressure() {
 #[test]
 fn contact_half_width_against_mean_pressure() {
     let h = LAMBDA / CELLS as f64;
-    let mut problem = profile_problem(&profile(), h, Boundary::Periodic, E_STAR, LAMBDA).unwrap();
+    let mut problem = profile_problem(&profile(), CELLS, h, Boundary::Periodic, E_STAR, LAMBDA).unwrap();
     let p_star = westergaard::full_contact_pressure(E_STAR, AMP, LAMBDA);
     let ratios = [0.05, 0.2, 0.5, 0.8, 0.95];
     let loads: Vec<f64> = ratios.iter().map(|r| r * p_star * LAMBDA).collect();

@@ -19,7 +19,7 @@ fn wavy(n: usize, amplitude: f64, length: f64) -> HeightMap {
         let x = i as f64 * length / (n - 1) as f64;
         z.extend(std::iter::repeat_n(amplitude * (2.0 * std::f64::consts::PI * x / length).cos(), n));
     }
-    HeightMap { length, n, z, source: None }
+    HeightMap { periodic: true, ..HeightMap::closed(length, n, z) }
 }
 
 fn case(surface: HeightMap, space: Space, delta_max: f64, steps: usize) -> ContactCase {

@@ -110,7 +110,7 @@ proptest! {
     /// surface.csv (`roughcontact surface`) → `--surface FILE.csv`.
     #[test]
     fn surface_csv_round_trips(z in proptest::collection::vec(finite_f64(), 4)) {
-        let map = HeightMap { length: 1e-6, n: 2, z: z.clone(), source: None };
+        let map = HeightMap::closed(1e-6, 2, z.clone());
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("surface.csv");
         std::fs::write(&path, map.to_csv()).unwrap();

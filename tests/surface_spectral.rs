@@ -1,7 +1,7 @@
 //! Spectral self-affine surfaces against the moments of their PSD (Persson et al. 2005;
 //! Jacobs, Junge & Pastewka 2017): Rq² = 2π ∫ q C dq, ⟨|∇z|²⟩ = 2π ∫ q³ C dq.
 
-use roughcontact::surface::{HeightMap, SpectralAmplitude, SpectralParams, SurfaceKind};
+use roughcontact::surface::{Grid, HeightMap, SpectralAmplitude, SpectralParams, SurfaceKind};
 use std::f64::consts::PI;
 
 const L: f64 = 1e-4;
@@ -21,14 +21,24 @@ fn map(p: &SpectralParams, n: usize) -> HeightMap {
     HeightMap::generate(&SurfaceKind::Spectral(p.clone()), n).unwrap()
 }
 
+/// `--grid N` is N distinct samples of one period (spacing L/N, no repeated edge); on the
+/// closed grid (N + 1 points over [0, L]) the last row and column repeat the first.
 #[test]
 fn periodic_and_seeded() {
-    let n = 65;
+    let n = 64;
     let m = map(&params(1), n);
-    for i in 0..n {
-        assert_eq!(m.at(i, n - 1), m.at(i, 0));
-        assert_eq!(m.at(n - 1, i), m.at(0, i));
+    assert_eq!((m.grid, m.periodic, m.n, m.intervals()), (Grid::Open, true, n, n));
+    assert_eq!(m.spacing(), L / n as f64);
+    assert_eq!(m.coords()[n - 1], L * (n - 1) as f64 / n as f64);
+    assert!((0..n).any(|i| m.at(n - 1, i) != m.at(0, i)), "no repeated row");
+    let c = m.to_closed();
+    assert_eq!((c.grid, c.n, c.length), (Grid::Closed, n + 1, L));
+    for i in 0..=n {
+        assert_eq!(c.at(i, n), c.at(i, 0));
+        assert_eq!(c.at(n, i), c.at(0, i));
+        assert_eq!(c.at(i % n, 3), m.at(i % n, 3));
     }
+    assert!(c.edges_repeat() && !m.edges_repeat());
     assert_eq!(m, map(&params(1), n));
     assert_ne!(m.z, map(&params(2), n).z);
 }
@@ -36,11 +46,10 @@ fn periodic_and_seeded() {
 #[test]
 fn rq_is_the_requested_value_and_the_psd_integral() {
     let p = params(5);
-    let n = 513;
+    let n = 512;
     let m = map(&p, n);
-    // Rq over one period (the last row and column repeat the first).
-    let k = n - 1;
-    let z: Vec<f64> = (0..k).flat_map(|i| (0..k).map(move |j| (i, j))).map(|(i, j)| m.at(i, j)).collect();
+    // Rq over one period: every sample.
+    let z = m.z.clone();
     let mean = z.iter().sum::<f64>() / z.len() as f64;
     let rq = (z.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / z.len() as f64).sqrt();
     // Phases do not change the variance: exact to round-off.
@@ -55,14 +64,16 @@ fn rq_is_the_requested_value_and_the_psd_integral() {
 #[test]
 fn rms_slope_matches_parseval_and_the_psd_integral() {
     let p = params(9);
-    let n = 513;
+    let n = 512;
     let m = map(&p, n);
-    let (k, h) = (n - 1, L / (n - 1) as f64);
-    // Mean squared forward differences over one period.
+    let (k, h) = (n, L / n as f64);
+    // Mean squared forward differences over one period (the neighbour of the last sample is
+    // the first).
     let mut sum = 0.0;
     for i in 0..k {
         for j in 0..k {
-            sum += ((m.at(i + 1, j) - m.at(i, j)) / h).powi(2) + ((m.at(i, j + 1) - m.at(i, j)) / h).powi(2);
+            let (i1, j1) = ((i + 1) % k, (j + 1) % k);
+            sum += ((m.at(i1, j) - m.at(i, j)) / h).powi(2) + ((m.at(i, j1) - m.at(i, j)) / h).powi(2);
         }
     }
     let fd = sum / (k * k) as f64;
@@ -82,9 +93,9 @@ fn rms_slope_matches_parseval_and_the_psd_integral() {
     // (sin(qh/2)/(qh/2))² ≥ 0.994 at q_s = 8 × 2π/(64 h): within 5 %.
     let continuous = p.slope_integral(c0);
     assert!((fd / continuous - 1.0).abs() < 0.05, "fd {fd:e} vs integral {continuous:e}");
-    // HeightMap::stats measures the same slope (one duplicated row/column aside).
+    // HeightMap::stats measures the same slope (over the same pairs, across the period's edge).
     let st = m.stats().rms_slope;
-    assert!((st / fd.sqrt() - 1.0).abs() < 0.01);
+    assert!((st / fd.sqrt() - 1.0).abs() < 1e-12);
 }
 
 #[test]

@@ -107,12 +107,7 @@ fn statistics_of_a_known_surface() {
     // A linear ramp z = a x has rms slope: forward differences give exactly a in x and 0 in y,
     // over n(n-1) pairs each → sqrt(a²) = a.
     let n = 6;
-    let ramp = HeightMap {
-        length: 1.0,
-        n,
-        z: (0..n * n).map(|k| 0.3 * (k / n) as f64 / (n - 1) as f64).collect(),
-        source: None,
-    };
+    let ramp = HeightMap::closed(1.0, n, (0..n * n).map(|k| 0.3 * (k / n) as f64 / (n - 1) as f64).collect());
     assert!((ramp.stats().rms_slope - 0.3).abs() < 1e-14);
 }
 

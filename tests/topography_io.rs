@@ -2,6 +2,7 @@
 //! format specifications with Python's standard library) read to the exact heights and pixel
 //! sizes; our writers' files read back identically; bad files give errors naming the file.
 
+use roughcontact::topography::convention::{Convention, PeriodicRule};
 use roughcontact::topography::format::{self, Format, ReadOptions};
 use roughcontact::topography::{missing, resample, Topography};
 use std::path::{Path, PathBuf};
@@ -103,7 +104,8 @@ fn resampling_a_non_square_grid_to_square_cells_says_so() {
     let (dx, dy) = (1e-7, 2.5e-7);
     let z = (0..nx * ny).map(|p| 2.0 * (p / ny) as f64 * dx + 3.0 * (p % ny) as f64 * dy).collect();
     let t = Topography::new(nx, ny, dx, dy, z).unwrap();
-    let (map, note) = resample::to_height_map(&t, None).unwrap();
+    let conv = Convention::decide(None, &t, PeriodicRule::Auto);
+    let (map, note) = resample::to_height_map(&t, None, &conv).unwrap();
     assert!(note.contains("resampled") && note.contains("21 x 9"), "{note}");
     // Square side min(20 dx, 8 dy) = 2e-6, spacing dx: 21 points.
     assert_eq!(map.n, 21);

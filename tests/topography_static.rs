@@ -1,6 +1,6 @@
 //! A measured-style surface file (tilted, with missing points, on a non-square grid of
 //! non-square pixels) through `static` and `fit` end to end: the output states the resampling,
-//! the filled points and the tilt removed.
+//! the filled points and the tilt removed when asked; by default the tilt is kept and noted.
 
 use roughcontact::topography::format::{self, Format};
 use roughcontact::topography::Topography;
@@ -33,7 +33,7 @@ fn measured_style_file_through_static_and_fit() {
     let st = dir.path().join("static");
     let o = bin()
         .args(["static", "--surface", file.to_str().unwrap(), "--grid", "9", "--delta-max", "3e-9", "--steps", "6"])
-        .args(["--json", "-o", st.to_str().unwrap()])
+        .args(["--surface-detrend", "plane", "--json", "-o", st.to_str().unwrap()])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -46,6 +46,22 @@ fn measured_style_file_through_static_and_fit() {
     // points less; tolerance 1e-4.
     let sx: f64 = note.split("slopes ").nth(1).unwrap().split(',').next().unwrap().trim().parse().unwrap();
     assert!((sx - 1e-2).abs() < 1e-4, "tilt {sx} in: {note}");
+    // By default the surface is solved as it is; the tilt (1e-2 against an rms slope of about
+    // 0.1) is more than 10 % of the rms slope, so one note names it and the flag.
+    let kept = dir.path().join("kept");
+    let o = bin()
+        .args(["static", "--surface", file.to_str().unwrap(), "--grid", "9", "--delta-max", "3e-9", "--steps", "2"])
+        .args(["--json", "-o", kept.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    let line = err.lines().find(|l| l.starts_with("note: ") && l.contains("tilt")).unwrap_or_else(|| panic!("{err}"));
+    assert!(line.contains("--surface-detrend plane"), "{line}");
+    let tilt: f64 = line.split("tilt (").nth(1).unwrap().split(',').next().unwrap().trim().parse().unwrap();
+    assert!((tilt - 1e-2).abs() < 1e-4, "tilt {tilt} in: {line}");
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["space_note"].as_str().unwrap().contains("not detrended"), "{v}");
     let fit = dir.path().join("fit");
     let o = bin()
         .args(["fit", st.join("force.csv").to_str().unwrap(), "--json", "-o", fit.to_str().unwrap()])

@@ -53,13 +53,15 @@ fn study_dir(text: &str) -> (tempfile::TempDir, PathBuf) {
 
 #[test]
 fn a_study_on_a_measured_file_gives_the_k_and_n_of_static_and_fit() {
-    let (dir, toml) = study_dir(&study_text("file = \"data/scan.txt\"", "builtin"));
+    let (dir, toml) = study_dir(&study_text("file = \"data/scan.txt\"\ndetrend = \"plane\"", "builtin"));
     let out = dir.path().join("out");
     let v = json(&run(&["study", toml.to_str().unwrap(), "--no-dynamics", "--json", "-o", out.to_str().unwrap()]));
     let case = &v["cases"][0];
     let note = case["surface_note"].as_str().unwrap();
-    // Square grid of square pixels: taken as it is; the NaN filled, the tilt removed.
+    // Square grid of square pixels: taken as it is (no grid tag, edges that do not repeat: open,
+    // not periodic); the NaN filled, the tilt removed as asked.
     assert!(note.contains("surface data/scan.txt (matrix): native grid 33 x 33 of spacing 3.125e-8 m"), "{note}");
+    assert!(note.contains("open grid, not periodic (no grid tag, edges do not repeat)"), "{note}");
     assert!(note.contains("1 missing points filled") && note.contains("tilt removed"), "{note}");
     // The plane fit finds the fixture's tilt: 5.00169e-3 along x, 1.96556e-3 along y is the
     // least-squares slope of its heights on the full grid (computed from make_fixtures.py's
@@ -92,6 +94,8 @@ fn a_study_on_a_measured_file_gives_the_k_and_n_of_static_and_fit() {
         "6",
         "--layers",
         "3",
+        "--surface-detrend",
+        "plane",
         "--json",
         "-o",
         st.to_str().unwrap(),

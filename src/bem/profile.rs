@@ -19,10 +19,18 @@ pub fn mid_profile(map: &HeightMap) -> Vec<f64> {
 }
 
 /// The plane-strain problem for a profile z sampled at spacing h: all points (free) or the
-/// first N - 1 (periodic: the last point repeats the first).
-pub fn profile_problem(z: &[f64], spacing: f64, boundary: Boundary, e_star: f64, datum: f64) -> Result<Problem> {
+/// first `period` (periodic: the samples of one period, N - 1 of a closed grid whose last
+/// point is the image of the first, N of an open grid).
+pub fn profile_problem(
+    z: &[f64],
+    period: usize,
+    spacing: f64,
+    boundary: Boundary,
+    e_star: f64,
+    datum: f64,
+) -> Result<Problem> {
     let cells = match boundary {
-        Boundary::Periodic => &z[..z.len().saturating_sub(1)],
+        Boundary::Periodic => &z[..period.min(z.len())],
         Boundary::Free => z,
     };
     Problem::new(cells, 1, cells.len(), (1.0, spacing), boundary, e_star, datum)

@@ -3,8 +3,10 @@
 //!
 //! Modelling choices, stated once: the block is replaced by a half-space of the same E* (the
 //! FE block's finite depth and free sides are not modelled); cells are centred on the grid's
-//! nodes (free: N × N cells of h × h, h = L/(N-1); periodic: the (N-1)² distinct points of
-//! one period L); plasticity is the pressure cap p ≤ H with H = [`HARDNESS_FACTOR`] · Y from a
+//! nodes (free: N × N cells of h × h, h = [`HeightMap::spacing`]; periodic: the distinct
+//! samples of one period L, [`HeightMap::intervals`]² of them: all N² of an open grid, the
+//! (N-1)² of a closed one, whose row and column N-1 are the image of row and column 0 on a
+//! period L); plasticity is the pressure cap p ≤ H with H = [`HARDNESS_FACTOR`] · Y from a
 //! bilinear material's yield strength (Tabor 1951, "The Hardness of Metals": H ≈ 2.8 Y), or
 //! given; the tangent modulus E_t (hardening) is not in this model: use the FE for it.
 //! Plane strain (`Space::TwoD`) uses the section y = L/2 with forces for the full depth L.
@@ -58,8 +60,9 @@ pub struct BemSolver {
     pub options: BemOptions,
 }
 
-/// The 3D problem for a height map: all N × N nodes as cells (free) or the (N-1) × (N-1)
-/// distinct points of one period (periodic: row and column N - 1 repeat row and column 0).
+/// The 3D problem for a height map: all N × N nodes as cells (free) or the samples of one
+/// period L (periodic: all N × N of an open grid; the (N-1) × (N-1) of a closed grid, whose
+/// row and column N - 1 sit at x = L, the image of row and column 0).
 pub fn surface_problem(map: &HeightMap, boundary: Boundary, e_star: f64) -> Result<Problem> {
     let n = map.n;
     require(map.z.len() == n * n, "grid", map.z.len(), &format!("the height map must be square, {n} x {n}"))?;
@@ -67,7 +70,7 @@ pub fn surface_problem(map: &HeightMap, boundary: Boundary, e_star: f64) -> Resu
     match boundary {
         Boundary::Free => Problem::new(&map.z, n, n, (h, h), boundary, e_star, map.length),
         Boundary::Periodic => {
-            let m = n - 1;
+            let m = map.intervals();
             let mut z = Vec::with_capacity(m * m);
             for i in 0..m {
                 z.extend_from_slice(&map.z[i * n..i * n + m]);
@@ -105,7 +108,11 @@ impl BemSolver {
         let (mut problem, depth) = match case.space {
             Space::ThreeD => (surface_problem(map, self.options.boundary, e_star)?, 1.0),
             Space::TwoD => {
-                (profile_problem(&mid_profile(map), map.spacing(), self.options.boundary, e_star, length)?, length)
+                let cells = map.intervals();
+                (
+                    profile_problem(&mid_profile(map), cells, map.spacing(), self.options.boundary, e_star, length)?,
+                    length,
+                )
             }
         };
         let set =

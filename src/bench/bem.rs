@@ -37,17 +37,16 @@ fn settings(tolerance: f64) -> CgSettings {
     CgSettings { tolerance, max_iterations: 50_000, hardness: f64::INFINITY }
 }
 
-/// Every `stride`-th point of a periodic map (the last row/column stays the repeat of the first).
+/// Every `stride`-th sample of an open periodic map (N divisible by `stride`).
 fn subsample(map: &HeightMap, stride: usize) -> HeightMap {
-    let m = (map.n - 1) / stride;
-    let n = m + 1;
+    let n = map.n / stride;
     let mut z = Vec::with_capacity(n * n);
     for i in 0..n {
         for j in 0..n {
             z.push(map.at(i * stride, j * stride));
         }
     }
-    HeightMap { length: map.length, n, z, source: None }
+    HeightMap { length: map.length, n, z, source: None, grid: map.grid, periodic: map.periodic }
 }
 
 fn periodic(quick: bool) -> Result<Vec<BenchRow>> {
@@ -63,7 +62,7 @@ fn periodic(quick: bool) -> Result<Vec<BenchRow>> {
         amplitude: SpectralAmplitude::Rq(rq),
         seed: 1,
     };
-    let fine_map = HeightMap::generate(&SurfaceKind::Spectral(params), finest + 1)?;
+    let fine_map = HeightMap::generate(&SurfaceKind::Spectral(params), finest)?;
     let deltas = [0.5 * rq, rq, 1.5 * rq];
     let mut results = Vec::new();
     for &g in grids.iter().rev() {
@@ -135,7 +134,7 @@ fn profile(quick: bool) -> Result<Vec<BenchRow>> {
         let z: Vec<f64> = (0..=g).map(|i| amp * (2.0 * std::f64::consts::PI * i as f64 / g as f64).cos()).collect();
         let h = lambda / g as f64;
         let start = Instant::now();
-        let mut problem = profile_problem(&z, h, Boundary::Periodic, E_STAR, lambda)?;
+        let mut problem = profile_problem(&z, g, h, Boundary::Periodic, E_STAR, lambda)?;
         let (steps, _) = problem.load_control(&[0.5 * p_star * lambda], &settings(1e-10))?;
         let seconds = start.elapsed().as_secs_f64();
         let a = steps[0].contact_points as f64 * h / 2.0;

@@ -133,7 +133,7 @@ pub fn wide_block(map: &HeightMap, width: f64) -> Result<Mesh> {
             z[(i + pad) * nb + j + pad] = map.at(i, j);
         }
     }
-    let padded = HeightMap { length, n: nb, z, source: None };
+    let padded = HeightMap::closed(length, nb, z);
     let spec = MeshSpec::default();
     // The builder's block is L_b = length deep; in units of L that is length / L.
     let fractions = deep_fractions(spec.layers, spec.grading, length / map.length);

@@ -73,7 +73,8 @@ pub struct AnalyseCmd {
     pub file: PathBuf,
     #[command(flatten)]
     pub read: TopographyReadArgs,
-    /// Detrending before the analysis: none, mean, plane (removes the tilt).
+    /// Detrending before the analysis: none, mean, plane (removes the tilt; analyse's default,
+    /// unlike `static --surface-detrend`, whose default is none).
     #[arg(long, default_value = "plane")]
     pub detrend: String,
     /// Window before the Fourier transforms: hann (SurfaceTopography's default for
@@ -169,6 +170,9 @@ pub fn write_outputs(dir: &OutputDir, t: &Topography, a: &Analysis, prefix: &str
     Ok(files)
 }
 
+/// Said when `analyse` detrends by its own default (the plane).
+const DETREND_NOTE: &str = "the statistics are of the surface with its least-squares plane removed (analyse's default --detrend plane); static, compare and study solve a surface file as it is (--surface-detrend none)";
+
 /// The human summary of an analysis.
 pub fn human(a: &Analysis) -> String {
     let m = &a.moments;
@@ -204,12 +208,24 @@ pub fn run(a: AnalyseCmd) -> Result<()> {
     let mut v = serde_json::to_value(&an)?;
     v["file"] = json!(a.file.display().to_string());
     v["format"] = json!(loaded.format.name());
+    let default_note = if a.detrend == "plane" {
+        v["detrend_note"] = json!(DETREND_NOTE);
+        format!("  note: {DETREND_NOTE}\n")
+    } else {
+        String::new()
+    };
     let json_path = dir.file("analysis.json");
     files.push(json_path.clone());
     let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
     v["files"] = json!(names);
     dir.write("analysis.json", serde_json::to_string_pretty(&v)?.as_bytes())?;
-    let text = format!("{} ({}): {}wrote {}\n", a.file.display(), loaded.format.name(), human(&an), names.join(", "));
+    let text = format!(
+        "{} ({}): {}{default_note}wrote {}\n",
+        a.file.display(),
+        loaded.format.name(),
+        human(&an),
+        names.join(", ")
+    );
     a.out.emit(&v, &text);
     Ok(())
 }

@@ -1,16 +1,21 @@
 //! `roughcontact surface`: generate a height map, write it in the formats asked for
 //! (`--format`; default csv, vti, png, svg, and the ASCII legacy vtk up to 256²), print its
-//! statistics, and with `--analyse` its full analysis (PSD, Hurst exponent, ...).
+//! statistics, and with `--analyse` its full analysis (PSD, Hurst exponent, ...). The height
+//! files (csv, x3p, gsf, matrix, xyz) carry the grid tag (`roughcontact grid=... periodic=...
+//! length=...`, see `roughcontact::topography::convention`), so that `--surface FILE` reads
+//! back the same map.
 
 use super::{OutputArgs, SurfaceArgs};
 use anyhow::Result;
 use clap::Args;
 use roughcontact::plot::height_png::height_png;
+use roughcontact::surface::tag::Tag;
 use roughcontact::surface::SurfaceKind;
 use roughcontact::topography::analysis::{analyse, Options};
 use roughcontact::topography::detrend::Detrend;
 use roughcontact::topography::format::{self, Format};
 use roughcontact::topography::Topography;
+use roughcontact::topography::{convention, x3p};
 use serde_json::json;
 
 #[derive(Args, Debug)]
@@ -92,20 +97,22 @@ pub fn run(a: SurfaceCmd) -> Result<()> {
     };
     let dir = a.out.create()?;
     let topo = Topography::from_height_map(&map);
+    let tag = Tag::of(&map);
     let mut files = Vec::new();
     for f in &formats {
         let path = match f.as_str() {
-            "csv" => {
-                let xs = map.coords();
-                dir.write("surface.csv", &roughcontact::surface::io::xyz_csv(&xs, &xs, &map.z))?
-            }
+            "csv" => dir.write("surface.csv", &map.csv_bytes())?,
             "vtk" => dir.write("surface.vtk", map.to_vtk().as_bytes())?,
             "vti" => dir.write("surface.vti", &roughcontact::topography::vti::write(&topo))?,
             "png" => dir.write("surface.png", &height_png(&map.z, map.n, map.n, map.spacing(), map.spacing())?)?,
             "svg" => dir.write("surface.svg", svg_text.as_deref().unwrap_or_default().as_bytes())?,
             other => {
                 let fmt = Format::parse(other)?;
-                dir.write(&format!("surface.{}", fmt.extension()), &format::write(&topo, fmt)?)?
+                let bytes = match fmt {
+                    Format::X3p => x3p::write_with_comment(&topo, &format!("written by roughcontact; {}", tag.text()))?,
+                    _ => convention::tagged(format::write(&topo, fmt)?, fmt, &tag),
+                };
+                dir.write(&format!("surface.{}", fmt.extension()), &bytes)?
             }
         };
         files.push(path);
@@ -122,6 +129,9 @@ pub fn run(a: SurfaceCmd) -> Result<()> {
     let v = json!({
         "kind": format!("{:?}", a.surface.kind).to_lowercase(),
         "grid": map.n,
+        "grid_convention": map.grid.name(),
+        "periodic": map.periodic,
+        "spacing": map.spacing(),
         "length": map.length,
         "f_max": f_max,
         "mean": st.mean,
@@ -141,8 +151,10 @@ pub fn run(a: SurfaceCmd) -> Result<()> {
         v["analysis"] = serde_json::to_value(an)?;
     }
     let human = format!(
-        "surface: {} grid {n} x {n}, L = {:e} m{}\n  mean   {:.6e} m\n  Rq     {:.6e} m\n  Ra     {:.6e} m\n  peak   {:.6e} m (above mean)\n  valley {:.6e} m (below mean)\n  rms slope {:.6e}\n  varies in x only: {}\nwrote {}\n",
+        "surface: {} {} grid {n} x {n} ({}), L = {:e} m{}\n  mean   {:.6e} m\n  Rq     {:.6e} m\n  Ra     {:.6e} m\n  peak   {:.6e} m (above mean)\n  valley {:.6e} m (below mean)\n  rms slope {:.6e}\n  varies in x only: {}\nwrote {}\n",
         v["kind"].as_str().unwrap(),
+        map.grid.name(),
+        if map.periodic { format!("periodic, spacing L/{}", map.intervals()) } else { format!("spacing L/{}", map.intervals()) },
         map.length,
         f_max.map(|f| format!(", f_max = {f}")).unwrap_or_default(),
         st.mean, st.rq, st.ra, st.peak, st.valley, st.rms_slope,

@@ -259,6 +259,7 @@ impl CalculiX {
 
     /// Mesh with Gmsh and write the CalculiX input into `dir`; also returns the DOF count.
     pub fn prepare(&self, case: &ContactCase, dir: &Path) -> Result<(Deck, usize)> {
+        let case = &*case.on_closed_grid();
         let (gmsh_inp, mesh_run) = self.gmsh.mesh(case, dir, MeshFormat::Inp, case.mesh.order)?;
         let dofs = Self::write_input(case, &gmsh_inp, dir)?;
         let deck = Deck {
@@ -301,6 +302,7 @@ impl ContactSolver for CalculiX {
         "calculix"
     }
     fn solve(&self, case: &ContactCase, work: &WorkDir) -> Result<ForceCurve> {
+        let case = &*case.on_closed_grid();
         let dir = work.path();
         let (deck, dofs) = self.prepare(case, dir)?;
         let run = deck.run.run(dir)?;

@@ -106,6 +106,7 @@ impl FenicsX {
 
     /// Mesh with Gmsh and write the script into `dir`.
     pub fn prepare(&self, case: &ContactCase, dir: &Path) -> Result<Deck> {
+        let case = &*case.on_closed_grid();
         let script = Self::script(case, MeshFormat::Msh41.file_name())?;
         let (_, mesh_run) = self.gmsh.mesh(case, dir, MeshFormat::Msh41, case.mesh.order)?;
         write_file(dir, SCRIPT, &script)?;
@@ -128,6 +129,7 @@ impl ContactSolver for FenicsX {
         }
     }
     fn solve(&self, case: &ContactCase, work: &WorkDir) -> Result<ForceCurve> {
+        let case = &*case.on_closed_grid();
         let dir = work.path();
         let deck = self.prepare(case, dir)?;
         let run = deck.run.run(dir)?;

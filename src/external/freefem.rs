@@ -110,6 +110,7 @@ impl FreeFem {
 
     /// Mesh with Gmsh (MSH 2.2, linear) and write the script into `dir`.
     pub fn prepare(&self, case: &ContactCase, dir: &Path) -> Result<Deck> {
+        let case = &*case.on_closed_grid();
         let script = Self::script(case, MeshFormat::Msh22.file_name())?;
         // The 2D script works in µm (FreeFEM's 2D reader rejects edges below 1e-8).
         let scale = (case.space == Space::TwoD).then_some(1e6);
@@ -130,6 +131,7 @@ impl ContactSolver for FreeFem {
         "freefem"
     }
     fn solve(&self, case: &ContactCase, work: &WorkDir) -> Result<ForceCurve> {
+        let case = &*case.on_closed_grid();
         let dir = work.path();
         let deck = self.prepare(case, dir)?;
         let run = deck.run.run(dir)?;

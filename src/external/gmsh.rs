@@ -70,6 +70,7 @@ pub fn mesh_sizes(case: &ContactCase) -> (f64, f64) {
 /// The `.geo` text for `case`.
 pub fn geo(case: &ContactCase) -> Result<String> {
     case.validate()?;
+    let case = &*case.on_closed_grid();
     let hm = &case.surface;
     let (lc_top, lc_bottom) = mesh_sizes(case);
     render(

@@ -4,9 +4,10 @@
 //! `templates/contact_tamaas.py`.
 //!
 //! Problem: the height map as one period of a periodic surface on an elastic half-space
-//! (E* = E/(1 - ν²)), pressed by a rigid frictionless flat; 3D: the (N-1) × (N-1) distinct grid
-//! points (row and column N-1 repeat row and column 0), period L; plane strain: the section
-//! y = 0 without its last point (force per unit depth × L). Tamaas solves it with the periodic
+//! (E* = E/(1 - ν²)), pressed by a rigid frictionless flat; 3D: the samples of one period L,
+//! as the `bem` solver takes them ([`crate::surface::HeightMap::intervals`] per side: all N of
+//! an open grid, the first N-1 of a closed one, whose row and column N-1 sit at x = L); plane
+//! strain: the section y = 0, the same samples of it (force per unit depth × L). Tamaas solves it with the periodic
 //! spectral kernel ũ = 2 p̃/(E* |q|) and the Polonsky-Keer constrained conjugate gradient, or,
 //! for a bilinear material, with the pressure cap p ≤ H = [`HARDNESS_FACTOR`] · Y (Tabor 1951,
 //! "The Hardness of Metals") by Kato's saturated solver; see docs/theory.md, half-space section.
@@ -107,10 +108,11 @@ impl Tamaas {
         Err(missing("no python3 on PATH imports tamaas"))
     }
 
-    /// The heights Tamaas gets: one period, as CSV rows (3D: (N-1) rows of N-1; 2D: one row).
+    /// The heights Tamaas gets: one period, as CSV rows (3D: m rows of m, m =
+    /// [`crate::surface::HeightMap::intervals`]; 2D: one row of m).
     pub fn heights_csv(case: &ContactCase) -> String {
         let hm = &case.surface;
-        let m = hm.n - 1;
+        let m = hm.intervals();
         let mut out = String::new();
         let row = |v: &[f64]| v.iter().map(|z| format!("{z:e}")).collect::<Vec<_>>().join(",");
         match case.space {
@@ -200,7 +202,7 @@ impl Tamaas {
         // The contact area: the grid points in contact times a cell (3D: h², a profile: h × L,
         // for the full depth L, as the bem solver reports it).
         let l = case.surface.length;
-        let h = l / (case.surface.n - 1) as f64;
+        let h = case.surface.spacing();
         let cell = if case.space == Space::TwoD { h * l } else { h * h };
         for p in &mut points {
             p.contact_area = p.contact_nodes.map(|n| n as f64 * cell);

@@ -108,6 +108,23 @@ pub struct ContactCase {
 }
 
 impl ContactCase {
+    /// The case with its surface on the closed grid ([`HeightMap::to_closed`]): what the
+    /// solvers that mesh a block with a node at every sample (the FE, Winkler) take. A case
+    /// already closed is borrowed as it is.
+    pub fn on_closed_grid(&self) -> std::borrow::Cow<'_, ContactCase> {
+        match self.surface.to_closed() {
+            std::borrow::Cow::Borrowed(_) => std::borrow::Cow::Borrowed(self),
+            std::borrow::Cow::Owned(surface) => std::borrow::Cow::Owned(ContactCase {
+                surface,
+                space: self.space,
+                mesh: self.mesh.clone(),
+                material: self.material.clone(),
+                delta_max: self.delta_max,
+                steps: self.steps,
+            }),
+        }
+    }
+
     pub fn validate(&self) -> Result<()> {
         self.material.validate()?;
         require(self.delta_max.is_finite() && self.delta_max > 0.0, "delta-max", self.delta_max, "must be > 0 (m)")?;

@@ -41,6 +41,7 @@ impl ContactSolver for BuiltinSolver {
         "builtin"
     }
     fn solve(&self, case: &ContactCase, _work: &WorkDir) -> Result<ForceCurve> {
+        let case = &*case.on_closed_grid();
         let mesh = case_mesh(case)?;
         solve_on_mesh(&mesh, case, &mut |_| {})
     }
@@ -49,6 +50,7 @@ impl ContactSolver for BuiltinSolver {
 /// The built-in mesh of `case` (Hex8 in 3D, Quad4 in 2D).
 pub fn case_mesh(case: &ContactCase) -> Result<Mesh> {
     case.validate()?;
+    let case = &*case.on_closed_grid();
     if case.mesh.mesher != Mesher::Builtin {
         return Err(Error::param(
             "mesher",

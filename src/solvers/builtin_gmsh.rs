@@ -16,6 +16,7 @@ impl ContactSolver for BuiltinOnGmsh {
         "builtin-gmsh"
     }
     fn solve(&self, case: &ContactCase, work: &WorkDir) -> Result<ForceCurve> {
+        let case = &*case.on_closed_grid();
         let (path, mesh_run) = self.gmsh.mesh(case, work.path(), MeshFormat::Msh41, case.mesh.order)?;
         let mesh = crate::mesh::msh::read_msh(&path)?;
         let mut c = crate::fe::solver::solve_on_mesh(&mesh, case, &mut |_| {})?;

@@ -24,6 +24,7 @@ impl ContactSolver for WinklerSolver {
 
     fn solve(&self, case: &ContactCase, _work: &WorkDir) -> Result<ForceCurve> {
         case.validate()?;
+        let case = &*case.on_closed_grid();
         if !matches!(case.material, Material::Elastic { .. }) {
             return Err(Error::param("material", "bilinear", "the winkler estimate is elastic only"));
         }

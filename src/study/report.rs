@@ -61,12 +61,7 @@ fn header(cfg: &StudyConfig, res: &StudyResults) -> Result<String> {
     ));
     if let Some(spec) = cfg.case.first() {
         let grid = cfg.grid_for(cfg.surface_index(&spec.surface)?, res.quick, &res.solver);
-        let flat = crate::surface::HeightMap {
-            length: cfg.surface_defaults.length,
-            n: grid,
-            z: vec![0.0; grid * grid],
-            source: None,
-        };
+        let flat = crate::surface::HeightMap::closed(cfg.surface_defaults.length, grid, vec![0.0; grid * grid]);
         let c = cfg.contact_case(0, flat, res.quick)?;
         md.push_str(&format!(
             "Resolution used: grid {grid} × {grid}, {} steps to δ_max = {:e} m, {:?}, mesh {:?}.\n\n",

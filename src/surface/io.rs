@@ -1,5 +1,6 @@
-//! Height-map files: `surface.csv` (header `x,y,z`, metres, one grid point a line, x the slow
-//! index), legacy VTK structured grid (opens in ParaView), and reading a CSV back with checks.
+//! Height-map files: `surface.csv` (a first comment line with the grid tag, [`super::tag`],
+//! then the header `x,y,z`, metres, one grid point a line, x the slow index), legacy VTK
+//! structured grid (opens in ParaView), and reading a CSV back with checks.
 
 use super::HeightMap;
 use crate::error::{Error, Result};
@@ -53,11 +54,19 @@ pub fn xyz_csv(xs: &[f64], ys: &[f64], z: &[f64]) -> Vec<u8> {
 }
 
 impl HeightMap {
-    /// CSV text: header `x,y,z`, then N² lines (see [`xyz_csv`]).
-    pub fn to_csv(&self) -> String {
+    /// CSV bytes: the grid tag as a comment line `# roughcontact grid=...`, the header
+    /// `x,y,z`, then N² lines (see [`xyz_csv`]).
+    pub fn csv_bytes(&self) -> Vec<u8> {
         let xs = self.coords();
+        let mut out = format!("# {}\n", super::tag::Tag::of(self).text()).into_bytes();
+        out.extend_from_slice(&xyz_csv(&xs, &xs, &self.z));
+        out
+    }
+
+    /// [`HeightMap::csv_bytes`] as text.
+    pub fn to_csv(&self) -> String {
         // The bytes are ASCII by construction.
-        String::from_utf8(xyz_csv(&xs, &xs, &self.z)).unwrap_or_default()
+        String::from_utf8(self.csv_bytes()).unwrap_or_default()
     }
 
     /// Legacy VTK STRUCTURED_GRID with point data `height` (m).
@@ -83,11 +92,14 @@ impl HeightMap {
         s
     }
 
-    /// Read a CSV with columns `x,y,z` (any order, more columns allowed) on a square regular grid.
+    /// Read a CSV with columns `x,y,z` (any order, more columns allowed) on a square regular
+    /// grid; `#` lines are comments. The grid tag, when there is one, gives the convention and
+    /// L; without it the grid is closed over the coordinates' span and not periodic.
     pub fn read_csv(path: &Path) -> Result<HeightMap> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io("cannot read surface file", path, e))?;
-        let (pts, lines) = read_points(&text, path)?;
         let perr = |line: usize, message: String| Error::Parse { path: path.to_path_buf(), line, message };
+        let tag = super::tag::Tag::find(&text).map_err(|m| perr(1, m))?;
+        let (pts, lines) = read_points(&text, path)?;
         let m = pts.len();
         let n = (m as f64).sqrt().round() as usize;
         if n < 2 || n * n != m {
@@ -97,11 +109,11 @@ impl HeightMap {
         xs.sort_by(|a, b| a.partial_cmp(b).unwrap());
         xs.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * (a.abs() + b.abs() + 1e-300));
         let x0 = xs[0];
-        let length = xs[xs.len() - 1] - x0;
-        if xs.len() != n || !length.is_finite() || length <= 0.0 {
+        let span = xs[xs.len() - 1] - x0;
+        if xs.len() != n || !span.is_finite() || span <= 0.0 {
             return Err(perr(1, format!("x takes {} distinct values, expected N = {n}", xs.len())));
         }
-        let h = length / (n - 1) as f64;
+        let h = span / (n - 1) as f64;
         let mut z = vec![f64::NAN; m];
         for (k, p) in pts.iter().enumerate() {
             let fi = (p.0 - x0) / h;
@@ -121,7 +133,19 @@ impl HeightMap {
         if z.iter().any(|v| v.is_nan()) {
             return Err(perr(1, "grid has missing or duplicated points".into()));
         }
-        Ok(HeightMap { length, n, z, source: None })
+        let mut map = HeightMap::closed(span, n, z);
+        if let Some(tag) = tag {
+            map.grid = tag.grid;
+            map.periodic = tag.periodic;
+            map.length = tag.length;
+            if (map.spacing() - h).abs() > 1e-6 * h {
+                return Err(perr(
+                    1,
+                    format!("the grid tag's L = {:e} m does not match the points' spacing {h:e} m", tag.length),
+                ));
+            }
+        }
+        Ok(map)
     }
 }
 
@@ -132,8 +156,12 @@ type PointsAndLines = (Vec<(f64, f64, f64)>, Vec<usize>);
 /// file and line.
 fn read_points(text: &str, path: &Path) -> Result<PointsAndLines> {
     let perr = |line: u64, message: String| Error::Parse { path: path.to_path_buf(), line: line as usize, message };
-    let mut reader =
-        csv::ReaderBuilder::new().has_headers(false).trim(csv::Trim::All).flexible(true).from_reader(text.as_bytes());
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .comment(Some(b'#'))
+        .from_reader(text.as_bytes());
     let mut records = reader.records();
     let csv_error = |e: csv::Error| perr(e.position().map_or(1, |p| p.line()), e.to_string());
     let header = records.next().ok_or_else(|| perr(1, "empty file".into()))?.map_err(csv_error)?;

@@ -1,11 +1,13 @@
 //! Rough surfaces: the Weierstrass-Mandelbrot fractal ([`wm`]), spectral self-affine surfaces
 //! ([`spectral`]) and analytic test surfaces
 //! (a paraboloidal asperity for Hertz, a flat top), sampled as a [`HeightMap`] on an N × N
-//! grid over [0, L]², with statistics, CSV/VTK input and output, and estimators of D.
+//! grid of one of two conventions ([`Grid`]: closed, N points over [0, L]; open, N distinct
+//! samples of spacing L/N), with statistics, CSV/VTK input and output, and estimators of D.
 
 pub mod estimate;
 pub mod io;
 pub mod spectral;
+pub mod tag;
 pub mod wm;
 
 pub use spectral::{SpectralAmplitude, SpectralParams};
@@ -13,6 +15,45 @@ pub use wm::{RidgeIndexing, WmParams, WmSurface};
 
 use crate::error::{require, Result};
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
+
+/// Where the N samples of a side of a [`HeightMap`] sit on its edge L.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Grid {
+    /// The thesis's grid: x_i = i L/(N-1), i = 0..N-1, both ends included (spacing L/(N-1)).
+    /// When the map is periodic its last row and column repeat the first.
+    #[default]
+    Closed,
+    /// N distinct samples x_i = i L/N, i = 0..N-1 (spacing L/N, one pixel per sample): the
+    /// convention of instruments, SurfaceTopography and Tamaas. When the map is periodic its
+    /// period is L and the sample at x = L is the first one again.
+    Open,
+}
+
+impl Grid {
+    /// True for [`Grid::Closed`] (serde leaves the default out of a map's JSON).
+    pub fn is_closed(&self) -> bool {
+        *self == Grid::Closed
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Grid::Closed => "closed",
+            Grid::Open => "open",
+        }
+    }
+    pub fn parse(s: &str) -> Result<Grid> {
+        match s {
+            "closed" => Ok(Grid::Closed),
+            "open" => Ok(Grid::Open),
+            _ => Err(crate::error::Error::param("grid", s, "a grid convention is closed or open")),
+        }
+    }
+}
+
+fn is_false(v: &bool) -> bool {
+    !*v
+}
 
 /// Which surface to build.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -57,17 +98,31 @@ impl SurfaceKind {
     }
 }
 
-/// Heights z (m) on the grid x_i = i L/(N-1), y_j = j L/(N-1), i, j = 0..N-1.
+/// Heights z (m) on an N × N grid x_i = i h, y_j = j h, i, j = 0..N-1, of spacing h set by
+/// the grid convention `grid`: h = L/(N-1) for [`Grid::Closed`] (the points span [0, L]),
+/// h = L/N for [`Grid::Open`] (N distinct samples, the last at L - h). `periodic` says that
+/// the surface repeats with period L (closed: row and column N-1 then equal row and column 0;
+/// open: the sample after the last is the first). Either way the distinct samples of one
+/// period are the first [`HeightMap::intervals`] rows and columns, and the period is L.
 /// Storage is row-major with x the slow index: `z[i * n + j] = z(x_i, y_j)`.
+///
+/// Serialised, `grid` and `periodic` are left out at their defaults (closed, not periodic),
+/// so maps written before they existed read back unchanged and keep their bytes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct HeightMap {
-    /// Block edge L (m).
+    /// Block edge L (m); the period when `periodic`.
     pub length: f64,
     /// Grid points per side N, ≥ 2.
     pub n: usize,
     pub z: Vec<f64>,
     /// What made it (None for a height map read from a file).
     pub source: Option<SurfaceKind>,
+    /// The grid convention: `closed` (N points over [0, L]) or `open` (spacing L/N).
+    #[serde(default, skip_serializing_if = "Grid::is_closed")]
+    pub grid: Grid,
+    /// Whether the surface is periodic with period L.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub periodic: bool,
 }
 
 /// Height statistics (all in metres; slope dimensionless).
@@ -89,12 +144,20 @@ pub struct SurfaceStats {
 }
 
 impl HeightMap {
-    /// Sample `kind` on an N × N grid.
+    /// A closed, non-periodic map of `n` × `n` heights over [0, `length`]² (the thesis's grid).
+    pub fn closed(length: f64, n: usize, z: Vec<f64>) -> HeightMap {
+        HeightMap { length, n, z, source: None, grid: Grid::Closed, periodic: false }
+    }
+
+    /// Sample `kind` on an N × N grid: W-M, paraboloid and flat on the closed grid over
+    /// [0, L] (not periodic); a spectral surface on N distinct samples of one period L (open,
+    /// periodic: FFT size N).
     pub fn generate(kind: &SurfaceKind, n: usize) -> Result<HeightMap> {
         kind.validate()?;
         require(n >= 2, "grid", n, "the grid needs N >= 2 points per side")?;
         let length = kind.length();
-        let xs = grid_coords(length, n);
+        let grid = if matches!(kind, SurfaceKind::Spectral(_)) { Grid::Open } else { Grid::Closed };
+        let xs = grid_coords(length, n, grid);
         let z = match kind {
             SurfaceKind::Wm(p) => WmSurface::new(p)?.grid(&xs, &xs),
             SurfaceKind::Paraboloid { radius, .. } => {
@@ -125,17 +188,84 @@ impl HeightMap {
                 ),
             ));
         }
-        Ok(HeightMap { length, n, z, source: Some(kind.clone()) })
+        Ok(HeightMap { length, n, z, source: Some(kind.clone()), grid, periodic: grid == Grid::Open })
     }
 
-    /// Grid coordinates x_i = i L / (N-1).
+    /// Cells of spacing h along the edge L: N - 1 (closed) or N (open); also the distinct
+    /// samples per side of one period L that a periodic solver takes.
+    pub fn intervals(&self) -> usize {
+        match self.grid {
+            Grid::Closed => self.n - 1,
+            Grid::Open => self.n,
+        }
+    }
+
+    /// Grid coordinates x_i = i h, i = 0..N-1 (h = [`HeightMap::spacing`]).
     pub fn coords(&self) -> Vec<f64> {
-        grid_coords(self.length, self.n)
+        grid_coords(self.length, self.n, self.grid)
     }
 
-    /// Grid spacing L / (N-1).
+    /// Grid spacing h: L / (N-1) (closed) or L / N (open).
     pub fn spacing(&self) -> f64 {
-        self.length / (self.n - 1) as f64
+        self.length / self.intervals() as f64
+    }
+
+    /// The same surface on the closed grid, for the solvers that mesh a block over [0, L'] with
+    /// a node at every sample (the FE, Winkler): a closed map as it is; an open periodic map
+    /// with its first row and column appended after the last (N + 1 points over [0, L], the
+    /// same period); an open non-periodic map as its N samples over [0, (N-1) L/N].
+    pub fn to_closed(&self) -> Cow<'_, HeightMap> {
+        match (self.grid, self.periodic) {
+            (Grid::Closed, _) => Cow::Borrowed(self),
+            (Grid::Open, true) => {
+                let (n, m) = (self.n, self.n + 1);
+                let mut z = Vec::with_capacity(m * m);
+                for i in 0..m {
+                    let row = &self.z[(i % n) * n..(i % n + 1) * n];
+                    z.extend_from_slice(row);
+                    z.push(row[0]);
+                }
+                Cow::Owned(HeightMap {
+                    length: self.length,
+                    n: m,
+                    z,
+                    source: self.source.clone(),
+                    grid: Grid::Closed,
+                    periodic: true,
+                })
+            }
+            (Grid::Open, false) => Cow::Owned(HeightMap {
+                length: self.spacing() * (self.n - 1) as f64,
+                n: self.n,
+                z: self.z.clone(),
+                source: self.source.clone(),
+                grid: Grid::Closed,
+                periodic: false,
+            }),
+        }
+    }
+
+    /// True when the last row and column repeat the first exactly (bit for bit): how a closed
+    /// periodic grid looks.
+    pub fn edges_repeat(&self) -> bool {
+        let n = self.n;
+        n >= 2
+            && (0..n).all(|k| {
+                self.at(n - 1, k).to_bits() == self.at(0, k).to_bits()
+                    && self.at(k, n - 1).to_bits() == self.at(k, 0).to_bits()
+            })
+    }
+
+    /// One sentence on the grid: convention, periodicity, spacing.
+    pub fn describe_grid(&self) -> String {
+        format!(
+            "{} grid {n} x {n} of spacing {:e} m over L = {:e} m, {}",
+            self.grid.name(),
+            self.spacing(),
+            self.length,
+            if self.periodic { "periodic" } else { "not periodic" },
+            n = self.n
+        )
     }
 
     pub fn at(&self, i: usize, j: usize) -> f64 {
@@ -151,18 +281,30 @@ impl HeightMap {
         let z_min = self.z.iter().cloned().fold(f64::INFINITY, f64::min);
         let h = self.spacing();
         let n = self.n;
+        // Forward differences between neighbours; an open periodic map also has the pair
+        // (N-1, 0) across the period's edge.
+        let wrap = self.grid == Grid::Open && self.periodic;
+        let next = |i: usize| {
+            if i + 1 < n {
+                Some(i + 1)
+            } else if wrap {
+                Some(0)
+            } else {
+                None
+            }
+        };
         let (mut sx, mut sy) = (0.0, 0.0);
         for i in 0..n {
             for j in 0..n {
-                if i + 1 < n {
-                    sx += ((self.at(i + 1, j) - self.at(i, j)) / h).powi(2);
+                if let Some(k) = next(i) {
+                    sx += ((self.at(k, j) - self.at(i, j)) / h).powi(2);
                 }
-                if j + 1 < n {
-                    sy += ((self.at(i, j + 1) - self.at(i, j)) / h).powi(2);
+                if let Some(k) = next(j) {
+                    sy += ((self.at(i, k) - self.at(i, j)) / h).powi(2);
                 }
             }
         }
-        let pairs = (n * (n - 1)) as f64;
+        let pairs = (n * if wrap { n } else { n - 1 }) as f64;
         let rms_slope = (sx / pairs + sy / pairs).sqrt();
         SurfaceStats { mean, rq, ra, peak: z_max - mean, valley: z_min - mean, rms_slope, z_max, z_min }
     }
@@ -197,6 +339,10 @@ impl HeightMap {
     }
 }
 
-fn grid_coords(length: f64, n: usize) -> Vec<f64> {
-    (0..n).map(|i| length * i as f64 / (n - 1) as f64).collect()
+fn grid_coords(length: f64, n: usize, grid: Grid) -> Vec<f64> {
+    let cells = match grid {
+        Grid::Closed => n - 1,
+        Grid::Open => n,
+    };
+    (0..n).map(|i| length * i as f64 / cells as f64).collect()
 }

@@ -10,8 +10,9 @@
 //!
 //! with H = 3 - D the Hurst exponent, q_L = 2π/L, q_r = 2π/λ_r, q_s = 2π/λ_s, and phases φ_q
 //! uniform in [0, 2π) from ChaCha8 (Hermitian pairs share one phase, so z is real). The
-//! surface is periodic with period L by construction: on the grid x_i = i L/(N-1) the last
-//! row and column repeat the first. Modes at the Nyquist wave number are left out.
+//! surface is periodic with period L by construction and sampled on the field's grid of one
+//! period: N distinct samples x_i = i L/N per side (an open grid, FFT size N, no repeated
+//! edge). Modes at the Nyquist wave number are left out.
 //! Given an rms height, C₀ is chosen so that the realised Rq is exactly that value (the
 //! variance Σ |ẑ_q|² does not depend on the phases); the continuous moments
 //!   Rq² = 2π ∫ q C dq,   ⟨|∇z|²⟩ = 2π ∫ q³ C dq
@@ -87,7 +88,7 @@ impl SpectralParams {
         (2.0 * PI / self.length, 2.0 * PI / self.rolloff, 2.0 * PI / self.cutoff)
     }
 
-    /// Σ over the modes of an (N-1)-periodic grid of C(q)/C₀ (2π/L)²: Rq² per unit C₀.
+    /// Σ over the modes of an m-periodic grid of C(q)/C₀ (2π/L)²: Rq² per unit C₀.
     fn discrete_variance(&self, m: usize) -> f64 {
         let dq = 2.0 * PI / self.length;
         let mut s = 0.0;
@@ -99,7 +100,7 @@ impl SpectralParams {
     pub fn prefactor(&self, n: usize) -> f64 {
         match self.amplitude {
             SpectralAmplitude::Prefactor(c) => c,
-            SpectralAmplitude::Rq(rq) => rq * rq / self.discrete_variance(n - 1),
+            SpectralAmplitude::Rq(rq) => rq * rq / self.discrete_variance(n),
         }
     }
 
@@ -136,11 +137,11 @@ fn for_each_mode(m: usize, mut f: impl FnMut(i64, i64)) {
     }
 }
 
-/// Heights on the N × N grid x_i = i L/(N-1) (row-major, the last row/column repeat the first).
+/// Heights on the N × N samples x_i = i L/N of one period (row-major, FFT size N).
 pub fn generate(params: &SpectralParams, n: usize) -> Result<Vec<f64>> {
     params.validate()?;
     require(n >= 3, "grid", n, "a spectral surface needs N >= 3 points per side")?;
-    let m = n - 1;
+    let m = n;
     let c0 = params.prefactor(n);
     let dq = 2.0 * PI / params.length;
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
@@ -175,11 +176,5 @@ pub fn generate(params: &SpectralParams, n: usize) -> Result<Vec<f64>> {
             spec[r * m + c] = col[r];
         }
     }
-    let mut z = vec![0.0; n * n];
-    for i in 0..n {
-        for j in 0..n {
-            z[i * n + j] = spec[(i % m) * m + j % m].re;
-        }
-    }
-    Ok(z)
+    Ok(spec.iter().map(|c| c.re).collect())
 }

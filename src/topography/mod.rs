@@ -10,12 +10,13 @@
 //! SurfaceTopography (Pastewka et al.), as Lx = nx dx and Ly = ny dy (one pixel per point), so
 //! that Fourier wavevectors are q = 2π k / (n d).
 //!
-//! This room sits above `surface`: it produces and consumes [`HeightMap`]. A HeightMap stays a
-//! square N × N grid over [0, L]² (spacing L / (N - 1)), which every solver assumes; a
-//! non-square topography becomes one through [`resample::to_height_map`], which says what it
-//! did.
+//! This room sits above `surface`: it produces and consumes [`HeightMap`]. A HeightMap is a
+//! square N × N grid, closed (spacing L / (N - 1)) or open (spacing L / N, the convention of
+//! the files read here); a non-square topography becomes one through
+//! [`resample::to_height_map`], which says what it did.
 
 pub mod analysis;
+pub mod convention;
 pub mod detrend;
 pub mod format;
 pub mod gsf;
@@ -65,7 +66,8 @@ impl Topography {
         Ok(Topography { nx, ny, dx, dy, x0: 0.0, y0: 0.0, z })
     }
 
-    /// The grid of a [`HeightMap`] as it is: N × N points of spacing L / (N - 1).
+    /// The grid of a [`HeightMap`] as it is: N × N points of its spacing (L / (N - 1) closed,
+    /// L / N open).
     pub fn from_height_map(map: &HeightMap) -> Topography {
         let h = map.spacing();
         Topography { nx: map.n, ny: map.n, dx: h, dy: h, x0: 0.0, y0: 0.0, z: map.z.clone() }

@@ -1,16 +1,21 @@
 //! From a topography to the square N × N [`HeightMap`] the solvers use. A grid that already
-//! is one (nx = ny, square pixels) is taken as it is. Otherwise the largest square from the
+//! is one (nx = ny, square pixels) is taken as it is, on the grid convention decided for the
+//! file ([`Convention`]: open, L = N dx; closed, L = (N - 1) dx; the file's tagged L when it
+//! has one). Otherwise the largest square from the
 //! origin, side L = min((nx-1) dx, (ny-1) dy), is sampled by bilinear interpolation on N points
 //! per side (default: the finer pixel size, N = floor(L / min(dx, dy)) + 1) — and the returned
 //! note says so.
 
+use super::convention::Convention;
 use super::Topography;
 use crate::error::{require, Result};
-use crate::surface::HeightMap;
+use crate::surface::{Grid, HeightMap};
 
 /// A square height map from `t` and a sentence saying how it was obtained. `n`: points per
-/// side wanted (None: native where possible, else the finer pixel size). No missing points.
-pub fn to_height_map(t: &Topography, n: Option<usize>) -> Result<(HeightMap, String)> {
+/// side wanted (None: native where possible, else the finer pixel size); `conv`: the grid
+/// convention of the native grid (a resampled map is closed and not periodic). No missing
+/// points.
+pub fn to_height_map(t: &Topography, n: Option<usize>, conv: &Convention) -> Result<(HeightMap, String)> {
     require(t.missing() == 0, "missing", t.missing(), "fill the missing points before resampling")?;
     let (lx, ly) = ((t.nx - 1) as f64 * t.dx, (t.ny - 1) as f64 * t.dy);
     require(
@@ -21,8 +26,29 @@ pub fn to_height_map(t: &Topography, n: Option<usize>) -> Result<(HeightMap, Str
     )?;
     let native = t.nx == t.ny && t.square_pixels() && n.is_none_or(|n| n == t.nx);
     if native {
-        let map = HeightMap { length: (t.nx - 1) as f64 * t.dx, n: t.nx, z: t.z.clone(), source: None };
-        let note = format!("native grid {} x {} of spacing {:e} m, not resampled", t.nx, t.ny, t.dx);
+        let cells = match conv.grid {
+            Grid::Closed => t.nx - 1,
+            Grid::Open => t.nx,
+        };
+        let own = cells as f64 * t.dx;
+        let length = match conv.length {
+            Some(l) => {
+                require(
+                    (l - own).abs() <= 1e-6 * own,
+                    "length",
+                    l,
+                    &format!(
+                        "the file's grid tag gives L, but its {} x {} points of {:e} m span {own:e} m",
+                        t.nx, t.ny, t.dx
+                    ),
+                )?;
+                l
+            }
+            None => own,
+        };
+        let map = HeightMap { length, n: t.nx, z: t.z.clone(), source: None, grid: conv.grid, periodic: conv.periodic };
+        let note =
+            format!("native grid {} x {} of spacing {:e} m, not resampled; {}", t.nx, t.ny, t.dx, conv.describe());
         return Ok((map, note));
     }
     let length = ((t.nx - 1) as f64 * t.dx).min((t.ny - 1) as f64 * t.dy);
@@ -51,10 +77,10 @@ pub fn to_height_map(t: &Topography, n: Option<usize>) -> Result<(HeightMap, Str
         }
     }
     let note = format!(
-        "resampled (bilinear) from {} x {} points of {:e} x {:e} m ({lx:e} x {ly:e} m) to a square {n} x {n} grid of spacing {h:e} m over {length:e} m",
+        "resampled (bilinear) from {} x {} points of {:e} x {:e} m ({lx:e} x {ly:e} m) to a square {n} x {n} closed grid of spacing {h:e} m over {length:e} m, not periodic",
         t.nx, t.ny, t.dx, t.dy
     );
-    Ok((HeightMap { length, n, z, source: None }, note))
+    Ok((HeightMap::closed(length, n, z), note))
 }
 
 /// Points per side of the square cells of the finer pixel size over the largest square from

@@ -202,7 +202,7 @@ pub fn read(path: &Path) -> Result<Topography> {
 }
 
 /// The main.xml of [`write`].
-fn main_xml(t: &Topography, data_md5: &str) -> String {
+fn main_xml(t: &Topography, data_md5: &str, comment: &str) -> String {
     format!(
         r#"<?xml version="1.0" encoding="UTF-8"?>
 <p:ISO5436_2 xmlns:p="http://www.opengps.eu/2008/ISO5436_2" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:schemaLocation="http://www.opengps.eu/2008/ISO5436_2 http://www.opengps.eu/2008/ISO5436_2/ISO5436_2.xsd">
@@ -220,7 +220,7 @@ fn main_xml(t: &Topography, data_md5: &str) -> String {
     <Instrument><Manufacturer>roughcontact</Manufacturer><Model>roughcontact</Model><Serial>none</Serial><Version>{ver}</Version></Instrument>
     <CalibrationDate>1970-01-01T00:00:00.0+00:00</CalibrationDate>
     <ProbingSystem><Type>Software</Type><Identification>roughcontact</Identification></ProbingSystem>
-    <Comment>written by roughcontact</Comment>
+    <Comment>{comment}</Comment>
   </Record2>
   <Record3>
     <MatrixDimension><SizeX>{nx}</SizeX><SizeY>{ny}</SizeY><SizeZ>1</SizeZ></MatrixDimension>
@@ -241,13 +241,18 @@ fn main_xml(t: &Topography, data_md5: &str) -> String {
 
 /// The bytes of an X3P file holding `t` (float64 heights; NaN marks missing points).
 pub fn write(t: &Topography) -> Result<Vec<u8>> {
+    write_with_comment(t, "written by roughcontact")
+}
+
+/// As [`write`], with `comment` (plain text, no markup) in Record2's `<Comment>`.
+pub fn write_with_comment(t: &Topography, comment: &str) -> Result<Vec<u8>> {
     let mut data = Vec::with_capacity(t.z.len() * 8);
     for iy in 0..t.ny {
         for ix in 0..t.nx {
             data.extend_from_slice(&t.at(ix, iy).to_le_bytes());
         }
     }
-    let xml = main_xml(t, &md5_hex(&data));
+    let xml = main_xml(t, &md5_hex(&data), comment);
     let err = |e: zip::result::ZipError| Error::Other(format!("cannot build X3P archive: {e}"));
     let mut zip = zip::ZipWriter::new(Cursor::new(Vec::new()));
     let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);

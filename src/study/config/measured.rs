@@ -1,6 +1,6 @@
 //! A `[[surface]]` (or a case file's `[surface]`) with `file = "..."`: a measured topography
 //! instead of generated parameters, with the keys of `--surface FILE` (`format`, `pixel_size`,
-//! `unit`, `missing`, `detrend`). The keys are checked and the file is read, filled and
+//! `unit`, `missing`, `detrend`, `periodic`). The keys are checked and the file is read, filled and
 //! detrended once, when the study file is parsed, so that a bad entry is an error naming its
 //! key and value before anything is written; the solver's height map is made from it later
 //! ([`crate::study::StudyConfig::measured_map`]).
@@ -8,6 +8,7 @@
 use super::locate::{child, present, KeyPart, Locator};
 use super::schema::{PixelSize, SurfaceSpec};
 use crate::error::{Error, Result};
+use crate::topography::convention::PeriodicRule;
 use crate::topography::detrend::Detrend;
 use crate::topography::format::{Format, ReadOptions};
 use crate::topography::missing::FillRule;
@@ -20,7 +21,7 @@ const GENERATED: [&str; 10] =
     ["kind", "dimension", "roughness", "radius", "length", "cutoff", "gamma", "ridges", "ridge_start", "seed"];
 
 /// Keys only a measured surface has.
-const MEASURED: [&str; 5] = ["format", "pixel_size", "unit", "missing", "detrend"];
+const MEASURED: [&str; 6] = ["format", "pixel_size", "unit", "missing", "detrend", "periodic"];
 
 /// Check the keys of surface `s` at `here` (`surface[i]`) and, when it names a file, read it
 /// (relative to the directory of the file `loc` reads) into `s.measured`.
@@ -98,6 +99,7 @@ fn preparation(s: &SurfaceSpec, here: &[KeyPart], loc: &Locator) -> Result<Prepa
         }
     }
     let missing = FillRule::parse(s.missing.as_deref().unwrap_or("neighbours")).map_err(|e| at("missing", e))?;
-    let detrend = Detrend::parse(s.detrend.as_deref().unwrap_or("plane")).map_err(|e| at("detrend", e))?;
-    Ok(Preparation { read: ReadOptions { format, pixel_size, unit: s.unit.clone() }, missing, detrend })
+    let detrend = Detrend::parse(s.detrend.as_deref().unwrap_or("none")).map_err(|e| at("detrend", e))?;
+    let periodic = PeriodicRule::parse(s.periodic.as_deref().unwrap_or("auto")).map_err(|e| at("periodic", e))?;
+    Ok(Preparation { read: ReadOptions { format, pixel_size, unit: s.unit.clone() }, missing, detrend, periodic })
 }

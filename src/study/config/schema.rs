@@ -116,9 +116,14 @@ pub struct SurfaceSpec {
     /// Missing points: refuse, mean, neighbours (default).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub missing: Option<String>,
-    /// Detrending before solving: none, mean, plane (default, removes the tilt).
+    /// Detrending before solving: none (default: the surface given is solved), mean, plane
+    /// (removes the tilt).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub detrend: Option<String>,
+    /// Periodicity of the file's surface: auto (default: the file's grid tag, else periodic
+    /// only when its last row and column repeat the first), yes, no.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub periodic: Option<String>,
     /// The file read and prepared when the study file was (see [`super::measured`]).
     #[serde(skip)]
     pub measured: Option<std::sync::Arc<Measured>>,
