@@ -20,10 +20,13 @@ fn writes_csv_vtk_svg_and_json() {
     assert_eq!(v["f_max"], 4);
     assert!(v["rq"].as_f64().unwrap() > 0.0 && v["ra"].as_f64().unwrap() <= v["rq"].as_f64().unwrap());
     let csv = std::fs::read_to_string(out.join("surface.csv")).unwrap();
-    assert_eq!(csv.lines().next(), Some("x,y,z"));
-    assert_eq!(csv.lines().count(), 1 + 400);
+    // The grid tag (W-M: the thesis's closed grid over [0, L], not periodic), then the header.
+    assert_eq!(csv.lines().next(), Some("# roughcontact grid=closed periodic=no length=1e-6"));
+    assert_eq!((v["grid_convention"].as_str(), v["periodic"].as_bool()), (Some("closed"), Some(false)));
+    assert_eq!(csv.lines().nth(1), Some("x,y,z"));
+    assert_eq!(csv.lines().count(), 2 + 400);
     // The CSV holds the statistics' surface: its Rq recomputed from the file matches the JSON.
-    let z: Vec<f64> = csv.lines().skip(1).map(|l| l.split(',').nth(2).unwrap().parse().unwrap()).collect();
+    let z: Vec<f64> = csv.lines().skip(2).map(|l| l.split(',').nth(2).unwrap().parse().unwrap()).collect();
     let mean = z.iter().sum::<f64>() / z.len() as f64;
     let rq = (z.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / z.len() as f64).sqrt();
     assert!((rq - v["rq"].as_f64().unwrap()).abs() < 1e-12 * rq);

@@ -23,7 +23,8 @@ pub struct SurfaceCmd {
     #[command(flatten)]
     pub surface: SurfaceArgs,
     /// Files to write, comma separated: csv, vtk (legacy ASCII), vti (VTK XML image data,
-    /// binary), png, svg (axes and colour bar around the PNG raster), x3p, gsf, matrix, xyz;
+    /// binary), png, svg (axes and colour bar around the PNG raster), x3p, gsf, matrix (.txt),
+    /// xyz (.xyz); the height files carry the grid tag;
     /// `auto` = csv,vti,png,svg, plus vtk for grids up to 256²; `none` writes no surface file.
     #[arg(long, default_value = "auto", value_name = "LIST")]
     pub format: String,
@@ -112,7 +113,9 @@ pub fn run(a: SurfaceCmd) -> Result<()> {
                     Format::X3p => x3p::write_with_comment(&topo, &format!("written by roughcontact; {}", tag.text()))?,
                     _ => convention::tagged(format::write(&topo, fmt)?, fmt, &tag),
                 };
-                dir.write(&format!("surface.{}", fmt.extension()), &bytes)?
+                // The x y z table as surface.xyz, so that it does not replace the csv.
+                let ext = if fmt == Format::Xyz { "xyz" } else { fmt.extension() };
+                dir.write(&format!("surface.{ext}"), &bytes)?
             }
         };
         files.push(path);
