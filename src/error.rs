@@ -12,6 +12,11 @@ pub enum Error {
     #[error("invalid parameter {name} = {value}: {reason}")]
     InvalidParameter { name: String, value: String, reason: String },
 
+    /// A solver-specific option given to a solver that does not use it
+    /// ([`crate::solvers::options`]).
+    #[error("{option} is not used by the {solver} solver (it is used by {used_by})")]
+    UnusedOption { option: String, solver: String, used_by: String },
+
     /// A value required by the rest of the input is absent.
     #[error("missing value `{name}` ({reason})")]
     MissingValue { name: String, reason: String },

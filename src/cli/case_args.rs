@@ -54,9 +54,10 @@ pub struct CaseArgs {
     /// Tangent modulus E_t (Pa), bilinear material; 0 = perfectly plastic.
     #[arg(long = "tangent", default_value_t = 10e9, allow_negative_numbers = true)]
     pub tangent_modulus: f64,
-    /// Final interference δ_max of the flat (m).
+    /// Final interference δ_max of the flat (m); required for displacement control (not with
+    /// `static --load`).
     #[arg(long, allow_negative_numbers = true)]
-    pub delta_max: f64,
+    pub delta_max: Option<f64>,
     /// Number of equal displacement steps.
     #[arg(long, default_value_t = 20)]
     pub steps: usize,
@@ -86,12 +87,15 @@ impl TimeoutArgs {
 /// failure names what caused it).
 pub fn inputs(case: &ContactCase) -> String {
     let m = &case.material;
+    let schedule = if case.delta_max.is_nan() {
+        "load control".to_string()
+    } else {
+        format!("δ_max = {:e} m, {} steps", case.delta_max, case.steps)
+    };
     format!(
-        "solving the contact case (E = {:e} Pa, ν = {}, δ_max = {:e} m, {} steps, grid {n} x {n}, L = {:e} m, refine {}, {} layers)",
+        "solving the contact case (E = {:e} Pa, ν = {}, {schedule}, grid {n} x {n}, L = {:e} m, refine {}, {} layers)",
         m.young(),
         m.poisson(),
-        case.delta_max,
-        case.steps,
         case.surface.length,
         case.mesh.refinement,
         case.mesh.layers,
@@ -103,19 +107,34 @@ impl CaseArgs {
     /// The validated case for the given mesher, layers and element order, and a sentence
     /// saying which model space was chosen and why.
     pub fn case(&self, mesher: Mesher, layers: usize, order: usize) -> Result<(ContactCase, String)> {
-        self.case_for(mesher, layers, order, false)
+        self.case_for(mesher, layers, order, false, false)
     }
 
     /// [`CaseArgs::case`] for a solver without a mesh (`half_space`: the BEM, Tamaas), which takes a
     /// measured file on its native grid, or on square cells of its finer pixel size when the
-    /// grid is not square (instead of `--grid`).
+    /// grid is not square (instead of `--grid`). Under load control (`loads`) the case has no
+    /// δ schedule: `--delta-max` is not given, and `delta_max` is NaN until the solve says
+    /// which δ the loads reached.
     pub fn case_for(
         &self,
         mesher: Mesher,
         layers: usize,
         order: usize,
         half_space: bool,
+        loads: bool,
     ) -> Result<(ContactCase, String)> {
+        let delta_max = match (self.delta_max, loads) {
+            (Some(d), false) => d,
+            (None, true) => f64::NAN,
+            (Some(d), true) => anyhow::bail!(
+                "--delta-max {} is not used with --load (load control reads δ back at each load): give one of them",
+                roughcontact::error::number(d)
+            ),
+            (None, false) => anyhow::bail!(
+                "--delta-max is required (the final δ of the displacement schedule){}",
+                if half_space { ", or --load P1,P2,... (N) for load control" } else { "" }
+            ),
+        };
         let (surface, file_note) = match &self.surface_file {
             Some(p) => {
                 let (map, note) = super::surface_file::load(p, &self.surface_file_args, self.surface.grid, half_space)
@@ -156,10 +175,14 @@ impl CaseArgs {
             space,
             mesh: MeshSpec { mesher, refinement: self.refine, layers, grading: self.grading, order },
             material,
-            delta_max: self.delta_max,
+            delta_max,
             steps: self.steps,
         };
-        case.validate()?;
+        if loads {
+            case.validate_setup()?;
+        } else {
+            case.validate()?;
+        }
         for w in case.warnings() {
             eprintln!("warning: {w}");
         }

@@ -45,8 +45,23 @@ pub struct Cli {
 /// as an unknown flag).
 pub fn parse() -> Cli {
     use clap::{CommandFactory, FromArgMatches};
-    let matches = negative_numbers(Cli::command()).get_matches();
-    Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
+    let cmd = negative_numbers(Cli::command());
+    let matches = cmd.clone().get_matches();
+    let mut cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    if let (Command::Static(s), Some(("static", m)), Some(sub)) =
+        (&mut cli.command, matches.subcommand(), cmd.find_subcommand("static"))
+    {
+        s.given = given_flags(sub, m);
+    }
+    cli
+}
+
+/// The long flags of `cmd` given on the command line (not defaulted), as `--name`.
+pub fn given_flags(cmd: &clap::Command, m: &clap::ArgMatches) -> Vec<String> {
+    cmd.get_arguments()
+        .filter(|a| m.value_source(a.get_id().as_str()) == Some(clap::parser::ValueSource::CommandLine))
+        .filter_map(|a| a.get_long().map(|l| format!("--{l}")))
+        .collect()
 }
 
 /// `cmd` with every flag that takes one value accepting a value that starts with '-', in

@@ -2,7 +2,7 @@
 //! rigid flat, its power-law fit P* = k (δ*)^n over a stated window, force.csv and a log-log
 //! plot with the fit.
 
-use super::bem_args::{self, BemArgs};
+use super::bem_args::{self, BemArgs, BoundaryArg};
 use super::case_args::{inputs, CaseArgs, TimeoutArgs};
 use super::OutputArgs;
 use anyhow::Context;
@@ -66,9 +66,57 @@ pub struct StaticCmd {
     pub bem: BemArgs,
     #[command(flatten)]
     pub out: OutputArgs,
+    /// The flags given on the command line (not defaulted), filled by `cli::parse`: a
+    /// solver-specific one given to a solver that does not use it is refused.
+    #[arg(skip)]
+    pub given: Vec<String>,
+}
+
+impl StaticCmd {
+    /// The solver as it names itself (`builtin-gmsh` on the Gmsh mesh, `bem-free` with
+    /// `--boundary free`), the name [`roughcontact::solvers::options`] speaks of.
+    pub fn solver_name(&self) -> &'static str {
+        match self.solver {
+            SolverArg::Builtin if self.mesher == MesherArg::Gmsh => "builtin-gmsh",
+            SolverArg::Builtin => "builtin",
+            SolverArg::Fenicsx => "fenicsx",
+            SolverArg::Freefem => "freefem",
+            SolverArg::Calculix => "calculix",
+            SolverArg::Tamaas => "tamaas",
+            SolverArg::Bem if self.bem.boundary == BoundaryArg::Free => "bem-free",
+            SolverArg::Bem => "bem",
+        }
+    }
+
+    /// Refuse every given solver-specific flag that the solver does not use, each against the
+    /// solver as `--solver` names it where that is enough (`--mesher` and `--boundary` are
+    /// checked before the name they refine is formed).
+    pub fn check_flags(&self) -> Result<()> {
+        let base = match self.solver {
+            SolverArg::Builtin => "builtin",
+            SolverArg::Bem => "bem",
+            _ => self.solver_name(),
+        };
+        for flag in &self.given {
+            let solver = if matches!(flag.as_str(), "--mesher" | "--boundary") { base } else { self.solver_name() };
+            roughcontact::solvers::options::check(solver, flag, flag).map_err(|e| {
+                let hint = if e.to_string().contains("builtin-gmsh") {
+                    "; builtin-gmsh is --solver builtin --mesher gmsh"
+                } else {
+                    ""
+                };
+                anyhow::anyhow!("{e}{hint}")
+            })?;
+        }
+        if self.bem.load.is_some() && self.given.iter().any(|f| f == "--steps") {
+            bail!("--steps {} is not used with --load (one step per load): give one of them", self.case.steps);
+        }
+        Ok(())
+    }
 }
 
 pub fn run(a: StaticCmd) -> Result<()> {
+    a.check_flags()?;
     a.out.check()?;
     if !(a.fit_from >= 0.0 && a.fit_from < a.fit_to && a.fit_to <= 1.0) {
         bail!("invalid fit window --fit-from {} --fit-to {}: need 0 <= from < to <= 1", a.fit_from, a.fit_to);
@@ -77,8 +125,14 @@ pub fn run(a: StaticCmd) -> Result<()> {
         MesherArg::Builtin => Mesher::Builtin,
         MesherArg::Gmsh => Mesher::Gmsh,
     };
-    let (case, space_note) =
-        a.case.case_for(mesher, a.layers, 1, matches!(a.solver, SolverArg::Bem | SolverArg::Tamaas))?;
+    let loads = a.bem.load.as_deref();
+    let (mut case, space_note) = a.case.case_for(
+        mesher,
+        a.layers,
+        1,
+        matches!(a.solver, SolverArg::Bem | SolverArg::Tamaas),
+        loads.is_some(),
+    )?;
     // Locked before the solve: DIR/work-<solver> is in it.
     let dir = a.out.create()?;
     let mut run = RunInfo::start();
@@ -89,12 +143,12 @@ pub fn run(a: StaticCmd) -> Result<()> {
         (solve(&a, &case, mesher).with_context(|| inputs(&case))?, None)
     };
     let norm = curve.normalized();
-    // Load control: the window is over the δ the loads reached.
-    let top = if a.bem.load.is_some() && bem.is_some() {
-        curve.points.iter().map(|p| p.delta).fold(0.0, f64::max)
-    } else {
-        case.delta_max
-    };
+    // Load control: the case's schedule is the δ the loads reached, and the window is over it.
+    if let Some(w) = loads {
+        case.delta_max = curve.points.iter().map(|p| p.delta).fold(0.0, f64::max);
+        case.steps = w.len();
+    }
+    let top = case.delta_max;
     let window = (a.fit_from * top, a.fit_to * top);
     let fitted: Vec<(f64, f64)> = curve
         .points
@@ -177,11 +231,17 @@ fn solve(a: &StaticCmd, case: &ContactCase, mesher: Mesher) -> Result<ForceCurve
         other => {
             let name = format!("{other:?}").to_lowercase();
             let work = roughcontact::fe::WorkDir::at(work_path(a, other))?;
-            let solver: Box<dyn ContactSolver> = match other {
-                SolverArg::Tamaas => Box::new(Tamaas { python: a.python.clone(), ..Tamaas::default() }),
-                _ => roughcontact::solvers::solver_with_timeout(&name, mesher, a.timeout.duration())?,
-            };
-            solver.solve(case, &work)?
+            match (other, a.bem.load.as_deref()) {
+                (SolverArg::Tamaas, loads) => {
+                    let tamaas = Tamaas { python: a.python.clone(), timeout: a.timeout.duration() };
+                    match loads {
+                        Some(w) => tamaas.approach_at_loads(case, w, &work)?,
+                        None => tamaas.solve(case, &work)?,
+                    }
+                }
+                _ => roughcontact::solvers::solver_with_timeout(&name, mesher, a.timeout.duration())?
+                    .solve(case, &work)?,
+            }
         }
     };
     if a.solver == SolverArg::Builtin {

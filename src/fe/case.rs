@@ -109,7 +109,7 @@ pub struct ContactCase {
 
 impl ContactCase {
     pub fn validate(&self) -> Result<()> {
-        self.material.validate()?;
+        self.validate_setup()?;
         require(self.delta_max.is_finite() && self.delta_max > 0.0, "delta-max", self.delta_max, "must be > 0 (m)")?;
         require(
             self.delta_max < self.surface.length,
@@ -120,7 +120,12 @@ impl ContactCase {
                 self.surface.length
             ),
         )?;
-        require(self.steps >= 1, "steps", self.steps, "must be >= 1")?;
+        require(self.steps >= 1, "steps", self.steps, "must be >= 1")
+    }
+    /// [`ContactCase::validate`] without the δ schedule (`delta_max`, `steps`): the material
+    /// and the mesh, for load control.
+    pub fn validate_setup(&self) -> Result<()> {
+        self.material.validate()?;
         require(self.mesh.refinement >= 1, "refinement", self.mesh.refinement, "must be >= 1")?;
         require(self.mesh.layers >= 1, "layers", self.mesh.layers, "must be >= 1")?;
         require(self.mesh.grading >= 1.0, "grading", self.mesh.grading, "must be >= 1")?;

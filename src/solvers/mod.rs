@@ -10,9 +10,10 @@
 //!
 //! To add a solver: implement [`ContactSolver`] (in its own room or a file here) and add one
 //! [`Entry`] to [`REGISTRY`]; [`solver_by_name`], [`names`] and the error listing the names
-//! follow from the table.
+//! follow from the table. Which solver takes which option: [`options::OPTIONS`].
 
 pub mod builtin_gmsh;
+pub mod options;
 pub mod winkler;
 
 pub use builtin_gmsh::BuiltinOnGmsh;
