@@ -384,10 +384,9 @@ fn fenicsx_plane_strain_agrees_with_the_builtin_solver() {
 
 fn static_json(dir: &Path, solver: &str) -> serde_json::Value {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_roughcontact"))
-        .args([
-            "static", "--solver", solver, "--mesher", "gmsh", "--space", "3d", "--grid", "9", "--ridges", "3",
-            "--seed", "7",
-        ])
+        .args(["static", "--solver", solver, "--space", "3d", "--grid", "9", "--ridges", "3", "--seed", "7"])
+        // The external FE solvers always mesh with Gmsh; --mesher is the built-in solver's.
+        .args(if solver == "builtin" { &["--mesher", "gmsh"][..] } else { &[] })
         .args(["--delta-max", "2e-9", "--steps", "3", "--json", "-o"])
         .arg(dir.join(solver))
         .output()

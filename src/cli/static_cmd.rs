@@ -88,17 +88,10 @@ impl StaticCmd {
         }
     }
 
-    /// Refuse every given solver-specific flag that the solver does not use, each against the
-    /// solver as `--solver` names it where that is enough (`--mesher` and `--boundary` are
-    /// checked before the name they refine is formed).
+    /// Refuse every given solver-specific flag that the solver does not use.
     pub fn check_flags(&self) -> Result<()> {
-        let base = match self.solver {
-            SolverArg::Builtin => "builtin",
-            SolverArg::Bem => "bem",
-            _ => self.solver_name(),
-        };
+        let solver = self.solver_name();
         for flag in &self.given {
-            let solver = if matches!(flag.as_str(), "--mesher" | "--boundary") { base } else { self.solver_name() };
             roughcontact::solvers::options::check(solver, flag, flag).map_err(|e| {
                 let hint = if e.to_string().contains("builtin-gmsh") {
                     "; builtin-gmsh is --solver builtin --mesher gmsh"
@@ -107,6 +100,9 @@ impl StaticCmd {
                 };
                 anyhow::anyhow!("{e}{hint}")
             })?;
+        }
+        if self.given.iter().any(|f| f == "--tangent") {
+            roughcontact::solvers::options::check_tangent(self.solver_name(), self.case.tangent_modulus)?;
         }
         if self.bem.load.is_some() && self.given.iter().any(|f| f == "--steps") {
             bail!("--steps {} is not used with --load (one step per load): give one of them", self.case.steps);

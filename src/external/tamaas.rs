@@ -32,6 +32,8 @@ pub const TEMPLATE: &str = include_str!("../../templates/contact_tamaas.py");
 pub const SCRIPT: &str = "contact_tamaas.py";
 pub const OUTPUT: &str = "curve_tamaas.csv";
 pub const HEIGHTS: &str = "surface_tamaas.csv";
+/// How the deck's stderr line on a step that did not converge starts.
+pub const NOT_CONVERGED: &str = "roughcontact: Tamaas did not converge";
 /// H / Y of the pressure cap for a bilinear material (Tabor 1951: H ≈ 2.8 Y).
 pub const HARDNESS_FACTOR: f64 = 2.8;
 /// Tamaas's solver tolerance (its relative error measure).
@@ -107,23 +109,35 @@ impl Tamaas {
         Err(missing("no python3 on PATH imports tamaas"))
     }
 
-    /// The heights Tamaas gets: one period, as CSV rows (3D: (N-1) rows of N-1; 2D: one row).
-    pub fn heights_csv(case: &ContactCase) -> String {
+    /// The heights Tamaas gets: one period, as (rows, columns, heights row by row) (3D: (N-1)
+    /// rows of N-1; 2D: one row).
+    pub fn period_heights(case: &ContactCase) -> (usize, usize, Vec<f64>) {
         let hm = &case.surface;
         let m = hm.n - 1;
-        let mut out = String::new();
-        let row = |v: &[f64]| v.iter().map(|z| format!("{z:e}")).collect::<Vec<_>>().join(",");
         match case.space {
-            Space::ThreeD => {
-                for i in 0..m {
-                    let _ = writeln!(out, "{}", row(&hm.z[i * hm.n..i * hm.n + m]));
-                }
-            }
-            Space::TwoD => {
-                let _ = writeln!(out, "{}", row(&top_heights(case)[..m]));
-            }
+            Space::ThreeD => (m, m, (0..m).flat_map(|i| hm.z[i * hm.n..i * hm.n + m].iter().copied()).collect()),
+            Space::TwoD => (1, m, top_heights(case)[..m].to_vec()),
+        }
+    }
+
+    /// The heights Tamaas gets ([`Tamaas::period_heights`]) as CSV rows.
+    pub fn heights_csv(case: &ContactCase) -> String {
+        let (rows, cols, z) = Self::period_heights(case);
+        let mut out = String::new();
+        for i in 0..rows {
+            let row = z[i * cols..(i + 1) * cols].iter().map(|z| format!("{z:e}")).collect::<Vec<_>>().join(",");
+            let _ = writeln!(out, "{row}");
         }
         out
+    }
+
+    /// The approach of full contact of the period Tamaas gets, z_max - z_mean (m): on a
+    /// periodic surface the mean deflection is the approach, so an elastic δ at or beyond it
+    /// has no solution (the mean gap Tamaas would be given is negative).
+    pub fn full_contact_approach(case: &ContactCase) -> f64 {
+        let (_, _, z) = Self::period_heights(case);
+        let max = z.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        max - z.iter().sum::<f64>() / z.len() as f64
     }
 
     /// The pressure cap (Pa): ∞ for an elastic material, `HARDNESS_FACTOR` · Y for a bilinear one.
@@ -143,6 +157,15 @@ impl Tamaas {
         let (mode, values) = match control {
             Control::Displacement => {
                 case.validate()?;
+                let full = Self::full_contact_approach(case);
+                if Self::pressure_cap(&case.material).is_infinite() && case.delta_max >= full {
+                    // The same bound, in the same words, as the built-in periodic BEM.
+                    return Err(Error::param(
+                        "delta_max",
+                        case.delta_max,
+                        &format!("needs more than full contact: a periodic surface is in full contact at δ = z_max - z_mean = {full:e} m"),
+                    ));
+                }
                 ("displacement", case.deltas())
             }
             Control::Load(w) => {
@@ -191,7 +214,7 @@ impl Tamaas {
     pub fn run(&self, case: &ContactCase, control: &Control, work: &WorkDir) -> Result<ForceCurve> {
         let dir = work.path();
         let deck = self.prepare(case, control, dir)?;
-        let run = deck.run.run(dir)?;
+        let run = deck.run.run(dir).map_err(|e| not_converged(e, dir))?;
         let out = dir.join(OUTPUT);
         let (mut points, dofs) = match control {
             Control::Displacement => parse_curve_csv(&out, case, &deck.run, dir)?,
@@ -214,28 +237,37 @@ impl Tamaas {
     }
 }
 
-/// Parse a load-controlled output: the forces must be the requested ones.
+/// Parse a load-controlled output (CSV: step,delta,force,contact_nodes,iterations,dofs): the
+/// forces must be the requested ones.
 fn parse_load_csv(path: &Path, loads: &[f64], inv: &Invocation, dir: &Path) -> Result<(Vec<ForcePoint>, usize)> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| inv.failure(dir, &format!("output {} missing ({e})", path.display())))?;
     let bad = |line: usize, msg: String| Error::Parse { path: path.to_path_buf(), line, message: msg };
+    let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text.as_bytes());
+    let line_of = |p: Option<&csv::Position>| p.map_or(1, |p| p.line() as usize);
+    const HEADER: [&str; 6] = ["step", "delta", "force", "contact_nodes", "iterations", "dofs"];
+    let header = reader.headers().map_err(|e| bad(line_of(e.position()), e.to_string()))?;
+    if !header.iter().eq(HEADER) {
+        return Err(bad(1, format!("expected the header {}", HEADER.join(","))));
+    }
     let mut points = Vec::new();
     let mut dofs = 0;
-    for (i, line) in text.lines().enumerate().skip(1).filter(|(_, l)| !l.trim().is_empty()) {
-        let f: Vec<&str> = line.split(',').map(str::trim).collect();
+    for record in reader.records() {
+        let f = record.map_err(|e| bad(line_of(e.position()), e.to_string()))?;
+        let line = line_of(f.position());
         let num = |k: usize| f.get(k).and_then(|s| s.parse::<f64>().ok()).filter(|v| v.is_finite());
-        let (Some(delta), Some(force), Some(nc)) = (num(1), num(2), f.get(3).and_then(|s| s.parse::<usize>().ok()))
-        else {
+        let int = |k: usize| f.get(k).and_then(|s| s.parse::<usize>().ok());
+        let (Some(delta), Some(force), Some(nc), Some(n)) = (num(1), num(2), int(3), int(5)) else {
             return Err(bad(
-                i + 1,
+                line,
                 "expected step,delta,force,contact_nodes,iterations,dofs with finite numbers".into(),
             ));
         };
         let want = loads.get(points.len()).copied().unwrap_or(f64::NAN);
         if !((force - want).abs() <= 1e-9 * want.abs()) {
-            return Err(bad(i + 1, format!("force {force:e}, expected the load {want:e}")));
+            return Err(bad(line, format!("force {force:e}, expected the load {want:e}")));
         }
-        dofs = f.get(5).and_then(|s| s.parse().ok()).unwrap_or(0);
+        dofs = n;
         points.push(ForcePoint { delta, force, contact_nodes: Some(nc), contact_area: None });
     }
     if points.len() != loads.len() {
@@ -245,6 +277,21 @@ fn parse_load_csv(path: &Path, loads: &[f64], inv: &Invocation, dir: &Path) -> R
         ));
     }
     Ok((points, dofs))
+}
+
+/// The deck's own line on a step Tamaas did not converge in (it names the step, the δ or load,
+/// the contact count of the step before and what was tried), as a [`Error::NotConverged`];
+/// any other failure as it came.
+fn not_converged(e: Error, dir: &Path) -> Error {
+    if let Error::External { log_tail, .. } = &e {
+        if let Some(line) = log_tail.lines().find_map(|l| l.trim().strip_prefix(NOT_CONVERGED)) {
+            return Error::NotConverged {
+                method: "Tamaas".into(),
+                detail: format!("{}(work dir {})", line.trim_start(), dir.display()),
+            };
+        }
+    }
+    e
 }
 
 impl ContactSolver for Tamaas {

@@ -58,13 +58,28 @@ pub const OPTIONS: &[SolverOption] = &[
     SolverOption { flag: "--refine", key: Some("refinement"), solvers: FE, what: "subdivisions of a grid cell" },
     SolverOption { flag: "--grading", key: Some("grading"), solvers: FE, what: "bottom/top mesh-size ratio" },
     SolverOption { flag: "--order", key: Some("order"), solvers: FE, what: "element order" },
-    SolverOption {
-        flag: "--tangent",
-        key: None,
-        solvers: FE,
-        what: "tangent modulus E_t (the half-space solvers cap the pressure, without hardening)",
-    },
 ];
+
+/// The solvers that model plasticity as a pressure cap without hardening: a tangent modulus
+/// E_t other than 0 given to them is refused ([`check_tangent`]).
+pub const CAPPED: &[&str] = &["bem", "bem-free", "tamaas"];
+
+/// Ok unless `solver` caps the pressure ([`CAPPED`]) and `tangent_modulus` (Pa, given) is not 0:
+/// those solvers have no hardening, and would ignore it.
+pub fn check_tangent(solver: &str, tangent_modulus: f64) -> Result<()> {
+    if CAPPED.contains(&solver) && tangent_modulus != 0.0 {
+        return Err(Error::param(
+            "tangent_modulus",
+            tangent_modulus,
+            &format!(
+                "the {solver} solver caps the pressure at H = 2.8 Y without hardening: give E_t = 0 (or none), \
+                 or an FE solver ({}) for hardening",
+                FE.join(", ")
+            ),
+        ));
+    }
+    Ok(())
+}
 
 /// The solver names the table speaks of: the registry's and `builtin-gmsh`.
 pub fn solver_names() -> Vec<&'static str> {
@@ -138,5 +153,9 @@ mod tests {
         // Not solver-specific: taken by every solver.
         assert!(takes("bem", "--young") && takes("calculix", "--delta-max"));
         assert_eq!(option_by_key("refinement").map(|o| o.flag), Some("--refine"));
+        // E_t: 0 (perfectly plastic) is what a pressure cap models; anything else is refused.
+        assert!(check_tangent("bem", 0.0).is_ok() && check_tangent("builtin", 1e9).is_ok());
+        let e = check_tangent("tamaas", 1e9).unwrap_err().to_string();
+        assert!(e.contains("tangent_modulus = 1000000000") && e.contains("E_t = 0"), "{e}");
     }
 }
