@@ -89,14 +89,7 @@ fn case_grid(c: &CaseArgs) -> f64 {
     }
 }
 
-/// The solve of a contact case by a solver of `model`: a meshed block (FE), or the surface of
-/// a half-space only.
-pub fn solve(model: Model, dim: f64, n: f64, refine: f64, layers: f64, order: f64, steps: f64) -> Estimate {
-    match model {
-        Model::Mesh => budget::contact(dim, n, refine, layers, order, steps),
-        Model::HalfSpace { padded } => budget::half_space(dim, n, steps, padded),
-    }
-}
+pub use roughcontact::study::estimate::solve;
 
 /// The model of `static`'s solver (`--solver`, and `--boundary` for the BEM).
 fn static_model(a: &super::static_cmd::StaticCmd) -> Model {
@@ -184,39 +177,4 @@ pub fn check(cmd: &Command, limits: &LimitArgs) -> Result<()> {
 /// Refuse the run `what` when `e` exceeds the budget of `limits`.
 pub fn check_estimate(what: &str, e: Estimate, limits: &LimitArgs) -> Result<()> {
     Ok(limits.budget().check(what, e)?)
-}
-
-/// The estimate of `seeds` realisations of a study's surfaces and contact cases (the static
-/// stage: one surface and one solve per case and realisation, about 6 files each).
-pub fn study(cfg: &roughcontact::study::StudyConfig, seeds: usize, quick: bool) -> Estimate {
-    let mut total = Estimate::default();
-    let seeds = seeds as f64;
-    for spec in &cfg.case {
-        let Ok(i) = cfg.surface_index(&spec.surface) else { continue };
-        // The grid the solver gets (a measured file may keep its own grid for a half-space solver).
-        let n = cfg.grid_for(i, quick, &cfg.statics.solver) as f64;
-        let waves = match cfg.surface_kind(i, 0) {
-            Ok(SurfaceKind::Wm(p)) if p.waves().is_finite() => p.waves(),
-            _ => 1.0,
-        };
-        let dim = if cfg.statics.space == roughcontact::study::config::SpaceName::TwoD { 2.0 } else { 3.0 };
-        let m = &cfg.statics.mesh;
-        let (layers, steps) = if quick {
-            (m.layers.min(cfg.quick.layers), cfg.statics.steps.min(cfg.quick.steps))
-        } else {
-            (m.layers, cfg.statics.steps)
-        };
-        let model = roughcontact::solvers::model(&cfg.statics.solver);
-        let one = budget::surface(n, waves).then(solve(
-            model,
-            dim,
-            n,
-            m.refinement as f64,
-            layers as f64,
-            m.order as f64,
-            steps as f64,
-        ));
-        total = total.then(one.with_files(6.0).times(seeds));
-    }
-    total
 }

@@ -17,6 +17,7 @@ pub mod output;
 pub mod response;
 pub mod static_cmd;
 pub mod study;
+pub mod study_shard;
 pub mod surface;
 pub mod surface_file;
 

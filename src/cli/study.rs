@@ -1,5 +1,7 @@
 //! `roughcontact study CONFIG.toml -o DIR [--quick] [--seeds K]`: run a study file end to
-//! end (surfaces, static contact, fits, report) with resumable stages.
+//! end (surfaces, static contact, fits, report) with resumable stages; or one shard of it
+//! (`--shard I/N`), its merge (`--merge-only`), its SLURM scripts (`--emit-slurm`) or what is
+//! stored (`--status`): [`super::study_shard`].
 
 use anyhow::Result;
 use clap::Args;
@@ -28,13 +30,15 @@ pub struct StudyCmd {
     #[command(flatten)]
     pub timeout: super::case_args::TimeoutArgs,
     #[command(flatten)]
+    pub shard: super::study_shard::ShardArgs,
+    #[command(flatten)]
     pub out: super::OutputArgs,
 }
 
 /// Progress bars per stage (hidden under --json or off a terminal).
-struct Bars<'a> {
-    out: &'a super::OutputArgs,
-    bar: Option<indicatif::ProgressBar>,
+pub(super) struct Bars<'a> {
+    pub out: &'a super::OutputArgs,
+    pub bar: Option<indicatif::ProgressBar>,
 }
 
 impl Progress for Bars<'_> {
@@ -62,14 +66,25 @@ pub fn run(a: StudyCmd, limits: &super::limits::LimitArgs) -> Result<()> {
         .map_err(|e| anyhow::anyhow!("cannot read study file {}: {e}", a.config.display()))?;
     let cfg = StudyConfig::parse(&text, &a.config)?;
     let seeds = cfg.seeds(a.seeds);
-    let estimate = super::limits::study(&cfg, seeds, a.quick);
-    super::limits::check_estimate(&format!("study {} with {seeds} seed(s)", a.config.display()), estimate, limits)?;
     let name = a.solver.as_deref().unwrap_or(&cfg.statics.solver);
     let solver = solver_with_timeout(name, cfg.statics.mesh.mesher, a.timeout.duration())?;
-    let out = a.out.create()?;
+    if a.shard.other_mode() {
+        return super::study_shard::run(&a, &cfg, solver.as_ref(), limits);
+    }
+    let estimate = roughcontact::study::estimate::study(&cfg, seeds, a.quick, name);
+    if !a.shard.merge_only {
+        let what = format!("study {} with {seeds} seed(s)", a.config.display());
+        super::limits::check_estimate(&what, estimate, limits)?;
+    }
+    let mut out = a.out.create()?;
+    if a.shard.merge_only {
+        super::study_shard::refuse_missing(&a, &cfg, &out, solver.as_ref())?;
+        out = out.reuse_only();
+    }
     let mut run = roughcontact::report::RunInfo::start();
     let mut bars = Bars { out: &a.out, bar: None };
-    let res = run_static(&cfg, &out, RunOptions { quick: a.quick, seeds: a.seeds }, solver.as_ref(), &mut bars)?;
+    let opts = RunOptions { quick: a.quick, seeds: a.seeds, select: None };
+    let res = run_static(&cfg, &out, opts, solver.as_ref(), &mut bars)?;
     let dynamics = match &cfg.dynamics {
         Some(spec) if !a.no_dynamics => Some(run_dynamics(&cfg, spec, &res, &out, a.quick, &mut bars)?),
         _ => None,

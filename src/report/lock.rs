@@ -4,6 +4,13 @@
 //! directory is refused with "OUTDIR is in use by process PID". A clean release empties the
 //! file, so a PID found in an unlocked file is that of a run that died: the lock is taken
 //! over, saying so on stderr. Nothing here is numerical.
+//!
+//! The shards of a study ([`DirLock::acquire_shard`]) share the directory: each holds the
+//! lock file *shared* (so that a whole run, which holds it exclusively, is refused while any
+//! shard runs, and no shard starts while a whole run holds it) and its own claim
+//! `.roughcontact.shard-I.lock` exclusively, holding "PID I/N". A second process with the same
+//! shard index is refused; a claim left by a process that died is taken over with a note; a
+//! shard of a different split (another N) is refused while a claim of the first is held.
 
 use crate::error::{Error, Result};
 use std::fs::{File, OpenOptions, TryLockError};
@@ -19,6 +26,25 @@ pub const LOCK_FILE: &str = ".roughcontact.lock";
 pub struct DirLock {
     file: File,
     dir: PathBuf,
+    /// A shard's own claim (the lock file is then held shared).
+    claim: Option<File>,
+}
+
+/// The claim file of shard `index` in a directory.
+pub fn claim_file(index: usize) -> String {
+    format!(".roughcontact.shard-{index}.lock")
+}
+
+/// A shard's claim found in a directory.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Claim {
+    pub index: usize,
+    /// N of "I/N" (0 when the file holds none).
+    pub count: usize,
+    /// The PID written in the claim (None: released cleanly).
+    pub pid: Option<u32>,
+    /// Whether a process holds it now.
+    pub live: bool,
 }
 
 /// Locks this process holds, by canonical directory, so that a second `OutputDir` on the same
@@ -45,6 +71,18 @@ impl DirLock {
         match file.try_lock() {
             Ok(()) => {}
             Err(TryLockError::WouldBlock) => {
+                let shards: Vec<String> = claims(&canon)
+                    .into_iter()
+                    .filter(|c| c.live)
+                    .map(|c| format!("{}/{} (process {})", c.index, c.count, c.pid.map_or("unknown".into(), |p| p.to_string())))
+                    .collect();
+                if !shards.is_empty() {
+                    return Err(Error::Other(format!(
+                        "{} is in use by shard(s) {}: wait for them to finish",
+                        dir.display(),
+                        shards.join(", ")
+                    )));
+                }
                 return Err(Error::Other(format!("{} is in use by process {}", dir.display(), holder(&path))));
             }
             // A file system without locks: run unlocked rather than not at all.
@@ -65,9 +103,70 @@ impl DirLock {
             f.flush()
         };
         write(&mut file).map_err(|e| Error::io("cannot write the lock file", &path, e))?;
-        let lock = Arc::new(DirLock { file, dir: canon.clone() });
+        let lock = Arc::new(DirLock { file, dir: canon.clone(), claim: None });
         held.push((canon, Arc::downgrade(&lock)));
         Ok(lock)
+    }
+
+    /// Hold `dir` (which exists) as shard `index` of `count`: the lock file shared with the
+    /// other shards, the shard's claim exclusively (see the module doc).
+    pub fn acquire_shard(dir: &Path, index: usize, count: usize) -> Result<Arc<DirLock>> {
+        let canon = dir.canonicalize().map_err(|e| Error::io("cannot resolve output directory", dir, e))?;
+        let path = canon.join(LOCK_FILE);
+        let open = |p: &Path| {
+            OpenOptions::new().read(true).write(true).create(true).truncate(false).open(p)
+        };
+        let file = open(&path).map_err(|e| Error::io("cannot create the lock file", &path, e))?;
+        match file.try_lock_shared() {
+            Ok(()) => {}
+            Err(TryLockError::WouldBlock) => {
+                return Err(Error::Other(format!(
+                    "{} is in use by process {} (a whole run, not a shard)",
+                    dir.display(),
+                    holder(&path)
+                )));
+            }
+            Err(TryLockError::Error(e)) if e.kind() == std::io::ErrorKind::Unsupported => {}
+            Err(TryLockError::Error(e)) => return Err(Error::io("cannot lock", &path, e)),
+        }
+        if let Some(other) = claims(&canon).into_iter().find(|c| c.live && c.count != count) {
+            return Err(Error::Other(format!(
+                "{} is being computed as {} shards (shard {}/{} is held by process {}): --shard {index}/{count} is another split",
+                dir.display(),
+                other.count,
+                other.index,
+                other.count,
+                other.pid.map_or("unknown".into(), |p| p.to_string())
+            )));
+        }
+        let claim_path = canon.join(claim_file(index));
+        let mut claim = open(&claim_path).map_err(|e| Error::io("cannot create the shard claim", &claim_path, e))?;
+        match claim.try_lock() {
+            Ok(()) => {}
+            Err(TryLockError::WouldBlock) => {
+                return Err(Error::Other(format!(
+                    "shard {index}/{count} of {} is already being computed by process {}",
+                    dir.display(),
+                    holder(&claim_path)
+                )));
+            }
+            Err(TryLockError::Error(e)) if e.kind() == std::io::ErrorKind::Unsupported => {}
+            Err(TryLockError::Error(e)) => return Err(Error::io("cannot lock", &claim_path, e)),
+        }
+        if let Some(pid) = read_pid(&mut claim).filter(|&p| p != std::process::id()) {
+            eprintln!(
+                "note: taking over the claim of shard {index}/{count} of {} from process {pid}, which is no longer running (an interrupted shard)",
+                dir.display()
+            );
+        }
+        let write = |f: &mut File| -> std::io::Result<()> {
+            f.set_len(0)?;
+            f.seek(SeekFrom::Start(0))?;
+            writeln!(f, "{} {index}/{count}", std::process::id())?;
+            f.flush()
+        };
+        write(&mut claim).map_err(|e| Error::io("cannot write the shard claim", &claim_path, e))?;
+        Ok(Arc::new(DirLock { file, dir: canon, claim: Some(claim) }))
     }
 
     /// The (canonical) directory this lock holds.
@@ -80,16 +179,56 @@ impl Drop for DirLock {
     /// A clean release: the file is emptied (a PID left in it marks a run that died), then
     /// closing it releases the lock.
     fn drop(&mut self) {
-        let _ = self.file.set_len(0);
+        match &self.claim {
+            Some(claim) => {
+                let _ = claim.set_len(0);
+            }
+            None => {
+                let _ = self.file.set_len(0);
+            }
+        }
     }
 }
 
-/// The PID written in a lock file, if any.
-fn read_pid(file: &mut File) -> Option<u32> {
+/// The first word of a lock file or claim, if any.
+fn read_text(file: &mut File) -> Option<String> {
     let mut s = String::new();
     file.seek(SeekFrom::Start(0)).ok()?;
     file.read_to_string(&mut s).ok()?;
-    s.trim().parse().ok()
+    Some(s)
+}
+
+/// The PID written in a lock file or claim, if any.
+fn read_pid(file: &mut File) -> Option<u32> {
+    read_text(file)?.split_whitespace().next()?.parse().ok()
+}
+
+/// The shard claims in `dir` (by index), and whether a process holds each now.
+pub fn claims(dir: &Path) -> Vec<Claim> {
+    let Ok(entries) = std::fs::read_dir(dir) else { return vec![] };
+    let mut out: Vec<Claim> = entries
+        .filter_map(|e| {
+            let e = e.ok()?;
+            let name = e.file_name().into_string().ok()?;
+            let index: usize = name.strip_prefix(".roughcontact.shard-")?.strip_suffix(".lock")?.parse().ok()?;
+            let mut f = File::open(e.path()).ok()?;
+            let text = read_text(&mut f).unwrap_or_default();
+            let mut words = text.split_whitespace();
+            let pid = words.next().and_then(|w| w.parse().ok());
+            let count = words.next().and_then(|w| w.split('/').nth(1)?.parse().ok()).unwrap_or(0);
+            // Held by someone iff it cannot be locked here (taken and let go at once).
+            let live = match f.try_lock() {
+                Ok(()) => {
+                    let _ = f.unlock();
+                    false
+                }
+                Err(_) => true,
+            };
+            Some(Claim { index, count, pid, live })
+        })
+        .collect();
+    out.sort_by_key(|c| c.index);
+    out
 }
 
 /// The PID of the holder of the lock at `path` ("unknown" if it has not written it yet).

@@ -15,11 +15,15 @@ pub use lock::{DirLock, LOCK_FILE};
 pub use run_info::{RunInfo, RUN_FILE};
 
 /// An output directory that has been created, checked to be writable and locked for this run
-/// (the lock is shared by clones and released when the last one drops).
+/// (the lock is shared by clones and released when the last one drops); or, for a shard of a
+/// study, held together with the other shards ([`OutputDir::create_shard`]); or only looked
+/// at ([`OutputDir::observe`]).
 #[derive(Debug, Clone)]
 pub struct OutputDir {
     root: PathBuf,
-    _lock: Arc<DirLock>,
+    _lock: Option<Arc<DirLock>>,
+    /// Stored stages may be read, none computed (a merge, a status).
+    reuse_only: bool,
 }
 
 impl OutputDir {
@@ -33,7 +37,36 @@ impl OutputDir {
             .map_err(|e| Error::io("output directory is not writable", &root, e))?;
         drop(probe);
         let lock = DirLock::acquire(&root)?;
-        Ok(OutputDir { root, _lock: lock })
+        Ok(OutputDir { root, _lock: Some(lock), reuse_only: false })
+    }
+
+    /// [`OutputDir::create`] for shard `index` of `count` of a study: the directory is shared
+    /// with the other shards, and a second process with the same index is refused.
+    pub fn create_shard(path: impl AsRef<Path>, index: usize, count: usize) -> Result<OutputDir> {
+        let root = path.as_ref().to_path_buf();
+        std::fs::create_dir_all(&root).map_err(|e| Error::io("cannot create output directory", &root, e))?;
+        let probe = tempfile::NamedTempFile::new_in(&root)
+            .map_err(|e| Error::io("output directory is not writable", &root, e))?;
+        drop(probe);
+        let lock = DirLock::acquire_shard(&root, index, count)?;
+        Ok(OutputDir { root, _lock: Some(lock), reuse_only: false })
+    }
+
+    /// An existing directory, looked at without a lock (what is stored, for a status): its
+    /// stages may be read, none computed.
+    pub fn observe(path: impl AsRef<Path>) -> OutputDir {
+        OutputDir { root: path.as_ref().to_path_buf(), _lock: None, reuse_only: true }
+    }
+
+    /// This directory with its stored stages read and none computed (a merge of shards).
+    pub fn reuse_only(mut self) -> OutputDir {
+        self.reuse_only = true;
+        self
+    }
+
+    /// Whether a stage missing from this directory may be computed (false: [`OutputDir::reuse_only`]).
+    pub fn computes(&self) -> bool {
+        !self.reuse_only
     }
 
     /// Check that `path` could be used as an output dir without creating anything:

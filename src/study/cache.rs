@@ -9,6 +9,12 @@
 //! fresh run continue from the same bits even for values JSON cannot carry (NaN, which
 //! serde_json writes as null: such a stage is not stored). A stage interrupted by a signal
 //! ([`crate::runctl`]) is not stored.
+//!
+//! Many writers: the shards of a study store into one directory at once. A stage is written to
+//! a temporary file beside it and renamed into place, so a reader (another shard, the merge)
+//! sees the whole stage or none, and a process killed mid-stage leaves only an unnamed
+//! temporary file. A directory opened to reuse only ([`OutputDir::reuse_only`]: the merge)
+//! computes nothing: a missing stage is an error naming it.
 
 use crate::error::{Error, Result};
 use crate::report::OutputDir;
@@ -62,6 +68,9 @@ pub fn cached<T: Serialize + DeserializeOwned>(
                 return Ok((s.value, Outcome::Reused));
             }
         }
+    }
+    if !out.computes() {
+        return Err(Error::NotFound { what: "stored stage", name: file.to_string() });
     }
     let value = {
         let _running = crate::runctl::activity(format!("stage {stage} ({file})"));

@@ -179,6 +179,10 @@ fn free_stage(st: &mut Stages, spec: &DynamicsSpec, progress: &mut dyn Progress)
     let u0_points = if st.quick { spec.u0_points.min(cfg.quick.u0_points) } else { spec.u0_points };
     progress.start("free vibration", cfg.case.len());
     for (c, case) in cfg.case.iter().enumerate() {
+        // A shard has the exponents of its own chains only.
+        if st.res.first(c).is_none() {
+            continue;
+        }
         let n = st.case_n(c);
         let key = (n, u0_points);
         let (curve, o) = cached(st.out, &format!("stages/free-{}.json", case.name), "free", &key, || {
@@ -208,8 +212,9 @@ fn model1_stage(st: &mut Stages, m1: &Model1Spec, zeta: f64, progress: &mut dyn 
     let (cfg, quick) = (st.cfg, st.quick);
     let points = if quick { m1.points.min(cfg.quick.omega_points) } else { m1.points };
     let levels = if quick { &m1.forcing[..m1.forcing.len().min(cfg.quick.forcing_levels)] } else { &m1.forcing[..] };
-    let cases: Vec<usize> =
-        (0..cfg.case.len()).filter(|&c| !quick || cfg.quick.runs_dynamics(&cfg.case[c].name)).collect();
+    let cases: Vec<usize> = (0..cfg.case.len())
+        .filter(|&c| (!quick || cfg.quick.runs_dynamics(&cfg.case[c].name)) && st.res.first(c).is_some())
+        .collect();
     progress.start("Model I FRCs", cases.len() * levels.len());
     for &c in &cases {
         let case = &cfg.case[c];
@@ -248,9 +253,13 @@ fn model2_stage(st: &mut Stages, m2: &Model2Spec, zeta: f64, progress: &mut dyn 
             .cases
             .iter()
             .filter(|c| !quick || cfg.quick.runs_dynamics(c))
-            .map(|c| (c.clone(), st.case_n(cfg.case.iter().position(|k| &k.name == c).expect("validated"))))
+            .map(|c| (c, cfg.case.iter().position(|k| &k.name == c).expect("validated")))
+            .filter(|&(_, i)| st.res.first(i).is_some())
+            .map(|(c, i)| (c.clone(), st.case_n(i)))
             .collect();
-        items.extend(r.exponents.iter().map(|&n| (format!("n={n}"), n)));
+        if st.res.case_free {
+            items.extend(r.exponents.iter().map(|&n| (format!("n={n}"), n)));
+        }
         for (label, n) in items {
             let excitation = match m2.form {
                 BaseForm::Thesis => Excitation::BaseThesis { amplitude: r.z },
@@ -278,6 +287,9 @@ fn model2_stage(st: &mut Stages, m2: &Model2Spec, zeta: f64, progress: &mut dyn 
 
 /// Phase portraits: one natural period of the free orbit from each (n, u₀).
 fn phase_stage(st: &mut Stages, ph: &PhaseSpec, progress: &mut dyn Progress) -> Result<()> {
+    if !st.res.case_free {
+        return Ok(());
+    }
     progress.start("phase portraits", ph.exponents.len() * ph.u0.len());
     for &n in &ph.exponents {
         for &u0 in &ph.u0 {

@@ -133,7 +133,9 @@ pub fn run_maps(cfg: &StudyConfig, spec: &MapSpec, res: &StudyResults, out: &Out
     let s = spec.settings(res.quick);
     for name in spec.case_names(cfg, res.quick) {
         let Some(c) = cfg.case.iter().position(|k| k.name == name) else { continue };
-        let n = res.runs[c][0].fit.n;
+        // A shard maps the cases of its own chains only.
+        let Some(first) = res.first(c) else { continue };
+        let n = first.fit.n;
         let osc = Oscillator {
             exponent: n,
             damping_ratio: zeta,

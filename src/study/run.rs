@@ -6,6 +6,7 @@
 
 use super::cache::{cached, Outcome};
 use super::config::StudyConfig;
+use super::shard::Selection;
 use crate::error::Result;
 use crate::fe::{ContactSolver, ForceCurve, WorkDir};
 use crate::fit::{analyse, FitReport};
@@ -16,11 +17,13 @@ use serde::{Deserialize, Serialize};
 
 /// How to run a study.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct RunOptions {
+pub struct RunOptions<'a> {
     /// Reduced resolution (the config's `[quick]` section).
     pub quick: bool,
     /// Phase realisations per surface, overriding `study.seeds`.
     pub seeds: Option<usize>,
+    /// Only these chains (a shard's part, [`super::shard`]); all when None.
+    pub select: Option<&'a Selection>,
 }
 
 /// Progress of the stages, for the caller to display.
@@ -93,9 +96,19 @@ pub struct StudyResults {
     /// Stages computed and reused in this invocation.
     pub computed: usize,
     pub reused: usize,
+    /// Whether this run holds the dynamics stages tied to no case (Model II at given
+    /// exponents, phase portraits): true unless it is a shard that does not own them.
+    #[serde(default)]
+    pub case_free: bool,
 }
 
 impl StudyResults {
+    /// Realisation 0 of case `c`, which the dynamics and maps stages take their exponent from,
+    /// when this run has it (a shard has only its own chains).
+    pub fn first(&self, c: usize) -> Option<&CaseRun> {
+        self.runs.get(c)?.first().filter(|r| r.realisation == 0)
+    }
+
     /// Mean and spread of k and n over the realisations of case `c`.
     pub fn spread(&self, c: usize) -> (Spread, Spread) {
         let k: Vec<f64> = self.runs[c].iter().map(|r| r.fit.k).collect();
@@ -121,15 +134,25 @@ pub fn run_static(
 
     // Surfaces: one per (surface, realisation); a measured surface is one realisation, the
     // same for every seed.
+    // A chain is (surface, realisation): its surface and every case on it; a measured surface
+    // is one chain (realisation 0).
+    let chosen = |i: usize, r: usize| {
+        let r = if cfg.surface[i].measured.is_some() { 0 } else { r };
+        opts.select.is_none_or(|s| s.contains(i, r))
+    };
     progress.start("surfaces", cfg.surface.len() * seeds);
-    let mut maps: Vec<Vec<HeightMap>> = Vec::new();
+    let mut maps: Vec<Vec<Option<HeightMap>>> = Vec::new();
     let mut notes: Vec<Option<String>> = Vec::new();
     let mut measured_keys: Vec<Option<String>> = Vec::new();
     for (i, s) in cfg.surface.iter().enumerate() {
-        let mut per: Vec<HeightMap> = Vec::new();
+        let mut per: Vec<Option<HeightMap>> = Vec::new();
         let mut note = None;
         let mut measured_key = None;
         for r in 0..seeds {
+            if !chosen(i, r) {
+                per.push(None);
+                continue;
+            }
             if let Some(m) = &s.measured {
                 if r > 0 {
                     per.push(per[0].clone());
@@ -145,7 +168,7 @@ pub fn run_static(
                     })?;
                 count(o);
                 progress.item(&s.name, o == Outcome::Reused);
-                per.push(map);
+                per.push(Some(map));
                 note = Some(n);
                 measured_key = Some(key);
                 continue;
@@ -158,7 +181,7 @@ pub fn run_static(
                 })?;
             count(o);
             progress.item(&s.name, o == Outcome::Reused);
-            per.push(map);
+            per.push(Some(map));
         }
         maps.push(per);
         notes.push(note);
@@ -174,6 +197,7 @@ pub fn run_static(
         let si = cfg.surface_index(&spec.surface)?;
         let mut per: Vec<CaseRun> = Vec::new();
         for (r, map) in maps[si].iter().enumerate() {
+            let Some(map) = map else { continue };
             // A measured surface: every realisation is the first.
             if measured_keys[si].is_some() && r > 0 {
                 per.push(CaseRun { realisation: r, ..per[0].clone() });
@@ -216,6 +240,7 @@ pub fn run_static(
         surface_notes: notes,
         computed,
         reused,
+        case_free: opts.select.is_none_or(|s| s.case_free),
     })
 }
 
