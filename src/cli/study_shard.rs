@@ -243,7 +243,7 @@ fn status(a: &StudyCmd, cfg: &StudyConfig, solver: &dyn ContactSolver, all: Vec<
     let mut human = String::new();
     let stored_all = first.iter().filter(|f| f.is_none()).count();
     let total: f64 = plan.chains.iter().map(|c| c.flops).sum();
-    let left: f64 = plan.chains.iter().zip(&first).filter(|(_, f)| f.is_some()).map(|(c, _)| c.flops).sum();
+    let left: f64 = plan.chains.iter().zip(&first).filter(|(_, f)| f.is_some()).map(|(c, _)| c.flops).fold(0.0, |a, b| a + b);
     human.push_str(&format!(
         "study '{}' in {}: {} chains in {n} shard(s), {stored_all} stored, {} pending; estimated work left {left:.2e} of {total:.2e} flops\ncases (realisations stored / all):\n",
         cfg.study.name,
@@ -268,7 +268,7 @@ fn status(a: &StudyCmd, cfg: &StudyConfig, solver: &dyn ContactSolver, all: Vec<
     for s in 0..n {
         let mine: Vec<usize> = (0..plan.chains.len()).filter(|&k| plan.owner[k] == s).collect();
         let stored = mine.iter().filter(|&&k| first[k].is_none()).count();
-        let left: f64 = mine.iter().filter(|&&k| first[k].is_some()).map(|&k| plan.chains[k].flops).sum();
+        let left: f64 = mine.iter().filter(|&&k| first[k].is_some()).map(|&k| plan.chains[k].flops).fold(0.0, |a, b| a + b);
         let claim = claims.iter().find(|c| c.index == s && c.count == n);
         let state = match claim {
             Some(c) if c.live => format!("running (process {})", c.pid.map_or("unknown".into(), |p| p.to_string())),

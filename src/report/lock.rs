@@ -28,6 +28,8 @@ pub struct DirLock {
     dir: PathBuf,
     /// A shard's own claim (the lock file is then held shared).
     claim: Option<File>,
+    /// "I/N" of a shard.
+    split: Option<String>,
 }
 
 /// The claim file of shard `index` in a directory.
@@ -103,7 +105,7 @@ impl DirLock {
             f.flush()
         };
         write(&mut file).map_err(|e| Error::io("cannot write the lock file", &path, e))?;
-        let lock = Arc::new(DirLock { file, dir: canon.clone(), claim: None });
+        let lock = Arc::new(DirLock { file, dir: canon.clone(), claim: None, split: None });
         held.push((canon, Arc::downgrade(&lock)));
         Ok(lock)
     }
@@ -166,7 +168,7 @@ impl DirLock {
             f.flush()
         };
         write(&mut claim).map_err(|e| Error::io("cannot write the shard claim", &claim_path, e))?;
-        Ok(Arc::new(DirLock { file, dir: canon, claim: Some(claim) }))
+        Ok(Arc::new(DirLock { file, dir: canon, claim: Some(claim), split: Some(format!("{index}/{count}")) }))
     }
 
     /// The (canonical) directory this lock holds.
@@ -179,9 +181,13 @@ impl Drop for DirLock {
     /// A clean release: the file is emptied (a PID left in it marks a run that died), then
     /// closing it releases the lock.
     fn drop(&mut self) {
-        match &self.claim {
+        match &mut self.claim {
+            // A clean release keeps the split ("- I/N") and drops the PID.
             Some(claim) => {
-                let _ = claim.set_len(0);
+                let _ = claim.set_len(0).and_then(|_| claim.seek(SeekFrom::Start(0))).and_then(|_| {
+                    let text = self.split.clone().unwrap_or_default();
+                    claim.write_all(format!("- {text}\n").as_bytes())
+                });
             }
             None => {
                 let _ = self.file.set_len(0);
