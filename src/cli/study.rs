@@ -76,6 +76,9 @@ pub fn run(a: StudyCmd, limits: &super::limits::LimitArgs) -> Result<()> {
         let what = format!("study {} with {seeds} seed(s)", a.config.display());
         super::limits::check_estimate(&what, estimate, limits)?;
     }
+    if a.shard.merge_only && !a.out.output.join("stages").is_dir() {
+        anyhow::bail!("--merge-only: {} holds no stages/ (nothing stored to merge)", a.out.output.display());
+    }
     let mut out = a.out.create()?;
     if a.shard.merge_only {
         super::study_shard::refuse_missing(&a, &cfg, &out, solver.as_ref())?;

@@ -161,7 +161,13 @@ fn missing_stage(e: &Error) -> Option<String> {
 
 /// The first stage of `chain` not stored in `out` (None: all stored), found by running the
 /// chain with nothing computed.
-fn probe(a: &StudyCmd, cfg: &StudyConfig, out: &OutputDir, solver: &dyn ContactSolver, chain: ChainKind) -> Result<Option<String>> {
+fn probe(
+    a: &StudyCmd,
+    cfg: &StudyConfig,
+    out: &OutputDir,
+    solver: &dyn ContactSolver,
+    chain: ChainKind,
+) -> Result<Option<String>> {
     let out = out.clone().reuse_only();
     let sel = Selection::one(chain);
     let opts = RunOptions { quick: a.quick, seeds: a.seeds, select: Some(&sel) };
@@ -191,7 +197,9 @@ fn missing_files(cfg: &StudyConfig, out: &OutputDir, chain: ChainKind, first: &s
     if let ChainKind::Surface { surface, realisation: r } = chain {
         let s = &cfg.surface[surface];
         files.push(format!("stages/surface-{}-r{r}.json", s.name));
-        files.extend(cfg.case.iter().filter(|c| c.surface == s.name).map(|c| format!("stages/static-{}-r{r}.json", c.name)));
+        files.extend(
+            cfg.case.iter().filter(|c| c.surface == s.name).map(|c| format!("stages/static-{}-r{r}.json", c.name)),
+        );
     }
     files.retain(|f| !out.file(f).exists());
     if files.is_empty() {
@@ -243,7 +251,8 @@ fn status(a: &StudyCmd, cfg: &StudyConfig, solver: &dyn ContactSolver, all: Vec<
     let mut human = String::new();
     let stored_all = first.iter().filter(|f| f.is_none()).count();
     let total: f64 = plan.chains.iter().map(|c| c.flops).sum();
-    let left: f64 = plan.chains.iter().zip(&first).filter(|(_, f)| f.is_some()).map(|(c, _)| c.flops).fold(0.0, |a, b| a + b);
+    let left: f64 =
+        plan.chains.iter().zip(&first).filter(|(_, f)| f.is_some()).map(|(c, _)| c.flops).fold(0.0, |a, b| a + b);
     human.push_str(&format!(
         "study '{}' in {}: {} chains in {n} shard(s), {stored_all} stored, {} pending; estimated work left {left:.2e} of {total:.2e} flops\ncases (realisations stored / all):\n",
         cfg.study.name,
@@ -268,7 +277,8 @@ fn status(a: &StudyCmd, cfg: &StudyConfig, solver: &dyn ContactSolver, all: Vec<
     for s in 0..n {
         let mine: Vec<usize> = (0..plan.chains.len()).filter(|&k| plan.owner[k] == s).collect();
         let stored = mine.iter().filter(|&&k| first[k].is_none()).count();
-        let left: f64 = mine.iter().filter(|&&k| first[k].is_some()).map(|&k| plan.chains[k].flops).fold(0.0, |a, b| a + b);
+        let left: f64 =
+            mine.iter().filter(|&&k| first[k].is_some()).map(|&k| plan.chains[k].flops).fold(0.0, |a, b| a + b);
         let claim = claims.iter().find(|c| c.index == s && c.count == n);
         let state = match claim {
             Some(c) if c.live => format!("running (process {})", c.pid.map_or("unknown".into(), |p| p.to_string())),

@@ -76,7 +76,14 @@ impl DirLock {
                 let shards: Vec<String> = claims(&canon)
                     .into_iter()
                     .filter(|c| c.live)
-                    .map(|c| format!("{}/{} (process {})", c.index, c.count, c.pid.map_or("unknown".into(), |p| p.to_string())))
+                    .map(|c| {
+                        format!(
+                            "{}/{} (process {})",
+                            c.index,
+                            c.count,
+                            c.pid.map_or("unknown".into(), |p| p.to_string())
+                        )
+                    })
                     .collect();
                 if !shards.is_empty() {
                     return Err(Error::Other(format!(
@@ -115,9 +122,7 @@ impl DirLock {
     pub fn acquire_shard(dir: &Path, index: usize, count: usize) -> Result<Arc<DirLock>> {
         let canon = dir.canonicalize().map_err(|e| Error::io("cannot resolve output directory", dir, e))?;
         let path = canon.join(LOCK_FILE);
-        let open = |p: &Path| {
-            OpenOptions::new().read(true).write(true).create(true).truncate(false).open(p)
-        };
+        let open = |p: &Path| OpenOptions::new().read(true).write(true).create(true).truncate(false).open(p);
         let file = open(&path).map_err(|e| Error::io("cannot create the lock file", &path, e))?;
         match file.try_lock_shared() {
             Ok(()) => {}

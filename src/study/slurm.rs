@@ -10,9 +10,11 @@
 
 use crate::budget::bytes;
 
-/// Sustained work rate assumed per task (flops/s): the reduced BEM study's estimate over its
-/// wall time on one core of the development machine, rounded down (docs/architecture.md).
-pub const FLOPS_PER_SECOND: f64 = 1e9;
+/// Work rate assumed per task, in the size budget's estimated flops per second: on one core
+/// of the development machine the BEM stages ran at 0.9e10 (a 1025² free solve) to 1.4e10
+/// (the reduced BEM study at `--seeds 2`, CPU time), so about half the slowest
+/// (docs/architecture.md, "Sharded studies").
+pub const FLOPS_PER_SECOND: f64 = 5e9;
 /// Time asked = this × estimated time + [`TIME_FLOOR_MINUTES`].
 pub const TIME_MARGIN: f64 = 3.0;
 /// Minutes added to every task's time (start-up, reading and writing stages).
@@ -131,7 +133,13 @@ mod tests {
         let job = SlurmJob {
             name: "t".into(),
             dir: "/scratch/my run".into(),
-            command: vec!["/bin/roughcontact".into(), "study".into(), "/s/t.toml".into(), "-o".into(), "/scratch/my run".into()],
+            command: vec![
+                "/bin/roughcontact".into(),
+                "study".into(),
+                "/s/t.toml".into(),
+                "-o".into(),
+                "/scratch/my run".into(),
+            ],
             shards: 4,
             cpus_per_task: 2,
             shard_flops: 6e12,
@@ -141,8 +149,8 @@ mod tests {
             account: None,
         };
         let s = job.study_script();
-        // 3 × 6000 s = 300 min, + 10; 2 × 1024 MiB + 512 MiB.
-        assert!(s.contains("#SBATCH --time=310\n") && s.contains("#SBATCH --mem=2560M\n"), "{s}");
+        // 3 × 6e12 / 5e9 s = 60 min, + 10; 2 × 1024 MiB + 512 MiB.
+        assert!(s.contains("#SBATCH --time=70\n") && s.contains("#SBATCH --mem=2560M\n"), "{s}");
         assert!(s.contains("#SBATCH --array=0-3\n") && s.contains("#SBATCH --partition=short\n"), "{s}");
         assert!(s.contains("'/scratch/my run'") && s.contains("--shard \"${SLURM_ARRAY_TASK_ID}/4\""), "{s}");
         assert!(!s.contains("--account"));

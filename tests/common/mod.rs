@@ -116,3 +116,18 @@ pub fn python_with(module: &str, var: &str, venv: &str, pip: &str) -> Option<Pat
 pub fn tamaas_python() -> Option<PathBuf> {
     python_with("tamaas", "TAMAAS_PYTHON", "tamaas", "'tamaas==2.9.*'")
 }
+
+/// True when a SLURM controller answers (`sinfo` lists a node that takes jobs, as
+/// `.ci/slurm.sh` starts one); otherwise [`skip`] naming what to install and start.
+pub fn slurm() -> bool {
+    let up = Command::new("sinfo").args(["-h", "-o", "%T"]).output().is_ok_and(|o| {
+        o.status.success()
+            && String::from_utf8_lossy(&o.stdout)
+                .lines()
+                .any(|l| ["idle", "mix", "alloc"].iter().any(|s| l.trim().starts_with(s)))
+    });
+    if !up {
+        skip_with("a SLURM controller (sinfo, sbatch)", "apt-get install slurm-wlm munge, then .ci/slurm.sh");
+    }
+    up
+}
