@@ -19,7 +19,8 @@ mkdir -p /run/munge /var/log/munge /var/lib/munge
 chown munge:munge /etc/munge/munge.key /run/munge /var/log/munge /var/lib/munge
 chmod 0400 /etc/munge/munge.key
 chmod 0755 /run/munge
-if ! pgrep -x munged >/dev/null; then
+# Running when a credential can be made (munge, the client, asks the daemon).
+if ! munge -n </dev/null >/dev/null 2>&1; then
   runuser -u munge -- /usr/sbin/munged
 fi
 
@@ -59,12 +60,13 @@ if [ ! -f "$conf" ] || [ "$(cat "$conf")" != "$want" ]; then
   changed=1
 fi
 
-if ! pgrep -x slurmctld >/dev/null; then
+running() { [ -s "$1" ] && kill -0 "$(cat "$1")" 2>/dev/null; }
+if ! running /run/slurmctld.pid; then
   /usr/sbin/slurmctld
 elif [ -n "${changed:-}" ]; then
   scontrol reconfigure
 fi
-if ! pgrep -x slurmd >/dev/null; then
+if ! running /run/slurmd.pid; then
   /usr/sbin/slurmd
 fi
 

@@ -109,7 +109,7 @@ fn a_four_task_array_and_its_merge_give_the_bytes_of_one_process() {
     assert_same(want, &results(&out), "SLURM array and merge");
     for i in 0..4 {
         let log = std::fs::read_to_string(out.join(format!("slurm/study-{array}_{i}.out"))).unwrap();
-        assert!(log.contains(&format!("\"shard\": {i}")), "task {i}: {log}");
+        assert!(log.contains(&format!("shard {i}/4 of study 'shard-test'")), "task {i}: {log}");
     }
 }
 
