@@ -192,7 +192,7 @@ fn the_merge_before_every_shard_finished_is_refused_naming_what_is_missing() {
     let added: BTreeSet<String> = stored(&out).difference(&have).cloned().collect();
     assert!(!added.is_empty());
     let named: BTreeSet<String> =
-        err.split(|c: char| c == ' ' || c == ',').filter(|w| w.starts_with("stages/")).map(str::to_string).collect();
+        err.split([' ', ',']).filter(|w| w.starts_with("stages/")).map(str::to_string).collect();
     assert_eq!(named, added, "{err}");
     assert_eq!(err.matches("(shard 2/4)").count(), added.len(), "{err}");
     ok(study(&out, &["--merge-only"]).output().unwrap(), "merge");

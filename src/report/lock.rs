@@ -281,4 +281,33 @@ mod tests {
         let e = DirLock::acquire(d.path()).unwrap_err().to_string();
         assert_eq!(e, format!("{} is in use by process 4242", d.path().display()));
     }
+
+    /// Shards share a directory, each index once; a whole run is refused while one holds it,
+    /// naming the shard; a claim with the PID of a process gone is taken over; a released
+    /// claim keeps its split and no PID.
+    #[test]
+    fn shards_share_a_directory_each_index_once() {
+        let d = tempfile::tempdir().unwrap();
+        let canon = d.path().canonicalize().unwrap();
+        let a = DirLock::acquire_shard(d.path(), 0, 2).unwrap();
+        let b = DirLock::acquire_shard(d.path(), 1, 2).unwrap();
+        let pid = std::process::id();
+        let e = DirLock::acquire_shard(d.path(), 1, 2).unwrap_err().to_string();
+        assert_eq!(e, format!("shard 1/2 of {} is already being computed by process {pid}", canon.display()));
+        let e = DirLock::acquire_shard(d.path(), 2, 3).unwrap_err().to_string();
+        assert!(e.contains("is being computed as 2 shards"), "{e}");
+        let e = DirLock::acquire(d.path()).unwrap_err().to_string();
+        assert!(e.contains(&format!("in use by shard(s) 0/2 (process {pid}), 1/2 (process {pid})")), "{e}");
+        drop(b);
+        let live: Vec<(usize, usize, Option<u32>, bool)> =
+            claims(d.path()).iter().map(|c| (c.index, c.count, c.pid, c.live)).collect();
+        assert_eq!(live, vec![(0, 2, Some(pid), true), (1, 2, None, false)]);
+        drop(a);
+        std::fs::write(d.path().join(claim_file(0)), "4242 0/2\n").unwrap();
+        let again = DirLock::acquire_shard(d.path(), 0, 2).unwrap();
+        let text = std::fs::read_to_string(d.path().join(claim_file(0))).unwrap();
+        assert_eq!(text, format!("{pid} 0/2\n"));
+        drop(again);
+        assert!(DirLock::acquire(d.path()).is_ok(), "no shard holds it any more");
+    }
 }
