@@ -100,6 +100,25 @@ impl Budget {
     }
 }
 
+/// The memory limit of this process (bytes, as f64 bits): what the readers of input files
+/// may hold ([`crate::input`]). Set once by the binary from `--max-memory`; the default is
+/// [`DEFAULT_MEMORY`].
+static MEMORY_LIMIT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// Set the process's memory limit (bytes, > 0; other values restore the default).
+pub fn set_memory_limit(bytes: f64) {
+    let v = if bytes.is_finite() && bytes > 0.0 { bytes.to_bits() } else { 0 };
+    MEMORY_LIMIT.store(v, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// The process's memory limit (bytes): [`set_memory_limit`], else [`DEFAULT_MEMORY`].
+pub fn memory_limit() -> f64 {
+    match MEMORY_LIMIT.load(std::sync::atomic::Ordering::Relaxed) {
+        0 => DEFAULT_MEMORY,
+        b => f64::from_bits(b),
+    }
+}
+
 /// A byte count in readable units (B, KiB, MiB, GiB, TiB; beyond: scientific GiB).
 pub fn bytes(b: f64) -> String {
     if !b.is_finite() {

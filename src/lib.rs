@@ -18,6 +18,7 @@ pub mod error;
 pub mod external;
 pub mod fe;
 pub mod fit;
+pub mod input;
 pub mod mesh;
 pub mod plot;
 pub mod reference;

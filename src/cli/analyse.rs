@@ -49,8 +49,9 @@ impl TopographyReadArgs {
                     [a, b] => (a, b),
                     _ => return Err(roughcontact::Error::param("pixel-size", s, "give S or DX,DY in metres").into()),
                 };
-                if !(dx > 0.0 && dy > 0.0 && dx.is_finite() && dy.is_finite()) {
-                    return Err(roughcontact::Error::param("pixel-size", s, "the pixel size must be > 0 (m)").into());
+                use roughcontact::topography::{pixel_in_range, PIXEL_RANGE};
+                if !(pixel_in_range(dx) && pixel_in_range(dy)) {
+                    return Err(roughcontact::Error::param("pixel-size", s, PIXEL_RANGE).into());
                 }
                 Some((dx, dy))
             }

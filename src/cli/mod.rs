@@ -130,6 +130,7 @@ pub fn error_line(e: &anyhow::Error) -> String {
 }
 
 pub fn run(cli: Cli) -> Result<()> {
+    roughcontact::budget::set_memory_limit(cli.limits.budget().max_bytes);
     limits::check(&cli.command, &cli.limits)?;
     let limits = cli.limits;
     match cli.command {

@@ -85,7 +85,7 @@ impl HeightMap {
 
     /// Read a CSV with columns `x,y,z` (any order, more columns allowed) on a square regular grid.
     pub fn read_csv(path: &Path) -> Result<HeightMap> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io("cannot read surface file", path, e))?;
+        let text = crate::input::read_text(path, "cannot read surface file", 6.0)?;
         let (pts, lines) = read_points(&text, path)?;
         let perr = |line: usize, message: String| Error::Parse { path: path.to_path_buf(), line, message };
         let m = pts.len();

@@ -60,6 +60,8 @@ pub struct ReadOptions {
 /// Guess the format from the first bytes and the extension.
 pub fn detect(path: &Path) -> Result<Format> {
     use std::io::Read;
+    // Before opening: a FIFO would block the open, a device would be read.
+    crate::input::require_regular(path, "cannot read surface file")?;
     let mut head = vec![0u8; 512];
     let mut f = std::fs::File::open(path).map_err(|e| Error::io("cannot read surface file", path, e))?;
     let k = f.read(&mut head).map_err(|e| Error::io("cannot read surface file", path, e))?;
@@ -104,6 +106,7 @@ pub fn read(path: &Path, opts: &ReadOptions) -> Result<Loaded> {
         }
         None => None,
     };
+    crate::input::require_regular(path, "cannot read surface file")?;
     let format = match opts.format {
         Some(f) => f,
         None => detect(path)?,

@@ -12,7 +12,7 @@ const MAGIC: &str = "Gwyddion Simple Field 1.0";
 
 /// Read a GSF file. `unit` (metres per unit) is used only when the file names no units.
 pub fn read(path: &Path, unit: Option<f64>) -> Result<Topography> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io("cannot read surface file", path, e))?;
+    let bytes = crate::input::read(path, "cannot read surface file")?;
     let bad = |m: String| Error::bad_file(path, m);
     if !bytes.starts_with(MAGIC.as_bytes()) {
         return Err(bad(format!("not a GSF file: it does not start with '{MAGIC}'")));
@@ -30,7 +30,14 @@ pub fn read(path: &Path, unit: Option<f64>) -> Result<Topography> {
         }
         let (key, value) =
             line.split_once('=').ok_or_else(|| bad(format!("header line {}: '{line}' is not 'Key = Value'", k + 1)))?;
-        keys.insert(key.trim().to_string(), value.trim().to_string());
+        let (key, value) = (key.trim().to_string(), value.trim().to_string());
+        if let Some(before) = keys.get(&key).filter(|v| **v != value) {
+            return Err(bad(format!(
+                "header line {}: {key} = {value} contradicts the earlier {key} = {before}",
+                k + 1
+            )));
+        }
+        keys.insert(key, value);
     }
     let count = |key: &str| -> Result<usize> {
         let v = keys.get(key).ok_or_else(|| bad(format!("the header has no {key}")))?;
@@ -56,6 +63,23 @@ pub fn read(path: &Path, unit: Option<f64>) -> Result<Topography> {
         return Err(bad(format!(
             "the header says {nx} x {ny} points ({need} bytes of float32), the file has {got} bytes of data"
         )));
+    }
+    // The file and the heights (f64) are held at once.
+    let limit = crate::budget::memory_limit();
+    if bytes.len() as f64 + 8.0 * (nx * ny) as f64 > limit {
+        let needed = bytes.len() as f64 + 8.0 * (nx * ny) as f64;
+        return Err(crate::input::too_large(path, &format!("{nx} x {ny} points"), needed, limit));
+    }
+    for (key, l, n) in [("XReal", lx, nx), ("YReal", ly, ny)] {
+        let d = l / n as f64;
+        if !(super::pixel_in_range(d) && l <= super::MAX_LENGTH) {
+            return Err(bad(format!(
+                "{key} = {} m over {n} points gives a pixel size of {}: {} (and the extent at most 1e30 m)",
+                crate::error::number(l),
+                crate::error::number(d),
+                super::PIXEL_RANGE
+            )));
+        }
     }
     let mut z = vec![0.0; nx * ny];
     for (p, b) in bytes[start..].chunks_exact(4).enumerate() {

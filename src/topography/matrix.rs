@@ -3,7 +3,9 @@
 //! (or `nan`, `-`) for a missing point. A `#` header is read when present (Gwyddion's ASCII
 //! export): `# Width: 10.00 µm` and `# Height: 10.00 µm` give the extent Lx = nx dx,
 //! Ly = ny dy; `# Value units: m` the height unit. Without them, the pixel size and the unit
-//! are given by the caller (`--pixel-size`, `--unit`).
+//! are given by the caller (`--pixel-size`, `--unit`). A header field given twice with
+//! different values is an error naming both lines; `inf` is an error (only the NaN markers
+//! mark a missing point); the pixel size must lie in [1e-30, 1e30] m.
 
 use super::units::{length_factor, quantity, KNOWN};
 use super::Topography;
@@ -21,9 +23,12 @@ pub struct Given {
 
 /// Read a height matrix.
 pub fn read(path: &Path, given: Given) -> Result<Topography> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io("cannot read surface file", path, e))?;
+    // A number of text (at least two bytes with its separator) becomes an f64 twice over
+    // (the rows, then the heights): the file is held about 9 times over.
+    let text = crate::input::read_text(path, "cannot read surface file", 9.0)?;
     let bad = |line: usize, m: String| Error::Parse { path: path.to_path_buf(), line, message: m };
     let (mut width, mut height, mut zunit) = (None, None, None);
+    let mut seen: [Option<(usize, String)>; 3] = [None, None, None];
     let mut rows: Vec<Vec<f64>> = Vec::new();
     for (k, line) in text.lines().enumerate() {
         let l = line.trim();
@@ -36,10 +41,35 @@ pub fn read(path: &Path, given: Given) -> Result<Topography> {
                 let parse_len = |v: &str| {
                     quantity(v).ok_or_else(|| bad(k + 1, format!("'{}' is not a length ({KNOWN})", v.trim())))
                 };
+                // A field given twice must say the same both times (which one would be meant?).
+                let once = |slot: &mut Option<(usize, String)>| -> Result<()> {
+                    match slot {
+                        Some((line, v)) if v != value.trim() => Err(bad(
+                            k + 1,
+                            format!(
+                                "'# {}: {}' contradicts line {line}, '# {}: {v}'",
+                                key.trim(),
+                                value.trim(),
+                                key.trim()
+                            ),
+                        )),
+                        _ => {
+                            *slot = Some((k + 1, value.trim().to_string()));
+                            Ok(())
+                        }
+                    }
+                };
                 match key.as_str() {
-                    "width" => width = Some(parse_len(value)?),
-                    "height" => height = Some(parse_len(value)?),
+                    "width" => {
+                        once(&mut seen[0])?;
+                        width = Some((parse_len(value)?, k + 1))
+                    }
+                    "height" => {
+                        once(&mut seen[1])?;
+                        height = Some((parse_len(value)?, k + 1))
+                    }
                     "value units" => {
+                        once(&mut seen[2])?;
                         zunit = Some(length_factor(value).ok_or_else(|| {
                             bad(k + 1, format!("value unit '{}' is not a length ({KNOWN})", value.trim()))
                         })?)
@@ -54,7 +84,14 @@ pub fn read(path: &Path, given: Given) -> Result<Topography> {
             .filter(|s| !s.is_empty())
             .map(|s| match s {
                 "-" | "nan" | "NaN" | "NAN" => Ok(f64::NAN),
-                _ => s.parse::<f64>().map_err(|_| bad(k + 1, format!("'{s}' is not a number"))),
+                _ => match s.parse::<f64>() {
+                    Ok(v) if v.is_finite() => Ok(v),
+                    Ok(_) => Err(bad(
+                        k + 1,
+                        format!("'{s}' is not a finite height (only NaN, nan or - marks a missing point)"),
+                    )),
+                    Err(_) => Err(bad(k + 1, format!("'{s}' is not a number"))),
+                },
             })
             .collect::<Result<_>>()?;
         if let Some(first) = rows.first() {
@@ -69,15 +106,29 @@ pub fn read(path: &Path, given: Given) -> Result<Topography> {
         return Err(Error::bad_file(path, format!("{nx} x {ny} values: a height matrix needs at least 2 x 2")));
     }
     let unit = given.unit;
-    let lateral = |q: Option<(f64, Option<f64>)>, n: usize, given_d: Option<f64>, what: &str| -> Result<f64> {
-        match (q, given_d) {
-            (_, Some(d)) => Ok(d),
-            (Some((v, Some(_))), None) => Ok(v / n as f64),
-            (Some((v, None)), None) => Ok(v * unit.unwrap_or(1.0) / n as f64),
-            (None, None) => Err(Error::bad_file(
-                path,
-                format!("no '# {what}:' header line gives the size: give the pixel size (--pixel-size)"),
+    type Header = Option<((f64, Option<f64>), usize)>;
+    let lateral = |q: Header, n: usize, given_d: Option<f64>, what: &str| -> Result<f64> {
+        let (d, line) = match (q, given_d) {
+            (_, Some(d)) => (d, None),
+            (Some(((v, Some(_)), line)), None) => (v / n as f64, Some(line)),
+            (Some(((v, None), line)), None) => (v * unit.unwrap_or(1.0) / n as f64, Some(line)),
+            (None, None) => {
+                return Err(Error::bad_file(
+                    path,
+                    format!("no '# {what}:' header line gives the size: give the pixel size (--pixel-size)"),
+                ))
+            }
+        };
+        match line {
+            Some(line) if !(super::pixel_in_range(d) && n as f64 * d <= super::MAX_LENGTH) => Err(bad(
+                line,
+                format!(
+                    "'# {what}:' over {n} points gives a pixel size of {} m: {}",
+                    crate::error::number(d),
+                    super::PIXEL_RANGE
+                ),
             )),
+            _ => Ok(d),
         }
     };
     let dx = lateral(width, nx, given.pixel_size.map(|p| p.0), "Width")?;

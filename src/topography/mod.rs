@@ -32,7 +32,7 @@ pub mod vti;
 pub mod x3p;
 pub mod xyz;
 
-use crate::error::{require, Result};
+use crate::error::{number, require, Result};
 use crate::surface::HeightMap;
 use serde::Serialize;
 
@@ -54,14 +54,45 @@ pub struct Topography {
     pub z: Vec<f64>,
 }
 
+/// Smallest pixel size (m) a topography may have (see [`MAX_LENGTH`]).
+pub const MIN_LENGTH: f64 = 1e-30;
+/// Largest pixel size, extent and |height| (m) a topography may have. In
+/// [`MIN_LENGTH`, `MAX_LENGTH`] the squares, inverses and fourth powers of lengths that the
+/// statistics and the PSD form (dx², 1/dx², (dx dy)², z⁴ of scaled heights) stay finite and
+/// normal; every instrument's range lies far inside.
+pub const MAX_LENGTH: f64 = 1e30;
+/// The admissible range of a pixel size, for messages.
+pub const PIXEL_RANGE: &str = "a pixel size must lie in [1e-30, 1e30] m (its square and inverse stay finite)";
+
+/// True when `d` is an admissible pixel size ([`MIN_LENGTH`] ≤ d ≤ [`MAX_LENGTH`]).
+pub fn pixel_in_range(d: f64) -> bool {
+    (MIN_LENGTH..=MAX_LENGTH).contains(&d)
+}
+
 impl Topography {
-    /// A topography from its parts, checked: nx, ny ≥ 2, dx, dy > 0, nx ny heights.
+    /// A topography from its parts, checked: nx, ny ≥ 2, dx, dy and the extents nx dx, ny dy
+    /// in [[`MIN_LENGTH`], [`MAX_LENGTH`]] m, nx ny heights, each NaN (missing) or finite
+    /// with |z| ≤ [`MAX_LENGTH`] (an infinite height is an error, not a missing point).
     pub fn new(nx: usize, ny: usize, dx: f64, dy: f64, z: Vec<f64>) -> Result<Topography> {
         require(nx >= 2, "nx", nx, "a topography needs at least 2 points along x")?;
         require(ny >= 2, "ny", ny, "a topography needs at least 2 points along y")?;
-        require(dx.is_finite() && dx > 0.0, "dx", dx, "the pixel size along x must be > 0 (m)")?;
-        require(dy.is_finite() && dy > 0.0, "dy", dy, "the pixel size along y must be > 0 (m)")?;
-        require(z.len() == nx * ny, "heights", z.len(), &format!("expected nx * ny = {} heights", nx * ny))?;
+        require(pixel_in_range(dx), "dx", number(dx), &format!("along x: {PIXEL_RANGE}"))?;
+        require(pixel_in_range(dy), "dy", number(dy), &format!("along y: {PIXEL_RANGE}"))?;
+        let (lx, ly) = (nx as f64 * dx, ny as f64 * dy);
+        require(lx <= MAX_LENGTH, "width", number(lx), "the extent nx dx along x must be at most 1e30 m")?;
+        require(ly <= MAX_LENGTH, "height", number(ly), "the extent ny dy along y must be at most 1e30 m")?;
+        let count = nx.checked_mul(ny).unwrap_or(usize::MAX);
+        require(z.len() == count, "heights", z.len(), &format!("expected nx * ny = {nx} x {ny} heights"))?;
+        if let Some((p, v)) = z.iter().enumerate().find(|(_, v)| !v.is_nan() && !(v.abs() <= MAX_LENGTH)) {
+            let (i, j) = (p / ny, p % ny);
+            return Err(crate::error::Error::param(
+                "height",
+                number(*v),
+                &format!(
+                    "at point ({i}, {j}): a height must be finite with |z| <= 1e30 m (only NaN marks a missing point)"
+                ),
+            ));
+        }
         Ok(Topography { nx, ny, dx, dy, x0: 0.0, y0: 0.0, z })
     }
 

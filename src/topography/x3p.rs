@@ -9,7 +9,7 @@
 //! by `Record4/ChecksumFile`. Write: float64 data, lower-case MD5s, deflate.
 
 use super::Topography;
-use crate::error::{Error, Result};
+use crate::error::{number, Error, Result};
 use md5::{Digest, Md5};
 use std::collections::HashMap;
 use std::io::{Cursor, Read, Write};
@@ -88,30 +88,64 @@ impl Reader<'_> {
             );
         }
         let inc = self.number(&format!("Record1/Axes/{axis}/Increment"), None)?;
-        if !(inc.is_finite() && inc > 0.0) {
-            return Err(self.bad(format!("axis {axis} Increment = {inc} must be > 0 (m)")));
+        if !super::pixel_in_range(inc) {
+            return Err(self.bad(format!("axis {axis} Increment = {}: {}", number(inc), super::PIXEL_RANGE)));
         }
-        Ok((inc, self.number(&format!("Record1/Axes/{axis}/Offset"), Some(0.0))?))
+        let offset = self.number(&format!("Record1/Axes/{axis}/Offset"), Some(0.0))?;
+        if !(offset.abs() <= super::MAX_LENGTH) {
+            return Err(self.bad(format!("axis {axis} Offset = {} must be finite, at most 1e30 m", number(offset))));
+        }
+        Ok((inc, offset))
     }
 }
 
-/// Read an X3P file.
+/// Read an X3P file within the process's memory limit ([`crate::budget::memory_limit`]).
 pub fn read(path: &Path) -> Result<Topography> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io("cannot read surface file", path, e))?;
+    read_within(path, crate::budget::memory_limit())
+}
+
+/// Open member `name` of `zip` (or its name with '\\' for '/') and read at most `max` bytes
+/// of it: its declared size is compared with `max` before reading, and the inflated stream
+/// is read through a limit of `max` + 1 bytes (a member that inflates beyond what it
+/// declares, a zip bomb, is refused without being read whole). None when it is absent.
+fn member(
+    zip: &mut zip::ZipArchive<Cursor<&[u8]>>,
+    path: &Path,
+    name: &str,
+    max: u64,
+    why: &str,
+) -> Result<Option<Vec<u8>>> {
     let bad = |m: String| Error::bad_file(path, m);
+    let alt = name.replace('\\', "/");
+    let Some(found) = zip.file_names().find(|n| *n == name || n.replace('\\', "/") == alt).map(String::from) else {
+        return Ok(None);
+    };
+    let f = zip.by_name(&found).map_err(|e| bad(format!("cannot open {found} in the archive: {e}")))?;
+    if f.size() > max {
+        return Err(bad(format!("{found} declares {} bytes, {why} {max}", f.size())));
+    }
+    let mut out = Vec::with_capacity(f.size() as usize);
+    f.take(max.saturating_add(1))
+        .read_to_end(&mut out)
+        .map_err(|e| bad(format!("cannot read {found} in the archive (truncated?): {e}")))?;
+    if out.len() as u64 > max {
+        return Err(bad(format!("{found} inflates to more than its declared size: {why} {max} bytes")));
+    }
+    Ok(Some(out))
+}
+
+/// Read an X3P file, holding at most `limit` bytes: every declared size is computed with
+/// checked arithmetic and compared with the limit and with what the member holds before
+/// anything is allocated.
+pub fn read_within(path: &Path, limit: f64) -> Result<Topography> {
+    let bytes = crate::input::read_within(path, "cannot read surface file", limit)?;
+    let bad = |m: String| Error::bad_file(path, m);
+    // What is left of the limit once the archive is held.
+    let room = (limit - bytes.len() as f64).max(0.0).min(u64::MAX as f64 / 4.0) as u64;
     let mut zip = zip::ZipArchive::new(Cursor::new(&bytes[..]))
         .map_err(|e| bad(format!("not a readable X3P zip archive (truncated or corrupt?): {e}")))?;
-    let member = |zip: &mut zip::ZipArchive<Cursor<&[u8]>>, name: &str| -> Result<Option<Vec<u8>>> {
-        let alt = name.replace('\\', "/");
-        let Some(found) = zip.file_names().find(|n| *n == name || n.replace('\\', "/") == alt).map(String::from) else {
-            return Ok(None);
-        };
-        let mut f = zip.by_name(&found).map_err(|e| bad(format!("cannot open {found} in the archive: {e}")))?;
-        let mut out = Vec::new();
-        f.read_to_end(&mut out).map_err(|e| bad(format!("cannot read {found} in the archive (truncated?): {e}")))?;
-        Ok(Some(out))
-    };
-    let main = member(&mut zip, "main.xml")?.ok_or_else(|| bad("the archive has no main.xml".into()))?;
+    let main = member(&mut zip, path, "main.xml", room, "more than the memory limit (raise it with --max-memory) of")?
+        .ok_or_else(|| bad("the archive has no main.xml".into()))?;
     let text = String::from_utf8(main.clone()).map_err(|e| bad(format!("main.xml is not UTF-8: {e}")))?;
     let r = Reader { path, xml: parse_xml(&text).map_err(bad)? };
     if r.xml.keys().any(|k| k.starts_with("Record3/ListDimension")) {
@@ -122,6 +156,13 @@ pub fn read(path: &Path) -> Result<Topography> {
     let zt = r.text("Record1/Axes/CZ/DataType")?.trim().to_string();
     let z_inc = r.number("Record1/Axes/CZ/Increment", Some(1.0))?;
     let z_off = r.number("Record1/Axes/CZ/Offset", Some(0.0))?;
+    if !(z_inc.is_finite() && z_inc != 0.0 && z_off.is_finite()) {
+        return Err(bad(format!(
+            "axis CZ Increment = {} and Offset = {}: both must be finite, the increment not 0",
+            number(z_inc),
+            number(z_off)
+        )));
+    }
     let (nx, ny) = (r.size("Record3/MatrixDimension/SizeX")?, r.size("Record3/MatrixDimension/SizeY")?);
     let nz = r.xml.get("Record3/MatrixDimension/SizeZ").map(|s| s.trim().parse::<usize>()).unwrap_or(Ok(1));
     if nz != Ok(1) {
@@ -138,9 +179,27 @@ pub fn read(path: &Path) -> Result<Topography> {
         "D" => 8,
         other => return Err(bad(format!("CZ DataType '{other}' is not one of I, L, F, D"))),
     };
+    let count = nx.checked_mul(ny).ok_or_else(|| bad(format!("SizeX x SizeY = {nx} x {ny} points overflows")))?;
+    let need = count
+        .checked_mul(width)
+        .ok_or_else(|| bad(format!("{nx} x {ny} points of type {zt}: the byte count overflows")))?;
+    // The point data, the validity bits and the heights (f64) are held at once.
+    let held = need as f64 + count as f64 / 8.0 + 16.0 * count as f64;
+    if held > room as f64 {
+        return Err(crate::input::too_large(
+            path,
+            &format!("main.xml's {nx} x {ny} points"),
+            held + bytes.len() as f64,
+            limit,
+        ));
+    }
     let link = r.text("Record3/DataLink/PointDataLink")?.to_string();
-    let data =
-        member(&mut zip, &link)?.ok_or_else(|| bad(format!("main.xml links '{link}', which is not in the archive")))?;
+    let sizes = format!("main.xml's {nx} x {ny} points of type {zt} need");
+    let data = member(&mut zip, path, &link, need as u64, &sizes)?
+        .ok_or_else(|| bad(format!("main.xml links '{link}', which is not in the archive")))?;
+    if data.len() != need {
+        return Err(bad(format!("{link} has {} bytes, {sizes} {need}", data.len())));
+    }
     if let Some(sum) = r.xml.get("Record3/DataLink/MD5ChecksumPointData") {
         let got = md5_hex(&data);
         if !sum.trim().eq_ignore_ascii_case(&got) {
@@ -151,7 +210,7 @@ pub fn read(path: &Path) -> Result<Topography> {
         }
     }
     if let Some(name) = r.xml.get("Record4/ChecksumFile") {
-        if let Some(sum) = member(&mut zip, name.trim())? {
+        if let Some(sum) = member(&mut zip, path, name.trim(), 4096, "a checksum file holds at most")? {
             let listed = String::from_utf8_lossy(&sum).split_whitespace().next().unwrap_or("").to_string();
             let got = md5_hex(&main);
             if !listed.eq_ignore_ascii_case(&got) {
@@ -159,32 +218,27 @@ pub fn read(path: &Path) -> Result<Topography> {
             }
         }
     }
-    let count = nx * ny;
-    if data.len() != count * width {
-        return Err(bad(format!(
-            "{link} has {} bytes, main.xml's {nx} x {ny} points of type {zt} need {}",
-            data.len(),
-            count * width
-        )));
-    }
     let raw = |p: usize| -> f64 {
         let b = &data[p * width..(p + 1) * width];
-        match width {
-            2 => i16::from_le_bytes([b[0], b[1]]) as f64,
-            8 => f64::from_le_bytes(b.try_into().unwrap()),
-            _ if zt == "L" => i32::from_le_bytes(b.try_into().unwrap()) as f64,
-            _ => f32::from_le_bytes(b.try_into().unwrap()) as f64,
+        match b {
+            [a, b] => i16::from_le_bytes([*a, *b]) as f64,
+            [a, b, c, d] if zt == "L" => i32::from_le_bytes([*a, *b, *c, *d]) as f64,
+            [a, b, c, d] => f32::from_le_bytes([*a, *b, *c, *d]) as f64,
+            [a, b, c, d, e, f, g, h] => f64::from_le_bytes([*a, *b, *c, *d, *e, *f, *g, *h]),
+            _ => f64::NAN,
         }
     };
+    let bits = count.div_ceil(8);
     let valid = match r.xml.get("Record3/DataLink/ValidPointsLink") {
-        Some(v) => {
-            Some(member(&mut zip, v.trim())?.ok_or_else(|| bad(format!("validity file '{v}' is not in the archive")))?)
-        }
+        Some(v) => Some(
+            member(&mut zip, path, v.trim(), bits as u64, &format!("{count} points need a validity file of"))?
+                .ok_or_else(|| bad(format!("validity file '{v}' is not in the archive")))?,
+        ),
         None => None,
     };
     if let Some(v) = &valid {
-        if v.len() < count.div_ceil(8) {
-            return Err(bad(format!("validity file has {} bytes, {count} points need {}", v.len(), count.div_ceil(8))));
+        if v.len() < bits {
+            return Err(bad(format!("validity file has {} bytes, {count} points need {bits}", v.len())));
         }
     }
     let mut z = vec![0.0; count];

@@ -17,7 +17,9 @@ fn distinct(mut v: Vec<f64>) -> Vec<f64> {
 
 /// Read an x y z table; `unit` is metres per unit of all three columns (default m).
 pub fn read(path: &Path, unit: Option<f64>) -> Result<Topography> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io("cannot read surface file", path, e))?;
+    // A line of text (at least 6 bytes) becomes a point of 24 bytes, then a height of 8 and a
+    // flag: the file is held about 6 times over.
+    let text = crate::input::read_text(path, "cannot read surface file", 6.0)?;
     let bad = |line: usize, m: String| Error::Parse { path: path.to_path_buf(), line, message: m };
     let split = |l: &str| -> Vec<String> {
         l.split(|c: char| c.is_whitespace() || c == ',' || c == ';')
@@ -51,6 +53,9 @@ pub fn read(path: &Path, unit: Option<f64>) -> Result<Topography> {
         let (x, y, z) = (get(cols[0])?, get(cols[1])?, get(cols[2])?);
         if !(x.is_finite() && y.is_finite()) {
             return Err(bad(k + 1, format!("non-finite coordinate ({x}, {y})")));
+        }
+        if z.is_infinite() {
+            return Err(bad(k + 1, format!("z = {z} is not a finite height (only NaN marks a missing point)")));
         }
         pts.push((x, y, z));
     }

@@ -47,6 +47,12 @@ pub fn load(s: &mut SurfaceSpec, here: &[KeyPart], loc: &Locator) -> Result<()> 
     let prep = preparation(s, here, loc)?;
     let base = loc.file.parent().unwrap_or(Path::new(""));
     let path = base.join(&file);
+    if let Ok(Some(what)) = crate::input::not_regular(&path, "cannot read surface file") {
+        return Err(loc.error(
+            &child(here, "file"),
+            &format!("\"{file}\": not a regular file ({what}: {}); only a regular file is read", path.display()),
+        ));
+    }
     if !path.is_file() {
         return Err(loc.error(
             &child(here, "file"),
@@ -80,11 +86,9 @@ fn preparation(s: &SurfaceSpec, here: &[KeyPart], loc: &Locator) -> Result<Prepa
                 PixelSize::Square(d) => (d, d),
                 PixelSize::Rect([a, b]) => (a, b),
             };
-            if !(dx.is_finite() && dx > 0.0 && dy.is_finite() && dy > 0.0) {
-                return Err(loc.error(
-                    &child(here, "pixel_size"),
-                    &format!("{dx:e}, {dy:e}: the pixel size must be finite and > 0 (m)"),
-                ));
+            use crate::topography::{pixel_in_range, PIXEL_RANGE};
+            if !(pixel_in_range(dx) && pixel_in_range(dy)) {
+                return Err(loc.error(&child(here, "pixel_size"), &format!("{dx:e}, {dy:e}: {PIXEL_RANGE}")));
             }
             Some((dx, dy))
         }
