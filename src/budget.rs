@@ -85,7 +85,11 @@ impl Budget {
         if bad(e.flops, self.max_flops) {
             return Err(Exceeded {
                 what: what.into(),
-                needed: format!("about {:.1e} floating-point operations", e.flops),
+                needed: if e.flops.is_finite() {
+                    format!("about {:.1e} floating-point operations", e.flops)
+                } else {
+                    "an unbounded number of floating-point operations".to_string()
+                },
                 limit: format!("{:.1e} (raise it with --max-work)", self.max_flops),
             });
         }
@@ -183,6 +187,21 @@ pub fn half_space(dim: f64, n: f64, steps: f64, padded: bool) -> Estimate {
 /// Constrained-CG iterations per load step assumed by [`half_space`] (measured: tens to a few
 /// hundred on rough surfaces, warm-started from the previous step).
 pub const BEM_ITERATIONS: f64 = 100.0;
+
+/// One periodic-orbit evaluation of the contact oscillator u'' + 2ζu' + g(u) = p(Ωτ) by
+/// shooting (flops): one forcing period 2π/Ω of the state and its variational equations
+/// (6 unknowns, 7 stages of about 60 flops), about [`STEPS_PER_PERIOD`] steps per natural
+/// period, max(1, 1/Ω) natural periods in a forcing period, and 1 + 2ζ times more steps when
+/// the damping bounds the explicit stepper's stable step by about 1/ζ. Inputs that are not
+/// positive numbers count as 1 (their own validation names them).
+pub fn orbit(omega: f64, damping: f64) -> f64 {
+    let omega = if omega > 0.0 && omega.is_finite() { omega } else { 1.0 };
+    let damping = if damping >= 0.0 { damping } else { 0.0 };
+    STEPS_PER_PERIOD * (1.0 / omega).max(1.0) * (1.0 + 2.0 * damping) * 7.0 * 60.0
+}
+
+/// Integrator steps per natural period assumed by [`orbit`] (rtol 1e-9).
+pub const STEPS_PER_PERIOD: f64 = 200.0;
 
 /// A table of `rows` results of `row_bytes` each, every row costing `row_flops`.
 pub fn rows(rows: f64, row_bytes: f64, row_flops: f64) -> Estimate {

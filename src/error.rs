@@ -111,6 +111,46 @@ pub fn number(v: f64) -> String {
     }
 }
 
+/// `text` with every plain decimal number longer than 16 characters (a bound of 1e308
+/// formatted with `{}` is 309 digits) in its shorter form ([`number`]). A number is a run of
+/// digits with at most one '.', optionally signed, not touching a letter, digit or '_' on
+/// either side (so hashes and names are left as they are).
+pub fn shorten_numbers(text: &str) -> String {
+    let chars: Vec<char> = text.chars().collect();
+    let word = |c: char| c.is_alphanumeric() || c == '_';
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    while i < chars.len() {
+        let start = i;
+        let signed = chars[i] == '-' && chars.get(i + 1).is_some_and(|c| c.is_ascii_digit());
+        let begins = (chars[i].is_ascii_digit() || signed) && (start == 0 || !word(chars[start - 1]));
+        if begins {
+            let mut j = if signed { i + 1 } else { i };
+            let mut dots = 0;
+            while j < chars.len() && (chars[j].is_ascii_digit() || (chars[j] == '.' && dots == 0)) {
+                dots += (chars[j] == '.') as usize;
+                j += 1;
+            }
+            // A trailing '.' ends a sentence, not the number.
+            let end = if j > start && chars[j - 1] == '.' { j - 1 } else { j };
+            let token: String = chars[start..end].iter().collect();
+            if end - start > 16 && (end == chars.len() || !word(chars[end])) {
+                if let Ok(v) = token.parse::<f64>() {
+                    out.push_str(&number(v));
+                    i = end;
+                    continue;
+                }
+            }
+            out.push_str(&token);
+            i = end.max(start + 1);
+            continue;
+        }
+        out.push(chars[i]);
+        i += 1;
+    }
+    out
+}
+
 /// Check a condition on a parameter, returning [`Error::InvalidParameter`] when it fails.
 pub fn require(ok: bool, name: &str, value: impl std::fmt::Display, reason: &str) -> Result<()> {
     if ok {
@@ -130,5 +170,10 @@ mod tests {
         assert_eq!(super::Error::param("young", 1e308, "x").to_string(), "invalid parameter young = 1e308: x");
         assert_eq!(super::Error::param("grid", 100000, "x").to_string(), "invalid parameter grid = 100000: x");
         assert_eq!(super::Error::param("g", 1e-20, "x").to_string(), "invalid parameter g = 1e-20: x");
+        let long = format!("t_end = {}, at t = 19122002.33297625.", 1e308);
+        assert_eq!(super::shorten_numbers(&long), "t_end = 1e308, at t = 19122002.33297625.");
+        let kept = "md5 8f00b204e9800998ecf8427e12345678901234567 run-12345678901234567890x";
+        assert_eq!(super::shorten_numbers(kept), kept);
+        assert_eq!(super::shorten_numbers("x -0.30000000000000004441 y"), "x -0.30000000000000004 y");
     }
 }

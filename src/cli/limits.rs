@@ -162,17 +162,37 @@ fn estimate(cmd: &Command) -> Estimate {
             Estimate::new(kept, a.periods as f64 * 200.0 * 7.0 * 60.0)
         }
         Command::Frc(a) => {
-            // A sweep integrates some hundred periods at each frequency, up and down.
+            // A sweep integrates some hundred periods at each frequency, up and down; a
+            // continuation starts from some hundred periods, then takes a few orbit
+            // evaluations per step over its λ range (at least the range in steps of
+            // --max-step, at most the continuation's point limit). Each period costs
+            // [`budget::orbit`] at the lowest frequency (and the damping) of the run.
             let curves = a.exponent.len().max(1) as f64;
+            let (lo, hi) = match a.continue_in {
+                super::frc::ContinueArg::Force => (a.force_min.unwrap_or(0.01), a.force_max.unwrap_or(0.3)),
+                super::frc::ContinueArg::Omega => (a.omega_min, a.omega_max),
+            };
+            let w = match a.continue_in {
+                super::frc::ContinueArg::Force => a.omega.unwrap_or(1.0),
+                super::frc::ContinueArg::Omega => a.omega_min,
+            };
+            let per = budget::orbit(w, a.damping);
+            let step = if a.max_step > 0.0 && a.max_step.is_finite() { a.max_step } else { 0.03 };
+            let range = if (hi - lo).is_finite() { (hi - lo).abs() } else { 1.0 };
+            let limit = roughcontact::dynamics::continuation::Settings::default().max_points as f64;
+            let orbits = if a.method == super::frc::MethodArg::Sweep {
+                2.0 * a.sweep_points as f64 * 300.0
+            } else {
+                300.0 + (3.0 * range / step).min(limit) * 2.0 * 5.0
+            };
             let points = if a.method == super::frc::MethodArg::Sweep { a.sweep_points as f64 } else { 1.0 };
-            budget::rows(2.0 * points * curves, 800.0, 300.0 * 200.0 * 7.0 * 60.0)
+            Estimate::new(2.0 * points * curves * 800.0, orbits * curves * per)
         }
-        Command::Fit(_)
-        | Command::Study(_)
-        | Command::Compare(_)
-        | Command::Bench(_)
-        | Command::Map(_)
-        | Command::Analyse(_) => Estimate::default(),
+        // The histogram: centres, counts and densities, a CSV row and a point of its figure
+        // per bin (the file itself is read within the memory limit by its reader).
+        Command::Analyse(a) => budget::rows(a.bins as f64, 24.0 + 80.0 + 120.0, 20.0),
+        Command::Map(a) => super::map::estimate(a),
+        Command::Fit(_) | Command::Study(_) | Command::Compare(_) | Command::Bench(_) => Estimate::default(),
     }
 }
 

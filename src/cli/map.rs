@@ -5,6 +5,8 @@
 use super::oscillator_args::{ModelArg, RestoringArg};
 use anyhow::{bail, Context, Result};
 use clap::Args;
+use roughcontact::budget::{self, Estimate};
+use roughcontact::dynamics::map::tracer::TraceSettings;
 use roughcontact::dynamics::map::{compute_auto_map, compute_map, Map, MapCurve, MapSettings};
 use roughcontact::dynamics::model::{Excitation, Oscillator};
 use roughcontact::plot::map::{save_map, MapBox};
@@ -49,6 +51,26 @@ pub struct MapCmd {
     pub taylor_lines: usize,
     #[command(flatten)]
     pub out: super::OutputArgs,
+}
+
+/// The work of a map (before it runs): orbit evaluations ([`budget::orbit`] at the lowest Ω
+/// of the box) of the seeding FRC (its λ range in steps of --max-step, a few Newton
+/// iterations each, at most the continuation's point limit), of the fold, period-doubling
+/// and contact-loss curves (a handful, each at most [`TraceSettings::default`]'s point limit
+/// with its Newton iterations, a monodromy each), and of the Taylor lines (their force levels
+/// for both laws, then a curve each).
+pub fn estimate(a: &MapCmd) -> Estimate {
+    let per = budget::orbit(a.omega_min, a.damping);
+    let step = if a.max_step > 0.0 && a.max_step.is_finite() { a.max_step } else { 0.03 };
+    let range = if (a.omega_max - a.omega_min).is_finite() { (a.omega_max - a.omega_min).abs() } else { 1.0 };
+    let cs = roughcontact::dynamics::continuation::Settings::default();
+    let frc = (3.0 * range / step).min(cs.max_points as f64) * 2.0 * 5.0;
+    let ts = TraceSettings::default();
+    let per_curve = ts.max_points as f64 * ts.max_newton as f64 * 3.0;
+    let curves = 8.0 * per_curve;
+    let s = MapSettings::default();
+    let taylor = a.taylor_lines as f64 * (s.taylor_levels as f64 * 2.0 * 10.0 + 2.0 * per_curve);
+    Estimate::new(1e6 + 1e4 * a.taylor_lines as f64, (frc + curves + taylor) * per)
 }
 
 fn curve_rows(kind: f64, curves: &[MapCurve], rows: &mut Vec<Vec<f64>>) {

@@ -93,11 +93,16 @@ pub enum Command {
 
 /// Library field → command-line flag, where they differ: the one place the CLI renames the
 /// fields that library errors name.
-pub const FLAG_OF_FIELD: [(&str, &str); 4] = [
+pub const FLAG_OF_FIELD: [(&str, &str); 9] = [
     ("fractal_dimension", "--dimension"),
     ("yield_strength", "--yield"),
     ("tangent_modulus", "--tangent"),
     ("delta_max", "--delta-max"),
+    ("max_step", "--max-step"),
+    ("omega_min", "--omega-min"),
+    ("omega_max", "--omega-max"),
+    ("force_min", "--force-min"),
+    ("force_max", "--force-max"),
 ];
 
 /// The one-line text of an error for `error: ...`: the whole chain, with each library field
@@ -115,7 +120,7 @@ pub fn error_line(e: &anyhow::Error) -> String {
         }
         msg.push_str(&text);
     }
-    let mut msg = msg.replace('\n', " | ");
+    let mut msg = roughcontact::error::shorten_numbers(&msg.replace('\n', " | "));
     for cause in e.chain() {
         if let Some(roughcontact::Error::InvalidParameter { name, .. }) =
             cause.downcast_ref::<roughcontact::Error>().map(roughcontact::Error::root)

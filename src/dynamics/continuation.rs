@@ -15,7 +15,7 @@
 //! zero between two points is located by the Illinois variant of regula falsi in the
 //! predictor step from the earlier point; the located point is inserted in the curve.
 
-use crate::error::{Error, Result};
+use crate::error::{number, require, Error, Result};
 use nalgebra::{Complex, DMatrix, DVector};
 
 /// R and its first derivatives at one (x, λ).
@@ -64,6 +64,47 @@ impl Default for Settings {
             lambda_range: (0.0, f64::INFINITY),
             max_turn: 0.25,
         }
+    }
+}
+
+impl Settings {
+    /// Steps and tolerances that can make progress, checked before a curve is traced: a
+    /// largest step of at least the smallest one, and a λ range that `max_points` steps of
+    /// the largest step can cross (the arclength of a curve is at least its λ range), so a
+    /// step that cannot reach the end is an error before the run, not an empty curve.
+    pub fn validate(&self) -> Result<()> {
+        let (lo, hi) = self.lambda_range;
+        require(self.min_step.is_finite() && self.min_step > 0.0, "min_step", number(self.min_step), "must be > 0")?;
+        require(
+            self.max_step.is_finite() && self.max_step >= self.min_step,
+            "max_step",
+            number(self.max_step),
+            &format!("the largest step must be finite and at least the smallest step {}", number(self.min_step)),
+        )?;
+        require(
+            self.tolerance.is_finite() && self.tolerance > 0.0,
+            "tolerance",
+            number(self.tolerance),
+            "must be > 0",
+        )?;
+        require(lo.is_finite() && hi >= lo, "lambda_range", format!("[{}, {}]", number(lo), number(hi)), "empty")?;
+        if hi.is_finite() {
+            let steps = (hi - lo) / self.max_step;
+            require(
+                steps <= self.max_points as f64,
+                "max_step",
+                number(self.max_step),
+                &format!(
+                    "crossing the range [{}, {}] takes at least {} steps of at most {}, more than the {} points a curve may have (narrow the range or raise the step)",
+                    number(lo),
+                    number(hi),
+                    if steps.is_finite() { number(steps.ceil()) } else { "more than 1e308".into() },
+                    number(self.max_step),
+                    self.max_points
+                ),
+            )?;
+        }
+        Ok(())
     }
 }
 
@@ -274,6 +315,7 @@ pub fn trace<P: Problem + ?Sized>(
     direction: f64,
     s: &Settings,
 ) -> Result<Curve> {
+    s.validate()?;
     let mut first = correct_at(problem, x0, lambda0, s)?;
     if (fold_test(&first) > 0.0) != (direction > 0.0) {
         first.tangent = -first.tangent;

@@ -137,6 +137,9 @@ pub fn frequency_response(osc: &Oscillator, s: &FrcSettings) -> Result<Frc> {
     )?;
     let mut cs = s.continuation.clone();
     cs.lambda_range = (s.omega_min, s.omega_max);
+    if s.method != Method::Sweep {
+        cs.validate()?;
+    }
     // A starting orbit for Newton: the steady state from rest, or where 300 periods lead
     // when the transients are slower than that (Newton finishes the job).
     let steady = |omega: f64| {

@@ -58,48 +58,67 @@ pub fn fill(t: &mut Topography, rule: FillRule) -> Result<usize> {
         )),
         FillRule::Mean => {
             let defined: Vec<f64> = t.z.iter().cloned().filter(|v| v.is_finite()).collect();
-            let mean = defined.iter().sum::<f64>() / defined.len() as f64;
+            let mean = mean(&defined);
             t.z.iter_mut().filter(|v| !v.is_finite()).for_each(|v| *v = mean);
             Ok(missing)
         }
         FillRule::Neighbours => {
-            let (nx, ny) = (t.nx, t.ny);
-            let mut todo: Vec<usize> = (0..t.z.len()).filter(|&p| !t.z[p].is_finite()).collect();
-            while !todo.is_empty() {
-                let mut filled = Vec::new();
-                let mut left = Vec::new();
-                for &p in &todo {
-                    let (i, j) = (p / ny, p % ny);
-                    let mut acc = (0.0, 0usize);
-                    let mut take = |q: usize| {
-                        if t.z[q].is_finite() {
-                            acc = (acc.0 + t.z[q], acc.1 + 1);
-                        }
-                    };
-                    if i > 0 {
-                        take(p - ny);
-                    }
-                    if i + 1 < nx {
-                        take(p + ny);
-                    }
-                    if j > 0 {
-                        take(p - 1);
-                    }
-                    if j + 1 < ny {
-                        take(p + 1);
-                    }
-                    if acc.1 > 0 {
-                        filled.push((p, acc.0 / acc.1 as f64));
-                    } else {
-                        left.push(p);
-                    }
-                }
-                for (p, v) in filled {
-                    t.z[p] = v;
-                }
-                todo = left;
-            }
+            fill_neighbours(t);
             Ok(missing)
         }
+    }
+}
+
+/// The mean of finite values, without overflow (each value divided by the count first, so
+/// heights near the largest f64 average to a finite value).
+fn mean(v: &[f64]) -> f64 {
+    let n = v.len() as f64;
+    v.iter().map(|x| x / n).sum()
+}
+
+/// The layered fill: pass k gives every missing point with a point defined before pass k
+/// among its 4-neighbours the mean of those. Each point is visited a bounded number of times
+/// (the next layer is found from the neighbours of the points just filled), so the work is
+/// O(nx ny) whatever the pattern; a point is marked filled by a flag, never by the
+/// finiteness of its value, so no pass can repeat.
+fn fill_neighbours(t: &mut Topography) {
+    let (nx, ny) = (t.nx, t.ny);
+    let mut defined: Vec<bool> = t.z.iter().map(|v| v.is_finite()).collect();
+    let neighbours = |p: usize| {
+        let (i, j) = (p / ny, p % ny);
+        [(i > 0).then(|| p - ny), (i + 1 < nx).then(|| p + ny), (j > 0).then(|| p - 1), (j + 1 < ny).then(|| p + 1)]
+            .into_iter()
+            .flatten()
+    };
+    let mut queued = vec![false; t.z.len()];
+    let mut layer: Vec<usize> = Vec::new();
+    for p in 0..t.z.len() {
+        if !defined[p] && neighbours(p).any(|q| defined[q]) {
+            queued[p] = true;
+            layer.push(p);
+        }
+    }
+    while !layer.is_empty() {
+        let values: Vec<f64> = layer
+            .iter()
+            .map(|&p| {
+                let near: Vec<f64> = neighbours(p).filter(|&q| defined[q]).map(|q| t.z[q]).collect();
+                mean(&near)
+            })
+            .collect();
+        for (&p, v) in layer.iter().zip(values) {
+            t.z[p] = v;
+            defined[p] = true;
+        }
+        let mut next = Vec::new();
+        for &p in &layer {
+            for q in neighbours(p) {
+                if !defined[q] && !queued[q] {
+                    queued[q] = true;
+                    next.push(q);
+                }
+            }
+        }
+        layer = next;
     }
 }

@@ -31,13 +31,20 @@ pub struct Moments {
     pub rms_curvature: f64,
 }
 
+/// The moments of `t`. The sums are formed of the deviations scaled by the power of two
+/// nearest their largest magnitude (an exact scaling, undone at the end), so that neither z⁴
+/// of large heights overflows nor that of tiny ones underflows.
 pub fn moments(t: &Topography) -> Moments {
     let m = t.z.len() as f64;
-    let mean = t.z.iter().sum::<f64>() / m;
+    let mean = match t.z.iter().sum::<f64>() / m {
+        v if v.is_finite() => v,
+        _ => t.z.iter().map(|v| v / m).sum::<f64>(),
+    };
+    let k = power_of_two_scale(t.z.iter().fold(0.0f64, |a, v| a.max((v - mean).abs())));
     let (mut s1, mut s2, mut s3, mut s4) = (0.0, 0.0, 0.0, 0.0);
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for &v in &t.z {
-        let d = v - mean;
+        let d = (v - mean) / k;
         s1 += d.abs();
         s2 += d * d;
         s3 += d * d * d;
@@ -45,18 +52,30 @@ pub fn moments(t: &Topography) -> Moments {
         lo = lo.min(v);
         hi = hi.max(v);
     }
-    let rq = (s2 / m).sqrt();
-    let (rsk, rku) = if rq > 0.0 { (s3 / m / rq.powi(3), s4 / m / rq.powi(4)) } else { (0.0, 0.0) };
+    let rq_unit = (s2 / m).sqrt();
+    let (rsk, rku) =
+        if rq_unit > 0.0 { (s3 / m / rq_unit.powi(3), s4 / m / rq_unit.powi(4)) } else { (0.0, 0.0) };
     Moments {
         mean,
-        rq,
-        ra: s1 / m,
+        rq: rq_unit * k,
+        ra: s1 / m * k,
         rsk,
         rku,
         peak: hi - mean,
         valley: lo - mean,
         rms_slope: rms_slope(t),
         rms_curvature: rms_curvature(t),
+    }
+}
+
+/// The power of two nearest below `magnitude` (1 for 0 or a non-finite value): dividing by
+/// it is exact, and brings numbers of that magnitude to [1, 2) before they are squared or
+/// raised to the fourth power.
+fn power_of_two_scale(magnitude: f64) -> f64 {
+    if magnitude > 0.0 && magnitude.is_finite() {
+        2f64.powi(magnitude.log2().floor() as i32)
+    } else {
+        1.0
     }
 }
 

@@ -102,9 +102,13 @@ pub fn integral(t: &Topography, map: &[f64]) -> f64 {
 }
 
 /// Logarithmic bin edges as SurfaceTopography's `make_grid('log', ...)`: ten per decade.
+/// No edges (an empty spectrum) when the range is not finite and positive.
 fn log_edges(min: f64, max: f64) -> Vec<f64> {
+    if !(min > 0.0 && max >= min && max.is_finite()) {
+        return vec![];
+    }
     let per_decade = 10.0;
-    let n = ((max.log10() - min.log10() + 1.0) * per_decade).ceil() as usize;
+    let n = (((max.log10() - min.log10() + 1.0) * per_decade).ceil() as usize).max(2);
     let (a, b) = (min.log10() - 0.01, max.log10() + 0.01);
     let step = (b - a) / (n - 1) as f64;
     (0..n).map(|i| if i + 1 == n { b } else { i as f64 * step + a }).map(|e| 10f64.powf(e)).collect()
@@ -114,6 +118,9 @@ fn log_edges(min: f64, max: f64) -> Vec<f64> {
 /// as numpy's `searchsorted`); empty bins are dropped.
 fn bin_average(edges: &[f64], pairs: impl Iterator<Item = (f64, f64)>) -> Psd {
     let m = edges.len();
+    if m < 2 {
+        return Psd { q: vec![], c: vec![] };
+    }
     let mut acc = vec![(0.0, 0.0, 0usize); m + 1];
     for (q, c) in pairs {
         let k = edges.partition_point(|&e| e < q);

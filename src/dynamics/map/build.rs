@@ -17,6 +17,12 @@ fn validate(osc: &Oscillator, s: &MapSettings) -> Result<()> {
     osc.validate()?;
     require(s.omega_min.is_finite() && s.omega_min > 0.0, "omega_min", s.omega_min, "must be finite and > 0")?;
     require(s.omega_max.is_finite() && s.omega_max > s.omega_min, "omega_max", s.omega_max, "must be > omega_min")?;
+    require(
+        s.omega_max <= crate::dynamics::model::MAX_OMEGA,
+        "omega_max",
+        s.omega_max,
+        "Ω must be at most 1e4 (as for frc): far above resonance the response is the high-frequency limit",
+    )?;
     require(s.force_min.is_finite() && s.force_min > 0.0, "force_min", s.force_min, "must be finite and > 0")?;
     require(s.force_max.is_finite() && s.force_max > s.force_min, "force_max", s.force_max, "must be > force_min")?;
     require(s.tolerance.is_finite() && s.tolerance > 0.0, "tolerance", s.tolerance, "must be finite and > 0")?;
@@ -197,16 +203,14 @@ pub fn compute_map(osc: &Oscillator, s: &MapSettings) -> Result<Map> {
         FrcSettings { omega_min: s.omega_min, omega_max: s.omega_max, shooting: s.shooting, ..Default::default() };
     fs.continuation.max_step = s.frc_max_step;
     let top = Oscillator { excitation: super::orbit::with_amplitude(&osc.excitation, s.force_max), ..*osc };
-    let frc = match frequency_response(&top, &fs) {
-        Ok(f) => Some(f),
-        Err(e) => {
-            notes.push(format!(
-                "the seeding FRC at F̂ = {} failed ({e}): no fold, period-doubling or contact-loss curve is seeded",
-                s.force_max
-            ));
-            None
-        }
-    };
+    // Without the seeding FRC no fold, period-doubling or contact-loss curve can be seeded:
+    // its failure is the map's (an empty map would read as "no fold in the box").
+    let mut seed_settings = fs.continuation.clone();
+    seed_settings.lambda_range = (s.omega_min, s.omega_max);
+    seed_settings.validate().map_err(|e| e.within("the seeding FRC of the map"))?;
+    let frc = Some(frequency_response(&top, &fs).map_err(|e| {
+        e.within(format!("the seeding FRC at F̂ = {} (no fold, period-doubling or contact-loss curve is seeded without it)", crate::error::number(s.force_max)))
+    })?);
     let (mut fold_curves, mut pd_curves, mut graze_curves, mut cusps) = (vec![], vec![], vec![], vec![]);
     if let Some(frc) = &frc {
         let fold_sys = MultiplierSystem::new(orbit.clone(), 1.0);

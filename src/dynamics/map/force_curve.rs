@@ -95,6 +95,7 @@ pub fn force_response(
     let mut s = cs.clone();
     s.lambda_range = (force_min, force_max);
     s.tolerance = s.tolerance.max(100.0 * shooting.rtol);
+    s.validate()?;
     let start = orbit.at(omega, force_min);
     let guess = DVector::from_column_slice(&linear_guess(&start));
     let curve = match continuation::trace(&problem, &guess, force_min, 1.0, &s) {
