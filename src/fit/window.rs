@@ -61,7 +61,17 @@ pub fn select(choice: WindowChoice, rows: &[Row], nloc: &[f64], band: &[f64]) ->
     match choice {
         WindowChoice::All => Ok((0, rows.len() - 1)),
         WindowChoice::Auto => Ok(auto(rows, nloc, band)),
-        WindowChoice::Steps { first, last } => inside(&|r| r.step >= first && r.step <= last),
+        WindowChoice::Steps { first, last } => {
+            // A window reaching past the curve would be clamped silently to the rows there are.
+            let (lo, hi) = (rows.first().map_or(0, |r| r.step), rows.last().map_or(0, |r| r.step));
+            require(
+                last <= hi,
+                "window",
+                choice,
+                &format!("reaches past the data: the curve's usable rows are steps {lo} to {hi}, the window asks for {first} to {last}"),
+            )?;
+            inside(&|r| r.step >= first && r.step <= last)
+        }
         WindowChoice::Delta { lo, hi } => inside(&|r| r.delta_star >= lo && r.delta_star <= hi),
     }
 }

@@ -79,6 +79,9 @@ pub struct MapResults {
     pub skipped: Option<String>,
     pub computed: usize,
     pub reused: usize,
+    /// The maps that failed: "map of case NAME: why" (the report lists them; the study fails).
+    #[serde(default)]
+    pub failures: Vec<String>,
 }
 
 impl MapSpec {
@@ -142,13 +145,21 @@ pub fn run_maps(cfg: &StudyConfig, spec: &MapSpec, res: &StudyResults, out: &Out
             omega: 1.0,
         };
         let key = (n, zeta, [s.omega_min, s.omega_max, s.force_min, s.force_max, s.tolerance], s.taylor_lines);
-        let (m, o) = cached(out, &format!("stages/map-{name}.json"), "map", &key, || {
+        let computed = cached(out, &format!("stages/map-{name}.json"), "map", &key, || {
             let start = std::time::Instant::now();
             let map = compute_map(&osc, &s).map_err(|e| e.within(format!("map of case {name}")))?;
             let seconds = start.elapsed().as_secs_f64();
             let (omega, force) = ([s.omega_min, s.omega_max], [s.force_min, s.force_max]);
             Ok(CaseMap { case: name.clone(), n, omega, force, map, seconds })
-        })?;
+        });
+        // A failed map is kept as a failure, never as an empty map; the other cases still run.
+        let (m, o) = match computed {
+            Ok(r) => r,
+            Err(e) => {
+                r.failures.push(e.to_string());
+                continue;
+            }
+        };
         match o {
             Outcome::Computed => r.computed += 1,
             Outcome::Reused => r.reused += 1,
@@ -164,6 +175,9 @@ pub fn map_section(r: &MapResults, damping: Option<f64>, out: &OutputDir) -> Res
     if let Some(why) = &r.skipped {
         md.push_str(&format!("No maps in this run: {why}.\n"));
         return Ok(md);
+    }
+    for f in &r.failures {
+        md.push_str(&format!("**Failed:** {f}. No map of this case is shown; the study exits with an error.\n\n"));
     }
     md.push_str("Fold curves bound the bistable region (jumps on sweeps); the cusp is the smallest forcing with bistability; beyond the contact-loss curve the steady state reaches u = −1; inside the Taylor boundary the cubic Taylor model's amplitude is within the tolerance of the exact law's.\n\n");
     let mut rows = vec![];

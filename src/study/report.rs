@@ -37,14 +37,24 @@ pub fn write_report(
     if let Some(d) = dynamics {
         md.push_str(&dynamics_section(cfg, d, out)?);
     }
+    let mut map_failures = vec![];
     if let Some(spec) = &cfg.map {
         let maps = super::map::run_maps(cfg, spec, res, out)?;
         md.push_str(&super::map::map_section(&maps, spec.damping(cfg), out)?);
+        map_failures = maps.failures;
     }
 
     md.push_str(&surfaces(cfg, res, out)?);
     md.push_str(&format!("\n## Study file\n\n```toml\n{}\n```\n", config_text.trim_end()));
     out.write("report.md", md.as_bytes())?;
+    // The report holds what worked and what failed; the run still fails.
+    if let Some(first) = map_failures.first() {
+        return Err(crate::error::Error::Other(format!(
+            "{} map stage(s) failed (listed in {}); the first: {first}",
+            map_failures.len(),
+            out.file("report.md").display()
+        )));
+    }
     Ok(md)
 }
 

@@ -115,7 +115,10 @@ impl HeightMap {
                 SurfaceKind::Wm(p) => ("roughness", p.roughness),
                 SurfaceKind::Paraboloid { radius, .. } => ("radius", *radius),
                 SurfaceKind::Flat { length } => ("length", *length),
-                SurfaceKind::Spectral(p) => ("length", p.length),
+                SurfaceKind::Spectral(p) => match p.amplitude {
+                    spectral::SpectralAmplitude::Rq(v) => ("rq", v),
+                    spectral::SpectralAmplitude::Prefactor(v) => ("prefactor", v),
+                },
             };
             return Err(crate::error::Error::param(
                 name,

@@ -36,6 +36,10 @@ pub enum SpectralAmplitude {
     Prefactor(f64),
 }
 
+/// The admissible rms heights (m) of [`SpectralAmplitude::Rq`]: the surface is synthesised
+/// with unit Rq and multiplied by Rq, which keeps Rq exactly (to rounding) in this range.
+pub const RQ_RANGE: [f64; 2] = [1e-100, 1e100];
+
 /// Parameters of an isotropic spectral surface.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SpectralParams {
@@ -55,7 +59,12 @@ pub struct SpectralParams {
 impl SpectralParams {
     pub fn validate(&self) -> Result<()> {
         require(self.hurst > 0.0 && self.hurst < 1.0, "hurst", self.hurst, "H must satisfy 0 < H < 1 (D = 3 - H)")?;
-        require(self.length.is_finite() && self.length > 0.0, "length", self.length, "L must be > 0 (m)")?;
+        require(
+            (1e-100..=1e100).contains(&self.length),
+            "length",
+            crate::error::number(self.length),
+            "L must lie in [1e-100, 1e100] m (its wave number 2π/L and its square stay finite)",
+        )?;
         require(self.cutoff > 0.0, "cutoff", self.cutoff, "λ_s must be > 0 (m)")?;
         require(
             self.rolloff <= self.length && self.rolloff > self.cutoff,
@@ -67,7 +76,16 @@ impl SpectralParams {
             SpectralAmplitude::Rq(v) => ("rq", v),
             SpectralAmplitude::Prefactor(v) => ("prefactor", v),
         };
-        require(v.is_finite() && v > 0.0, name, v, "the amplitude must be > 0")
+        require(v.is_finite() && v > 0.0, name, v, "the amplitude must be > 0")?;
+        if let SpectralAmplitude::Rq(rq) = self.amplitude {
+            require(
+                (RQ_RANGE[0]..=RQ_RANGE[1]).contains(&rq),
+                "rq",
+                crate::error::number(rq),
+                "Rq must lie in [1e-100, 1e100] m: there the scaled heights and their squares are normal numbers, so the realised Rq is the one asked for",
+            )?;
+        }
+        Ok(())
     }
 
     /// C(q) / C₀.
@@ -141,8 +159,20 @@ pub fn generate(params: &SpectralParams, n: usize) -> Result<Vec<f64>> {
     params.validate()?;
     require(n >= 3, "grid", n, "a spectral surface needs N >= 3 points per side")?;
     let m = n - 1;
-    let c0 = params.prefactor(n);
     let dq = 2.0 * PI / params.length;
+    // Synthesised at unit amplitude (mode amplitudes (C/C₀)^(1/2) / Σ(C/C₀)^(1/2) for a
+    // given Rq, where L cancels), then scaled once: no amplitude underflows or overflows
+    // on the way for any Rq of RQ_RANGE.
+    let (unit, scale) = match params.amplitude {
+        SpectralAmplitude::Rq(rq) => (1.0 / (params.discrete_variance(m) / (dq * dq)), rq),
+        SpectralAmplitude::Prefactor(c0) => (1.0, dq * c0.sqrt()),
+    };
+    require(
+        scale.is_finite() && scale > 0.0 && unit.is_finite(),
+        "prefactor",
+        crate::error::number(scale),
+        "the amplitude dq C₀^(1/2) of the modes is not a finite, nonzero number",
+    )?;
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
     // Full complex spectrum (m × m), filled on one half-plane and mirrored (Hermitian).
     let mut spec = vec![Complex::new(0.0, 0.0); m * m];
@@ -154,7 +184,7 @@ pub fn generate(params: &SpectralParams, n: usize) -> Result<Vec<f64>> {
                 continue;
             }
             let u = (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
-            let amp = dq * (c0 * params.shape(dq * ((kr * kr + kc * kc) as f64).sqrt())).sqrt();
+            let amp = (unit * params.shape(dq * ((kr * kr + kc * kc) as f64).sqrt())).sqrt();
             let z = Complex::from_polar(amp, 2.0 * PI * u);
             spec[idx(kr) * m + idx(kc)] = z;
             spec[idx(-kr) * m + idx(-kc)] = z.conj();
@@ -178,7 +208,7 @@ pub fn generate(params: &SpectralParams, n: usize) -> Result<Vec<f64>> {
     let mut z = vec![0.0; n * n];
     for i in 0..n {
         for j in 0..n {
-            z[i * n + j] = spec[(i % m) * m + j % m].re;
+            z[i * n + j] = spec[(i % m) * m + j % m].re * scale;
         }
     }
     Ok(z)
