@@ -96,7 +96,7 @@ impl HeightMap {
     /// grid; `#` lines are comments. The grid tag, when there is one, gives the convention and
     /// L; without it the grid is closed over the coordinates' span and not periodic.
     pub fn read_csv(path: &Path) -> Result<HeightMap> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io("cannot read surface file", path, e))?;
+        let text = crate::input::read_text(path, "cannot read surface file", 6.0)?;
         let perr = |line: usize, message: String| Error::Parse { path: path.to_path_buf(), line, message };
         let tag = super::tag::Tag::find(&text).map_err(|m| perr(1, m))?;
         let (pts, lines) = read_points(&text, path)?;
