@@ -94,6 +94,8 @@ pub struct FrcCmd {
     #[arg(long, allow_negative_numbers = true)]
     pub isola_force_max: Option<f64>,
     #[command(flatten)]
+    pub adhesion: super::adhesion_args::AdhesionArgs,
+    #[command(flatten)]
     pub out: super::OutputArgs,
 }
 
@@ -299,6 +301,21 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
     let from_fit = a.fit.resolve()?;
     if let Some(f) = &from_fit {
         a.exponent = vec![f.law.n];
+    }
+    if let Some(&n) = a.exponent.first() {
+        if let Some(ad) = a.adhesion.law(a.restoring, n, &a.fit, from_fit.as_ref())? {
+            if a.exponent.len() > 1 {
+                bail!("the adhesive law is normalised with one exponent: give one --exponent");
+            }
+            if a.method != MethodArg::Sweep || a.continue_in == ContinueArg::Force || a.isolas {
+                bail!(
+                    "the adhesive law is hysteretic (two branches switched by events): use --method sweep \
+                     (shooting with event-located switching); hbm, continuation, --continue force and --isolas assume a smooth law"
+                );
+            }
+            let osc = oscillator(&a, n)?;
+            return super::adhesive::frc(&a.out, osc, ad, (a.omega_min, a.omega_max), a.sweep_points, from_fit.as_ref());
+        }
     }
     if a.continue_in == ContinueArg::Force {
         if a.method != MethodArg::Continuation {

@@ -1,7 +1,8 @@
 //! `roughcontact free`: u_max and the natural frequency Ω₀(u₀) of the free undamped contact
 //! oscillator (thesis §3.4, Figs. 3.4-3.8), for one exponent or a comma list in one plot.
 
-use anyhow::{Context, Result};
+use super::oscillator_args::RestoringArg;
+use anyhow::{bail, Context, Result};
 use clap::Args;
 use roughcontact::dynamics::free::{orbit, FreeOrbit};
 use roughcontact::plot::{LinePlot, Style};
@@ -22,6 +23,11 @@ pub struct FreeCmd {
     /// Points of the default curve.
     #[arg(long, default_value_t = 201, value_parser = clap::value_parser!(u64).range(2..))]
     pub points: u64,
+    /// Restoring law: exact, or `table FILE` (a tabulated static curve, docs/theory.md §3.1).
+    #[arg(long, value_enum, default_value_t = RestoringArg::Exact)]
+    pub restoring: RestoringArg,
+    #[command(flatten)]
+    pub adhesion: super::adhesion_args::AdhesionArgs,
     #[command(flatten)]
     pub out: super::OutputArgs,
 }
@@ -31,6 +37,17 @@ pub fn run(mut a: FreeCmd) -> Result<()> {
     let from_fit = a.fit.resolve()?;
     if let Some(f) = &from_fit {
         a.exponent = vec![f.law.n];
+    }
+    if matches!(a.restoring, RestoringArg::Taylor | RestoringArg::Auto) {
+        bail!("free computes the exact law's orbits: --restoring takes exact or table FILE");
+    }
+    if let Some(&n) = a.exponent.first() {
+        if let Some(ad) = a.adhesion.law(a.restoring, n, &a.fit, from_fit.as_ref())? {
+            if a.exponent.len() > 1 {
+                bail!("the adhesive law is normalised with one exponent: give one --exponent");
+            }
+            return super::adhesive::free(&a.out, ad, a.u0.as_deref(), a.points, from_fit.as_ref());
+        }
     }
     let mut orbits: Vec<Vec<FreeOrbit>> = Vec::new();
     for &n in &a.exponent {

@@ -47,6 +47,14 @@ pub struct MapCmd {
     /// Lines of constant Ω seeding the Taylor boundary (0: skip it).
     #[arg(long, default_value_t = 5)]
     pub taylor_lines: usize,
+    /// Adhesive law: frequencies of each sweep of the map's grid.
+    #[arg(long, default_value_t = 21)]
+    pub omega_points: usize,
+    /// Adhesive law: forcing levels of the map's grid, from --force-min to --force-max.
+    #[arg(long, default_value_t = 4)]
+    pub force_levels: usize,
+    #[command(flatten)]
+    pub adhesion: super::adhesion_args::AdhesionArgs,
     #[command(flatten)]
     pub out: super::OutputArgs,
 }
@@ -106,6 +114,18 @@ pub fn run(a: MapCmd) -> Result<()> {
     let osc =
         Oscillator { exponent: n, damping_ratio: a.damping, excitation, restoring: a.restoring.into(), omega: 1.0 };
     osc.validate()?;
+    if let Some(ad) = a.adhesion.law(a.restoring, n, &a.fit, from_fit.as_ref())? {
+        return super::adhesive::map(
+            &a.out,
+            osc,
+            ad,
+            (a.omega_min, a.omega_max),
+            a.omega_points,
+            (a.force_min, a.force_max),
+            a.force_levels,
+            from_fit.as_ref(),
+        );
+    }
     let s = MapSettings {
         omega_min: a.omega_min,
         omega_max: a.omega_max,
@@ -144,6 +164,7 @@ pub fn run(a: MapCmd) -> Result<()> {
         RestoringArg::Exact => "exact",
         RestoringArg::Taylor => "taylor",
         RestoringArg::Auto => "auto",
+        RestoringArg::Table => "table",
     });
     value["csv"] = json!(csv.display().to_string());
     value["figure"] = json!(svg.display().to_string());

@@ -1,5 +1,7 @@
 //! Subcommands and the flags they share.
 
+pub mod adhesion_args;
+pub mod adhesive;
 pub mod analyse;
 pub mod bem_args;
 pub mod bench;

@@ -1,4 +1,5 @@
-//! Excitation-model and restoring-law flags shared by `response`, `frc` and `map`.
+//! Excitation-model and restoring-law flags shared by `response`, `frc` and `map` (the
+//! adhesive law's flags: [`super::adhesion_args`]).
 
 use anyhow::{bail, Result};
 use clap::ValueEnum;
@@ -22,6 +23,8 @@ pub enum RestoringArg {
     Taylor,
     /// Taylor where its amplitude error against the exact law is within --tolerance, exact elsewhere.
     Auto,
+    /// A tabulated static curve: `--restoring table FILE` (docs/theory.md §3.1).
+    Table,
 }
 
 impl ModelArg {
@@ -41,7 +44,7 @@ impl ModelArg {
 impl From<RestoringArg> for Restoring {
     fn from(r: RestoringArg) -> Restoring {
         match r {
-            RestoringArg::Exact | RestoringArg::Auto => Restoring::Exact,
+            RestoringArg::Exact | RestoringArg::Auto | RestoringArg::Table => Restoring::Exact,
             RestoringArg::Taylor => Restoring::Taylor,
         }
     }

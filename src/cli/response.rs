@@ -66,6 +66,8 @@ pub struct ResponseCmd {
     #[arg(long, default_value_t = 1e-6)]
     pub periodic_tol: f64,
     #[command(flatten)]
+    pub adhesion: super::adhesion_args::AdhesionArgs,
+    #[command(flatten)]
     pub out: super::OutputArgs,
 }
 
@@ -104,6 +106,9 @@ pub fn run(a: ResponseCmd) -> Result<()> {
         ode: Options { rtol: a.rtol, atol: a.rtol * 1e-2, max_steps: a.max_steps, ..Default::default() },
         periodic_tolerance: a.periodic_tol,
     };
+    if let Some(ad) = a.adhesion.law(a.restoring, exponent, &a.fit, from_fit.as_ref())? {
+        return super::adhesive::response(&a.out, osc, ad, a.u0, a.v0, &opts, from_fit.as_ref());
+    }
     let (th, auto) = if a.restoring == RestoringArg::Auto {
         let (th, choice) = auto_response(&osc, a.u0, a.v0, &opts, a.tolerance).context("time histories")?;
         (th, Some(choice))

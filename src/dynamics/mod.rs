@@ -3,6 +3,7 @@
 //! "Dynamic Contact Interactions of Rough Fractal Surfaces"; its equation numbers are cited
 //! as "thesis eq. N".
 
+pub mod adhesion;
 pub mod branches;
 pub mod brent;
 pub mod continuation;

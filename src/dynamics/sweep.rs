@@ -136,7 +136,13 @@ fn one_way(
 
 /// Jumps along one sweep (see the module doc).
 pub fn detect_jumps(points: &[SweepPoint], sweeping_up: bool) -> Vec<Jump> {
+    let omegas: Vec<f64> = points.iter().map(|p| p.omega).collect();
     let a: Vec<f64> = points.iter().map(|p| p.summary.amplitude).collect();
+    amplitude_jumps(&omegas, &a, sweeping_up)
+}
+
+/// Jumps of the amplitudes `a` at the frequencies `omegas` along one sweep (see the module doc).
+pub fn amplitude_jumps(omegas: &[f64], a: &[f64], sweeping_up: bool) -> Vec<Jump> {
     let range = a.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - a.iter().cloned().fold(f64::INFINITY, f64::min);
     let d: Vec<f64> = a.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
     let mut jumps = Vec::new();
@@ -145,7 +151,7 @@ pub fn detect_jumps(points: &[SweepPoint], sweeping_up: bool) -> Vec<Jump> {
         let right = if i + 1 < d.len() { d[i + 1] } else { 0.0 };
         if d[i] > 0.02 * range && d[i] > 3.0 * left.max(right) {
             jumps.push(Jump {
-                omega: 0.5 * (points[i].omega + points[i + 1].omega),
+                omega: 0.5 * (omegas[i] + omegas[i + 1]),
                 from_amplitude: a[i],
                 to_amplitude: a[i + 1],
                 sweeping_up,
