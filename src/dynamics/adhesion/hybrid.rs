@@ -11,7 +11,11 @@
 //! and the switch as a terminal event located by Brent's method on the dense output (≈1e-13 in
 //! τ): u falls through u_off while attached (pull-off), u rises through u_in while detached
 //! (jump-in). The integration restarts there on the other branch, the FSAL derivative
-//! recomputed (g jumps). Kinks inside a branch (the contact edge u = -1 of the closed form) are
+//! recomputed (g jumps). A grazing switch, the orbit dipping past the threshold and back
+//! within one step, would show no sign change at the step ends: so the turning point towards
+//! the threshold (a minimum while attached, a maximum while detached) is a terminal event too,
+//! and when it lies beyond the threshold the stretch since the last restart is integrated again
+//! with a 16 times smaller largest step (up to 4 times), which resolves the dip. Kinks inside a branch (the contact edge u = -1 of the closed form) are
 //! switching events of the integrator (restart without a change of branch). So over any
 //! stretch, with E = u'²/2 + V_s(u) (V_s' = g_s), E_end - E_start = W_f - D - (the loop areas of
 //! the completed switch pairs): the energy balance the tests check.
@@ -127,6 +131,7 @@ impl AdhesiveOscillator {
             stats: Stats::default(),
         };
         let mut first = true;
+        let mut refine = 0u32;
         loop {
             let t = state.tau;
             let s = state.contact;
@@ -134,6 +139,7 @@ impl AdhesiveOscillator {
             let samples: Vec<f64> =
                 sample_times.iter().copied().filter(|&x| (x > t || (first && x == t)) && x <= tau_end).collect();
             let mut oo = o;
+            oo.h_max = o.h_max / 16f64.powi(refine as i32);
             oo.max_steps = o.max_steps.saturating_sub(run.stats.accepted_steps + run.stats.rejected_steps).max(1);
             let mut solver = Dopri5::new(oo)
                 .with_stop_times(stops)
@@ -156,12 +162,27 @@ impl AdhesiveOscillator {
                 solver.events.push(Event::new(move |_, y: &[f64]| y[0] - u_top, Direction::Rising).terminal());
                 solver.events.len() - 1
             });
+            // The turning point towards the threshold (terminal): minima while attached,
+            // maxima while detached.
+            let turn_index = threshold.is_finite().then(|| {
+                let dir = if s == Contact::Attached { Direction::Rising } else { Direction::Falling };
+                solver.events.push(Event::new(|_, y: &[f64]| y[1], dir).terminal());
+                solver.events.len() - 1
+            });
             if let Some(k) = self.law.kinks(s) {
                 solver.events.push(Event::new(move |_, y: &[f64]| y[0] - k, Direction::Both).switching());
             }
             let sys = OnBranch { osc: &self.oscillator, law: &self.law, state: s };
             let y0 = state.y;
             let sol = solver.solve(&sys, t, &y0, tau_end)?;
+            let beyond = |u: f64| if s == Contact::Attached { u < threshold } else { u > threshold };
+            if sol.terminated_by.is_some() && sol.terminated_by == turn_index && beyond(sol.y[0]) && refine < 4 {
+                // A switch missed inside one step: integrate this stretch again, finer.
+                run.stats.rhs_evaluations += sol.stats.rhs_evaluations;
+                refine += 1;
+                continue;
+            }
+            refine = 0;
             run.stats.rhs_evaluations += sol.stats.rhs_evaluations;
             run.stats.accepted_steps += sol.stats.accepted_steps;
             run.stats.rejected_steps += sol.stats.rejected_steps;
@@ -196,6 +217,9 @@ impl AdhesiveOscillator {
                         });
                     }
                 }
+                // Restart at the turning point with u' = 0 exactly (it is zero to the event
+                // tolerance), so the restarted turn event does not see the same root again.
+                Some(i) if Some(i) == turn_index => state.y[1] = 0.0,
                 Some(_) => break,
             }
             if state.tau >= tau_end {

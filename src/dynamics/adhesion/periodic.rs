@@ -48,6 +48,9 @@ pub struct AdhesiveOrbit {
     /// |R| at the end of Newton.
     pub residual: f64,
     pub newton_iterations: usize,
+    /// A period-1 orbit (false: the sweep found no period-1 steady state here, and max, min and
+    /// the energies are those of the last period integrated).
+    pub periodic: bool,
 }
 
 /// Shooting settings.
@@ -101,6 +104,7 @@ impl AdhesiveOscillator {
             stable: false,
             residual,
             newton_iterations: 0,
+            periodic: false,
         })
     }
 
@@ -177,6 +181,7 @@ impl AdhesiveOscillator {
         let mut orbit = self.orbit_over_period(x, s0, o)?;
         orbit.residual = norm(r);
         orbit.newton_iterations = it;
+        orbit.periodic = true;
         let m = self.monodromy(x, s0, o)?;
         let mu = eigenvalues_2x2(&m).iter().map(|z| z.norm()).fold(0.0, f64::max);
         orbit.max_multiplier = mu;

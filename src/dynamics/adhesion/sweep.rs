@@ -8,6 +8,11 @@
 //! unstable branch through the non-smooth folds is not done); the folds show as jumps between
 //! the sweep up and the sweep down, and the bistable region is where the two differ.
 //!
+//! Where no period-1 steady state is reached within `max_periods` (a subharmonic, a chaotic
+//! bouncing response), the point is kept with `periodic = false` and the last period's extremes,
+//! and the sweep goes on from its state; where shooting does not converge from a steady state
+//! (close to a fold), the iterated state is kept (it is steady to `tolerance`).
+//!
 //! The map repeats the pair of sweeps at each forcing level and reports, per level, the
 //! frequency intervals that are bistable (amplitudes up and down differ by more than 1e-6
 //! (1 + A)) and that lose contact (a pull-off per period on either sweep).
@@ -31,7 +36,7 @@ pub struct AdhesiveSweepSettings {
 
 impl Default for AdhesiveSweepSettings {
     fn default() -> Self {
-        AdhesiveSweepSettings { tolerance: 1e-8, max_periods: 5000, shooting: ShootingSettings::default() }
+        AdhesiveSweepSettings { tolerance: 1e-8, max_periods: 2000, shooting: ShootingSettings::default() }
     }
 }
 
@@ -44,14 +49,14 @@ pub struct AdhesiveFrc {
     pub jumps: Vec<Jump>,
 }
 
-/// Iterate the hybrid Poincaré map from (x, s) to the steady state (module doc): the state and
-/// the periods used.
+/// Iterate the hybrid Poincaré map from (x, s) to the steady state (module doc): the state,
+/// the periods used and whether it is steady (false: `max_periods` reached, the last state).
 pub fn adhesive_steady_state(
     ao: &AdhesiveOscillator,
     x: [f64; 2],
     s: Contact,
     st: &AdhesiveSweepSettings,
-) -> Result<([f64; 2], Contact, usize)> {
+) -> Result<([f64; 2], Contact, usize, bool)> {
     let (mut x, mut s) = (x, s);
     let mut last = f64::INFINITY;
     for k in 1..=st.max_periods {
@@ -63,16 +68,10 @@ pub fn adhesive_steady_state(
         let rho = (step / last).min(0.999);
         last = step;
         if k > 2 && same && step * rho / (1.0 - rho) < st.tolerance * (1.0 + x[0].hypot(x[1])) {
-            return Ok((x, s, k));
+            return Ok((x, s, k, true));
         }
     }
-    Err(Error::NotConverged {
-        method: "adhesive steady state".into(),
-        detail: format!(
-            "no period-1 steady state within {} periods at Ω = {} (transients decay like e^(-ζτ); a subharmonic or chaotic response has none)",
-            st.max_periods, ao.oscillator.omega
-        ),
-    })
+    Ok((x, s, st.max_periods, false))
 }
 
 fn one_way(
@@ -85,8 +84,16 @@ fn one_way(
     let mut out = Vec::new();
     for omega in omegas {
         let a = ao.at(omega);
-        let (xs, ss, _) = adhesive_steady_state(&a, x, s, st)?;
-        let orbit = a.periodic_orbit(xs, ss, &st.shooting)?;
+        let (xs, ss, _, steady) = adhesive_steady_state(&a, x, s, st)?;
+        let orbit = if steady {
+            match a.periodic_orbit(xs, ss, &st.shooting) {
+                Ok(o) => o,
+                Err(Error::NotConverged { .. }) => AdhesiveOrbit { periodic: true, ..a.orbit_over_period(xs, ss, st.shooting.options)? },
+                Err(e) => return Err(e),
+            }
+        } else {
+            a.orbit_over_period(xs, ss, st.shooting.options)?
+        };
         (x, s) = (orbit.state, orbit.contact);
         out.push(orbit);
     }
@@ -163,7 +170,12 @@ pub fn adhesive_map(
         let frc = adhesive_frc(&level, omegas, st).map_err(|e| e.within(format!("forcing level {f}")))?;
         let up: Vec<f64> = frc.up.iter().map(|o| o.amplitude).collect();
         let down: Vec<f64> = frc.down.iter().map(|o| o.amplitude).collect();
-        let bistable = span(omegas, up.iter().zip(&down).map(|(a, b)| (a - b).abs() > 1e-6 * (1.0 + a.abs())));
+        let bistable = span(
+            omegas,
+            frc.up.iter().zip(&frc.down).map(|(a, b)| {
+                a.periodic && b.periodic && (a.amplitude - b.amplitude).abs() > 1e-6 * (1.0 + a.amplitude.abs())
+            }),
+        );
         let contact_loss =
             span(omegas, frc.up.iter().zip(&frc.down).map(|(a, b)| a.pull_offs > 0 || b.pull_offs > 0));
         levels.push(MapLevel {
