@@ -246,7 +246,8 @@ fn table_of_the_power_law_is_the_exact_law_with_third_order_error() {
             s += &format!("{d:e},{:e}\n", d.powf(N));
         }
         std::fs::write(&path, s).unwrap();
-        let law = AdhesiveLaw { exponent: N, branches: Branches::Table(Box::new(TableLaw::read(&path, N, 1.0).unwrap())) };
+        let law =
+            AdhesiveLaw { exponent: N, branches: Branches::Table(Box::new(TableLaw::read(&path, N, 1.0).unwrap())) };
         assert!(!law.pull_off().is_finite());
         (0..=400)
             .map(|j| -0.5 + 1.5 * j as f64 / 400.0)

@@ -67,12 +67,15 @@ impl AdhesionArgs {
     ) -> Result<Option<Adhesive>> {
         let load = self.load.or(fit.static_load);
         if restoring == RestoringArg::Table {
-            let Some(file) = &self.table else { bail!("--restoring table takes the force-curve file: --restoring table FILE") };
+            let Some(file) = &self.table else {
+                bail!("--restoring table takes the force-curve file: --restoring table FILE")
+            };
             if self.adhesion.is_some() {
                 bail!("--adhesion and --restoring table exclude each other (the table carries its adhesion)");
             }
             let Some(load) = load else { bail!("--restoring table needs the static load --load W (N)") };
-            let t = TableLaw::read(file, exponent, load).with_context(|| format!("--restoring table {}", file.display()))?;
+            let t = TableLaw::read(file, exponent, load)
+                .with_context(|| format!("--restoring table {}", file.display()))?;
             let info = json!({
                 "law": "table",
                 "file": file.display().to_string(),
@@ -93,7 +96,14 @@ impl AdhesionArgs {
             bail!("unexpected argument {}: a FILE is taken by --restoring table only", file.display());
         }
         let Some(model) = self.adhesion else {
-            let given = [("work", self.work), ("stress", self.stress), ("radius", self.radius), ("modulus", self.modulus), ("load", self.load), ("static-approach", self.static_approach)];
+            let given = [
+                ("work", self.work),
+                ("stress", self.stress),
+                ("radius", self.radius),
+                ("modulus", self.modulus),
+                ("load", self.load),
+                ("static-approach", self.static_approach),
+            ];
             if let Some((name, _)) = given.iter().find(|g| g.1.is_some()) {
                 bail!("--{name} is a flag of the adhesive law: give --adhesion dmt|maugis");
             }
@@ -101,7 +111,10 @@ impl AdhesionArgs {
         };
         let Some(work) = self.work else { bail!("--adhesion takes the work of adhesion --work W (J/m²)") };
         if !(work.is_finite() && work >= 0.0) {
-            bail!("invalid parameter work = {}: the work of adhesion w must be finite and >= 0 (J/m²)", roughcontact::error::number(work));
+            bail!(
+                "invalid parameter work = {}: the work of adhesion w must be finite and >= 0 (J/m²)",
+                roughcontact::error::number(work)
+            );
         }
         if work == 0.0 {
             return Ok(None);
@@ -109,7 +122,8 @@ impl AdhesionArgs {
         if restoring != RestoringArg::Exact {
             bail!("--adhesion is a two-branch (hysteretic) law: --restoring taylor|auto assume a smooth law and do not apply");
         }
-        let need = |v: Option<f64>, flag: &str, what: &str| v.with_context(|| format!("--adhesion needs {flag} ({what})"));
+        let need =
+            |v: Option<f64>, flag: &str, what: &str| v.with_context(|| format!("--adhesion needs {flag} ({what})"));
         let asperity = Asperity {
             model: match model {
                 AdhesionArg::Dmt => AsperityModel::Dmt,

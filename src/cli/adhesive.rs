@@ -88,7 +88,13 @@ pub fn response(
 }
 
 /// `free` with the adhesive law.
-pub fn free(out: &super::OutputArgs, ad: Adhesive, u0s: Option<&[f64]>, points: u64, from_fit: Option<&FromFit>) -> Result<()> {
+pub fn free(
+    out: &super::OutputArgs,
+    ad: Adhesive,
+    u0s: Option<&[f64]>,
+    points: u64,
+    from_fit: Option<&FromFit>,
+) -> Result<()> {
     let law = &ad.law;
     let u_max = adhesive_u_max(law);
     let list: Vec<f64> = match (u0s, u_max) {
@@ -111,14 +117,18 @@ pub fn free(out: &super::OutputArgs, ad: Adhesive, u0s: Option<&[f64]>, points: 
     let csv =
         dir.write_csv("free.csv", &["exponent", "u0", "omega0", "period", "pull_off", "u_low", "u_high"], &rows)?;
     let svg = dir.file("free.svg");
-    LinePlot::new("Natural frequency of the adhesive contact oscillator", "initial displacement u0", "natural frequency Ω0")
-        .with(
-            &format!("n = {}, adhesion {}", law.exponent, ad.name),
-            orbits.iter().map(|o| (o.u0, o.omega0)).collect(),
-            if u0s.is_some() { Style::LinePoints } else { Style::Solid },
-            0,
-        )
-        .save(&svg)?;
+    LinePlot::new(
+        "Natural frequency of the adhesive contact oscillator",
+        "initial displacement u0",
+        "natural frequency Ω0",
+    )
+    .with(
+        &format!("n = {}, adhesion {}", law.exponent, ad.name),
+        orbits.iter().map(|o| (o.u0, o.omega0)).collect(),
+        if u0s.is_some() { Style::LinePoints } else { Style::Solid },
+        0,
+    )
+    .save(&svg)?;
     let equilibrium = match &law.branches {
         Branches::Closed(c) => Some(equilibrium(law.exponent, c.gamma)),
         Branches::Table(_) => None,
@@ -136,7 +146,8 @@ pub fn free(out: &super::OutputArgs, ad: Adhesive, u0s: Option<&[f64]>, points: 
     if let Some(f) = from_fit {
         value["from_fit"] = f.json();
     }
-    let (lo, hi) = orbits.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), o| (l.min(o.omega0), h.max(o.omega0)));
+    let (lo, hi) =
+        orbits.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), o| (l.min(o.omega0), h.max(o.omega0)));
     human += &format!(
         "n = {} with adhesion ({}): attached below u_max = {}, Ω0 in [{lo:.6}, {hi:.6}] over {} points\nwrote {} and {}\n",
         law.exponent,
@@ -244,7 +255,13 @@ pub fn frc(
         2 * omegas.len()
     );
     for j in &frc.jumps {
-        human += &format!("  jump {} at Ω ≈ {:.5}: amplitude {:.5} → {:.5}\n", if j.sweeping_up { "up-sweep" } else { "down-sweep" }, j.omega, j.from_amplitude, j.to_amplitude);
+        human += &format!(
+            "  jump {} at Ω ≈ {:.5}: amplitude {:.5} → {:.5}\n",
+            if j.sweeping_up { "up-sweep" } else { "down-sweep" },
+            j.omega,
+            j.from_amplitude,
+            j.to_amplitude
+        );
     }
     human += &format!("wrote {}, {}\n", csv.display(), svg.display());
     out.emit(&value, &human);
@@ -265,7 +282,11 @@ pub fn map(
 ) -> Result<()> {
     let omegas = grid(omega.0, omega.1, omega_points)?;
     if !(force.0.is_finite() && force.1.is_finite() && force.0 >= 0.0 && force.1 >= force.0) || levels < 1 {
-        bail!("invalid parameter force-min/force-max/force-levels = {}/{}/{levels}: 0 <= min <= max, at least one level", force.0, force.1);
+        bail!(
+            "invalid parameter force-min/force-max/force-levels = {}/{}/{levels}: 0 <= min <= max, at least one level",
+            force.0,
+            force.1
+        );
     }
     let forces: Vec<f64> = if levels == 1 {
         vec![force.1]
@@ -280,19 +301,48 @@ pub fn map(
         for (i, w) in omegas.iter().enumerate() {
             let bistable = (l.up[i] - l.down[i]).abs() > 1e-6 * (1.0 + l.up[i].abs());
             let loss = l.hysteresis_up[i] > 0.0 || l.hysteresis_down[i] > 0.0;
-            rows.push(vec![l.force, *w, l.up[i], l.down[i], bistable as u8 as f64, loss as u8 as f64, l.hysteresis_up[i], l.hysteresis_down[i]]);
+            rows.push(vec![
+                l.force,
+                *w,
+                l.up[i],
+                l.down[i],
+                bistable as u8 as f64,
+                loss as u8 as f64,
+                l.hysteresis_up[i],
+                l.hysteresis_down[i],
+            ]);
         }
     }
     let csv = dir.write_csv(
         "map.csv",
-        &["force", "omega", "amplitude_up", "amplitude_down", "bistable", "contact_loss", "hysteresis_up", "hysteresis_down"],
+        &[
+            "force",
+            "omega",
+            "amplitude_up",
+            "amplitude_down",
+            "bistable",
+            "contact_loss",
+            "hysteresis_up",
+            "hysteresis_down",
+        ],
         &rows,
     )?;
     let svg = dir.file("map.svg");
-    let mut plot = LinePlot::new("Adhesive (Ω, forcing) map: sweeps up (solid) and down (dashed)", "frequency Ω", "amplitude");
+    let mut plot =
+        LinePlot::new("Adhesive (Ω, forcing) map: sweeps up (solid) and down (dashed)", "frequency Ω", "amplitude");
     for (k, l) in map.iter().enumerate() {
-        plot.add(&format!("F = {} up", l.force), omegas.iter().copied().zip(l.up.iter().copied()).collect(), Style::Solid, k);
-        plot.add(&format!("F = {} down", l.force), omegas.iter().copied().zip(l.down.iter().copied()).collect(), Style::Dashed, k);
+        plot.add(
+            &format!("F = {} up", l.force),
+            omegas.iter().copied().zip(l.up.iter().copied()).collect(),
+            Style::Solid,
+            k,
+        );
+        plot.add(
+            &format!("F = {} down", l.force),
+            omegas.iter().copied().zip(l.down.iter().copied()).collect(),
+            Style::Dashed,
+            k,
+        );
     }
     plot.save(&svg)?;
     let mut value = json!({
@@ -311,7 +361,8 @@ pub fn map(
     }
     let show = |r: Option<[f64; 2]>| r.map_or("none".to_string(), |r| format!("[{:.4}, {:.4}]", r[0], r[1]));
     for l in &map {
-        human += &format!("forcing {}: bistable Ω {}, contact loss Ω {}\n", l.force, show(l.bistable), show(l.contact_loss));
+        human +=
+            &format!("forcing {}: bistable Ω {}, contact loss Ω {}\n", l.force, show(l.bistable), show(l.contact_loss));
     }
     dir.write("map.json", serde_json::to_string_pretty(&value)?.as_bytes())?;
     human += &format!("wrote {}, {}\n", csv.display(), svg.display());

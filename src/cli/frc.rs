@@ -314,7 +314,14 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
                 );
             }
             let osc = oscillator(&a, n)?;
-            return super::adhesive::frc(&a.out, osc, ad, (a.omega_min, a.omega_max), a.sweep_points, from_fit.as_ref());
+            return super::adhesive::frc(
+                &a.out,
+                osc,
+                ad,
+                (a.omega_min, a.omega_max),
+                a.sweep_points,
+                from_fit.as_ref(),
+            );
         }
     }
     if a.continue_in == ContinueArg::Force {

@@ -46,7 +46,12 @@ pub struct AdhesiveHistory {
 }
 
 /// Integrate from (u0, v0) at τ = 0 over `opts.periods` forcing periods.
-pub fn adhesive_time_history(ao: &AdhesiveOscillator, u0: f64, v0: f64, opts: &ResponseOptions) -> Result<AdhesiveHistory> {
+pub fn adhesive_time_history(
+    ao: &AdhesiveOscillator,
+    u0: f64,
+    v0: f64,
+    opts: &ResponseOptions,
+) -> Result<AdhesiveHistory> {
     ao.oscillator.validate()?;
     require(u0.is_finite(), "u0", u0, "must be finite")?;
     require(v0.is_finite(), "v0", v0, "must be finite")?;

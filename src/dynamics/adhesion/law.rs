@@ -119,7 +119,12 @@ impl Asperity {
     /// Check every field (errors name the flag-like field and the value).
     pub fn validate(&self) -> Result<()> {
         let w = self.work;
-        require(w.is_finite() && w >= 0.0, "work", crate::error::number(w), "the work of adhesion w must be finite and >= 0 (J/m²)")?;
+        require(
+            w.is_finite() && w >= 0.0,
+            "work",
+            crate::error::number(w),
+            "the work of adhesion w must be finite and >= 0 (J/m²)",
+        )?;
         positive("radius", self.radius, "the asperity radius R must be finite and > 0 (m)")?;
         positive("modulus", self.modulus, "the effective modulus E* must be finite and > 0 (Pa)")?;
         positive("load", self.load, "the static load W must be finite and > 0 (N)")?;
@@ -129,7 +134,9 @@ impl Asperity {
                 name: "stress".into(),
                 reason: "the Maugis-Dugdale law takes the cohesive stress σ₀ (Pa)".into(),
             }),
-            (AsperityModel::Maugis, Some(s)) => positive("stress", s, "the cohesive stress σ₀ must be finite and > 0 (Pa)"),
+            (AsperityModel::Maugis, Some(s)) => {
+                positive("stress", s, "the cohesive stress σ₀ must be finite and > 0 (Pa)")
+            }
             (AsperityModel::Dmt, _) => Ok(()),
         }
     }

@@ -154,10 +154,7 @@ impl AdhesiveOscillator {
             if det == 0.0 || !det.is_finite() {
                 return Err(not_periodic(self.oscillator.omega, "singular shooting Jacobian (a fold)"));
             }
-            let dx = [
-                -(j[(1, 1)] * r[0] - j[(0, 1)] * r[1]) / det,
-                -(-j[(1, 0)] * r[0] + j[(0, 0)] * r[1]) / det,
-            ];
+            let dx = [-(j[(1, 1)] * r[0] - j[(0, 1)] * r[1]) / det, -(-j[(1, 0)] * r[0] + j[(0, 0)] * r[1]) / det];
             let mut lambda = 1.0;
             loop {
                 let xt = [x[0] + lambda * dx[0], x[1] + lambda * dx[1]];

@@ -88,7 +88,9 @@ fn one_way(
         let orbit = if steady {
             match a.periodic_orbit(xs, ss, &st.shooting) {
                 Ok(o) => o,
-                Err(Error::NotConverged { .. }) => AdhesiveOrbit { periodic: true, ..a.orbit_over_period(xs, ss, st.shooting.options)? },
+                Err(Error::NotConverged { .. }) => {
+                    AdhesiveOrbit { periodic: true, ..a.orbit_over_period(xs, ss, st.shooting.options)? }
+                }
                 Err(e) => return Err(e),
             }
         } else {
@@ -176,8 +178,7 @@ pub fn adhesive_map(
                 a.periodic && b.periodic && (a.amplitude - b.amplitude).abs() > 1e-6 * (1.0 + a.amplitude.abs())
             }),
         );
-        let contact_loss =
-            span(omegas, frc.up.iter().zip(&frc.down).map(|(a, b)| a.pull_offs > 0 || b.pull_offs > 0));
+        let contact_loss = span(omegas, frc.up.iter().zip(&frc.down).map(|(a, b)| a.pull_offs > 0 || b.pull_offs > 0));
         levels.push(MapLevel {
             force: f,
             bistable,

@@ -157,9 +157,10 @@ impl TableLaw {
         }
         // δ_s: the last crossing of P = W (on the stable, rising part), by bisection.
         let knots = attached.knots();
-        let k = (0..knots.len()).rev().find(|&k| attached.eval(knots[k]).0 < load).ok_or_else(|| {
-            bad(format!("the curve carries more than the static load W = {load:e} N at every row"))
-        })?;
+        let k = (0..knots.len())
+            .rev()
+            .find(|&k| attached.eval(knots[k]).0 < load)
+            .ok_or_else(|| bad(format!("the curve carries more than the static load W = {load:e} N at every row")))?;
         let (mut a, mut b) = (knots[k], knots[k + 1]);
         for _ in 0..200 {
             let m = 0.5 * (a + b);
