@@ -215,6 +215,13 @@ fn settings(a: &FrcCmd) -> Result<FrcSettings> {
         ..Default::default()
     };
     settings.continuation.max_step = a.max_step;
+    // A step that cannot cross the range is refused before the output directory is made
+    // (an invalid range is left to the FRC's own check, which names the flag).
+    if method != Method::Sweep && a.omega_min > 0.0 && a.omega_max > a.omega_min {
+        let mut cs = settings.continuation.clone();
+        cs.lambda_range = (a.omega_min, a.omega_max);
+        cs.validate()?;
+    }
     Ok(settings)
 }
 

@@ -37,7 +37,8 @@ pub fn read(path: &Path, given: Given) -> Result<Topography> {
         }
         if let Some(h) = l.strip_prefix('#') {
             if let Some((key, value)) = h.split_once(':') {
-                let key = key.trim().to_lowercase();
+                let shown = key.trim();
+                let key = shown.to_lowercase();
                 let parse_len = |v: &str| {
                     quantity(v).ok_or_else(|| bad(k + 1, format!("'{}' is not a length ({KNOWN})", v.trim())))
                 };
@@ -46,12 +47,7 @@ pub fn read(path: &Path, given: Given) -> Result<Topography> {
                     match slot {
                         Some((line, v)) if v != value.trim() => Err(bad(
                             k + 1,
-                            format!(
-                                "'# {}: {}' contradicts line {line}, '# {}: {v}'",
-                                key.trim(),
-                                value.trim(),
-                                key.trim()
-                            ),
+                            format!("'# {shown}: {}' contradicts line {line}, '# {shown}: {v}'", value.trim()),
                         )),
                         _ => {
                             *slot = Some((k + 1, value.trim().to_string()));
