@@ -199,7 +199,7 @@ fn map_and_frc_with_degenerate_steps_bounds_and_damping_end_with_an_error() {
         (&["--damping", "0.05", "--omega-min", "1e-300", "--omega-max", "2e-300"][..], "--max-work"),
         (&["--damping", "0.05", "--max-step", "1e-300"][..], "--max-step = 1e-300"),
         (&["--damping", "0.05", "--max-step", "1e-6"][..], "--max-step = 1e-6"),
-        (&["--damping", "0.05", "--omega-max", "1e5"][..], "--omega-max"),
+        (&["--damping", "0.05", "--omega-max", "1e5"][..], "omega_max = 100000"),
     ] {
         let e = refused(&with(&base, extra));
         assert!(e.contains(needle), "{extra:?}: {e}");

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 const RANKS: &[(&str, u32)] = &[
     ("error", 0),
     ("budget", 0),
-    ("input", 0),
+    ("input", 1),
     ("runctl", 0),
     ("docs", 0),
     ("fit", 1),

@@ -93,16 +93,12 @@ pub enum Command {
 
 /// Library field → command-line flag, where they differ: the one place the CLI renames the
 /// fields that library errors name.
-pub const FLAG_OF_FIELD: [(&str, &str); 9] = [
+pub const FLAG_OF_FIELD: [(&str, &str); 5] = [
     ("fractal_dimension", "--dimension"),
     ("yield_strength", "--yield"),
     ("tangent_modulus", "--tangent"),
     ("delta_max", "--delta-max"),
     ("max_step", "--max-step"),
-    ("omega_min", "--omega-min"),
-    ("omega_max", "--omega-max"),
-    ("force_min", "--force-min"),
-    ("force_max", "--force-max"),
 ];
 
 /// The one-line text of an error for `error: ...`: the whole chain, with each library field
