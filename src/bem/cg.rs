@@ -1,10 +1,13 @@
 //! Constrained conjugate gradient for the elastic (or pressure-capped, elastic-perfectly-plastic)
-//! contact of a rigid flat with a half-space: Polonsky & Keer 1999 ("A numerical method for
-//! solving rough contact problems based on the multi-level multi-summation and conjugate
-//! gradient techniques", Wear 231, §3), generalised to the box 0 ≤ p ≤ H as a projected CG on
-//! the bounded quadratic programme (Moré & Toraldo 1991, "On the solution of large quadratic
-//! programming problems with bound constraints", SIAM J. Optim. 1; the cap as in Almqvist,
-//! Sahlin, Larsson & Lundberg 2007, Tribol. Int. 40).
+//! contact of a rigid flat with a half-space: the bound-constrained CG without restarts of
+//! Bugnicourt, Sainsot, Dureisseix, Gauthier & Lubrecht 2018 ("FFT-based methods for solving a
+//! rough adhesive contact: description and convergence study", Tribol. Lett. 66, 29; their
+//! algorithm without adhesion), on the pressures, with the Fourier preconditioner of
+//! [`super::precondition`], generalised to the box 0 ≤ p ≤ H (the cap as in Almqvist, Sahlin,
+//! Larsson & Lundberg 2007, Tribol. Int. 40) and safeguarded to be monotone (Moré & Toraldo
+//! 1991, "On the solution of large quadratic programming problems with bound constraints",
+//! SIAM J. Optim. 1). The earlier Polonsky & Keer 1999 CG with restarts is
+//! [`super::polonsky_keer`] ([`Method::PolonskyKeer`]).
 //!
 //! Given the separation at first touch s_i = z_max - z_i ≥ 0, the compliance K (u = K p) and
 //! the approach δ, the cell pressures p minimise
@@ -16,32 +19,49 @@
 //! p = H with g ≤ 0 (at the cap: the surface there has flowed plastically and may penetrate).
 //!
 //! Method (displacement control). The working set W holds the free points 0 < p < H and the
-//! bound points whose gap points into the box (p = 0 with g < 0, p = H with g > 0). CG runs on
-//! W: t = g + β t (β = ΣW g² / previous ΣW g²), exact step τ = gᵀt / tᵀK t, then the projection
-//! p ← clamp(p - τ t, 0, H). The recursion restarts (β = 0) when a bound point enters W, so CG
-//! works on one face of the box at a time, and whenever the projected step failed to lower f:
-//! the step is then halved from the previous iterate and the direction becomes the projected
-//! steepest descent, so f decreases monotonically and the method converges (a projected
-//! gradient method with backtracking is globally convergent for a convex quadratic on a box;
-//! between set changes CG converges on the face). When the projection clipped nothing the
-//! deflection is updated as u ← u - τ K t (one FFT product per iteration instead of two), with
-//! a fresh u = K p every [`REFRESH`] iterations and before the answer is accepted.
+//! bound points whose gap points into the box (p = 0 with g < 0, p = H with g > 0); r is g on W
+//! and 0 elsewhere, z = P_W M⁻¹ r its preconditioned form (M⁻¹ ≈ K⁻¹ in Fourier space). The
+//! direction is t = z + β t on W (0 elsewhere) with Polak-Ribière's β = max(0, zᵀ(r - r_old) /
+//! z_oldᵀr_old), the exact step τ = gᵀt / tᵀK t, then the projection p ← clamp(p - τ t, 0, H).
+//! The conjugate directions are not reset when W changes (a point entering or leaving the
+//! contact or the cap): that is what keeps the count flat in the contact fraction, where the
+//! restart at every entering point threw them away at every iteration that added contact. β is
+//! set to 0 when t would not be a clear descent direction (gᵀt < ½ zᵀr) and after a safeguard
+//! step: a projected step that raised f is halved from the previous iterate (at most 40 times).
+//! When the projection clipped nothing the deflection is updated as u ← u - τ K t (one product
+//! by K and one by M⁻¹ per iteration), with a fresh u = K p after a clipped step, every
+//! [`REFRESH`] iterations and before the answer is accepted.
 //!
-//! Load control (the total force W = A_cell Σ p given, δ unknown). Elastic: Polonsky & Keer's
-//! own scheme (CG on the contact set with the gap and direction projected on Σ = 0 there, the
-//! pressure rescaled to W after each step; the force is W exactly). Capped: the force F(δ) of
-//! the displacement solution is continuous and non-decreasing in δ, so δ is found by a
-//! bracketed secant (Illinois) iteration on F(δ) = W, each evaluation warm-started from the
-//! last (the rescaling would push points through the cap).
+//! Why it terminates: every accepted iterate but the round-off-level ones lowers f (an
+//! unclipped exact step along a descent direction lowers f by (gᵀt)² / (2 tᵀKt) > 0; a clipped
+//! one that did not is halved back towards p, where a short projected step along a descent
+//! direction lowers f), f is bounded below on the box, and a projected descent method with
+//! this sufficient decrease converges to a point that meets the optimality conditions (Moré &
+//! Toraldo 1991, §2). The solve stops at the stopping test below or, as a hard bound, after
+//! `max_iterations` with [`Error::NotConverged`].
+//!
+//! Load control (the total force W = A_cell Σ p given, δ unknown). Elastic: the same CG on the
+//! hyperplane Σ p = W / A_cell (Bugnicourt et al.'s mean-value variant): δ is the mean of u + s
+//! over the contact {p > 0}, r and the direction are centred on W (Σ_W r = Σ_W t = 0), and the
+//! pressures are rescaled to the load after each step, so the force is W exactly. Capped: the
+//! force F(δ) of the displacement solution is continuous and non-decreasing in δ, so δ is found
+//! by a bracketed secant (Illinois) iteration on F(δ) = W, each evaluation a displacement solve
+//! of the method above warm-started from the last (the rescaling would push points through the
+//! cap).
 //!
 //! Stopping test: the relative residual ‖(g on the free set, min(g, 0) at p = 0, max(g, 0) at
 //! p = H)‖₂ / (‖u‖₂ + ‖s‖₂) ≤ tolerance, checked on a freshly computed u; in capped load
 //! control also |F - W| ≤ tolerance · W.
 //!
+//! Measured (`roughcontact bench --section bem`, docs/solvers.md): 8-60 iterations per step
+//! from 0.1 % to 98 % contact on 128² (spectral and W-M, periodic and free), against 15-382
+//! for the restarted CG.
+//!
 //! Every reduction is a sum of fixed chunks in a fixed order, so the result does not depend on
 //! the number of threads.
 
-use super::Influence;
+use super::precondition::{preconditioner_bytes, Preconditioner};
+use super::{polonsky_keer, Influence};
 use crate::error::{Error, Result};
 use rayon::prelude::*;
 
@@ -77,9 +97,32 @@ pub struct CgState {
     pub g: Vec<f64>,
     /// The approach of the last solve (m); 0 before the first.
     pub approach: f64,
-    t: Vec<f64>,
-    r: Vec<f64>,
-    previous: Vec<f64>,
+    pub(super) t: Vec<f64>,
+    pub(super) r: Vec<f64>,
+    pub(super) previous: Vec<f64>,
+    /// The projected gradient of the previous iteration (Polak-Ribière's β).
+    pub(super) r_old: Vec<f64>,
+    /// The Fourier preconditioner of the grid, made at the first solve.
+    pub(super) precond: PreconditionerCache,
+}
+
+/// A [`Preconditioner`] kept with the state; a clone starts without one (it is rebuilt).
+#[derive(Default)]
+pub(super) struct PreconditionerCache(pub(super) Option<Preconditioner>);
+
+impl Clone for PreconditionerCache {
+    fn clone(&self) -> Self {
+        PreconditionerCache(None)
+    }
+}
+
+impl std::fmt::Debug for PreconditionerCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.0 {
+            Some(m) => write!(f, "Preconditioner {:?}", m.grid()),
+            None => write!(f, "no preconditioner"),
+        }
+    }
 }
 
 impl CgState {
@@ -92,11 +135,13 @@ impl CgState {
             t: vec![0.0; n],
             r: vec![0.0; n],
             previous: vec![0.0; n],
+            r_old: vec![0.0; n],
+            precond: PreconditionerCache(None),
         }
     }
-    /// Bytes held by a state of n cells.
+    /// Bytes held by a state of n cells (with its preconditioner).
     pub fn bytes(n: usize) -> u64 {
-        6 * 8 * n as u64
+        7 * 8 * n as u64 + preconditioner_bytes(n)
     }
 }
 
@@ -119,10 +164,10 @@ const CHUNK: usize = 4096;
 /// Iterations between fresh products u = K p when u is updated incrementally.
 pub const REFRESH: usize = 32;
 /// Consecutive step halvings before a non-decreasing step is accepted (round-off level).
-const MAX_HALVINGS: usize = 40;
+pub(super) const MAX_HALVINGS: usize = 40;
 
 /// Σ over fixed chunks of `f(i)` (K sums at once), added in chunk order.
-fn reduce<const K: usize>(n: usize, f: impl Fn(usize) -> [f64; K] + Sync) -> [f64; K] {
+pub(super) fn reduce<const K: usize>(n: usize, f: impl Fn(usize) -> [f64; K] + Sync) -> [f64; K] {
     let parts: Vec<[f64; K]> = (0..n.div_ceil(CHUNK))
         .into_par_iter()
         .map(|c| {
@@ -145,17 +190,17 @@ fn reduce<const K: usize>(n: usize, f: impl Fn(usize) -> [f64; K] + Sync) -> [f6
     total
 }
 
-fn is_free(p: f64, h: f64) -> bool {
+pub(super) fn is_free(p: f64, h: f64) -> bool {
     p > 0.0 && p < h
 }
 
 /// A bound point whose gap points into the box (it may leave its bound).
-fn enters(p: f64, g: f64, h: f64) -> bool {
+pub(super) fn enters(p: f64, g: f64, h: f64) -> bool {
     (p <= 0.0 && g < 0.0) || (p >= h && g > 0.0)
 }
 
 /// The optimality residual of one point (zero when its condition holds).
-fn point_residual(p: f64, g: f64, h: f64) -> f64 {
+pub(super) fn point_residual(p: f64, g: f64, h: f64) -> f64 {
     if is_free(p, h) {
         g
     } else if p <= 0.0 {
@@ -165,8 +210,34 @@ fn point_residual(p: f64, g: f64, h: f64) -> f64 {
     }
 }
 
+/// The constrained CG variant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Projected CG without restarts (this module; Bugnicourt et al. 2018).
+    #[default]
+    Bugnicourt,
+    /// The earlier Polonsky-Keer CG with restarts ([`super::polonsky_keer`]), kept for the
+    /// benchmark's side-by-side iteration counts.
+    PolonskyKeer,
+}
+
+/// A displacement solve: (op, s, δ, settings, iteration budget, state) -> (iterations, residual).
+type ApproachSolve = fn(&mut Influence, &[f64], f64, &CgSettings, usize, &mut CgState) -> Result<(usize, f64)>;
+
 /// Solve one contact state; `state.p` is the warm start (all zero: a cold start).
 pub fn solve(
+    op: &mut Influence,
+    s: &[f64],
+    control: Control,
+    set: &CgSettings,
+    state: &mut CgState,
+) -> Result<CgReport> {
+    solve_with(Method::default(), op, s, control, set, state)
+}
+
+/// [`solve`] by the given variant.
+pub fn solve_with(
+    method: Method,
     op: &mut Influence,
     s: &[f64],
     control: Control,
@@ -177,18 +248,29 @@ pub fn solve(
     if state.p.len() != n {
         *state = CgState::new(n);
     }
+    if method == Method::Bugnicourt && state.precond.0.as_ref().is_none_or(|m| m.grid() != op.conv.active()) {
+        state.precond = PreconditionerCache(Some(Preconditioner::new(op)?));
+    }
+    let approach: ApproachSolve = match method {
+        Method::Bugnicourt => solve_approach,
+        Method::PolonskyKeer => polonsky_keer::solve_approach,
+    };
     match control {
         Control::Approach(d) => {
-            let (iterations, residual) = solve_approach(op, s, d, set, set.max_iterations, state)?;
+            let (iterations, residual) = approach(op, s, d, set, set.max_iterations, state)?;
             Ok(report(state, set.hardness, op.cell_area, iterations, residual, d))
         }
-        Control::Load(w) if set.hardness.is_infinite() => solve_load_elastic(op, s, w, set, state),
-        Control::Load(w) => solve_load(op, s, w, set, state),
+        Control::Load(w) if set.hardness.is_infinite() => match method {
+            Method::Bugnicourt => solve_load_elastic(op, s, w, set, state),
+            Method::PolonskyKeer => polonsky_keer::solve_load_elastic(op, s, w, set, state),
+        },
+        Control::Load(w) => solve_load(approach, op, s, w, set, state),
     }
 }
 
-/// Displacement control: the projected CG of the module doc at the approach `delta`, from the
-/// warm start in `state.p` (clamped into the box). Returns (iterations, residual).
+/// Displacement control: the projected CG without restarts of the module doc at the approach
+/// `delta`, from the warm start in `state.p` (clamped into the box). Returns (iterations,
+/// residual).
 fn solve_approach(
     op: &mut Influence,
     s: &[f64],
@@ -208,8 +290,11 @@ fn solve_approach(
         state.p.par_iter_mut().zip(s.par_iter()).for_each(|(p, &s)| *p = ((delta - s).max(0.0) / k).min(h));
     }
     state.t.par_iter_mut().for_each(|t| *t = 0.0);
+    state.r_old.par_iter_mut().for_each(|r| *r = 0.0);
     let s_norm = reduce(n, |i| [s[i] * s[i]])[0].sqrt();
-    let (mut gg_old, mut restart, mut tau) = (1.0, true, 0.0);
+    // `restart`: the next direction is the preconditioned projected gradient (β = 0);
+    // `zr_old`: zᵀr of the previous iteration.
+    let (mut restart, mut tau, mut zr_old) = (true, 0.0, 0.0);
     // `fresh`: u must be recomputed as K p; `since`: iterations since the last fresh u.
     let (mut fresh, mut since) = (true, 0usize);
     let (mut f_old, mut halvings) = (f64::INFINITY, 0usize);
@@ -263,43 +348,37 @@ fn solve_approach(
         }
         iterations += 1;
         f_old = f;
-        let [gg, entering] = reduce(n, |i| {
-            let (pi, gi) = (p[i], g[i]);
-            if is_free(pi, h) {
-                [gi * gi, 0.0]
-            } else if enters(pi, gi, h) {
-                [gi * gi, 1.0]
+        // The projected gradient r (g on W, 0 elsewhere) in `state.r`, the preconditioned one
+        // z = P_W M⁻¹ r in `state.previous` (free until p is saved below).
+        let in_w = |i: usize| is_free(p[i], h) || enters(p[i], g[i], h);
+        state.r.par_iter_mut().enumerate().for_each(|(i, r)| *r = if in_w(i) { g[i] } else { 0.0 });
+        match state.precond.0.as_mut() {
+            Some(m) => m.apply(&state.r, &mut state.previous)?,
+            None => state.previous.copy_from_slice(&state.r),
+        }
+        let (t, r, z, r_old) = (&state.t, &state.r, &state.previous, &state.r_old);
+        // Polak-Ribière's zᵀ(r - r_old) and the slope rᵀt_old of the previous direction.
+        let [zr, zdr, rt_old] = reduce(n, |i| if in_w(i) { [z[i] * r[i], z[i] * (r[i] - r_old[i]), r[i] * t[i]] } else { [0.0; 3] });
+        let mut beta = if restart || zr_old <= 0.0 { 0.0 } else { (zdr / zr_old).max(0.0) };
+        // Keep t a descent direction: gᵀt = zᵀr + β rᵀt_old well above 0.
+        if zr + beta * rt_old <= 0.5 * zr {
+            beta = 0.0;
+        }
+        zr_old = zr;
+        let z = &state.previous;
+        state.t.par_iter_mut().zip(state.r_old.par_iter_mut()).enumerate().for_each(|(i, (t, ro))| {
+            if in_w(i) {
+                *t = z[i] + beta * *t;
+                *ro = g[i];
             } else {
-                [0.0; 2]
+                *t = 0.0;
+                *ro = 0.0;
             }
-        });
-        let beta = if restart || entering > 0.0 { 0.0 } else { gg / gg_old };
-        gg_old = gg;
-        state.t.par_iter_mut().enumerate().for_each(|(i, t)| {
-            let (pi, gi) = (p[i], g[i]);
-            *t = if is_free(pi, h) || enters(pi, gi, h) { gi + beta * *t } else { 0.0 };
         });
         op.conv.apply(&state.t, &mut state.r)?;
         let (t, r) = (&state.t, &state.r);
         let [gt, tkt] = reduce(n, |i| [g[i] * t[i], r[i] * t[i]]);
-        tau = if tkt > 0.0 && gt.is_finite() {
-            gt / tkt
-        } else {
-            // No curvature along t (the mean mode of a periodic surface): f is linear there,
-            // so go as far as the box allows.
-            t.par_iter()
-                .zip(p.par_iter())
-                .map(|(&ti, &pi)| {
-                    if ti > 0.0 {
-                        pi / ti
-                    } else if ti < 0.0 && h.is_finite() {
-                        (pi - h) / ti
-                    } else {
-                        0.0
-                    }
-                })
-                .reduce(|| 0.0, f64::max)
-        };
+        tau = if tkt > 0.0 && gt.is_finite() { gt / tkt } else { box_step(t, p, h) };
         state.previous.par_iter_mut().zip(state.p.par_iter()).for_each(|(q, p)| *q = *p);
         let clipped = AtomicFlag::default();
         state.p.par_iter_mut().enumerate().for_each(|(i, pi)| {
@@ -322,8 +401,32 @@ fn solve_approach(
     }
 }
 
+/// The step along -t to the far side of the box, for a direction without curvature (the mean
+/// mode of a periodic surface: f is linear along it).
+pub(super) fn box_step(t: &[f64], p: &[f64], h: f64) -> f64 {
+    t.par_iter()
+        .zip(p.par_iter())
+        .map(|(&ti, &pi)| {
+            if ti > 0.0 {
+                pi / ti
+            } else if ti < 0.0 && h.is_finite() {
+                (pi - h) / ti
+            } else {
+                0.0
+            }
+        })
+        .reduce(|| 0.0, f64::max)
+}
+
 /// Load control: δ from F(δ) = W by the bracketed secant (Illinois) iteration of the module doc.
-fn solve_load(op: &mut Influence, s: &[f64], w: f64, set: &CgSettings, state: &mut CgState) -> Result<CgReport> {
+fn solve_load(
+    approach: ApproachSolve,
+    op: &mut Influence,
+    s: &[f64],
+    w: f64,
+    set: &CgSettings,
+    state: &mut CgState,
+) -> Result<CgReport> {
     let n = s.len();
     let h = set.hardness;
     let area = op.cell_area;
@@ -337,7 +440,7 @@ fn solve_load(op: &mut Influence, s: &[f64], w: f64, set: &CgSettings, state: &m
     }
     if target <= 0.0 {
         state.p.par_iter_mut().for_each(|p| *p = 0.0);
-        let (iterations, residual) = solve_approach(op, s, 0.0, set, set.max_iterations, state)?;
+        let (iterations, residual) = approach(op, s, 0.0, set, set.max_iterations, state)?;
         return Ok(report(state, h, area, iterations, residual, 0.0));
     }
     // A periodic elastic surface is in full contact at δ = mean(s), where F → ∞.
@@ -348,7 +451,7 @@ fn solve_load(op: &mut Influence, s: &[f64], w: f64, set: &CgSettings, state: &m
     let mut used = 0;
     // F(δ) - target and the residual of the displacement solve at δ.
     let mut eval = |delta: f64, state: &mut CgState, used: &mut usize| -> Result<(f64, f64)> {
-        let (it, res) = solve_approach(op, s, delta, set, set.max_iterations.saturating_sub(*used), state)?;
+        let (it, res) = approach(op, s, delta, set, set.max_iterations.saturating_sub(*used), state)?;
         *used += it;
         Ok((reduce(n, |i| [state.p[i]])[0] - target, res))
     };
@@ -395,10 +498,10 @@ fn solve_load(op: &mut Influence, s: &[f64], w: f64, set: &CgSettings, state: &m
     Err(not_converged(set, res))
 }
 
-/// Elastic load control (H = ∞), Polonsky & Keer's own scheme: CG on the contact set
-/// {p > 0} with the gap and the direction projected on Σ = 0 there (the mean gap over the
-/// contact is the approach δ), points p = 0 with g < 0 re-entering by p - τ g with a restart,
-/// and the pressure rescaled to the load after each step, so the force is the load exactly.
+/// Elastic load control (H = ∞): the CG without restarts of the module doc on the hyperplane
+/// Σ p = W / A_cell. The approach is the mean of u + s over the contact {p > 0}; the projected
+/// gradient and the direction are centred on the working set (Σ_W r = Σ_W t = 0), and the
+/// pressures are rescaled to the load after each step, so the force is the load exactly.
 fn solve_load_elastic(
     op: &mut Influence,
     s: &[f64],
@@ -414,20 +517,26 @@ fn solve_load_elastic(
         state.p.par_iter_mut().for_each(|p| *p = target / n as f64);
     }
     rescale(&mut state.p, target);
+    state.t.par_iter_mut().for_each(|t| *t = 0.0);
+    state.r_old.par_iter_mut().for_each(|r| *r = 0.0);
     let s_norm = reduce(n, |i| [s[i] * s[i]])[0].sqrt();
-    let (mut g_old, mut restart, mut tau) = (1.0, true, 1.0 / op.diagonal);
-    let mut approach = 0.0;
-    for it in 0..=set.max_iterations {
-        op.conv.apply(&state.p, &mut state.u)?;
+    let (mut restart, mut zr_old) = (true, 0.0);
+    let (mut fresh, mut since) = (true, 0usize);
+    let mut iterations = 0;
+    loop {
+        if fresh || since >= REFRESH {
+            op.conv.apply(&state.p, &mut state.u)?;
+            (fresh, since) = (false, 0);
+        }
         let (p, u) = (&state.p, &state.u);
         let [sum, count] = reduce(n, |i| if p[i] > 0.0 { [u[i] + s[i], 1.0] } else { [0.0; 2] });
-        approach = if count > 0.0 { sum / count } else { 0.0 };
-        let delta = approach;
-        state.g.par_iter_mut().enumerate().for_each(|(i, g)| *g = u[i] + s[i] - delta);
+        let approach = if count > 0.0 { sum / count } else { 0.0 };
+        state.g.par_iter_mut().enumerate().for_each(|(i, g)| *g = u[i] + s[i] - approach);
         let g = &state.g;
-        let [gg, res, uu] = reduce(n, |i| {
+        let [res, uu, gw, nw] = reduce(n, |i| {
             let r = point_residual(p[i], g[i], f64::INFINITY);
-            [if p[i] > 0.0 { g[i] * g[i] } else { 0.0 }, r * r, u[i] * u[i]]
+            let inside = p[i] > 0.0 || g[i] < 0.0;
+            [r * r, u[i] * u[i], if inside { g[i] } else { 0.0 }, if inside { 1.0 } else { 0.0 }]
         });
         let scale = uu.sqrt() + s_norm;
         let residual = if scale > 0.0 { res.sqrt() / scale } else { res.sqrt() };
@@ -438,49 +547,91 @@ fn solve_load_elastic(
             });
         }
         if residual <= set.tolerance {
+            if since == 0 {
+                state.approach = approach;
+                return Ok(report(state, f64::INFINITY, area, iterations, residual, approach));
+            }
+            fresh = true;
+            continue;
+        }
+        if iterations >= set.max_iterations {
             state.approach = approach;
-            return Ok(report(state, f64::INFINITY, area, it, residual, approach));
+            return Err(not_converged(set, residual));
         }
-        let beta = if restart { 0.0 } else { gg / g_old };
-        g_old = gg;
-        state.t.par_iter_mut().enumerate().for_each(|(i, t)| *t = if p[i] > 0.0 { g[i] + beta * *t } else { 0.0 });
-        op.conv.apply(&state.t, &mut state.r)?;
-        let (t, r) = (&state.t, &state.r);
-        let [sr, sgt, srt, st, count] =
-            reduce(n, |i| if p[i] > 0.0 { [r[i], g[i] * t[i], r[i] * t[i], t[i], 1.0] } else { [0.0; 5] });
-        let denom = srt - if count > 0.0 { sr / count * st } else { 0.0 };
-        if denom > 0.0 && sgt.is_finite() {
-            tau = sgt / denom;
+        iterations += 1;
+        // W = {p > 0} ∪ {p = 0, g < 0}; r = g - mean_W g on W (in `state.r`), and the
+        // preconditioned z = P_W M⁻¹ r centred on W (in `state.previous`).
+        let m = if nw > 0.0 { gw / nw } else { 0.0 };
+        let inside = |i: usize| p[i] > 0.0 || g[i] < 0.0;
+        state.r.par_iter_mut().enumerate().for_each(|(i, r)| *r = if inside(i) { g[i] - m } else { 0.0 });
+        match state.precond.0.as_mut() {
+            Some(pc) => pc.apply(&state.r, &mut state.previous)?,
+            None => state.previous.copy_from_slice(&state.r),
         }
-        let entered = AtomicFlag::default();
-        state.p.par_iter_mut().enumerate().for_each(|(i, pi)| {
-            if *pi > 0.0 {
-                *pi = (*pi - tau * t[i]).max(0.0);
-            } else if g[i] < 0.0 {
-                *pi = -tau * g[i];
-                entered.set();
+        let (t, r, z, r_old) = (&state.t, &state.r, &state.previous, &state.r_old);
+        let [zw] = reduce(n, |i| [if inside(i) { z[i] } else { 0.0 }]);
+        let zm = if nw > 0.0 { zw / nw } else { 0.0 };
+        // With Σ_W r = 0, zᵀr and zᵀ(r - r_old) do not change when z is centred.
+        let [zr, zdr, rt_old] =
+            reduce(n, |i| if inside(i) { [z[i] * r[i], (z[i] - zm) * (r[i] - r_old[i]), r[i] * t[i]] } else { [0.0; 3] });
+        let mut beta = if restart || zr_old <= 0.0 { 0.0 } else { (zdr / zr_old).max(0.0) };
+        if zr + beta * rt_old <= 0.5 * zr {
+            beta = 0.0;
+        }
+        zr_old = zr;
+        let [tw] = reduce(n, |i| [if inside(i) { z[i] - zm + beta * t[i] } else { 0.0 }]);
+        let tm = if nw > 0.0 { tw / nw } else { 0.0 };
+        let z = &state.previous;
+        state.t.par_iter_mut().zip(state.r_old.par_iter_mut()).enumerate().for_each(|(i, (t, ro))| {
+            if inside(i) {
+                *ro = g[i] - m;
+                *t = z[i] - zm + beta * *t - tm;
+            } else {
+                *t = 0.0;
+                *ro = 0.0;
             }
         });
-        restart = entered.get();
-        rescale(&mut state.p, target);
+        op.conv.apply(&state.t, &mut state.r)?;
+        let (t, r) = (&state.t, &state.r);
+        let [gt, tkt] = reduce(n, |i| [g[i] * t[i], r[i] * t[i]]);
+        let tau = if tkt > 0.0 && gt.is_finite() { gt / tkt } else { 1.0 / op.diagonal };
+        let clipped = AtomicFlag::default();
+        state.p.par_iter_mut().enumerate().for_each(|(i, pi)| {
+            if t[i] != 0.0 {
+                let v = *pi - tau * t[i];
+                if v < 0.0 {
+                    clipped.set();
+                }
+                *pi = v.max(0.0);
+            }
+        });
+        restart = false;
+        let factor = rescale(&mut state.p, target);
+        if clipped.get() || !factor.is_finite() {
+            fresh = true;
+        } else {
+            state.u.par_iter_mut().zip(r.par_iter()).for_each(|(u, r)| *u = factor * (*u - tau * r));
+            since += 1;
+        }
     }
-    state.approach = approach;
-    Err(not_converged(set, f64::NAN))
 }
 
 /// Scale the pressures so that Σ p = target (a uniform pressure if all are zero).
-fn rescale(p: &mut [f64], target: f64) {
+/// Returns the factor applied (NaN when the pressures were reset to a uniform one).
+pub(super) fn rescale(p: &mut [f64], target: f64) -> f64 {
     let sum = reduce(p.len(), |i| [p[i]])[0];
     if sum > 0.0 {
         let f = target / sum;
         p.par_iter_mut().for_each(|v| *v *= f);
+        f
     } else {
         let mean = target / p.len() as f64;
         p.par_iter_mut().for_each(|v| *v = mean);
+        f64::NAN
     }
 }
 
-fn not_converged(set: &CgSettings, residual: f64) -> Error {
+pub(super) fn not_converged(set: &CgSettings, residual: f64) -> Error {
     Error::NotConverged {
         method: "bem constrained CG".into(),
         detail: format!(
@@ -490,7 +641,7 @@ fn not_converged(set: &CgSettings, residual: f64) -> Error {
     }
 }
 
-fn report(state: &CgState, h: f64, area: f64, iterations: usize, residual: f64, approach: f64) -> CgReport {
+pub(super) fn report(state: &CgState, h: f64, area: f64, iterations: usize, residual: f64, approach: f64) -> CgReport {
     let p = &state.p;
     let [sum, contact, plastic] =
         reduce(p.len(), |i| [p[i], if p[i] > 0.0 { 1.0 } else { 0.0 }, if p[i] >= h { 1.0 } else { 0.0 }]);
@@ -505,13 +656,13 @@ fn report(state: &CgState, h: f64, area: f64, iterations: usize, residual: f64, 
 }
 
 #[derive(Default)]
-struct AtomicFlag(std::sync::atomic::AtomicBool);
+pub(super) struct AtomicFlag(std::sync::atomic::AtomicBool);
 
 impl AtomicFlag {
-    fn set(&self) {
+    pub(super) fn set(&self) {
         self.0.store(true, std::sync::atomic::Ordering::Relaxed);
     }
-    fn get(&self) -> bool {
+    pub(super) fn get(&self) -> bool {
         self.0.load(std::sync::atomic::Ordering::Relaxed)
     }
 }

@@ -8,7 +8,7 @@
 //! mean separation z_max - z_mean (full contact, where the load becomes indeterminate); a δ at
 //! or beyond it is refused.
 
-use super::cg::{solve, CgSettings, CgState, Control};
+use super::cg::{solve_with, CgSettings, CgState, Control, Method};
 use super::fft::convolver_bytes;
 use super::influence::{free, padded};
 use super::kernel::periodic;
@@ -102,8 +102,19 @@ impl Problem {
 
     /// Solve one state from the warm start in `state`.
     pub fn step(&mut self, control: Control, set: &CgSettings, state: &mut CgState) -> Result<BemStep> {
+        self.step_with(Method::default(), control, set, state)
+    }
+
+    /// [`Problem::step`] by the given CG variant.
+    pub fn step_with(
+        &mut self,
+        method: Method,
+        control: Control,
+        set: &CgSettings,
+        state: &mut CgState,
+    ) -> Result<BemStep> {
         self.check(control, set)?;
-        let r = solve(&mut self.influence, &self.separation, control, set, state)?;
+        let r = solve_with(method, &mut self.influence, &self.separation, control, set, state)?;
         Ok(BemStep {
             delta: r.approach,
             force: r.force,
@@ -119,10 +130,20 @@ impl Problem {
     /// Step through `controls`, each from the previous solution. Returns the steps and the
     /// final state (pressures, deflections, gaps).
     pub fn run(&mut self, controls: &[Control], set: &CgSettings) -> Result<(Vec<BemStep>, CgState)> {
+        self.run_with(Method::default(), controls, set)
+    }
+
+    /// [`Problem::run`] by the given CG variant.
+    pub fn run_with(
+        &mut self,
+        method: Method,
+        controls: &[Control],
+        set: &CgSettings,
+    ) -> Result<(Vec<BemStep>, CgState)> {
         let mut state = CgState::new(self.cells());
         let mut steps = Vec::with_capacity(controls.len());
         for &c in controls {
-            steps.push(self.step(c, set, &mut state)?);
+            steps.push(self.step_with(method, c, set, &mut state)?);
         }
         Ok((steps, state))
     }

@@ -77,6 +77,10 @@ impl Convolver {
     pub fn cols(&self) -> usize {
         self.cols
     }
+    /// The active block (rows, cols) that inputs and outputs live on.
+    pub fn active(&self) -> (usize, usize) {
+        (self.active_rows, self.active_cols)
+    }
 
     /// Set the multiplier from a function of the signed wave numbers (kr, kc), with kr in
     /// (-rows/2, rows/2] and kc in [0, cols/2]. The function must be even in each argument.

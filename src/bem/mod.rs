@@ -17,10 +17,12 @@ pub mod drivers;
 pub mod fft;
 pub mod influence;
 pub mod kernel;
+pub mod polonsky_keer;
+pub mod precondition;
 pub mod profile;
 pub mod solver;
 
-pub use cg::{CgReport, CgSettings, CgState, Control};
+pub use cg::{CgReport, CgSettings, CgState, Control, Method};
 pub use drivers::{BemStep, Problem};
 pub use solver::{BemOptions, BemResult, BemSolver, HARDNESS_FACTOR};
 

@@ -30,6 +30,7 @@ pub fn run(quick: bool) -> Result<Vec<BenchRow>> {
     let mut rows = periodic(quick)?;
     rows.extend(free(quick)?);
     rows.extend(profile(quick)?);
+    rows.extend(super::bem_sweep::rows(quick)?);
     Ok(rows)
 }
 

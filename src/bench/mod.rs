@@ -11,6 +11,7 @@
 
 pub mod bem;
 pub mod bem_fe;
+pub mod bem_sweep;
 pub mod dynamics;
 pub mod external;
 pub mod external_scale;
@@ -86,12 +87,19 @@ pub fn groups(rows: &[BenchRow]) -> Vec<((String, String), Vec<&BenchRow>)> {
     out
 }
 
+/// The start of a `parameter` that is a state of the problem along a sweep at one accuracy
+/// (e.g. the contact fraction of a load step), not an accuracy parameter: such rows are not a
+/// work-precision line and [`inconsistent_groups`] leaves them out.
+pub const SWEEP_PREFIX: &str = "at ";
+
 /// Internal consistency of a work-precision table: within each (case, method) group whose
 /// errors are above round-off (1e-12), the most expensive setting (by evaluations where given,
 /// else seconds) is at least as accurate as the cheapest. Returns the groups that fail.
+/// Sweeps ([`SWEEP_PREFIX`]) are left out.
 pub fn inconsistent_groups(rows: &[BenchRow]) -> Vec<String> {
     groups(rows)
         .into_iter()
+        .filter(|(_, g)| !g.iter().all(|r| r.parameter.starts_with(SWEEP_PREFIX)))
         .filter(|(_, g)| g.len() >= 2 && g.iter().any(|r| r.error > 1e-12))
         .filter(|(_, g)| {
             let work = |r: &BenchRow| r.evaluations.map(|e| e as f64).unwrap_or(r.seconds);
