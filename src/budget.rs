@@ -149,20 +149,23 @@ pub fn contact(dim: f64, n: f64, refine: f64, layers: f64, order: f64, steps: f6
 
 /// A static contact case of a half-space boundary-element solver: only the surface's
 /// `n^(dim-1)` grid points are unknowns (no mesh). Each load step runs a constrained CG of
-/// about [`BEM_ITERATIONS`] iterations, each two real FFTs of M points (5 M log₂M flops);
-/// M is the grid itself (`padded` false: periodic) or the zero-padded 2ⁿ⁻¹-times larger grid
-/// of the DC-FFT linear convolution (`padded` true: isolated patch). About a dozen surface
-/// arrays of f64 and a few complex FFT buffers are held.
+/// at most about [`BEM_ITERATIONS`] iterations, each a product by the compliance (two real
+/// FFTs of M points, 5 M log₂M flops each) and one by the Fourier preconditioner (two of the
+/// grid's own points); M is the grid itself (`padded` false: periodic) or the zero-padded
+/// 2ⁿ⁻¹-times larger grid of the DC-FFT linear convolution (`padded` true: isolated patch).
+/// Memory as `bem::drivers::estimate_bytes`: seven CG fields, the separation and the
+/// preconditioner's buffers per point (92 bytes), the convolver's real and complex buffers and
+/// multiplier on M points (28 bytes; and the padded kernel array, 8 bytes), rounded up.
 pub fn half_space(dim: f64, n: f64, steps: f64, padded: bool) -> Estimate {
     let points = n.max(1.0).powf(dim - 1.0);
     let fft = if padded { points * 2f64.powf(dim - 1.0) } else { points };
-    let per_fft = 5.0 * fft * fft.max(2.0).log2();
-    let bytes = points * 8.0 * 16.0 + fft * 16.0 * 6.0 + steps * 200.0;
-    Estimate::new(bytes, steps * BEM_ITERATIONS * (2.0 * per_fft + 40.0 * points))
+    let flops_fft = |m: f64| 5.0 * m * m.max(2.0).log2();
+    let bytes = points * 96.0 + fft * 40.0 + steps * 200.0;
+    Estimate::new(bytes, steps * BEM_ITERATIONS * (2.0 * flops_fft(fft) + 2.0 * flops_fft(points) + 40.0 * points))
 }
 
-/// Constrained-CG iterations per load step assumed by [`half_space`] (measured: tens to a few
-/// hundred on rough surfaces, warm-started from the previous step).
+/// Constrained-CG iterations per load step assumed by [`half_space`] (measured: 8-60 per step
+/// from 0.1 % to 98 % contact on 128², warm-started from the previous step; a bound).
 pub const BEM_ITERATIONS: f64 = 100.0;
 
 /// A table of `rows` results of `row_bytes` each, every row costing `row_flops`.
@@ -198,10 +201,10 @@ mod tests {
         assert!(b.check("fe", contact(3.0, 257.0, 1.0, 12.0, 1.0, 4.0)).is_err());
         let e = half_space(3.0, 257.0, 4.0, false);
         assert!(e.bytes < 64.0 * 1024.0 * 1024.0 && e.flops < 1e11, "{e:?}");
-        // The padded (free) FFT grid is 4× larger in 3D (the pointwise work is not): between
-        // 3.5 and 5 times the work.
+        // The padded (free) FFT grid is 4× larger in 3D (the preconditioner's products and the
+        // pointwise work are not): between 2 and 3.5 times the work.
         let free = half_space(3.0, 257.0, 4.0, true);
-        assert!(free.flops > 3.5 * e.flops && free.flops < 5.0 * e.flops, "{free:?} vs {e:?}");
+        assert!(free.flops > 2.0 * e.flops && free.flops < 3.5 * e.flops, "{free:?} vs {e:?}");
         // A 4096² periodic surface over 20 steps passes; 10⁶ per side is refused.
         assert!(b.check("bem", half_space(3.0, 4096.0, 20.0, false)).is_ok());
         assert!(b.check("bem", half_space(3.0, 1e6, 20.0, false)).is_err());

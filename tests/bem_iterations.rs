@@ -60,7 +60,11 @@ fn both_methods_give_the_same_answers_and_the_new_one_stays_below_60_per_step() 
             let (old, so) = pr.run_with(Method::PolonskyKeer, &controls, &settings(f64::INFINITY)).unwrap();
             let label = format!("{name} {boundary:?}");
             let last = new[new.len() - 1].contact_fraction;
-            assert!(new[0].contact_fraction < 0.02 && last > 0.5, "{label}: fractions {} to {last}", new[0].contact_fraction);
+            assert!(
+                new[0].contact_fraction < 0.02 && last > 0.5,
+                "{label}: fractions {} to {last}",
+                new[0].contact_fraction
+            );
             for (a, b) in new.iter().zip(&old) {
                 assert!(a.residual <= 1e-10 && b.residual <= 1e-10);
                 // A residual of 1e-10 relative to ‖u‖ + ‖s‖ fixes the force to about 1e-7 at
@@ -90,7 +94,8 @@ fn capped_and_load_controlled_solves_agree_between_methods() {
     for boundary in [Boundary::Periodic, Boundary::Free] {
         let mut pr = surface_problem(&map, boundary, E_STAR).unwrap();
         let full = pr.full_contact_approach();
-        let (el, _) = pr.run_with(Method::Bugnicourt, &[Control::Approach(0.6 * full)], &settings(f64::INFINITY)).unwrap();
+        let (el, _) =
+            pr.run_with(Method::Bugnicourt, &[Control::Approach(0.6 * full)], &settings(f64::INFINITY)).unwrap();
         let h = 0.5 * el[0].force / (el[0].contact_points as f64 * pr.influence.cell_area);
         for control in [Control::Approach(0.6 * full), Control::Load(0.5 * el[0].force)] {
             for hardness in [f64::INFINITY, h] {
@@ -98,7 +103,12 @@ fn capped_and_load_controlled_solves_agree_between_methods() {
                 let (b, _) = pr.run_with(Method::PolonskyKeer, &[control], &settings(hardness)).unwrap();
                 let label = format!("{boundary:?} {control:?} H = {hardness:e}");
                 assert!((a[0].force / b[0].force - 1.0).abs() < 1e-7, "{label}: {:e} vs {:e}", a[0].force, b[0].force);
-                assert!((a[0].delta / b[0].delta - 1.0).abs() < 1e-6, "{label}: δ {:e} vs {:e}", a[0].delta, b[0].delta);
+                assert!(
+                    (a[0].delta / b[0].delta - 1.0).abs() < 1e-6,
+                    "{label}: δ {:e} vs {:e}",
+                    a[0].delta,
+                    b[0].delta
+                );
                 assert_eq!(a[0].plastic_points > 0, b[0].plastic_points > 0, "{label}");
             }
         }

@@ -358,7 +358,8 @@ fn solve_approach(
         }
         let (t, r, z, r_old) = (&state.t, &state.r, &state.previous, &state.r_old);
         // Polak-Ribière's zᵀ(r - r_old) and the slope rᵀt_old of the previous direction.
-        let [zr, zdr, rt_old] = reduce(n, |i| if in_w(i) { [z[i] * r[i], z[i] * (r[i] - r_old[i]), r[i] * t[i]] } else { [0.0; 3] });
+        let [zr, zdr, rt_old] =
+            reduce(n, |i| if in_w(i) { [z[i] * r[i], z[i] * (r[i] - r_old[i]), r[i] * t[i]] } else { [0.0; 3] });
         let mut beta = if restart || zr_old <= 0.0 { 0.0 } else { (zdr / zr_old).max(0.0) };
         // Keep t a descent direction: gᵀt = zᵀr + β rᵀt_old well above 0.
         if zr + beta * rt_old <= 0.5 * zr {
@@ -573,7 +574,10 @@ fn solve_load_elastic(
         let zm = if nw > 0.0 { zw / nw } else { 0.0 };
         // With Σ_W r = 0, zᵀr and zᵀ(r - r_old) do not change when z is centred.
         let [zr, zdr, rt_old] =
-            reduce(n, |i| if inside(i) { [z[i] * r[i], (z[i] - zm) * (r[i] - r_old[i]), r[i] * t[i]] } else { [0.0; 3] });
+            reduce(
+                n,
+                |i| if inside(i) { [z[i] * r[i], (z[i] - zm) * (r[i] - r_old[i]), r[i] * t[i]] } else { [0.0; 3] },
+            );
         let mut beta = if restart || zr_old <= 0.0 { 0.0 } else { (zdr / zr_old).max(0.0) };
         if zr + beta * rt_old <= 0.5 * zr {
             beta = 0.0;

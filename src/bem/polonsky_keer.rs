@@ -13,8 +13,8 @@
 //! throws the conjugate directions away). Stopping test as in [`super::cg`].
 
 use super::cg::{
-    enters, is_free, not_converged, point_residual, reduce, report, rescale, AtomicFlag, CgReport, CgSettings,
-    CgState, MAX_HALVINGS, REFRESH,
+    enters, is_free, not_converged, point_residual, reduce, report, rescale, AtomicFlag, CgReport, CgSettings, CgState,
+    MAX_HALVINGS, REFRESH,
 };
 use super::Influence;
 use crate::error::{Error, Result};

@@ -26,7 +26,8 @@ use std::time::Instant;
 
 const E_STAR: f64 = 2.2e11;
 const TOLERANCE: f64 = 1e-10;
-const METHODS: [(Method, &str); 2] = [(Method::Bugnicourt, "cg-bugnicourt"), (Method::PolonskyKeer, "cg-polonsky-keer")];
+const METHODS: [(Method, &str); 2] =
+    [(Method::Bugnicourt, "cg-bugnicourt"), (Method::PolonskyKeer, "cg-polonsky-keer")];
 
 fn settings() -> CgSettings {
     CgSettings { tolerance: TOLERANCE, max_iterations: 100_000, hardness: f64::INFINITY }
