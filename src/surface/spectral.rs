@@ -10,8 +10,9 @@
 //!
 //! with H = 3 - D the Hurst exponent, q_L = 2π/L, q_r = 2π/λ_r, q_s = 2π/λ_s, and phases φ_q
 //! uniform in [0, 2π) from ChaCha8 (Hermitian pairs share one phase, so z is real). The
-//! surface is periodic with period L by construction: on the grid x_i = i L/(N-1) the last
-//! row and column repeat the first. Modes at the Nyquist wave number are left out.
+//! surface is periodic with period L by construction and sampled on the field's grid of one
+//! period: N distinct samples x_i = i L/N per side (an open grid, FFT size N, no repeated
+//! edge). Modes at the Nyquist wave number are left out.
 //! Given an rms height, C₀ is chosen so that the realised Rq is exactly that value (the
 //! variance Σ |ẑ_q|² does not depend on the phases); the continuous moments
 //!   Rq² = 2π ∫ q C dq,   ⟨|∇z|²⟩ = 2π ∫ q³ C dq
@@ -36,6 +37,10 @@ pub enum SpectralAmplitude {
     Prefactor(f64),
 }
 
+/// The admissible rms heights (m) of [`SpectralAmplitude::Rq`]: the surface is synthesised
+/// with unit Rq and multiplied by Rq, which keeps Rq exactly (to rounding) in this range.
+pub const RQ_RANGE: [f64; 2] = [1e-100, 1e100];
+
 /// Parameters of an isotropic spectral surface.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SpectralParams {
@@ -55,7 +60,12 @@ pub struct SpectralParams {
 impl SpectralParams {
     pub fn validate(&self) -> Result<()> {
         require(self.hurst > 0.0 && self.hurst < 1.0, "hurst", self.hurst, "H must satisfy 0 < H < 1 (D = 3 - H)")?;
-        require(self.length.is_finite() && self.length > 0.0, "length", self.length, "L must be > 0 (m)")?;
+        require(
+            (1e-100..=1e100).contains(&self.length),
+            "length",
+            crate::error::number(self.length),
+            "L must lie in [1e-100, 1e100] m (its wave number 2π/L and its square stay finite)",
+        )?;
         require(self.cutoff > 0.0, "cutoff", self.cutoff, "λ_s must be > 0 (m)")?;
         require(
             self.rolloff <= self.length && self.rolloff > self.cutoff,
@@ -67,7 +77,16 @@ impl SpectralParams {
             SpectralAmplitude::Rq(v) => ("rq", v),
             SpectralAmplitude::Prefactor(v) => ("prefactor", v),
         };
-        require(v.is_finite() && v > 0.0, name, v, "the amplitude must be > 0")
+        require(v.is_finite() && v > 0.0, name, v, "the amplitude must be > 0")?;
+        if let SpectralAmplitude::Rq(rq) = self.amplitude {
+            require(
+                (RQ_RANGE[0]..=RQ_RANGE[1]).contains(&rq),
+                "rq",
+                crate::error::number(rq),
+                "Rq must lie in [1e-100, 1e100] m: there the scaled heights and their squares are normal numbers, so the realised Rq is the one asked for",
+            )?;
+        }
+        Ok(())
     }
 
     /// C(q) / C₀.
@@ -87,7 +106,7 @@ impl SpectralParams {
         (2.0 * PI / self.length, 2.0 * PI / self.rolloff, 2.0 * PI / self.cutoff)
     }
 
-    /// Σ over the modes of an (N-1)-periodic grid of C(q)/C₀ (2π/L)²: Rq² per unit C₀.
+    /// Σ over the modes of an m-periodic grid of C(q)/C₀ (2π/L)²: Rq² per unit C₀.
     fn discrete_variance(&self, m: usize) -> f64 {
         let dq = 2.0 * PI / self.length;
         let mut s = 0.0;
@@ -99,7 +118,7 @@ impl SpectralParams {
     pub fn prefactor(&self, n: usize) -> f64 {
         match self.amplitude {
             SpectralAmplitude::Prefactor(c) => c,
-            SpectralAmplitude::Rq(rq) => rq * rq / self.discrete_variance(n - 1),
+            SpectralAmplitude::Rq(rq) => rq * rq / self.discrete_variance(n),
         }
     }
 
@@ -136,13 +155,25 @@ fn for_each_mode(m: usize, mut f: impl FnMut(i64, i64)) {
     }
 }
 
-/// Heights on the N × N grid x_i = i L/(N-1) (row-major, the last row/column repeat the first).
+/// Heights on the N × N samples x_i = i L/N of one period (row-major, FFT size N).
 pub fn generate(params: &SpectralParams, n: usize) -> Result<Vec<f64>> {
     params.validate()?;
     require(n >= 3, "grid", n, "a spectral surface needs N >= 3 points per side")?;
-    let m = n - 1;
-    let c0 = params.prefactor(n);
+    let m = n;
     let dq = 2.0 * PI / params.length;
+    // Synthesised at unit amplitude (mode amplitudes (C/C₀)^(1/2) / Σ(C/C₀)^(1/2) for a
+    // given Rq, where L cancels), then scaled once: no amplitude underflows or overflows
+    // on the way for any Rq of RQ_RANGE.
+    let (unit, scale) = match params.amplitude {
+        SpectralAmplitude::Rq(rq) => (1.0 / (params.discrete_variance(m) / (dq * dq)), rq),
+        SpectralAmplitude::Prefactor(c0) => (1.0, dq * c0.sqrt()),
+    };
+    require(
+        scale.is_finite() && scale > 0.0 && unit.is_finite(),
+        "prefactor",
+        crate::error::number(scale),
+        "the amplitude dq C₀^(1/2) of the modes is not a finite, nonzero number",
+    )?;
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
     // Full complex spectrum (m × m), filled on one half-plane and mirrored (Hermitian).
     let mut spec = vec![Complex::new(0.0, 0.0); m * m];
@@ -154,7 +185,7 @@ pub fn generate(params: &SpectralParams, n: usize) -> Result<Vec<f64>> {
                 continue;
             }
             let u = (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
-            let amp = dq * (c0 * params.shape(dq * ((kr * kr + kc * kc) as f64).sqrt())).sqrt();
+            let amp = (unit * params.shape(dq * ((kr * kr + kc * kc) as f64).sqrt())).sqrt();
             let z = Complex::from_polar(amp, 2.0 * PI * u);
             spec[idx(kr) * m + idx(kc)] = z;
             spec[idx(-kr) * m + idx(-kc)] = z.conj();
@@ -175,11 +206,5 @@ pub fn generate(params: &SpectralParams, n: usize) -> Result<Vec<f64>> {
             spec[r * m + c] = col[r];
         }
     }
-    let mut z = vec![0.0; n * n];
-    for i in 0..n {
-        for j in 0..n {
-            z[i * n + j] = spec[(i % m) * m + j % m].re;
-        }
-    }
-    Ok(z)
+    Ok(spec.iter().map(|c| c.re * scale).collect())
 }
