@@ -85,7 +85,14 @@ fn both_methods_give_the_same_answers_and_the_new_one_stays_below_60_per_step() 
 fn trim(map: &HeightMap) -> HeightMap {
     let m = map.n - 1;
     let z = (0..m).flat_map(|i| (0..m).map(move |j| (i, j))).map(|(i, j)| map.at(i, j)).collect();
-    HeightMap { length: map.spacing() * (m - 1) as f64, n: m, z, source: None }
+    HeightMap {
+        length: map.spacing() * (m - 1) as f64,
+        n: m,
+        z,
+        source: None,
+        grid: Default::default(),
+        periodic: false,
+    }
 }
 
 #[test]
