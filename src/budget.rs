@@ -187,7 +187,7 @@ pub fn half_space(dim: f64, n: f64, steps: f64, padded: bool) -> Estimate {
     Estimate::new(bytes, steps * BEM_ITERATIONS * (2.0 * flops_fft(fft) + 2.0 * flops_fft(points) + 40.0 * points))
 }
 
-/// Constrained-CG iterations per load step assumed by [`half_space`] (measured: 8-60 per step
+/// Constrained-CG iterations per load step assumed by [`half_space`] (measured: 8-62 per step
 /// from 0.1 % to 98 % contact on 128², warm-started from the previous step; a bound).
 pub const BEM_ITERATIONS: f64 = 100.0;
 

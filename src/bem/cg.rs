@@ -53,7 +53,7 @@
 //! p = H)‖₂ / (‖u‖₂ + ‖s‖₂) ≤ tolerance, checked on a freshly computed u; in capped load
 //! control also |F - W| ≤ tolerance · W.
 //!
-//! Measured (`roughcontact bench --section bem`, docs/solvers.md): 8-60 iterations per step
+//! Measured (`roughcontact bench --section bem`, docs/solvers.md): 8-62 iterations per step
 //! from 0.1 % to 98 % contact on 128² (spectral and W-M, periodic and free), against 15-382
 //! for the restarted CG.
 //!
