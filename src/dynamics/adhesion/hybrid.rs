@@ -108,6 +108,9 @@ impl AdhesiveOscillator {
 
     /// Integrate from (τ0, u0, v0) on branch `s0` to τ_end, landing on the increasing
     /// `stop_times` and filling `sample_times` (options.h_max is capped at a 16th of the period).
+    // The start (τ0, x0, s0), the end, the tolerances and the two output-time lists are the
+    // integrator's own inputs; a struct for them would only rename them.
+    #[allow(clippy::too_many_arguments)]
     pub fn integrate(
         &self,
         tau0: f64,
