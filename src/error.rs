@@ -62,6 +62,11 @@ pub enum Error {
     #[error("{program} failed ({status}); command: {command}; work dir: {workdir}\n--- log tail ---\n{log_tail}")]
     External { program: String, command: String, workdir: PathBuf, status: String, log_tail: String },
 
+    /// The run was interrupted ([`crate::runctl::interrupted`]: SIGINT, SIGTERM, or a caller's
+    /// [`crate::runctl::request_interrupt`], e.g. Ctrl-C in Python) while `during` ran.
+    #[error("interrupted by {} during {during}", crate::runctl::signal_name(*signal))]
+    Interrupted { signal: i32, during: String },
+
     /// Anything else, with an explanation.
     #[error("{0}")]
     Other(String),

@@ -59,6 +59,28 @@ pub fn interrupted() -> Option<i32> {
     }
 }
 
+/// Mark the run interrupted by `sig` without a signal (a library caller's Ctrl-C, e.g. the
+/// Python binding's): every [`interrupted`] poll sees it, the process runner terminates its
+/// child's group, the numerical loops that poll return [`crate::Error::Interrupted`]. Nothing
+/// exits; [`clear_interrupt`] ends it.
+pub fn request_interrupt(sig: i32) {
+    SIGNAL.store(sig, Ordering::SeqCst);
+}
+
+/// Forget an interruption of [`request_interrupt`], so that the next run goes on.
+pub fn clear_interrupt() {
+    SIGNAL.store(0, Ordering::SeqCst);
+}
+
+/// `Err(Error::Interrupted)` naming `during` when the run was interrupted, else `Ok`. The
+/// numerical loops poll this between iterations (one atomic load).
+pub fn check(during: &str) -> crate::Result<()> {
+    match interrupted() {
+        None => Ok(()),
+        Some(signal) => Err(crate::Error::Interrupted { signal, during: during.to_string() }),
+    }
+}
+
 /// "SIGINT", "SIGTERM" or "signal N".
 pub fn signal_name(sig: i32) -> String {
     match sig {

@@ -1,9 +1,64 @@
 """roughcontact: the dynamics of rough contacts on numpy arrays.
 
-Units are SI throughout (metres, pascals, newtons, seconds) unless a symbol is normalised
-(delta*, P*, u, tau, Omega), as in the CLI.
+The same library as the ``roughcontact`` command line, on numpy arrays: rough surfaces
+(generated, read from measured files, analysed, written), the half-space boundary-element
+solver and the finite-element and external solvers of ``roughcontact static``, the power-law
+fit P* = k (delta*)^n, and the frequency response of the contact oscillator.
+
+Units are SI throughout (metres, pascals, newtons, seconds) unless a quantity is normalised
+(delta* = delta/L, P* = P/(A0 E'), u, tau, Omega), as in the CLI. Result attributes carry the
+names of the CLI's JSON keys.
+
+Long solves release the GIL and run on a thread pool built for the call (safe after
+``os.fork``); Ctrl-C raises ``KeyboardInterrupt`` within a second. Bad arguments raise
+``ValueError`` with the CLI's one-line message naming the argument; non-convergence,
+numerical and external failures raise a :class:`SolverError` subclass.
 """
 
-from ._core import __version__
+from __future__ import annotations
 
-__all__ = ["__version__"]
+from ._core import (
+    ExternalError,
+    NotConvergedError,
+    NumericalError,
+    SolverError,
+    __version__,
+    get_num_threads,
+    set_num_threads,
+)
+from ._contact import BemResult, StaticResult, bem, static
+from ._dynamics import FitResult, FrcResult, fit_power_law, frc
+from ._surface import (
+    Analysis,
+    Topography,
+    flat,
+    paraboloid,
+    read_topography,
+    spectral,
+    wm,
+)
+
+__all__ = [
+    "Analysis",
+    "BemResult",
+    "ExternalError",
+    "FitResult",
+    "FrcResult",
+    "NotConvergedError",
+    "NumericalError",
+    "SolverError",
+    "StaticResult",
+    "Topography",
+    "__version__",
+    "bem",
+    "fit_power_law",
+    "flat",
+    "frc",
+    "get_num_threads",
+    "paraboloid",
+    "read_topography",
+    "set_num_threads",
+    "spectral",
+    "static",
+    "wm",
+]

@@ -215,6 +215,7 @@ fn solve_approach(
     let (mut f_old, mut halvings) = (f64::INFINITY, 0usize);
     let mut iterations = 0;
     loop {
+        crate::runctl::check("the bem constrained CG")?;
         if fresh || since >= REFRESH {
             op.conv.apply(&state.p, &mut state.u)?;
             (fresh, since) = (false, 0);

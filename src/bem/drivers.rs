@@ -119,10 +119,24 @@ impl Problem {
     /// Step through `controls`, each from the previous solution. Returns the steps and the
     /// final state (pressures, deflections, gaps).
     pub fn run(&mut self, controls: &[Control], set: &CgSettings) -> Result<(Vec<BemStep>, CgState)> {
+        self.run_with(controls, set, &mut |_, _| Ok(()))
+    }
+
+    /// [`Problem::run`], handing each converged step and its state (pressures, deflections,
+    /// gaps) to `on_step` before the next one starts: a caller that keeps every step's fields
+    /// copies them there; an error from `on_step` stops the run.
+    pub fn run_with(
+        &mut self,
+        controls: &[Control],
+        set: &CgSettings,
+        on_step: &mut dyn FnMut(&BemStep, &CgState) -> Result<()>,
+    ) -> Result<(Vec<BemStep>, CgState)> {
         let mut state = CgState::new(self.cells());
         let mut steps = Vec::with_capacity(controls.len());
         for &c in controls {
-            steps.push(self.step(c, set, &mut state)?);
+            let step = self.step(c, set, &mut state)?;
+            on_step(&step, &state)?;
+            steps.push(step);
         }
         Ok((steps, state))
     }

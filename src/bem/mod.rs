@@ -22,7 +22,7 @@ pub mod solver;
 
 pub use cg::{CgReport, CgSettings, CgState, Control};
 pub use drivers::{BemStep, Problem};
-pub use solver::{BemOptions, BemResult, BemSolver, HARDNESS_FACTOR};
+pub use solver::{BemOptions, BemResult, BemSolver, Schedule, HARDNESS_FACTOR};
 
 use serde::{Deserialize, Serialize};
 

@@ -9,6 +9,7 @@
 //! given; the tangent modulus E_t (hardening) is not in this model: use the FE for it.
 //! Plane strain (`Space::TwoD`) uses the section y = L/2 with forces for the full depth L.
 
+use super::cg::{CgState, Control};
 use super::drivers::{BemStep, Problem};
 use super::profile::{mid_profile, profile_problem};
 use super::{Boundary, CgSettings};
@@ -50,6 +51,17 @@ pub struct BemResult {
     pub cols: usize,
     /// The cap used (Pa; ∞ when elastic).
     pub hardness: f64,
+}
+
+/// What the steps of a solve are.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Schedule<'a> {
+    /// The case's δ schedule: `steps` equal steps up to `delta_max` (displacement control).
+    Case,
+    /// These approaches δ (m) from first touch (displacement control).
+    Approaches(&'a [f64]),
+    /// These total forces W (N) (load control).
+    Loads(&'a [f64]),
 }
 
 /// The FFT boundary-element solver.
@@ -96,6 +108,22 @@ impl BemSolver {
 
     /// Solve the case's δ schedule (`loads` = None) or the given total forces (N).
     pub fn solve_detailed(&self, case: &ContactCase, loads: Option<&[f64]>) -> Result<BemResult> {
+        let schedule = match loads {
+            None => Schedule::Case,
+            Some(w) => Schedule::Loads(w),
+        };
+        self.solve_with(case, schedule, &mut |_, _| Ok(()))
+    }
+
+    /// [`BemSolver::solve_detailed`], handing each converged step and its fields (pressures,
+    /// deflections and gaps on the `rows × cols` cells) to `on_step` as it is reached
+    /// ([`Problem::run_with`]).
+    pub fn solve_with(
+        &self,
+        case: &ContactCase,
+        schedule: Schedule<'_>,
+        on_step: &mut dyn FnMut(&BemStep, &CgState) -> Result<()>,
+    ) -> Result<BemResult> {
         let start = Instant::now();
         case.material.validate()?;
         let hardness = self.hardness(&case.material)?;
@@ -110,13 +138,16 @@ impl BemSolver {
         };
         let set =
             CgSettings { tolerance: self.options.tolerance, max_iterations: self.options.max_iterations, hardness };
-        let (steps, state) = match loads {
-            None => {
+        let controls: Vec<Control> = match schedule {
+            Schedule::Case => {
                 case.validate()?;
-                problem.displacement_control(&case.deltas(), &set)?
+                case.deltas().into_iter().map(Control::Approach).collect()
             }
-            Some(w) => problem.load_control(&w.iter().map(|w| w / depth).collect::<Vec<_>>(), &set)?,
+            Schedule::Approaches(d) => d.iter().map(|&d| Control::Approach(d)).collect(),
+            Schedule::Loads(w) => w.iter().map(|w| Control::Load(w / depth)).collect(),
         };
+        require(!controls.is_empty(), "steps", 0, "the schedule needs at least one step")?;
+        let (steps, state) = problem.run_with(&controls, &set, on_step)?;
         let points = steps
             .iter()
             .map(|s| ForcePoint {

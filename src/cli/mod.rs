@@ -242,7 +242,7 @@ pub struct SurfaceArgs {
     #[arg(long, default_value_t = WmParams::default().seed)]
     pub seed: u64,
     /// Apex radius of curvature R (m) for --kind paraboloid.
-    #[arg(long, default_value_t = 1e-5, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = roughcontact::surface::DEFAULT_RADIUS, allow_negative_numbers = true)]
     pub radius: f64,
     /// Hurst exponent H for --kind spectral (default 3 - --dimension).
     #[arg(long, allow_negative_numbers = true)]
@@ -251,7 +251,7 @@ pub struct SurfaceArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub rolloff: Option<f64>,
     /// Rms height Rq (m) of a --kind spectral surface.
-    #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = roughcontact::surface::spectral::DEFAULT_RQ, allow_negative_numbers = true)]
     pub rq: f64,
 }
 

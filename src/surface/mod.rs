@@ -14,6 +14,9 @@ pub use wm::{RidgeIndexing, WmParams, WmSurface};
 use crate::error::{require, Result};
 use serde::{Deserialize, Serialize};
 
+/// Default apex radius R (m) of the paraboloid test surface (CLI `--radius`, Python `radius=`).
+pub const DEFAULT_RADIUS: f64 = 1e-5;
+
 /// Which surface to build.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "lowercase")]

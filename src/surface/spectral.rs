@@ -36,6 +36,9 @@ pub enum SpectralAmplitude {
     Prefactor(f64),
 }
 
+/// Default rms height Rq (m) of a spectral surface (CLI `--rq`, Python `rq=`).
+pub const DEFAULT_RQ: f64 = 1e-9;
+
 /// Parameters of an isotropic spectral surface.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SpectralParams {
