@@ -31,6 +31,8 @@ from ._dynamics import FitResult, FrcResult, fit_power_law, frc
 from ._surface import (
     Analysis,
     Topography,
+    analyse,
+    as_topography,
     flat,
     paraboloid,
     read_topography,
@@ -50,6 +52,8 @@ __all__ = [
     "StaticResult",
     "Topography",
     "__version__",
+    "analyse",
+    "as_topography",
     "bem",
     "fit_power_law",
     "flat",

@@ -163,6 +163,13 @@ def as_topography(surface: Any, physical_sizes: Optional[Sizes] = None, periodic
     return Topography(surface, physical_sizes, bool(periodic))
 
 
+def analyse(
+    surface: Any, *, physical_sizes: Optional[Sizes] = None, periodic: Optional[bool] = None, **options: Any
+) -> Analysis:
+    """:meth:`Topography.analyse` of any surface :func:`as_topography` takes."""
+    return as_topography(surface, physical_sizes, periodic).analyse(**options)
+
+
 def _generated(out: Tuple[npt.NDArray[np.float64], float, bool], info: dict[str, Any]) -> Topography:
     h, length, periodic = out
     return Topography(h, (length, length), periodic, grid="closed", info=info)
