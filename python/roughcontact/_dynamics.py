@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import json
-from typing import Any
+from typing import Any, Optional
 
 import numpy as np
 import numpy.typing as npt
@@ -31,6 +31,10 @@ class FrcResult(Result):
     omega: npt.NDArray[np.float64]
     amplitude: npt.NDArray[np.float64]
     stable: npt.NDArray[np.bool_]
+    folds: list[Result]
+    jump_up: Optional[float]
+    jump_down: Optional[float]
+    notes: list[str]
 
     def __init__(self, data: dict[str, Any]) -> None:
         super().__init__(data)

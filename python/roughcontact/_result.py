@@ -23,10 +23,18 @@ def _value(v: Any) -> Any:
 class Result:
     """Attributes named as the JSON keys of the matching CLI command (``.keys()`` lists them)."""
 
+    _data: dict[str, Any]
+
     def __init__(self, data: dict[str, Any]) -> None:
         self._data = data
         for k, v in data.items():
             setattr(self, k, _value(v))
+
+    def __getattr__(self, name: str) -> Any:
+        # Only reached for a name that is not a key: the attributes are the JSON keys.
+        if name.startswith("_"):
+            raise AttributeError(name)
+        raise AttributeError(f"{type(self).__name__} has no key {name!r}; its keys: {', '.join(self.keys())}")
 
     def keys(self) -> list[str]:
         """The attribute names, in the CLI's JSON order."""

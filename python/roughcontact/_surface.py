@@ -136,7 +136,12 @@ class Analysis(Result):
     m^3), ... named as the keys of ``roughcontact analyse --json``."""
 
     rq: float
+    ra: float
     rms_slope: float
+    rms_curvature: float
+    hurst: Optional[float]
+    dimension: Optional[float]
+    psd_integral: float
     psd: Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]
 
     def __init__(self, data: dict[str, Any]) -> None:

@@ -42,5 +42,6 @@ def test_surfacetopography_topography_passed_in_directly() -> None:
     a = rc.analyse(st, detrend="none", window="none")
     assert abs(a.rq - st.rms_height_from_area()) <= 1e-12 * a.rq
     assert abs(a.rms_slope - st.rms_gradient()) <= 1e-12 * a.rms_slope
-    r = rc.bem(st, delta_max=1e-9, steps=2, boundary="free", fields=[])
+    square = STTopography(h[:40, :40], physical_sizes=(4.0e-6, 4.0e-6), periodic=False)
+    r = rc.bem(square, delta_max=1e-9, steps=2, boundary="free", fields=[])
     assert r.force.shape == (2,) and r.force[1] > r.force[0] > 0
