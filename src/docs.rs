@@ -9,3 +9,6 @@ pub mod architecture {}
 
 #[doc = include_str!("../docs/solvers.md")]
 pub mod solvers {}
+
+#[doc = include_str!("../docs/python.md")]
+pub mod python {}

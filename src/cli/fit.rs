@@ -39,13 +39,13 @@ pub struct FitCmd {
     #[arg(long, value_enum, default_value_t = MethodArg::Loglog)]
     pub method: MethodArg,
     /// Tolerance on n_loc for one power law to hold (automatic window and warnings).
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = FitOptions::default().tolerance)]
     pub tolerance: f64,
     /// Half-width h of the n_loc stencil (local quadratic over 2h+1 points).
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = FitOptions::default().smoothing)]
     pub smoothing: usize,
     /// Number of segments of the piecewise law.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = FitOptions::default().segments)]
     pub segments: usize,
     #[command(flatten)]
     pub out: super::OutputArgs,
