@@ -24,7 +24,7 @@ class ExternalError(SolverError):
     log_tail: str
 
 Array2 = npt.NDArray[np.float64]
-Generated = Tuple[Array2, float, bool]
+Generated = Tuple[Array2, float, bool, str]
 Progress = Optional[Callable[[int, int], object]]
 
 def set_num_threads(n: int) -> None: ...

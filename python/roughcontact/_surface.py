@@ -175,9 +175,9 @@ def analyse(
     return as_topography(surface, physical_sizes, periodic).analyse(**options)
 
 
-def _generated(out: Tuple[npt.NDArray[np.float64], float, bool], info: dict[str, Any]) -> Topography:
-    h, length, periodic = out
-    return Topography(h, (length, length), periodic, grid="closed", info=info)
+def _generated(out: Tuple[npt.NDArray[np.float64], float, bool, str], info: dict[str, Any]) -> Topography:
+    h, length, periodic, grid = out
+    return Topography(h, (length, length), periodic, grid=grid, info=info)
 
 
 def wm(**params: Any) -> Topography:
@@ -191,7 +191,8 @@ def wm(**params: Any) -> Topography:
 def spectral(**params: Any) -> Topography:
     """Isotropic self-affine periodic surface (``--kind spectral``): ``grid``, ``length`` (m),
     ``hurst`` (default 3 - ``dimension``), ``rolloff`` (m, default L), ``cutoff`` (m), ``rq``
-    (m, default 1e-9), ``seed``."""
+    (m, default 1e-9), ``seed``. An open periodic grid: ``grid`` distinct samples of one
+    period L."""
     return _generated(_core.spectral(**params), {"kind": "spectral", **params})
 
 

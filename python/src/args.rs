@@ -5,7 +5,7 @@ use crate::errors::bad;
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use roughcontact::surface::HeightMap;
+use roughcontact::surface::{Grid, HeightMap};
 
 /// `ValueError` naming the first keyword that the function does not take.
 pub fn no_extra(function: &str, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
@@ -59,10 +59,9 @@ impl Surface {
         Ok(Surface { nx, ny, dx, dy, closed, periodic, z })
     }
 
-    /// The solvers' square height map over [0, L]²: a closed grid as it is; an open periodic
-    /// grid with its first row and column repeated at x = L, y = L (the periodic BEM drops
-    /// them again: the N × N samples of spacing L/N are its cells); an open non-periodic grid's
-    /// samples as the nodes (L = (N-1) dx).
+    /// The solvers' square height map ([`HeightMap`] carries the grid convention and
+    /// periodicity: each solver takes the samples it needs, e.g. the periodic BEM every
+    /// distinct sample of one period, the FE the closed grid).
     pub fn into_height_map(self) -> PyResult<HeightMap> {
         let (nx, ny) = (self.nx, self.ny);
         if nx != ny || (self.dx - self.dy).abs() > 1e-9 * self.dx.max(self.dy) {
@@ -73,17 +72,8 @@ impl Surface {
             ));
         }
         let n = nx;
-        if self.closed || !self.periodic {
-            return Ok(HeightMap { length: (n - 1) as f64 * self.dx, n, z: self.z, source: None });
-        }
-        let m = n + 1;
-        let mut z = Vec::with_capacity(m * m);
-        for i in 0..m {
-            let row = &self.z[(i % n) * n..(i % n) * n + n];
-            z.extend_from_slice(row);
-            z.push(row[0]);
-        }
-        Ok(HeightMap { length: n as f64 * self.dx, n: m, z, source: None })
+        let (grid, intervals) = if self.closed { (Grid::Closed, n - 1) } else { (Grid::Open, n) };
+        Ok(HeightMap { length: intervals as f64 * self.dx, n, z: self.z, source: None, grid, periodic: self.periodic })
     }
 
     /// The measured-topography form (one pixel per point) for the analysis and the writers.

@@ -18,12 +18,14 @@ pub fn array2<'py>(py: Python<'py>, z: Vec<f64>, n: usize, m: usize) -> PyResult
     PyArray1::from_vec(py, z).reshape([n, m])
 }
 
-/// (heights, length L, periodic): the closed N × N grid over [0, L]² of `kind`.
-fn generated<'py>(py: Python<'py>, kind: SurfaceKind, grid: usize) -> PyResult<(Bound<'py, PyArray2<f64>>, f64, bool)> {
-    let periodic = matches!(kind, SurfaceKind::Spectral(_));
+/// (heights, length L, periodic, grid convention) of `kind` on `grid` points per side, as the
+/// CLI generates it.
+type Generated<'py> = (Bound<'py, PyArray2<f64>>, f64, bool, &'static str);
+
+fn generated<'py>(py: Python<'py>, kind: SurfaceKind, grid: usize) -> PyResult<Generated<'py>> {
     let map = py.detach(|| HeightMap::generate(&kind, grid)).py_err()?;
-    let (n, length) = (map.n, map.length);
-    Ok((array2(py, map.z, n, n)?, length, periodic))
+    let (n, length, periodic, convention) = (map.n, map.length, map.periodic, map.grid.name());
+    Ok((array2(py, map.z, n, n)?, length, periodic, convention))
 }
 
 /// Weierstrass-Mandelbrot surface (the CLI's `--kind wm` flags and defaults).
@@ -44,7 +46,7 @@ pub fn wm<'py>(
     ridge_start: u8,
     seed: u64,
     kwargs: Option<&Bound<'py, PyDict>>,
-) -> PyResult<(Bound<'py, PyArray2<f64>>, f64, bool)> {
+) -> PyResult<Generated<'py>> {
     no_extra("wm", kwargs)?;
     let indexing = match ridge_start {
         0 => RidgeIndexing::FromZero,
@@ -72,7 +74,7 @@ pub fn spectral<'py>(
     rq: f64,
     seed: u64,
     kwargs: Option<&Bound<'py, PyDict>>,
-) -> PyResult<(Bound<'py, PyArray2<f64>>, f64, bool)> {
+) -> PyResult<Generated<'py>> {
     no_extra("spectral", kwargs)?;
     let p = SpectralParams {
         hurst: hurst.unwrap_or(3.0 - dimension),
@@ -95,7 +97,7 @@ pub fn paraboloid<'py>(
     radius: f64,
     length: f64,
     kwargs: Option<&Bound<'py, PyDict>>,
-) -> PyResult<(Bound<'py, PyArray2<f64>>, f64, bool)> {
+) -> PyResult<Generated<'py>> {
     no_extra("paraboloid", kwargs)?;
     generated(py, SurfaceKind::Paraboloid { radius, length }, grid)
 }
@@ -108,7 +110,7 @@ pub fn flat<'py>(
     grid: usize,
     length: f64,
     kwargs: Option<&Bound<'py, PyDict>>,
-) -> PyResult<(Bound<'py, PyArray2<f64>>, f64, bool)> {
+) -> PyResult<Generated<'py>> {
     no_extra("flat", kwargs)?;
     generated(py, SurfaceKind::Flat { length }, grid)
 }

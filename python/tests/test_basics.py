@@ -30,12 +30,14 @@ def test_topography_grid_conventions() -> None:
     assert w.pixel_sizes[0] == 1e-6 / 16
 
 
-def test_open_periodic_grid_solves_as_its_n_by_n_cells() -> None:
-    # A closed periodic grid of 33 points is the open grid of its first 32: same BEM problem.
-    s = rc.spectral(grid=33, hurst=0.7, seed=5)
-    o = rc.Topography(s.heights[:-1, :-1], s.physical_sizes, periodic=True)
-    a = rc.bem(s, approaches=[2e-10, 5e-10])
-    b = rc.bem(o, approaches=[2e-10, 5e-10])
+def test_open_and_closed_periodic_grids_solve_alike() -> None:
+    # A spectral surface is an open periodic grid of 32 samples; the closed grid of 33 points
+    # (sample 0 repeated at x = L, y = L) is the same periodic BEM problem.
+    o = rc.spectral(grid=32, hurst=0.7, seed=5)
+    assert o.grid == "open" and o.periodic and o.pixel_sizes[0] == 1e-6 / 32
+    c = rc.Topography(np.pad(o.heights, ((0, 1), (0, 1)), mode="wrap"), o.physical_sizes, True, grid="closed")
+    a = rc.bem(o, approaches=[2e-10, 5e-10])
+    b = rc.bem(c, approaches=[2e-10, 5e-10])
     assert a.pressure is not None and b.pressure is not None
     assert a.pressure.shape == b.pressure.shape == (2, 32, 32)
     assert np.array_equal(a.force, b.force)

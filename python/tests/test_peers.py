@@ -14,9 +14,8 @@ def test_bem_against_tamaas_polonsky_keer_rey() -> None:
     except ImportError:
         skip("tamaas (pip install 'tamaas==2.9.*')")
     length, young, poisson = 1e-6, 200e9, 0.3
-    s = rc.spectral(grid=65, length=length, hurst=0.8, rq=1e-9, seed=11)
-    h = np.ascontiguousarray(s.heights[:-1, :-1])  # one period: the open 64 x 64 grid
-    topo = rc.Topography(h, (length, length), periodic=True)
+    topo = rc.spectral(grid=64, length=length, hurst=0.8, rq=1e-9, seed=11)  # open periodic
+    h = topo.heights
     loads = [2e-6, 8e-6]
     r = rc.bem(topo, young=young, poisson=poisson, loads=loads, tolerance=1e-12, fields=[])
     tm.set_log_level(tm.LogLevel.warning)
