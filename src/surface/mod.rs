@@ -55,6 +55,9 @@ fn is_false(v: &bool) -> bool {
     !*v
 }
 
+/// Default apex radius R (m) of the paraboloid test surface (CLI `--radius`, Python `radius=`).
+pub const DEFAULT_RADIUS: f64 = 1e-5;
+
 /// Which surface to build.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "lowercase")]

@@ -41,6 +41,9 @@ pub enum SpectralAmplitude {
 /// with unit Rq and multiplied by Rq, which keeps Rq exactly (to rounding) in this range.
 pub const RQ_RANGE: [f64; 2] = [1e-100, 1e100];
 
+/// Default rms height Rq (m) of a spectral surface (CLI `--rq`, Python `rq=`).
+pub const DEFAULT_RQ: f64 = 1e-9;
+
 /// Parameters of an isotropic spectral surface.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SpectralParams {
