@@ -118,7 +118,7 @@ impl ContactCase {
                 surface,
                 space: self.space,
                 mesh: self.mesh.clone(),
-                material: self.material.clone(),
+                material: self.material,
                 delta_max: self.delta_max,
                 steps: self.steps,
             }),

@@ -82,7 +82,7 @@ impl Topography {
         let (lx, ly) = (nx as f64 * dx, ny as f64 * dy);
         require(lx <= MAX_LENGTH, "width", number(lx), "the extent nx dx along x must be at most 1e30 m")?;
         require(ly <= MAX_LENGTH, "height", number(ly), "the extent ny dy along y must be at most 1e30 m")?;
-        let count = nx.checked_mul(ny).unwrap_or(usize::MAX);
+        let count = nx.saturating_mul(ny);
         require(z.len() == count, "heights", z.len(), &format!("expected nx * ny = {nx} x {ny} heights"))?;
         if let Some((p, v)) = z.iter().enumerate().find(|(_, v)| !v.is_nan() && !(v.abs() <= MAX_LENGTH)) {
             let (i, j) = (p / ny, p % ny);

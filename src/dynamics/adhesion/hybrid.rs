@@ -108,6 +108,7 @@ impl AdhesiveOscillator {
 
     /// Integrate from (τ0, u0, v0) on branch `s0` to τ_end, landing on the increasing
     /// `stop_times` and filling `sample_times` (options.h_max is capped at a 16th of the period).
+    #[allow(clippy::too_many_arguments)] // the state, the branch, the ends and the outputs of one integration
     pub fn integrate(
         &self,
         tau0: f64,
