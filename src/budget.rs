@@ -188,8 +188,9 @@ pub fn half_space(dim: f64, n: f64, steps: f64, padded: bool) -> Estimate {
 }
 
 /// Constrained-CG iterations per load step assumed by [`half_space`] (measured: 8-62 per step
-/// from 0.1 % to 98 % contact on 128², warm-started from the previous step; a bound).
-pub const BEM_ITERATIONS: f64 = 100.0;
+/// from 0.1 % to 98 % contact on 128², 42 on average over the 20 steps of the thesis D = 2.6
+/// case on 513², warm-started from the previous step).
+pub const BEM_ITERATIONS: f64 = 50.0;
 
 /// One periodic-orbit evaluation of the contact oscillator u'' + 2ζu' + g(u) = p(Ωτ) by
 /// shooting (flops): one forcing period 2π/Ω of the state and its variational equations
