@@ -8,7 +8,7 @@
 //! mean separation z_max - z_mean (full contact, where the load becomes indeterminate); a δ at
 //! or beyond it is refused.
 
-use super::cg::{solve, CgSettings, CgState, Control};
+use super::cg::{solve_with, CgSettings, CgState, Control, Method};
 use super::fft::convolver_bytes;
 use super::influence::{free, padded};
 use super::kernel::periodic;
@@ -102,8 +102,19 @@ impl Problem {
 
     /// Solve one state from the warm start in `state`.
     pub fn step(&mut self, control: Control, set: &CgSettings, state: &mut CgState) -> Result<BemStep> {
+        self.step_with(Method::default(), control, set, state)
+    }
+
+    /// [`Problem::step`] by the given CG variant.
+    pub fn step_with(
+        &mut self,
+        method: Method,
+        control: Control,
+        set: &CgSettings,
+        state: &mut CgState,
+    ) -> Result<BemStep> {
         self.check(control, set)?;
-        let r = solve(&mut self.influence, &self.separation, control, set, state)?;
+        let r = solve_with(method, &mut self.influence, &self.separation, control, set, state)?;
         Ok(BemStep {
             delta: r.approach,
             force: r.force,
@@ -119,14 +130,25 @@ impl Problem {
     /// Step through `controls`, each from the previous solution. Returns the steps and the
     /// final state (pressures, deflections, gaps).
     pub fn run(&mut self, controls: &[Control], set: &CgSettings) -> Result<(Vec<BemStep>, CgState)> {
-        self.run_with(controls, set, &mut |_, _| Ok(()))
+        self.run_with(Method::default(), controls, set)
     }
 
-    /// [`Problem::run`], handing each converged step and its state (pressures, deflections,
-    /// gaps) to `on_step` before the next one starts: a caller that keeps every step's fields
-    /// copies them there; an error from `on_step` stops the run.
+    /// [`Problem::run`] by the given CG variant.
     pub fn run_with(
         &mut self,
+        method: Method,
+        controls: &[Control],
+        set: &CgSettings,
+    ) -> Result<(Vec<BemStep>, CgState)> {
+        self.run_each(method, controls, set, &mut |_, _| Ok(()))
+    }
+
+    /// [`Problem::run_with`], handing each converged step and its state (pressures,
+    /// deflections, gaps) to `on_step` before the next one starts: a caller that keeps every
+    /// step's fields copies them there; an error from `on_step` stops the run.
+    pub fn run_each(
+        &mut self,
+        method: Method,
         controls: &[Control],
         set: &CgSettings,
         on_step: &mut dyn FnMut(&BemStep, &CgState) -> Result<()>,
@@ -134,7 +156,7 @@ impl Problem {
         let mut state = CgState::new(self.cells());
         let mut steps = Vec::with_capacity(controls.len());
         for &c in controls {
-            let step = self.step(c, set, &mut state)?;
+            let step = self.step_with(method, c, set, &mut state)?;
             on_step(&step, &state)?;
             steps.push(step);
         }

@@ -11,7 +11,7 @@
 //! given; the tangent modulus E_t (hardening) is not in this model: use the FE for it.
 //! Plane strain (`Space::TwoD`) uses the section y = L/2 with forces for the full depth L.
 
-use super::cg::{CgState, Control};
+use super::cg::{CgState, Control, Method};
 use super::drivers::{BemStep, Problem};
 use super::profile::{mid_profile, profile_problem};
 use super::{Boundary, CgSettings};
@@ -120,7 +120,7 @@ impl BemSolver {
 
     /// [`BemSolver::solve_detailed`], handing each converged step and its fields (pressures,
     /// deflections and gaps on the `rows × cols` cells) to `on_step` as it is reached
-    /// ([`Problem::run_with`]).
+    /// ([`Problem::run_each`]).
     pub fn solve_with(
         &self,
         case: &ContactCase,
@@ -154,7 +154,7 @@ impl BemSolver {
             Schedule::Loads(w) => w.iter().map(|w| Control::Load(w / depth)).collect(),
         };
         require(!controls.is_empty(), "steps", 0, "the schedule needs at least one step")?;
-        let (steps, state) = problem.run_with(&controls, &set, on_step)?;
+        let (steps, state) = problem.run_each(Method::default(), &controls, &set, on_step)?;
         let points = steps
             .iter()
             .map(|s| ForcePoint {

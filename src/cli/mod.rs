@@ -1,5 +1,7 @@
 //! Subcommands and the flags they share.
 
+pub mod adhesion_args;
+pub mod adhesive;
 pub mod analyse;
 pub mod bem_args;
 pub mod bench;
@@ -17,6 +19,7 @@ pub mod output;
 pub mod response;
 pub mod static_cmd;
 pub mod study;
+pub mod study_shard;
 pub mod surface;
 pub mod surface_file;
 
@@ -45,8 +48,23 @@ pub struct Cli {
 /// as an unknown flag).
 pub fn parse() -> Cli {
     use clap::{CommandFactory, FromArgMatches};
-    let matches = negative_numbers(Cli::command()).get_matches();
-    Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
+    let cmd = negative_numbers(Cli::command());
+    let matches = cmd.clone().get_matches();
+    let mut cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    if let (Command::Static(s), Some(("static", m)), Some(sub)) =
+        (&mut cli.command, matches.subcommand(), cmd.find_subcommand("static"))
+    {
+        s.given = given_flags(sub, m);
+    }
+    cli
+}
+
+/// The long flags of `cmd` given on the command line (not defaulted), as `--name`.
+pub fn given_flags(cmd: &clap::Command, m: &clap::ArgMatches) -> Vec<String> {
+    cmd.get_arguments()
+        .filter(|a| m.value_source(a.get_id().as_str()) == Some(clap::parser::ValueSource::CommandLine))
+        .filter_map(|a| a.get_long().map(|l| format!("--{l}")))
+        .collect()
 }
 
 /// `cmd` with every flag that takes one value accepting a value that starts with '-', in
@@ -93,11 +111,12 @@ pub enum Command {
 
 /// Library field → command-line flag, where they differ: the one place the CLI renames the
 /// fields that library errors name.
-pub const FLAG_OF_FIELD: [(&str, &str); 4] = [
+pub const FLAG_OF_FIELD: [(&str, &str); 5] = [
     ("fractal_dimension", "--dimension"),
     ("yield_strength", "--yield"),
     ("tangent_modulus", "--tangent"),
     ("delta_max", "--delta-max"),
+    ("max_step", "--max-step"),
 ];
 
 /// The one-line text of an error for `error: ...`: the whole chain, with each library field
@@ -115,7 +134,7 @@ pub fn error_line(e: &anyhow::Error) -> String {
         }
         msg.push_str(&text);
     }
-    let mut msg = msg.replace('\n', " | ");
+    let mut msg = roughcontact::error::shorten_numbers(&msg.replace('\n', " | "));
     for cause in e.chain() {
         if let Some(roughcontact::Error::InvalidParameter { name, .. }) =
             cause.downcast_ref::<roughcontact::Error>().map(roughcontact::Error::root)
@@ -130,6 +149,7 @@ pub fn error_line(e: &anyhow::Error) -> String {
 }
 
 pub fn run(cli: Cli) -> Result<()> {
+    roughcontact::budget::set_memory_limit(cli.limits.budget().max_bytes);
     limits::check(&cli.command, &cli.limits)?;
     let limits = cli.limits;
     match cli.command {
