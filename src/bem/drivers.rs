@@ -130,7 +130,7 @@ impl Problem {
     /// Step through `controls`, each from the previous solution. Returns the steps and the
     /// final state (pressures, deflections, gaps).
     pub fn run(&mut self, controls: &[Control], set: &CgSettings) -> Result<(Vec<BemStep>, CgState)> {
-        self.run_each(Method::default(), controls, set, &mut |_, _| Ok(()))
+        self.run_with(Method::default(), controls, set)
     }
 
     /// [`Problem::run`] by the given CG variant.

@@ -120,7 +120,7 @@ impl BemSolver {
 
     /// [`BemSolver::solve_detailed`], handing each converged step and its fields (pressures,
     /// deflections and gaps on the `rows × cols` cells) to `on_step` as it is reached
-    /// ([`Problem::run_with`]).
+    /// ([`Problem::run_each`]).
     pub fn solve_with(
         &self,
         case: &ContactCase,

@@ -37,12 +37,12 @@ pub enum SpectralAmplitude {
     Prefactor(f64),
 }
 
+/// Default rms height Rq (m) of a spectral surface (CLI `--rq`, Python `rq=`).
+pub const DEFAULT_RQ: f64 = 1e-9;
+
 /// The admissible rms heights (m) of [`SpectralAmplitude::Rq`]: the surface is synthesised
 /// with unit Rq and multiplied by Rq, which keeps Rq exactly (to rounding) in this range.
 pub const RQ_RANGE: [f64; 2] = [1e-100, 1e100];
-
-/// Default rms height Rq (m) of a spectral surface (CLI `--rq`, Python `rq=`).
-pub const DEFAULT_RQ: f64 = 1e-9;
 
 /// Parameters of an isotropic spectral surface.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
