@@ -157,6 +157,8 @@ pub fn run_maps(cfg: &StudyConfig, spec: &MapSpec, res: &StudyResults, out: &Out
         // A failed map is kept as a failure, never as an empty map; the other cases still run.
         let (m, o) = match computed {
             Ok(r) => r,
+            // A stage missing from a reuse-only directory (a merge, a status) is not a failure.
+            Err(e) if matches!(e.root(), crate::error::Error::NotFound { what: "stored stage", .. }) => return Err(e),
             Err(e) => {
                 r.failures.push(e.to_string());
                 continue;
