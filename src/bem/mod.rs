@@ -12,6 +12,9 @@
 //! the `ContactSolver`. Equations: docs/theory.md §2.1; Johnson, Contact Mechanics
 //! (1985), ch. 3 and 13.
 
+pub mod adhesion;
+pub mod adhesive;
+pub mod adhesive_sweep;
 pub mod cg;
 pub mod drivers;
 pub mod fft;
@@ -20,6 +23,8 @@ pub mod kernel;
 pub mod profile;
 pub mod solver;
 
+pub use adhesion::AdhesionLaw;
+pub use adhesive_sweep::{AdhesiveSweep, Branch};
 pub use cg::{CgReport, CgSettings, CgState, Control};
 pub use drivers::{BemStep, Problem};
 pub use solver::{BemOptions, BemResult, BemSolver, HARDNESS_FACTOR};

@@ -9,6 +9,9 @@
 //! given; the tangent modulus E_t (hardening) is not in this model: use the FE for it.
 //! Plane strain (`Space::TwoD`) uses the section y = L/2 with forces for the full depth L.
 
+use super::adhesion::AdhesionLaw;
+use super::adhesive::AdhesiveSettings;
+use super::adhesive_sweep::{sweep, AdhesiveSweep};
 use super::drivers::{BemStep, Problem};
 use super::profile::{mid_profile, profile_problem};
 use super::{Boundary, CgSettings};
@@ -16,6 +19,9 @@ use crate::error::{require, Result};
 use crate::fe::{ContactCase, ContactSolver, ForceCurve, ForcePoint, Material, Space, WorkDir};
 use crate::surface::HeightMap;
 use std::time::Instant;
+
+/// Outer (convex-concave) iterations allowed per adhesive state.
+pub const ADHESION_MAX_OUTER: usize = 5000;
 
 /// H / Y of the pressure cap derived from a yield strength.
 pub const HARDNESS_FACTOR: f64 = 2.8;
@@ -29,11 +35,22 @@ pub struct BemOptions {
     pub max_iterations: usize,
     /// Pressure cap H (Pa); None: from the material (∞ if elastic, HARDNESS_FACTOR · Y if not).
     pub hardness: Option<f64>,
+    /// Adhesive interaction law ([`super::adhesive_sweep`]); None: no adhesion.
+    pub adhesion: Option<AdhesionLaw>,
+    /// After the approach to δ_max, go back down until the surfaces separate.
+    pub retract: bool,
 }
 
 impl Default for BemOptions {
     fn default() -> Self {
-        BemOptions { boundary: Boundary::Periodic, tolerance: 1e-11, max_iterations: 20_000, hardness: None }
+        BemOptions {
+            boundary: Boundary::Periodic,
+            tolerance: 1e-11,
+            max_iterations: 20_000,
+            hardness: None,
+            adhesion: None,
+            retract: false,
+        }
     }
 }
 
@@ -50,6 +67,11 @@ pub struct BemResult {
     pub cols: usize,
     /// The cap used (Pa; ∞ when elastic).
     pub hardness: f64,
+    /// The adhesive (or approach-retract) sweep, with its rows in `steps` and `curve`; forces
+    /// and areas per unit depth for a profile (the curve's are for the depth L).
+    pub sweep: Option<AdhesiveSweep>,
+    /// Multiplier from the sweep's forces and areas to the curve's (the depth L for a profile).
+    pub depth: f64,
 }
 
 /// The FFT boundary-element solver.
@@ -110,6 +132,43 @@ impl BemSolver {
         };
         let set =
             CgSettings { tolerance: self.options.tolerance, max_iterations: self.options.max_iterations, hardness };
+        if self.options.adhesion.is_some() || self.options.retract {
+            require(loads.is_none(), "load", "given", "adhesion and --retract run in displacement control: give the δ schedule, not loads")?;
+            case.validate()?;
+            let law = self.options.adhesion.unwrap_or(AdhesionLaw::Maugis { work: 0.0, stress: 1.0 });
+            law.validate_on(e_star, map.spacing())?;
+            let adhesive = AdhesiveSettings { cg: set, tolerance: self.options.tolerance, max_outer: ADHESION_MAX_OUTER };
+            let sw = sweep(&mut problem, &law, case.delta_max, case.steps, self.options.retract, &adhesive)?;
+            let steps: Vec<BemStep> = sw
+                .steps
+                .iter()
+                .map(|s| {
+                    let r = &s.report;
+                    BemStep {
+                        delta: r.delta,
+                        force: r.force,
+                        contact_points: r.contact_points,
+                        plastic_points: r.plastic_points,
+                        contact_area: s.contact_area,
+                        contact_fraction: r.contact_points as f64 / problem.cells() as f64,
+                        iterations: r.iterations,
+                        residual: r.residual,
+                    }
+                })
+                .collect();
+            let curve = self.curve(&steps, depth, case, &problem, start);
+            return Ok(BemResult {
+                curve,
+                steps,
+                pressure: sw.pressure_at_max.clone(),
+                gap: sw.gap_at_max.clone(),
+                rows: problem.rows,
+                cols: problem.cols,
+                hardness,
+                sweep: Some(sw),
+                depth,
+            });
+        }
         let (steps, state) = match loads {
             None => {
                 case.validate()?;
@@ -117,6 +176,21 @@ impl BemSolver {
             }
             Some(w) => problem.load_control(&w.iter().map(|w| w / depth).collect::<Vec<_>>(), &set)?,
         };
+        let curve = self.curve(&steps, depth, case, &problem, start);
+        Ok(BemResult {
+            curve,
+            steps,
+            pressure: state.p,
+            gap: state.g,
+            rows: problem.rows,
+            cols: problem.cols,
+            hardness,
+            sweep: None,
+            depth,
+        })
+    }
+
+    fn curve(&self, steps: &[BemStep], depth: f64, case: &ContactCase, problem: &Problem, start: Instant) -> ForceCurve {
         let points = steps
             .iter()
             .map(|s| ForcePoint {
@@ -126,25 +200,21 @@ impl BemSolver {
                 contact_area: Some(s.contact_area * depth),
             })
             .collect();
-        let curve = ForceCurve {
+        let length = case.surface.length;
+        let mut bytes = super::drivers::estimate_bytes(problem.rows, problem.cols, problem.boundary);
+        if self.options.adhesion.is_some() || self.options.retract {
+            bytes += 4 * 8 * problem.cells() as u64;
+        }
+        ForceCurve {
             solver: "bem".into(),
             points,
             length,
             nominal_area: length * length,
-            e_star,
+            e_star: case.material.e_star(),
             dofs: problem.cells(),
             seconds: start.elapsed().as_secs_f64(),
-            peak_memory_bytes: Some(super::drivers::estimate_bytes(problem.rows, problem.cols, problem.boundary)),
-        };
-        Ok(BemResult {
-            curve,
-            steps,
-            pressure: state.p,
-            gap: state.g,
-            rows: problem.rows,
-            cols: problem.cols,
-            hardness,
-        })
+            peak_memory_bytes: Some(bytes),
+        }
     }
 }
 

@@ -1,9 +1,9 @@
 //! The `static --solver bem` flags and run: boundary, CG tolerance, load control, pressure cap,
 //! and the pressure and gap maps (PNG) at the last step.
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
-use roughcontact::bem::{BemOptions, BemResult, BemSolver, Boundary, HARDNESS_FACTOR};
+use roughcontact::bem::{AdhesionLaw, BemOptions, BemResult, BemSolver, Boundary, HARDNESS_FACTOR};
 use roughcontact::fe::{ContactCase, Material};
 use roughcontact::plot::png_map::heat_map_png;
 use roughcontact::report::OutputDir;
@@ -33,6 +33,79 @@ pub struct BemArgs {
     /// BEM: pressure cap H (Pa); default ∞ for --material elastic, 2.8 Y for bilinear.
     #[arg(long, allow_negative_numbers = true)]
     pub hardness: Option<f64>,
+    /// BEM: adhesive interaction law (maugis: --work, --stress; exponential: --work, --range).
+    #[arg(long, value_enum)]
+    pub adhesion: Option<AdhesionArg>,
+    /// BEM adhesion: work of adhesion w (J/m², >= 0).
+    #[arg(long, allow_negative_numbers = true)]
+    pub work: Option<f64>,
+    /// BEM adhesion (maugis): cohesive stress σ₀ (Pa); the range is h₀ = w/σ₀.
+    #[arg(long, allow_negative_numbers = true)]
+    pub stress: Option<f64>,
+    /// BEM adhesion (exponential): decay length ρ of the energy -w e^(-g/ρ) (m).
+    #[arg(long, allow_negative_numbers = true)]
+    pub range: Option<f64>,
+    /// BEM: after the approach to --delta-max, go back down until the surfaces separate.
+    #[arg(long)]
+    pub retract: bool,
+}
+
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AdhesionArg {
+    /// Maugis-Dugdale: constant attraction σ₀ up to the gap h₀ = w/σ₀.
+    Maugis,
+    /// Exponential: energy -w e^(-g/ρ) (Tamaas's form).
+    Exponential,
+}
+
+impl BemArgs {
+    /// The adhesive law of the flags, or None; a one-line error for a missing or stray flag.
+    pub fn law(&self) -> Result<Option<AdhesionLaw>> {
+        let Some(kind) = self.adhesion else {
+            for (flag, v) in [("--work", self.work), ("--stress", self.stress), ("--range", self.range)] {
+                if v.is_some() {
+                    bail!("{flag} is a parameter of --adhesion: give --adhesion maugis or exponential");
+                }
+            }
+            return Ok(None);
+        };
+        let Some(work) = self.work else { bail!("--adhesion needs --work W (J/m²)") };
+        let law = match kind {
+            AdhesionArg::Maugis => {
+                if self.range.is_some() {
+                    bail!("--range is for --adhesion exponential; maugis takes --stress (h₀ = w/σ₀)");
+                }
+                let Some(stress) = self.stress else { bail!("--adhesion maugis needs --stress S0 (Pa)") };
+                AdhesionLaw::Maugis { work, stress }
+            }
+            AdhesionArg::Exponential => {
+                if self.stress.is_some() {
+                    bail!("--stress is for --adhesion maugis; exponential takes --range RHO (m)");
+                }
+                let Some(range) = self.range else { bail!("--adhesion exponential needs --range RHO (m)") };
+                AdhesionLaw::Exponential { work, range }
+            }
+        };
+        law.validate()?;
+        Ok(Some(law))
+    }
+
+    /// Whether any adhesion or retract flag is given (they need --solver bem).
+    pub fn adhesive_flag(&self) -> Option<&'static str> {
+        if self.adhesion.is_some() {
+            Some("--adhesion")
+        } else if self.retract {
+            Some("--retract")
+        } else if self.work.is_some() {
+            Some("--work")
+        } else if self.stress.is_some() {
+            Some("--stress")
+        } else if self.range.is_some() {
+            Some("--range")
+        } else {
+            None
+        }
+    }
 }
 
 /// Solve with the BEM; writes pressure.png and gap.png (3D) into `dir`. Returns the result,
@@ -42,7 +115,15 @@ pub fn solve(a: &BemArgs, case: &ContactCase, dir: &OutputDir) -> Result<(BemRes
         BoundaryArg::Periodic => Boundary::Periodic,
         BoundaryArg::Free => Boundary::Free,
     };
-    let options = BemOptions { boundary, tolerance: a.tolerance, hardness: a.hardness, ..BemOptions::default() };
+    let adhesion = a.law()?;
+    let options = BemOptions {
+        boundary,
+        tolerance: a.tolerance,
+        hardness: a.hardness,
+        adhesion,
+        retract: a.retract,
+        ..BemOptions::default()
+    };
     let solver = BemSolver::new(options);
     let result = solver.solve_detailed(case, a.load.as_deref())?;
     let note = match (a.hardness, case.material) {
@@ -54,11 +135,15 @@ pub fn solve(a: &BemArgs, case: &ContactCase, dir: &OutputDir) -> Result<(BemRes
         ),
     };
     let mut files = Vec::new();
+    let mut maps = vec![
+        ("pressure.png", &result.pressure, if result.sweep.is_some() { "net pressure at δ_max (tension < 0)" } else { "pressure at the last step" }, "Pa"),
+        ("gap.png", &result.gap, if result.sweep.is_some() { "gap at δ_max" } else { "gap at the last step" }, "m"),
+    ];
+    if let Some(p) = result.sweep.as_ref().and_then(|s| s.pressure_at_pull_off.as_ref()) {
+        maps.push(("pressure_pull_off.png", p, "net pressure at the pull-off force (tension < 0)", "Pa"));
+    }
     if result.rows > 1 {
-        for (name, values, title, unit) in [
-            ("pressure.png", &result.pressure, "pressure at the last step", "Pa"),
-            ("gap.png", &result.gap, "gap at the last step", "m"),
-        ] {
+        for (name, values, title, unit) in maps {
             let path = dir.file(name);
             heat_map_png(&path, result.rows, result.cols, values, title, unit)
                 .with_context(|| format!("writing {name}"))?;
@@ -68,8 +153,36 @@ pub fn solve(a: &BemArgs, case: &ContactCase, dir: &OutputDir) -> Result<(BemRes
     Ok((result, files, note))
 }
 
-/// The per-step BEM extras for the JSON curve.
+/// The per-step BEM extras for the JSON curve (with `branch` and `attractive_area` of an
+/// adhesive or retract sweep).
 pub fn step_json(result: &BemResult, i: usize) -> serde_json::Value {
     let s = &result.steps[i];
-    json!({"contact_fraction": s.contact_fraction, "cg_iterations": s.iterations, "plastic_points": s.plastic_points})
+    let mut v = json!({"contact_fraction": s.contact_fraction, "cg_iterations": s.iterations, "plastic_points": s.plastic_points});
+    if let (Some(sw), Some(o)) = (&result.sweep, v.as_object_mut()) {
+        let st = &sw.steps[i];
+        o.insert("branch".into(), json!(st.branch.name()));
+        o.insert("attractive_area".into(), json!(st.attractive_area * result.depth));
+        o.insert("adhesion_iterations".into(), json!(st.report.outer));
+    }
+    v
+}
+
+/// The sweep's top-level JSON keys: pull_off_force, jump_in, pull_off, hysteresis_energy
+/// (forces and energies for the depth L on a profile).
+pub fn sweep_json(result: &BemResult, law: Option<&AdhesionLaw>, e_star: f64) -> serde_json::Value {
+    let Some(sw) = &result.sweep else { return json!({}) };
+    let d = result.depth;
+    let events = |ev: &[roughcontact::bem::adhesive_sweep::Event]| -> Vec<serde_json::Value> {
+        ev.iter()
+            .map(|e| json!({"delta": e.delta, "force": e.force * d, "force_before": e.force_before * d, "patches_before": e.patches_before, "patches_after": e.patches_after}))
+            .collect()
+    };
+    json!({
+        "pull_off_force": sw.pull_off_force.map(|f| f * d),
+        "jump_in": events(&sw.jump_in),
+        "pull_off": events(&sw.pull_off),
+        "hysteresis_energy": sw.hysteresis_energy.map(|w| w * d),
+        "loop_mismatch": sw.loop_mismatch.map(|w| w * d),
+        "adhesion": law.map(|l| json!({"law": l.name(), "work": l.work(), "peak_stress": l.peak_stress(), "range": l.range(), "cohesive_length": l.cohesive_length(e_star)})),
+    })
 }

@@ -70,6 +70,13 @@ pub struct StaticCmd {
 
 pub fn run(a: StaticCmd) -> Result<()> {
     a.out.check()?;
+    if a.solver != SolverArg::Bem {
+        if let Some(flag) = a.bem.adhesive_flag() {
+            let name = format!("{:?}", a.solver).to_lowercase();
+            bail!("{flag} is for --solver bem: the {name} solver has no adhesive law or retract sweep");
+        }
+    }
+    let law = a.bem.law()?;
     if !(a.fit_from >= 0.0 && a.fit_from < a.fit_to && a.fit_to <= 1.0) {
         bail!("invalid fit window --fit-from {} --fit-to {}: need 0 <= from < to <= 1", a.fit_from, a.fit_to);
     }
@@ -96,17 +103,27 @@ pub fn run(a: StaticCmd) -> Result<()> {
         case.delta_max
     };
     let window = (a.fit_from * top, a.fit_to * top);
+    // With a sweep, the fit is over the approach rows only.
+    let sweep = bem.as_ref().and_then(|(r, _, _)| r.sweep.as_ref());
+    let approach = |i: usize| sweep.is_none_or(|s| s.steps[i].branch == roughcontact::bem::Branch::Approach);
     let fitted: Vec<(f64, f64)> = curve
         .points
         .iter()
         .zip(&norm)
-        .filter(|(p, _)| p.delta >= window.0 * (1.0 - 1e-12) && p.delta <= window.1 * (1.0 + 1e-12))
-        .map(|(_, n)| *n)
+        .enumerate()
+        .filter(|(i, (p, _))| {
+            approach(*i) && p.delta >= window.0 * (1.0 - 1e-12) && p.delta <= window.1 * (1.0 + 1e-12)
+        })
+        .map(|(_, (_, n))| *n)
         .collect();
     let fit = roughcontact::fit::power_law(&fitted);
     let extra: Option<Vec<[f64; 2]>> =
         bem.as_ref().map(|(r, _, _)| r.steps.iter().map(|s| [s.contact_fraction, s.iterations as f64]).collect());
-    let mut files = write_files(&dir, &curve, &norm, &fitted, fit.as_ref(), extra.as_deref())?.to_vec();
+    let adhesive: Option<Vec<(&'static str, f64)>> = bem.as_ref().and_then(|(r, _, _)| {
+        r.sweep.as_ref().map(|s| s.steps.iter().map(|st| (st.branch.name(), st.attractive_area * r.depth)).collect())
+    });
+    let mut files =
+        write_files(&dir, &curve, &norm, &fitted, fit.as_ref(), extra.as_deref(), adhesive.as_deref())?;
     if let Some((_, maps, _)) = &bem {
         files.extend(maps.iter().cloned());
     }
@@ -142,7 +159,7 @@ pub fn run(a: StaticCmd) -> Result<()> {
     let fit_json = fit
         .as_ref()
         .map(|f| json!({"k": f.k, "n": f.n, "r2": f.r2, "k_ci": f.k_ci, "n_ci": f.n_ci, "points": f.points}));
-    let v = json!({
+    let mut v = json!({
         "curve": curve_json,
         "fit": fit_json,
         "fit_window": {"delta_from": window.0, "delta_to": window.1},
@@ -157,7 +174,20 @@ pub fn run(a: StaticCmd) -> Result<()> {
         "provenance": provenance,
         "bem": bem.as_ref().map(|(r, _, note)| json!({"boundary": format!("{:?}", a.bem.boundary).to_lowercase(), "tolerance": a.bem.tolerance, "hardness": if r.hardness.is_finite() { Some(r.hardness) } else { None }, "plastic_model": note})),
     });
-    a.out.emit(&v, &human(&curve, &space_note, window, fit.as_ref(), &files));
+    let mut text = human(&curve, &space_note, window, fit.as_ref(), &files);
+    if let (Some((r, _, _)), Some(o)) = (&bem, v.as_object_mut()) {
+        if r.sweep.is_some() {
+            let extra = bem_args::sweep_json(r, law.as_ref(), case.material.e_star());
+            if let Some(e) = extra.as_object() {
+                o.extend(e.clone());
+            }
+            text.push_str(&format!(
+                "adhesion: pull-off force {}, hysteresis energy {}, {} jump-in and {} pull-off events\n",
+                extra["pull_off_force"], extra["hysteresis_energy"], extra["jump_in"].as_array().map_or(0, |a| a.len()), extra["pull_off"].as_array().map_or(0, |a| a.len())
+            ));
+        }
+    }
+    a.out.emit(&v, &text);
     Ok(())
 }
 
@@ -203,7 +233,8 @@ fn write_files(
     fitted: &[(f64, f64)],
     fit: Option<&PowerLaw>,
     extra: Option<&[[f64; 2]]>,
-) -> Result<[String; 2]> {
+    adhesive: Option<&[(&'static str, f64)]>,
+) -> Result<Vec<String>> {
     let rows: Vec<Vec<f64>> = curve
         .points
         .iter()
@@ -222,6 +253,21 @@ fn write_files(
     if extra.is_some() {
         header.extend(["contact_fraction", "cg_iterations"]);
     }
+    // An adhesive or retract sweep: the loop P(δ) on linear axes, approach and retract.
+    let loop_svg = match adhesive {
+        Some(rows) => {
+            let mut plot = LinePlot::new(&format!("P(δ), {} solver, approach and retract", curve.solver), "δ (m)", "P (N)");
+            for (k, branch) in ["approach", "retract"].into_iter().enumerate() {
+                let pts: Vec<(f64, f64)> =
+                    curve.points.iter().zip(rows).filter(|(_, r)| r.0 == branch).map(|(p, _)| (p.delta, p.force)).collect();
+                if !pts.is_empty() {
+                    plot.add(branch, pts, Style::Solid, k);
+                }
+            }
+            Some(plot.to_svg()?)
+        }
+        None => None,
+    };
     let positive: Vec<(f64, f64)> = norm.iter().cloned().filter(|p| p.0 > 0.0 && p.1 > 0.0).collect();
     let mut plot =
         LinePlot::new(&format!("P*(δ*), {} solver", curve.solver), "δ* = δ / L", "P* = P / (A₀ E')").log_log();
@@ -232,9 +278,33 @@ fn write_files(
     }
     // The figure is rendered (its data checked) before any file is written.
     let svg_text = plot.to_svg()?;
-    let csv = dir.write_csv("force.csv", &header, &rows)?;
+    let csv = match adhesive {
+        None => dir.write_csv("force.csv", &header, &rows)?,
+        Some(extra) => {
+            // The numeric columns, then `branch` (text) and `attractive_area`.
+            let mut numeric = rows.clone();
+            for (row, e) in numeric.iter_mut().zip(extra) {
+                row.push(e.1);
+            }
+            let mut all = header.clone();
+            all.push("attractive_area");
+            roughcontact::report::check_finite("force.csv", &all, &numeric)?;
+            header.extend(["branch", "attractive_area"]);
+            let mut text = header.join(",");
+            text.push('\n');
+            for (row, e) in rows.iter().zip(extra) {
+                let cells: Vec<String> = row.iter().map(|v| format!("{v:e}")).collect();
+                text.push_str(&format!("{},{},{:e}\n", cells.join(","), e.0, e.1));
+            }
+            dir.write("force.csv", text.as_bytes())?
+        }
+    };
     let svg = dir.write("force.svg", svg_text.as_bytes())?;
-    Ok([csv.display().to_string(), svg.display().to_string()])
+    let mut out = vec![csv.display().to_string(), svg.display().to_string()];
+    if let Some(text) = loop_svg {
+        out.push(dir.write("force_loop.svg", text.as_bytes())?.display().to_string());
+    }
+    Ok(out)
 }
 
 /// The human-readable summary.

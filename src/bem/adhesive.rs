@@ -1,0 +1,223 @@
+//! One state of the adhesive contact of a rigid flat with a half-space at a given approach δ,
+//! from the previous state.
+//!
+//! Equations (docs/theory.md, adhesion). With the interaction energy φ(g) of
+//! [`super::adhesion`] per cell and the compliance K (u = K p), the surface deflection u
+//! minimises the total potential energy at fixed δ
+//!
+//!   Π(u) = ½ uᵀ K⁻¹ u + Σ_i φ(g_i),   g = u + s - δ ≥ 0   (times the cell area),
+//!
+//! whose stationarity conditions are: p = -σ(g) where g > 0 (tension, σ = φ' ≥ 0), and
+//! p = λ - σ(0), λ ≥ 0, where g = 0 (contact). φ is concave, so Π is not convex: it has several
+//! local minima (out of contact, in contact, patches on or off), and which one holds is the
+//! history: a step starts from the last step's state.
+//!
+//! Method: the convex-concave procedure (DCA: Pham Dinh Tao & Le Thi Hoai An 1997, Acta Math.
+//! Vietnam. 22; Yuille & Rangarajan 2003, Neural Comput. 15). Π = convex elastic part +
+//! concave interaction; each outer iteration k replaces φ by its tangent at the current gaps
+//! g^k, an upper bound of φ (concave), so the subproblem is convex and its minimiser lowers Π
+//! (Π(u^{k+1}) ≤ Π_k(u^{k+1}) ≤ Π_k(u^k) = Π(u^k)): the iteration is monotone and ends at a
+//! stationary point (a local minimum in practice) next to the start. With σ^k = σ(g^k) fixed,
+//! the subproblem is the non-adhesive contact of the repulsive part q = p + σ^k ≥ 0 with the
+//! shifted separation s' = s - K σ^k:
+//!
+//!   q ≥ 0,  g = K q + s' - δ ≥ 0,  q g = 0,
+//!
+//! solved by the constrained conjugate gradient of [`super::cg`] (Polonsky & Keer 1999), warm
+//! started from the last q. This holds for either boundary (periodic or free), since only
+//! products with K are needed (no K⁻¹). The pressure cap H acts on the net pressure of contact
+//! cells, p ≤ H, i.e. q ≤ H + σ(0). For the Maugis-Dugdale law σ^k only takes the values σ₀ and
+//! 0, so the iteration ends after finitely many outer steps, when the cohesive set
+//! {g ≤ h₀} is the same twice (the scheme of Bazrafshan, de Rooij, Valefi & Schipper 2017,
+//! Tribol. Int. 112, appears as DCA here); for the exponential law it converges linearly.
+//!
+//! Convergence test: the inner solve to the CG tolerance, and the outer one when
+//! ‖σ(g^{k+1}) - σ^k‖₂ ≤ tolerance · (‖p‖₂ + ‖σ^k‖₂) (the tension of the new gaps is the one
+//! used: the stationarity conditions hold to that residual), or σ unchanged.
+//!
+//! Cost per outer iteration: one FFT product for K σ^k and a warm-started CG solve (a few
+//! FFT products per cell-set change once the state is close). An instability (jump-in,
+//! pull-off, a patch that snaps in or off) is not a failure: the procedure is monotone in Π
+//! and walks to the next local minimum, usually in more outer iterations.
+//!
+//! With w = 0, σ ≡ 0, s' = s exactly and one inner solve: the non-adhesive solution bit for bit.
+
+use super::adhesion::AdhesionLaw;
+use super::cg::{solve, CgReport, CgSettings, CgState, Control};
+use super::Influence;
+use crate::error::{Error, Result};
+
+/// Settings of the adhesive solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdhesiveSettings {
+    /// The inner constrained CG (its `hardness` is the cap H on the net pressure).
+    pub cg: CgSettings,
+    /// Relative residual of the outer iteration (tension of the gaps against the one used).
+    pub tolerance: f64,
+    /// Outer iterations allowed per state.
+    pub max_outer: usize,
+}
+
+/// The fields of one adhesive state, the warm start of the next.
+#[derive(Debug, Clone)]
+pub struct AdhesiveState {
+    /// The inner state: `p` is the repulsive part q = p + σ, `g` the gaps.
+    pub cg: CgState,
+    /// The tension σ^k of the last inner solve (Pa).
+    pub sigma: Vec<f64>,
+    /// Whether any state has been solved (else the gaps are s - δ).
+    pub solved: bool,
+    shifted: Vec<f64>,
+    ksigma: Vec<f64>,
+    next: Vec<f64>,
+}
+
+impl AdhesiveState {
+    pub fn new(n: usize) -> AdhesiveState {
+        AdhesiveState {
+            cg: CgState::new(n),
+            sigma: vec![0.0; n],
+            solved: false,
+            shifted: vec![0.0; n],
+            ksigma: vec![0.0; n],
+            next: vec![0.0; n],
+        }
+    }
+
+    /// Net cell pressures p = q - σ (Pa; negative in tension).
+    pub fn pressure(&self) -> Vec<f64> {
+        self.cg.p.iter().zip(&self.sigma).map(|(q, s)| q - s).collect()
+    }
+
+    /// Bytes held by a state of n cells.
+    pub fn bytes(n: usize) -> u64 {
+        CgState::bytes(n) + 4 * 8 * n as u64
+    }
+}
+
+/// One converged adhesive state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdhesiveReport {
+    /// Approach δ (m; negative: the flat is pulled away from first touch).
+    pub delta: f64,
+    /// Net force A_cell Σ p (N; negative in tension).
+    pub force: f64,
+    /// Cells in contact (g = 0, q > 0).
+    pub contact_points: usize,
+    /// Cells in tension within the law's reach (p < 0, g ≤ [`AdhesionLaw::reach`]).
+    pub attractive_points: usize,
+    /// Cells at the cap.
+    pub plastic_points: usize,
+    /// CG iterations of all the inner solves.
+    pub iterations: usize,
+    /// Outer (DCA) iterations.
+    pub outer: usize,
+    /// Final outer residual.
+    pub residual: f64,
+}
+
+/// The adhesive state at approach `delta` from the warm start in `state`.
+pub fn solve_adhesive(
+    op: &mut Influence,
+    s: &[f64],
+    law: &AdhesionLaw,
+    delta: f64,
+    set: &AdhesiveSettings,
+    state: &mut AdhesiveState,
+) -> Result<AdhesiveReport> {
+    let n = s.len();
+    if state.sigma.len() != n {
+        *state = AdhesiveState::new(n);
+    }
+    // The gaps of the last state moved to the new approach (u unchanged).
+    if state.solved {
+        let shift = state.cg.approach - delta;
+        state.cg.g.iter_mut().for_each(|g| *g += shift);
+    } else {
+        state.cg.g.iter_mut().zip(s).for_each(|(g, s)| *g = s - delta);
+    }
+    let inner = CgSettings { hardness: set.cg.hardness + law.tension(0.0), ..set.cg };
+    for (sg, g) in state.sigma.iter_mut().zip(&state.cg.g) {
+        *sg = law.tension(*g);
+    }
+    let (mut iterations, mut outer) = (0usize, 0usize);
+    loop {
+        if state.sigma.iter().any(|&v| v != 0.0) {
+            op.conv.apply(&state.sigma, &mut state.ksigma)?;
+            for ((d, s), k) in state.shifted.iter_mut().zip(s).zip(&state.ksigma) {
+                *d = s - k;
+            }
+        } else {
+            state.shifted.copy_from_slice(s);
+        }
+        let r = solve(op, &state.shifted, Control::Approach(delta), &inner, &mut state.cg)?;
+        iterations += r.iterations;
+        state.solved = true;
+        let (mut change, mut sig, mut pres) = (0.0, 0.0, 0.0);
+        for i in 0..n {
+            let t = law.tension(state.cg.g[i]);
+            state.next[i] = t;
+            let d = t - state.sigma[i];
+            change += d * d;
+            sig += state.sigma[i] * state.sigma[i];
+            let p = state.cg.p[i] - state.sigma[i];
+            pres += p * p;
+        }
+        let scale = sig.sqrt() + pres.sqrt();
+        let residual = if scale > 0.0 { change.sqrt() / scale } else { 0.0 };
+        if !residual.is_finite() {
+            return Err(Error::Numerical { context: "bem adhesion".into(), detail: format!("residual {residual}") });
+        }
+        if change == 0.0 || residual <= set.tolerance {
+            return Ok(report(state, law, &r, set.cg.hardness, op.cell_area, iterations, outer, residual));
+        }
+        outer += 1;
+        if outer > set.max_outer {
+            return Err(Error::NotConverged {
+                method: "bem adhesion (convex-concave iteration)".into(),
+                detail: format!(
+                    "{} outer iterations at δ = {delta:e} m, tolerance {}, residual reached {residual:e}",
+                    set.max_outer, set.tolerance
+                ),
+            });
+        }
+        std::mem::swap(&mut state.sigma, &mut state.next);
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn report(
+    state: &AdhesiveState,
+    law: &AdhesionLaw,
+    cg: &CgReport,
+    hardness: f64,
+    area: f64,
+    iterations: usize,
+    outer: usize,
+    residual: f64,
+) -> AdhesiveReport {
+    let reach = law.reach();
+    // The net force is the inner one less the tension: exactly the inner force when σ ≡ 0.
+    let (mut tension, mut attractive, mut plastic) = (0.0, 0, 0);
+    for i in 0..state.sigma.len() {
+        let (q, g) = (state.cg.p[i], state.cg.g[i]);
+        let p = q - state.sigma[i];
+        tension += state.sigma[i];
+        if p < 0.0 && g <= reach {
+            attractive += 1;
+        }
+        if p >= hardness {
+            plastic += 1;
+        }
+    }
+    AdhesiveReport {
+        delta: cg.approach,
+        force: cg.force - tension * area,
+        contact_points: cg.contact_points,
+        attractive_points: attractive,
+        plastic_points: plastic,
+        iterations,
+        outer,
+        residual,
+    }
+}

@@ -1,0 +1,324 @@
+//! Adhesion in the half-space BEM (issue 30, part A): the Maugis-Dugdale sphere against its
+//! closed form, w → 0 against the non-adhesive solver bit for bit, the approach-retract loop
+//! of a rough surface on three grids, Tamaas's exponential-law solver on the same array, and
+//! the CLI's one-line errors.
+
+mod common;
+
+use roughcontact::bem::adhesive::AdhesiveSettings;
+use roughcontact::bem::adhesive_sweep::{sweep, AdhesiveSweep};
+use roughcontact::bem::{AdhesionLaw, BemOptions, BemSolver, Boundary, Branch, CgSettings, Problem};
+use roughcontact::fe::{ContactCase, Material, MeshSpec, Space};
+use roughcontact::reference::maugis::MaugisSphere;
+use roughcontact::surface::{HeightMap, SpectralAmplitude, SpectralParams, SurfaceKind};
+use std::f64::consts::PI;
+use std::process::Command;
+
+/// Maugis's units: K = 4E*/3 = 1, w = 1/π, R = 1, so that a, P and δ are Ā, P̄ and Δ.
+const E_STAR: f64 = 0.75;
+const R: f64 = 1.0;
+const W: f64 = 1.0 / PI;
+
+fn settings(tolerance: f64) -> AdhesiveSettings {
+    AdhesiveSettings {
+        cg: CgSettings { tolerance, max_iterations: 20_000, hardness: f64::INFINITY },
+        tolerance,
+        max_outer: 5000,
+    }
+}
+
+/// A paraboloid on cells × cells cells of the square [-half, half]², apex between cells; the
+/// heights are measured from the highest cell, `top` below the apex.
+fn sphere(cells: usize, half: f64) -> (Problem, f64, f64) {
+    let h = 2.0 * half / cells as f64;
+    let mut z = Vec::with_capacity(cells * cells);
+    for i in 0..cells {
+        for j in 0..cells {
+            let (x, y) = ((i as f64 + 0.5) * h - half, (j as f64 + 0.5) * h - half);
+            z.push(-(x * x + y * y) / (2.0 * R));
+        }
+    }
+    let top = z.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    (Problem::new(&z, cells, cells, (h, h), Boundary::Free, E_STAR, 1.0).unwrap(), top, h)
+}
+
+/// The sphere at Maugis parameter λ: the largest error of the force on both branches in
+/// contact against Maugis-Dugdale at the same δ, over |P̄_pull-off|, and the pull-off force
+/// against the closed form's minimum over the same δ samples and its exact minimum.
+fn maugis_errors(lambda: f64, cells: usize, half: f64, delta_max: f64, steps: usize) -> (f64, f64, f64, f64) {
+    let md = MaugisSphere::with_lambda(E_STAR, R, W, lambda);
+    let law = AdhesionLaw::Maugis { work: W, stress: md.stress };
+    let (mut problem, top, h) = sphere(cells, half);
+    let s = sweep(&mut problem, &law, delta_max, steps, true, &settings(1e-10)).unwrap();
+    let exact = md.pull_off_force();
+    let (mut worst, mut sampled) = (0.0f64, 0.0f64);
+    let mut smallest_radius = f64::INFINITY;
+    for st in s.steps.iter().filter(|st| st.report.contact_points > 0) {
+        // δ from the sphere's apex: the highest cell is `top` below it.
+        let Some(m) = md.force_at(st.report.delta + top) else { continue };
+        worst = worst.max((st.report.force - m.force).abs() / exact.abs());
+        if st.branch == Branch::Retract {
+            sampled = sampled.min(m.force);
+            smallest_radius = smallest_radius.min(m.a);
+        }
+    }
+    let pull_off = s.pull_off_force.unwrap();
+    eprintln!(
+        "λ = {lambda}: {} states, pull-off {pull_off:.5} (closed form {exact:.5}, sampled {sampled:.5}), worst curve error {worst:.4}, contact radius >= {:.1} cells, W_h = {:?}",
+        s.steps.len(),
+        smallest_radius / h,
+        s.hysteresis_energy
+    );
+    check_loop(&s);
+    (worst, (pull_off / sampled - 1.0).abs(), pull_off / (PI * W * R), exact / (PI * W * R))
+}
+
+/// The loop closes: the retract ends separated where the approach is separated too, with the
+/// same force.
+fn check_loop(s: &AdhesiveSweep) {
+    let first = s.steps.first().unwrap();
+    let last = s.steps.last().unwrap();
+    assert_eq!(last.branch, Branch::Retract);
+    assert_eq!(last.report.contact_points, 0);
+    assert_eq!(first.report.contact_points, 0);
+    assert_eq!(first.report.delta, last.report.delta);
+    let scale = s.steps.iter().map(|st| st.report.force.abs()).fold(0.0, f64::max);
+    assert!(s.loop_mismatch.unwrap() <= 1e-8 * scale, "{:?} of {scale}", s.loop_mismatch);
+    assert!(s.hysteresis_energy.unwrap() > 0.0);
+    assert_eq!(s.jump_in[0].patches_before, 0);
+    assert_eq!(s.pull_off.last().unwrap().patches_after, 0);
+}
+
+#[test]
+fn maugis_sphere_low_lambda_matches_the_closed_form() {
+    // λ = 0.3 (DMT side): cohesive zone out to c ≈ 2.5 at δ_max, grid ±2.8 of 96 cells.
+    let (worst, pull, p, exact) = maugis_errors(0.3, 96, 2.8, 1.2, 6);
+    assert!(worst < 0.02, "curve error {worst}");
+    assert!(pull < 0.02, "pull-off error {pull}");
+    assert!((p / exact - 1.0).abs() < 0.02, "{p} vs {exact}");
+    // Nearer DMT's -2 than JKR's -1.5.
+    assert!(p < -1.75, "{p}");
+}
+
+#[test]
+fn maugis_sphere_unit_lambda_matches_the_closed_form() {
+    // λ = 1: contact radius ≥ 29 cells at the pull-off force (h = 0.0306).
+    let (worst, pull, p, exact) = maugis_errors(1.0, 144, 2.2, 1.0, 5);
+    assert!(worst < 0.03, "curve error {worst}");
+    assert!(pull < 0.02, "pull-off error {pull}");
+    assert!((p / exact - 1.0).abs() < 0.025, "{p} vs {exact}");
+    assert!(p > -1.75 && p < -1.5, "{p}");
+}
+
+fn rough(n: usize, length: f64, rq: f64) -> HeightMap {
+    let p = SpectralParams {
+        hurst: 0.8,
+        length,
+        rolloff: length / 4.0,
+        cutoff: length / 8.0,
+        amplitude: SpectralAmplitude::Rq(rq),
+        seed: 5,
+    };
+    HeightMap::generate(&SurfaceKind::Spectral(p), n).unwrap()
+}
+
+/// Every `k`-th point of a height map (the same surface on a coarser grid).
+fn coarsen(map: &HeightMap, k: usize) -> HeightMap {
+    let n = (map.n - 1) / k + 1;
+    let mut z = Vec::with_capacity(n * n);
+    for i in 0..n {
+        for j in 0..n {
+            z.push(map.z[i * k * map.n + j * k]);
+        }
+    }
+    HeightMap { length: map.length, n, z, source: None }
+}
+
+fn case(map: HeightMap, delta_max: f64, steps: usize) -> ContactCase {
+    ContactCase {
+        surface: map,
+        space: Space::ThreeD,
+        mesh: MeshSpec::default(),
+        material: Material::Elastic { young: 1e6 * (1.0 - 0.25), poisson: 0.5 },
+        delta_max,
+        steps,
+    }
+}
+
+#[test]
+fn zero_work_is_the_non_adhesive_solver_to_the_last_digit() {
+    let c = case(rough(33, 1e-3, 1e-6), 2e-6, 5);
+    let plain = BemSolver::default().solve_detailed(&c, None).unwrap();
+    for law in [AdhesionLaw::Maugis { work: 0.0, stress: 1e3 }, AdhesionLaw::Exponential { work: 0.0, range: 1e-7 }] {
+        let opts = BemOptions { adhesion: Some(law), retract: true, ..BemOptions::default() };
+        let adh = BemSolver::new(opts).solve_detailed(&c, None).unwrap();
+        let sw = adh.sweep.as_ref().unwrap();
+        let approach: Vec<_> =
+            sw.steps.iter().filter(|s| s.branch == Branch::Approach && s.report.delta > 0.0).collect();
+        assert_eq!(approach.len(), plain.steps.len());
+        for (a, p) in approach.iter().zip(&plain.steps) {
+            assert_eq!(a.report.delta.to_bits(), p.delta.to_bits());
+            assert_eq!(a.report.force.to_bits(), p.force.to_bits(), "{law:?} at δ = {}", p.delta);
+            assert_eq!(a.report.contact_points, p.contact_points);
+        }
+        assert_eq!(adh.pressure, plain.pressure);
+        // Without adhesion the loop has no hysteresis beyond the solver's tolerance.
+        let top = plain.steps.last().unwrap().force * 2e-6;
+        assert!(sw.hysteresis_energy.unwrap().abs() < 1e-8 * top, "{:?}", sw.hysteresis_energy);
+        assert!(sw.pull_off_force.unwrap() >= 0.0);
+    }
+}
+
+/// The exponential law on a periodic rough surface, L = 1 mm, Rq = 1 µm, E* = 1 MPa:
+/// w = 2e-4 J/m², ρ = 0.1 µm (ℓ = E* ρ²/w = 50 µm, 1.6 cells of the coarsest grid).
+#[test]
+fn rough_loop_closes_and_its_hysteresis_converges_over_three_grids() {
+    let fine = rough(129, 1e-3, 1e-6);
+    let law = AdhesionLaw::Exponential { work: 2e-4, range: 1e-7 };
+    let mut energies = Vec::new();
+    for k in [4, 2, 1] {
+        let c = case(coarsen(&fine, k), 1.5e-6, 6);
+        let opts = BemOptions { adhesion: Some(law), retract: true, tolerance: 1e-10, ..BemOptions::default() };
+        let r = BemSolver::new(opts).solve_detailed(&c, None).unwrap();
+        let sw = r.sweep.unwrap();
+        check_loop(&sw);
+        let pull = sw.pull_off_force.unwrap();
+        assert!(pull < 0.0, "{pull}");
+        eprintln!(
+            "grid {}: {} states, W_h = {:e} J, pull-off {pull:e} N, {} jump-in and {} pull-off events",
+            c.surface.n - 1,
+            sw.steps.len(),
+            sw.hysteresis_energy.unwrap(),
+            sw.jump_in.len(),
+            sw.pull_off.len()
+        );
+        energies.push(sw.hysteresis_energy.unwrap());
+    }
+    let (d1, d2) = ((energies[1] - energies[0]).abs(), (energies[2] - energies[1]).abs());
+    eprintln!("hysteresis differences {d1:e}, {d2:e}");
+    assert!(d2 < d1, "not converging: {energies:?}");
+    assert!(d2 < 0.1 * energies[2].abs(), "{energies:?}");
+}
+
+fn roughcontact(args: &[&str], out: &std::path::Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_roughcontact")).args(args).arg("-o").arg(out).output().unwrap()
+}
+
+#[test]
+fn static_adhesive_retract_writes_the_contract_columns_and_keys() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = roughcontact(
+        &[
+            "static", "--solver", "bem", "--space", "3d", "--grid", "33", "--delta-max", "2e-9", "--steps", "4",
+            "--adhesion", "exponential", "--work", "0.02", "--range", "2e-10", "--retract", "--json",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["pull_off_force"].as_f64().unwrap() < 0.0, "{}", v["pull_off_force"]);
+    assert!(v["hysteresis_energy"].as_f64().unwrap() >= 0.0);
+    for key in ["jump_in", "pull_off"] {
+        let e = &v[key][0];
+        assert!(e["delta"].as_f64().is_some() && e["force"].as_f64().is_some(), "{key}: {v}");
+    }
+    let csv = std::fs::read_to_string(dir.path().join("force.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.starts_with("delta,force,delta_star,force_star,contact_nodes,contact_area"), "{header}");
+    assert!(header.ends_with(",branch,attractive_area"), "{header}");
+    assert!(csv.lines().any(|l| l.contains(",retract,")) && csv.lines().nth(1).unwrap().contains(",approach,"));
+    assert!(dir.path().join("pressure_pull_off.png").exists() && dir.path().join("force_loop.svg").exists());
+}
+
+#[test]
+fn bad_adhesion_input_gives_one_line_errors() {
+    let base = ["static", "--solver", "bem", "--space", "3d", "--grid", "33", "--delta-max", "2e-9", "--steps", "2"];
+    let cases: [(&[&str], &[&str]); 5] = [
+        (&["--adhesion", "maugis", "--work", "-1", "--stress", "1e6"], &["work", "-1"]),
+        (&["--adhesion", "exponential", "--work", "0.1", "--range", "0"], &["range", "0"]),
+        (&["--adhesion", "exponential", "--work", "0.02", "--range", "1e-11"], &["range", "cannot resolve"]),
+        (&["--adhesion", "maugis", "--work", "0.1"], &["--stress"]),
+        (&["--work", "0.1"], &["--adhesion"]),
+    ];
+    for (extra, words) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        let mut args: Vec<&str> = base.to_vec();
+        args.extend_from_slice(extra);
+        let o = roughcontact(&args, &out);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{extra:?}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.starts_with("error:"), "{err}");
+        for w in words {
+            assert!(err.contains(w), "{extra:?}: {err}");
+        }
+        assert!(!out.join("force.csv").exists());
+    }
+    // An FE solver has no adhesive law.
+    let dir = tempfile::tempdir().unwrap();
+    let o = roughcontact(&["static", "--grid", "8", "--adhesion", "maugis", "--work", "0.1", "--stress", "1e6"], &dir.path().join("o"));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.trim().lines().count() == 1 && err.contains("--solver bem"), "{err}");
+}
+
+/// The exponential law against Tamaas's `PolonskyKeerRey` with `ExponentialAdhesionFunctional`
+/// on the same 64² periodic array, in Tamaas's scaled units (L = 1, E* = 1): force and contact
+/// area along the approach.
+#[test]
+fn exponential_law_agrees_with_tamaas_on_a_periodic_array() {
+    let Some(python) = common::tamaas_python() else { return };
+    let map = rough(65, 1.0, 1e-2);
+    let n = 64;
+    let mut z = Vec::with_capacity(n * n);
+    for i in 0..n {
+        z.extend_from_slice(&map.z[i * 65..i * 65 + n]);
+    }
+    let (w, rho) = (2e-5, 2e-3);
+    let law = AdhesionLaw::Exponential { work: w, range: rho };
+    let h = 1.0 / n as f64;
+    law.validate_on(1.0, h).unwrap();
+    let mut problem = Problem::new(&z, n, n, (h, h), Boundary::Periodic, 1.0, 1.0).unwrap();
+    let s = sweep(&mut problem, &law, 0.01, 8, false, &settings(1e-12)).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let heights: Vec<String> = z.chunks(n).map(|r| r.iter().map(|v| format!("{v:e}")).collect::<Vec<_>>().join(",")).collect();
+    std::fs::write(dir.path().join("h.csv"), heights.join("\n")).unwrap();
+    let deltas: Vec<String> = s.steps.iter().map(|st| format!("{:e}", st.report.delta)).collect();
+    let script = format!(
+        r#"import numpy as np, tamaas as tm
+tm.set_log_level(tm.LogLevel.error)
+h = np.loadtxt("{dir}/h.csv", delimiter=",")
+model = tm.ModelFactory.createModel(tm.model_type.basic_2d, [1.0, 1.0], list(h.shape))
+model.E = 1.0
+model.nu = 0.0
+solver = tm.PolonskyKeerRey(model, h, 1e-12, tm.PolonskyKeerRey.gap, tm.PolonskyKeerRey.gap)
+adh = tm.ExponentialAdhesionFunctional(h)
+adh.parameters = {{"rho": {rho:e}, "surface_energy": {w:e}}}
+solver.addFunctionalTerm(adh)
+solver.max_iter = 100000
+full = h.max() - h.mean()
+for d in [{deltas}]:
+    solver.solve(full - d)
+    g = model.displacement - h
+    print(d, model.traction.mean(), int((g <= 0).sum()))
+"#,
+        dir = dir.path().display(),
+        deltas = deltas.join(", ")
+    );
+    let o = Command::new(&python).arg("-c").arg(&script).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let rows: Vec<Vec<f64>> =
+        text.lines().map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), s.steps.len());
+    let scale = s.steps.iter().map(|st| st.report.force.abs()).fold(0.0, f64::max);
+    let (mut df, mut da) = (0.0f64, 0.0f64);
+    for (st, t) in s.steps.iter().zip(&rows) {
+        let (force, cells) = (t[1], t[2] as usize);
+        df = df.max((st.report.force - force).abs() / scale);
+        da = da.max((st.report.contact_points as f64 - cells as f64).abs() / (n * n) as f64);
+        eprintln!("δ {:e}: P {:e} vs Tamaas {force:e}, contact {} vs {cells}", st.report.delta, st.report.force, st.report.contact_points);
+    }
+    eprintln!("largest force difference {df:e} of max |P|, contact area {da:e} of A0");
+    assert!(df < 1e-4 && da < 1e-4, "force {df:e}, area {da:e}");
+}
