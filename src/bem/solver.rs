@@ -8,6 +8,9 @@
 //! bilinear material's yield strength (Tabor 1951, "The Hardness of Metals": H ≈ 2.8 Y), or
 //! given; the tangent modulus E_t (hardening) is not in this model: use the FE for it.
 //! Plane strain (`Space::TwoD`) uses the section y = L/2 with forces for the full depth L.
+//! With an adhesive law or `retract` ([`BemOptions`]), the δ schedule is the approach-retract
+//! sweep of [`super::adhesive_sweep`] in displacement control (no load control), and the result
+//! carries the sweep (branches, events, hysteresis).
 
 use super::adhesion::AdhesionLaw;
 use super::adhesive::AdhesiveSettings;
