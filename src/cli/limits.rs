@@ -89,14 +89,7 @@ fn case_grid(c: &CaseArgs) -> f64 {
     }
 }
 
-/// The solve of a contact case by a solver of `model`: a meshed block (FE), or the surface of
-/// a half-space only.
-pub fn solve(model: Model, dim: f64, n: f64, refine: f64, layers: f64, order: f64, steps: f64) -> Estimate {
-    match model {
-        Model::Mesh => budget::contact(dim, n, refine, layers, order, steps),
-        Model::HalfSpace { padded } => budget::half_space(dim, n, steps, padded),
-    }
-}
+pub use roughcontact::study::estimate::solve;
 
 /// The model of `static`'s solver (`--solver`, and `--boundary` for the BEM).
 fn static_model(a: &super::static_cmd::StaticCmd) -> Model {
@@ -162,17 +155,37 @@ fn estimate(cmd: &Command) -> Estimate {
             Estimate::new(kept, a.periods as f64 * 200.0 * 7.0 * 60.0)
         }
         Command::Frc(a) => {
-            // A sweep integrates some hundred periods at each frequency, up and down.
+            // A sweep integrates some hundred periods at each frequency, up and down; a
+            // continuation starts from some hundred periods, then takes a few orbit
+            // evaluations per step over its λ range (at least the range in steps of
+            // --max-step, at most the continuation's point limit). Each period costs
+            // [`budget::orbit`] at the lowest frequency (and the damping) of the run.
             let curves = a.exponent.len().max(1) as f64;
+            let (lo, hi) = match a.continue_in {
+                super::frc::ContinueArg::Force => (a.force_min.unwrap_or(0.01), a.force_max.unwrap_or(0.3)),
+                super::frc::ContinueArg::Omega => (a.omega_min, a.omega_max),
+            };
+            let w = match a.continue_in {
+                super::frc::ContinueArg::Force => a.omega.unwrap_or(1.0),
+                super::frc::ContinueArg::Omega => a.omega_min,
+            };
+            let per = budget::orbit(w, a.damping);
+            let step = if a.max_step > 0.0 && a.max_step.is_finite() { a.max_step } else { 0.03 };
+            let range = if (hi - lo).is_finite() { (hi - lo).abs() } else { 1.0 };
+            let limit = roughcontact::dynamics::continuation::Settings::default().max_points as f64;
+            let orbits = if a.method == super::frc::MethodArg::Sweep {
+                2.0 * a.sweep_points as f64 * 300.0
+            } else {
+                300.0 + (3.0 * range / step).min(limit) * 2.0 * 5.0
+            };
             let points = if a.method == super::frc::MethodArg::Sweep { a.sweep_points as f64 } else { 1.0 };
-            budget::rows(2.0 * points * curves, 800.0, 300.0 * 200.0 * 7.0 * 60.0)
+            Estimate::new(2.0 * points * curves * 800.0, orbits * curves * per)
         }
-        Command::Fit(_)
-        | Command::Study(_)
-        | Command::Compare(_)
-        | Command::Bench(_)
-        | Command::Map(_)
-        | Command::Analyse(_) => Estimate::default(),
+        // The histogram: centres, counts and densities, a CSV row and a point of its figure
+        // per bin (the file itself is read within the memory limit by its reader).
+        Command::Analyse(a) => budget::rows(a.bins as f64, 24.0 + 80.0 + 120.0, 20.0),
+        Command::Map(a) => super::map::estimate(a),
+        Command::Fit(_) | Command::Study(_) | Command::Compare(_) | Command::Bench(_) => Estimate::default(),
     }
 }
 
@@ -184,39 +197,4 @@ pub fn check(cmd: &Command, limits: &LimitArgs) -> Result<()> {
 /// Refuse the run `what` when `e` exceeds the budget of `limits`.
 pub fn check_estimate(what: &str, e: Estimate, limits: &LimitArgs) -> Result<()> {
     Ok(limits.budget().check(what, e)?)
-}
-
-/// The estimate of `seeds` realisations of a study's surfaces and contact cases (the static
-/// stage: one surface and one solve per case and realisation, about 6 files each).
-pub fn study(cfg: &roughcontact::study::StudyConfig, seeds: usize, quick: bool) -> Estimate {
-    let mut total = Estimate::default();
-    let seeds = seeds as f64;
-    for spec in &cfg.case {
-        let Ok(i) = cfg.surface_index(&spec.surface) else { continue };
-        // The grid the solver gets (a measured file may keep its own grid for a half-space solver).
-        let n = cfg.grid_for(i, quick, &cfg.statics.solver) as f64;
-        let waves = match cfg.surface_kind(i, 0) {
-            Ok(SurfaceKind::Wm(p)) if p.waves().is_finite() => p.waves(),
-            _ => 1.0,
-        };
-        let dim = if cfg.statics.space == roughcontact::study::config::SpaceName::TwoD { 2.0 } else { 3.0 };
-        let m = &cfg.statics.mesh;
-        let (layers, steps) = if quick {
-            (m.layers.min(cfg.quick.layers), cfg.statics.steps.min(cfg.quick.steps))
-        } else {
-            (m.layers, cfg.statics.steps)
-        };
-        let model = roughcontact::solvers::model(&cfg.statics.solver);
-        let one = budget::surface(n, waves).then(solve(
-            model,
-            dim,
-            n,
-            m.refinement as f64,
-            layers as f64,
-            m.order as f64,
-            steps as f64,
-        ));
-        total = total.then(one.with_files(6.0).times(seeds));
-    }
-    total
 }

@@ -5,6 +5,8 @@
 use super::oscillator_args::{ModelArg, RestoringArg};
 use anyhow::{bail, Context, Result};
 use clap::Args;
+use roughcontact::budget::{self, Estimate};
+use roughcontact::dynamics::map::tracer::TraceSettings;
 use roughcontact::dynamics::map::{compute_auto_map, compute_map, Map, MapCurve, MapSettings};
 use roughcontact::dynamics::model::{Excitation, Oscillator};
 use roughcontact::plot::map::{save_map, MapBox};
@@ -47,8 +49,36 @@ pub struct MapCmd {
     /// Lines of constant Ω seeding the Taylor boundary (0: skip it).
     #[arg(long, default_value_t = 5)]
     pub taylor_lines: usize,
+    /// Adhesive law: frequencies of each sweep of the map's grid.
+    #[arg(long, default_value_t = 21)]
+    pub omega_points: usize,
+    /// Adhesive law: forcing levels of the map's grid, from --force-min to --force-max.
+    #[arg(long, default_value_t = 4)]
+    pub force_levels: usize,
+    #[command(flatten)]
+    pub adhesion: super::adhesion_args::AdhesionArgs,
     #[command(flatten)]
     pub out: super::OutputArgs,
+}
+
+/// The work of a map (before it runs): orbit evaluations ([`budget::orbit`] at the lowest Ω
+/// of the box) of the seeding FRC (its λ range in steps of --max-step, a few Newton
+/// iterations each, at most the continuation's point limit), of the fold, period-doubling
+/// and contact-loss curves (a handful, each at most [`TraceSettings::default`]'s point limit
+/// with its Newton iterations, a monodromy each), and of the Taylor lines (their force levels
+/// for both laws, then a curve each).
+pub fn estimate(a: &MapCmd) -> Estimate {
+    let per = budget::orbit(a.omega_min, a.damping);
+    let step = if a.max_step > 0.0 && a.max_step.is_finite() { a.max_step } else { 0.03 };
+    let range = if (a.omega_max - a.omega_min).is_finite() { (a.omega_max - a.omega_min).abs() } else { 1.0 };
+    let cs = roughcontact::dynamics::continuation::Settings::default();
+    let frc = (3.0 * range / step).min(cs.max_points as f64) * 2.0 * 5.0;
+    let ts = TraceSettings::default();
+    let per_curve = ts.max_points as f64 * ts.max_newton as f64 * 3.0;
+    let curves = 8.0 * per_curve;
+    let s = MapSettings::default();
+    let taylor = a.taylor_lines as f64 * (s.taylor_levels as f64 * 2.0 * 10.0 + 2.0 * per_curve);
+    Estimate::new(1e6 + 1e4 * a.taylor_lines as f64, (frc + curves + taylor) * per)
 }
 
 fn curve_rows(kind: f64, curves: &[MapCurve], rows: &mut Vec<Vec<f64>>) {
@@ -106,6 +136,18 @@ pub fn run(a: MapCmd) -> Result<()> {
     let osc =
         Oscillator { exponent: n, damping_ratio: a.damping, excitation, restoring: a.restoring.into(), omega: 1.0 };
     osc.validate()?;
+    if let Some(ad) = a.adhesion.law(a.restoring, n, &a.fit, from_fit.as_ref())? {
+        return super::adhesive::map(
+            &a.out,
+            osc,
+            ad,
+            (a.omega_min, a.omega_max),
+            a.omega_points,
+            (a.force_min, a.force_max),
+            a.force_levels,
+            from_fit.as_ref(),
+        );
+    }
     let s = MapSettings {
         omega_min: a.omega_min,
         omega_max: a.omega_max,
@@ -144,6 +186,7 @@ pub fn run(a: MapCmd) -> Result<()> {
         RestoringArg::Exact => "exact",
         RestoringArg::Taylor => "taylor",
         RestoringArg::Auto => "auto",
+        RestoringArg::Table => "table",
     });
     value["csv"] = json!(csv.display().to_string());
     value["figure"] = json!(svg.display().to_string());
