@@ -166,10 +166,8 @@ mod tests {
 
     #[test]
     fn the_stress_is_the_slope_of_the_energy() {
-        let laws = [
-            AdhesionLaw::Maugis { work: 0.1, stress: 2e6 },
-            AdhesionLaw::Exponential { work: 0.1, range: 3e-8 },
-        ];
+        let laws =
+            [AdhesionLaw::Maugis { work: 0.1, stress: 2e6 }, AdhesionLaw::Exponential { work: 0.1, range: 3e-8 }];
         for law in laws {
             assert_eq!(law.energy(0.0), -0.1);
             assert!(law.energy(1e-3).abs() < 1e-30);

@@ -270,9 +270,20 @@ pub fn count_patches(on: &[bool], rows: usize, cols: usize, periodic: bool) -> u
             if !on[i] {
                 continue;
             }
-            let right = if c + 1 < cols { Some(i + 1) } else if periodic && cols > 1 { Some(r * cols) } else { None };
-            let down =
-                if r + 1 < rows { Some(i + cols) } else if periodic && rows > 1 { Some(c) } else { None };
+            let right = if c + 1 < cols {
+                Some(i + 1)
+            } else if periodic && cols > 1 {
+                Some(r * cols)
+            } else {
+                None
+            };
+            let down = if r + 1 < rows {
+                Some(i + cols)
+            } else if periodic && rows > 1 {
+                Some(c)
+            } else {
+                None
+            };
             for j in [right, down].into_iter().flatten() {
                 if on[j] {
                     join(i, j, &mut parent);

@@ -143,11 +143,17 @@ impl BemSolver {
         let set =
             CgSettings { tolerance: self.options.tolerance, max_iterations: self.options.max_iterations, hardness };
         if self.options.adhesion.is_some() || self.options.retract {
-            require(loads.is_none(), "load", "given", "adhesion and --retract run in displacement control: give the δ schedule, not loads")?;
+            require(
+                loads.is_none(),
+                "load",
+                "given",
+                "adhesion and --retract run in displacement control: give the δ schedule, not loads",
+            )?;
             case.validate()?;
             let law = self.options.adhesion.unwrap_or(AdhesionLaw::Maugis { work: 0.0, stress: 1.0 });
             law.validate_on(e_star, map.spacing())?;
-            let adhesive = AdhesiveSettings { cg: set, tolerance: self.options.tolerance, max_outer: ADHESION_MAX_OUTER };
+            let adhesive =
+                AdhesiveSettings { cg: set, tolerance: self.options.tolerance, max_outer: ADHESION_MAX_OUTER };
             let sw = sweep(&mut problem, &law, case.delta_max, case.steps, self.options.retract, &adhesive)?;
             let steps: Vec<BemStep> = sw
                 .steps
@@ -200,7 +206,14 @@ impl BemSolver {
         })
     }
 
-    fn curve(&self, steps: &[BemStep], depth: f64, case: &ContactCase, problem: &Problem, start: Instant) -> ForceCurve {
+    fn curve(
+        &self,
+        steps: &[BemStep],
+        depth: f64,
+        case: &ContactCase,
+        problem: &Problem,
+        start: Instant,
+    ) -> ForceCurve {
         let points = steps
             .iter()
             .map(|s| ForcePoint {

@@ -136,8 +136,17 @@ pub fn solve(a: &BemArgs, case: &ContactCase, dir: &OutputDir) -> Result<(BemRes
     };
     let mut files = Vec::new();
     let mut maps = vec![
-        ("pressure.png", &result.pressure, if result.sweep.is_some() { "net pressure at δ_max (tension < 0)" } else { "pressure at the last step" }, "Pa"),
-        ("gap.png", &result.gap, if result.sweep.is_some() { "gap at δ_max" } else { "gap at the last step" }, "m"),
+        (
+            "pressure.png",
+            &result.pressure,
+            if result.sweep.is_some() {
+                "net pressure at delta_max (tension < 0)"
+            } else {
+                "pressure at the last step"
+            },
+            "Pa",
+        ),
+        ("gap.png", &result.gap, if result.sweep.is_some() { "gap at delta_max" } else { "gap at the last step" }, "m"),
     ];
     if let Some(p) = result.sweep.as_ref().and_then(|s| s.pressure_at_pull_off.as_ref()) {
         maps.push(("pressure_pull_off.png", p, "net pressure at the pull-off force (tension < 0)", "Pa"));

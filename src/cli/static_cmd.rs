@@ -172,8 +172,7 @@ pub fn run(a: StaticCmd) -> Result<()> {
     let adhesive: Option<Vec<(&'static str, f64)>> = bem.as_ref().and_then(|(r, _, _)| {
         r.sweep.as_ref().map(|s| s.steps.iter().map(|st| (st.branch.name(), st.attractive_area * r.depth)).collect())
     });
-    let mut files =
-        write_files(&dir, &curve, &norm, &fitted, fit.as_ref(), extra.as_deref(), adhesive.as_deref())?;
+    let mut files = write_files(&dir, &curve, &norm, &fitted, fit.as_ref(), extra.as_deref(), adhesive.as_deref())?;
     if let Some((_, maps, _)) = &bem {
         files.extend(maps.iter().cloned());
     }
@@ -233,7 +232,10 @@ pub fn run(a: StaticCmd) -> Result<()> {
             }
             text.push_str(&format!(
                 "adhesion: pull-off force {}, hysteresis energy {}, {} jump-in and {} pull-off events\n",
-                extra["pull_off_force"], extra["hysteresis_energy"], extra["jump_in"].as_array().map_or(0, |a| a.len()), extra["pull_off"].as_array().map_or(0, |a| a.len())
+                extra["pull_off_force"],
+                extra["hysteresis_energy"],
+                extra["jump_in"].as_array().map_or(0, |a| a.len()),
+                extra["pull_off"].as_array().map_or(0, |a| a.len())
             ));
         }
     }
@@ -312,10 +314,16 @@ fn write_files(
     // An adhesive or retract sweep: the loop P(δ) on linear axes, approach and retract.
     let loop_svg = match adhesive {
         Some(rows) => {
-            let mut plot = LinePlot::new(&format!("P(δ), {} solver, approach and retract", curve.solver), "δ (m)", "P (N)");
+            let mut plot =
+                LinePlot::new(&format!("P(δ), {} solver, approach and retract", curve.solver), "δ (m)", "P (N)");
             for (k, branch) in ["approach", "retract"].into_iter().enumerate() {
-                let pts: Vec<(f64, f64)> =
-                    curve.points.iter().zip(rows).filter(|(_, r)| r.0 == branch).map(|(p, _)| (p.delta, p.force)).collect();
+                let pts: Vec<(f64, f64)> = curve
+                    .points
+                    .iter()
+                    .zip(rows)
+                    .filter(|(_, r)| r.0 == branch)
+                    .map(|(p, _)| (p.delta, p.force))
+                    .collect();
                 if !pts.is_empty() {
                     plot.add(branch, pts, Style::Solid, k);
                 }
