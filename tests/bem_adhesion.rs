@@ -178,7 +178,7 @@ fn zero_work_is_the_non_adhesive_solver_to_the_last_digit() {
 /// The exponential law on a periodic rough surface, L = 1 mm, Rq = 1 µm, E* = 1 MPa:
 /// w = 1e-3 J/m², ρ = 0.2 µm (ℓ = E* ρ²/w = 40 µm, 1.3 cells of the coarsest grid).
 #[test]
-fn rough_loop_closes_and_its_hysteresis_converges_over_three_grids() {
+fn rough_loop_closes_and_its_pull_off_force_converges_over_three_grids() {
     let fine = rough(128, 1e-3, 1e-6);
     let law = AdhesionLaw::Exponential { work: 1e-3, range: 2e-7 };
     let mut energies = Vec::new();
@@ -198,10 +198,12 @@ fn rough_loop_closes_and_its_hysteresis_converges_over_three_grids() {
             sw.jump_in.len(),
             sw.pull_off.len()
         );
-        energies.push(sw.hysteresis_energy.unwrap());
+        // This law leaves the rough loop without bistable patches: W_h is round-off here.
+        assert!(sw.hysteresis_energy.unwrap().abs() < 1e-12 * pull.abs() * 1.5e-6, "{:?}", sw.hysteresis_energy);
+        energies.push(pull);
     }
     let (d1, d2) = ((energies[1] - energies[0]).abs(), (energies[2] - energies[1]).abs());
-    eprintln!("hysteresis differences {d1:e}, {d2:e}");
+    eprintln!("pull-off force differences {d1:e}, {d2:e}");
     assert!(d2 < d1, "not converging: {energies:?}");
     assert!(d2 < 0.1 * energies[2].abs(), "{energies:?}");
 }
