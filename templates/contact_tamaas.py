@@ -21,7 +21,10 @@
 # points with p > 1e-10 max p, iterations 0 (Tamaas does not report it), dofs = grid points;
 # written only when every step converged (Tamaas's error <= 10 TOL within MAX_ITER
 # iterations, and delta met to DELTA_RTOL; GAP_ACCEPT where only gap control can run: see
-# pressure_of). Exit status 2: no convergence.
+# pressure_of). Exit status 2: no convergence, with one stderr line naming the step, the delta
+# (or load), the contact count of the step before and the fallbacks tried. An elastic delta at
+# or beyond full contact (max(h) - mean(h): the mean gap would be negative, which Tamaas
+# reports as a NaN) is refused before Tamaas runs.
 import os
 import sys
 
@@ -70,6 +73,10 @@ DELTA_RTOL = 1e-11
 GAP_ACCEPT = 1e-8
 
 
+# What pressure_of tried for the current step, named when it fails.
+TRIED = []
+
+
 def secant(delta, p):
     """The mean pressure whose load-controlled approach is delta (secant in log-log)."""
     d, err = approach_of(p)
@@ -109,6 +116,9 @@ def pressure_of(delta):
     grid point), gap control runs on to MAX_ITER and is accepted at GAP_ACCEPT. Capped:
     bisection on load control to 1e-12 of the load."""
     if not capped:
+        if not (delta < full_contact):
+            raise ValueError(f"delta {delta * LENGTH:e} m needs more than full contact (max h - mean h = {full_contact * LENGTH:e} m)")
+        TRIED.append(f"gap control ({GAP_ITER} iterations)")
         solver = tm.PolonskyKeerRey(model, h, TOL, tm.PolonskyKeerRey.gap, tm.PolonskyKeerRey.gap)
         solver.max_iter = GAP_ITER
         err = solver.solve(full_contact - delta)
@@ -120,14 +130,17 @@ def pressure_of(delta):
             # of a surface with slopes of order delta / LENGTH, in units of E).
             p = delta
         try:
+            TRIED.append("load-control secant")
             p, err = secant(delta, p)
             return p, err, 10 * TOL
         except Exception as e:  # Tamaas's own FloatingPointError type
             print(f"roughcontact: load control failed ({e}); gap control to {MAX_ITER} iterations", flush=True)
+        TRIED.append(f"gap control ({MAX_ITER} iterations)")
         solver = tm.PolonskyKeerRey(model, h, TOL, tm.PolonskyKeerRey.gap, tm.PolonskyKeerRey.gap)
         solver.max_iter = MAX_ITER
         err = solver.solve(full_contact - delta)
         return float(np.mean(model.traction)), err, GAP_ACCEPT
+    TRIED.append("bisection on load control (Kato, capped)")
     lo, hi = 0.0, PMAX / E
     d_hi, err = approach_of(hi * (1 - 1e-9))
     if d_hi < delta:
@@ -144,20 +157,37 @@ def pressure_of(delta):
     return float(np.mean(model.traction)), err, 10 * TOL
 
 
+def fail(step, value, why):
+    """One stderr line on the step that did not converge, then exit status 2."""
+    at = f"delta {value:e} m" if MODE == "displacement" else f"load {value:e} N"
+    before = f"{rows[-1][3]} points in contact at step {step - 1}" if rows else "the first step"
+    tried = ", then ".join(TRIED) if TRIED else "load control (Polonsky-Keer)"
+    print(
+        f"roughcontact: Tamaas did not converge at step {step} of {len(VALUES)} ({at}; {before}; "
+        f"{h.size} grid points): {why}; tried {tried}",
+        file=sys.stderr,
+        flush=True,
+    )
+    sys.exit(2)
+
+
 rows = []
 for step, value in enumerate(VALUES, start=1):
-    if MODE == "displacement":
-        delta = value
-        p_mean, err, accept = pressure_of(delta / LENGTH)
-        p_mean *= E
-    else:
-        p_mean = value / AREA
-        delta, err = approach_of(p_mean / E)
-        delta *= LENGTH
-        accept = 10 * TOL
+    TRIED.clear()
+    try:
+        if MODE == "displacement":
+            delta = value
+            p_mean, err, accept = pressure_of(delta / LENGTH)
+            p_mean *= E
+        else:
+            p_mean = value / AREA
+            delta, err = approach_of(p_mean / E)
+            delta *= LENGTH
+            accept = 10 * TOL
+    except Exception as e:  # Tamaas's FloatingPointError, or the full-contact bound
+        fail(step, value, str(e).replace("\n", " "))
     if not (err <= accept) or not np.isfinite(p_mean):
-        print(f"roughcontact: Tamaas did not converge at step {step} (error {err:e})", file=sys.stderr, flush=True)
-        sys.exit(2)
+        fail(step, value, f"error {err:e} > {accept:e}")
     p = np.asarray(model.traction)
     n_contact = int(np.count_nonzero(p > 1e-10 * max(float(p.max()), 1e-300)))
     force = p_mean * AREA

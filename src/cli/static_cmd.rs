@@ -9,6 +9,7 @@ use anyhow::Context;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
 use roughcontact::external::gmsh::MeshFormat;
+use roughcontact::external::tamaas::Control;
 use roughcontact::external::Tamaas;
 use roughcontact::fe::{ContactCase, ContactSolver, ForceCurve, MeshSpec, Mesher, Space};
 use roughcontact::fit::PowerLaw;
@@ -129,6 +130,10 @@ pub fn run(a: StaticCmd) -> Result<()> {
         matches!(a.solver, SolverArg::Bem | SolverArg::Tamaas),
         loads.is_some(),
     )?;
+    if a.solver == SolverArg::Tamaas {
+        let control = loads.map_or(Control::Displacement, |w| Control::Load(w.to_vec()));
+        Tamaas::check(&case, &control).with_context(|| inputs(&case))?;
+    }
     // Locked before the solve: DIR/work-<solver> is in it.
     let dir = a.out.create()?;
     let mut run = RunInfo::start();

@@ -148,13 +148,15 @@ impl Tamaas {
         }
     }
 
-    /// The script for `case` under `control`.
-    pub fn script(case: &ContactCase, control: &Control) -> Result<String> {
+    /// Check `case` under `control` before anything is written: the material, a grid of at
+    /// least 3 points, finite positive loads, or a valid δ schedule that stays below full
+    /// contact for an elastic material ([`Tamaas::full_contact_approach`]).
+    pub fn check(case: &ContactCase, control: &Control) -> Result<()> {
         case.material.validate()?;
         if case.surface.n < 3 {
             return Err(Error::param("grid", case.surface.n, "Tamaas needs a grid of at least 3 points per side"));
         }
-        let (mode, values) = match control {
+        match control {
             Control::Displacement => {
                 case.validate()?;
                 let full = Self::full_contact_approach(case);
@@ -162,18 +164,26 @@ impl Tamaas {
                     // The same bound, in the same words, as the built-in periodic BEM.
                     return Err(Error::param(
                         "delta_max",
-                        case.delta_max,
+                        crate::error::number(case.delta_max),
                         &format!("needs more than full contact: a periodic surface is in full contact at δ = z_max - z_mean = {full:e} m"),
                     ));
                 }
-                ("displacement", case.deltas())
             }
             Control::Load(w) => {
                 if w.is_empty() || w.iter().any(|v| !v.is_finite() || *v <= 0.0) {
                     return Err(Error::param("loads", format!("{w:?}"), "loads must be finite and > 0 (N)"));
                 }
-                ("load", w.clone())
             }
+        }
+        Ok(())
+    }
+
+    /// The script for `case` under `control` ([`Tamaas::check`]ed).
+    pub fn script(case: &ContactCase, control: &Control) -> Result<String> {
+        Self::check(case, control)?;
+        let (mode, values) = match control {
+            Control::Displacement => ("displacement", case.deltas()),
+            Control::Load(w) => ("load", w.clone()),
         };
         let cap = Self::pressure_cap(&case.material);
         let l = case.surface.length;
