@@ -2,8 +2,10 @@
 //!
 //! Two kinds cover the toolkit: [`LinePlot`] (curves on linear or log axes, solid or dashed,
 //! with markers and arrows) and [`heatmap`] (a height map with a colour bar). Files are
-//! written atomically through [`crate::report::write_atomic`].
+//! written atomically through [`crate::report::write_atomic`]. Contact-plane fields (pressure,
+//! gap, contact mask) with a log colour bar: [`field_map`].
 
+pub mod field_map;
 pub mod height_png;
 pub mod map;
 pub mod png_map;
