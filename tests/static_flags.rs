@@ -156,3 +156,39 @@ fn bem_load_alone_reads_back_the_displacement_schedule() {
     let top = by_load["fit_window"]["delta_to"].as_f64().unwrap();
     assert!((top - deltas[2]).abs() <= 1e-15, "{top:e}");
 }
+
+#[test]
+fn mesh_keys_of_study_and_case_files_are_refused_for_solvers_without_a_mesh() {
+    // A study file: the thesis-bem-reduced fixture (solver bem-free) with a [static.mesh] key.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/thesis-bem-reduced.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(roughcontact::study::config::StudyConfig::parse(&text, &path).is_ok());
+    let with_layers = format!("{text}\n[static.mesh]\nlayers = 4\n");
+    let e = roughcontact::study::config::StudyConfig::parse(&with_layers, &path).err().unwrap().to_string();
+    assert!(e.contains("[static.mesh] layers is not used by the bem-free solver"), "{e}");
+    // A case file through compare: refused when none of the solvers uses the key, before
+    // anything runs; accepted when one does (then stopped by the bad solver name after it).
+    let dir = tempfile::tempdir().unwrap();
+    let case = dir.path().join("case.toml");
+    std::fs::write(
+        &case,
+        "[surface]\ndimension = 2.4\nroughness = 1.36e-11\nridges = 10\ngrid = 17\n\n[material]\nkind = \"elastic\"\n\
+         young = 200e9\npoisson = 0.3\n\n[static]\nspace = \"3d\"\nsteps = 3\ndelta_max = 2e-9\n\n[static.mesh]\nrefinement = 2\n",
+    )
+    .unwrap();
+    let out = dir.path().join("o");
+    let compare = |solvers: &str| {
+        Command::new(env!("CARGO_BIN_EXE_roughcontact"))
+            .arg("compare")
+            .arg(&case)
+            .args(["--solvers", solvers, "-o"])
+            .arg(&out)
+            .output()
+            .unwrap()
+    };
+    let err = one_error_line(&compare("bem,tamaas"));
+    assert!(err.contains("[static.mesh] refinement is not used by the bem or tamaas solver"), "{err}");
+    assert!(!out.exists());
+    let err = one_error_line(&compare("builtin,nope"));
+    assert!(err.contains("nope") && !err.contains("[static.mesh]"), "{err}");
+}

@@ -52,6 +52,9 @@ pub fn run(a: CompareCmd, limits: &super::limits::LimitArgs) -> Result<()> {
         bail!("invalid parameter tolerance = {}: must be > 0", a.tolerance);
     }
     let file = CaseFile::read(&a.case)?;
+    // A [static.mesh] key that none of the solvers uses is refused, not ignored.
+    let names: Vec<&str> = a.solvers.iter().map(|s| s.trim()).collect();
+    file.statics.check_mesh_keys(&names)?;
     let n = file.surface.grid(&file.surface_defaults) as f64;
     let m = &file.statics.mesh;
     let dim = if file.statics.space == roughcontact::study::config::SpaceName::TwoD { 2.0 } else { 3.0 };

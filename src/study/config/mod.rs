@@ -57,6 +57,8 @@ impl StudyConfig {
     /// relative to its directory; they are read here).
     pub fn parse(text: &str, file: &Path) -> Result<StudyConfig> {
         let mut cfg: StudyConfig = parse_toml(text, file)?;
+        cfg.statics.given_mesh_keys = StaticSpec::mesh_keys_in(text);
+        cfg.statics.check_mesh_keys(&[cfg.statics.solver.as_str()])?;
         let loc = Locator { file, text };
         for (i, s) in cfg.surface.iter_mut().enumerate() {
             measured::load(s, &item("surface", i), &loc)?;
@@ -166,6 +168,7 @@ impl CaseFile {
     pub fn read(path: &Path) -> Result<CaseFile> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io("cannot read case file", path, e))?;
         let mut c: CaseFile = parse_toml(&text, path)?;
+        c.statics.given_mesh_keys = StaticSpec::mesh_keys_in(&text);
         let loc = Locator { file: path, text: &text };
         measured::load(&mut c.surface, &key(&["surface"]), &loc)?;
         validate::surface(&c.surface, &c.surface_defaults, &key(&["surface"]), &loc)?;

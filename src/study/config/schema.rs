@@ -261,6 +261,10 @@ pub struct StaticSpec {
     pub delta_max: f64,
     #[serde(default)]
     pub mesh: MeshSection,
+    /// The `[static.mesh]` keys the file gives (not defaulted), filled when the file is read:
+    /// [`StaticSpec::check_mesh_keys`] refuses them for solvers without a mesh.
+    #[serde(skip)]
+    pub given_mesh_keys: Vec<String>,
 }
 
 fn builtin() -> String {
@@ -286,6 +290,34 @@ impl Default for MeshSection {
 }
 
 impl StaticSpec {
+    /// The `[static.mesh]` keys given in the TOML `text` of a study or case file.
+    pub fn mesh_keys_in(text: &str) -> Vec<String> {
+        let table: toml::Table = text.parse().unwrap_or_default();
+        table
+            .get("static")
+            .and_then(|s| s.get("mesh"))
+            .and_then(|m| m.as_table())
+            .map(|m| m.keys().cloned().collect())
+            .unwrap_or_default()
+    }
+
+    /// Ok when every given `[static.mesh]` key is used by at least one of `solvers`
+    /// ([`crate::solvers::options`]); otherwise [`Error::UnusedOption`] naming the key.
+    pub fn check_mesh_keys(&self, solvers: &[&str]) -> Result<()> {
+        for key in &self.given_mesh_keys {
+            if let Some(o) = crate::solvers::options::option_by_key(key) {
+                if !solvers.iter().any(|s| o.solvers.contains(s)) {
+                    return Err(Error::UnusedOption {
+                        option: format!("[static.mesh] {key}"),
+                        solver: solvers.join(" or "),
+                        used_by: o.solvers.join(", "),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// The contact case on `surface` with `material`, reduced by `quick` when given.
     pub fn case(&self, surface: HeightMap, material: Material, quick: Option<&QuickSpec>) -> ContactCase {
         let m = &self.mesh;
