@@ -96,6 +96,7 @@ pub fn bem<'py>(
         tolerance: tolerance.unwrap_or(defaults.tolerance),
         max_iterations: max_iterations.unwrap_or(defaults.max_iterations),
         hardness,
+        ..defaults
     };
     let given = [loads.is_some(), approaches.is_some(), delta_max.is_some()].iter().filter(|g| **g).count();
     if given != 1 {
