@@ -283,9 +283,9 @@ fn compare_runs_builtin_and_bem_on_a_measured_case_file() {
     assert!(note.contains("native grid 33 x 33") && note.contains("1 missing points filled"), "{note}");
     assert_eq!(v["ran"], serde_json::json!(["builtin", "bem"]), "{v}");
     // Both on the native 33 x 33 grid: FE 33² nodes × (3 layers + 1) × 3 DOFs, the periodic
-    // BEM 32 × 32 cells (the last row and column repeat the first).
+    // BEM every one of the 33 × 33 samples (an open grid: the edge does not repeat).
     let dofs: Vec<u64> = v["solvers"].as_array().unwrap().iter().map(|r| r["dofs"].as_u64().unwrap()).collect();
-    assert_eq!(dofs, [33 * 33 * 4 * 3, 32 * 32], "{v}");
+    assert_eq!(dofs, [33 * 33 * 4 * 3, 33 * 33], "{v}");
     let curves = v["curves"].as_array().unwrap();
     assert_eq!(curves.len(), 2);
     for c in curves {

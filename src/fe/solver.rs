@@ -120,6 +120,8 @@ pub fn solve_with(
     progress: &mut dyn FnMut(&ForcePoint),
 ) -> Result<(ForceCurve, Vec<StepInfo>)> {
     case.validate()?;
+    // The block of an open map is meshed on its closed grid: L and A_0 are that block's.
+    let case = &*case.on_closed_grid();
     let start = Instant::now();
     let expected = match case.space {
         Space::TwoD => 2,

@@ -53,8 +53,7 @@ pub fn moments(t: &Topography) -> Moments {
         hi = hi.max(v);
     }
     let rq_unit = (s2 / m).sqrt();
-    let (rsk, rku) =
-        if rq_unit > 0.0 { (s3 / m / rq_unit.powi(3), s4 / m / rq_unit.powi(4)) } else { (0.0, 0.0) };
+    let (rsk, rku) = if rq_unit > 0.0 { (s3 / m / rq_unit.powi(3), s4 / m / rq_unit.powi(4)) } else { (0.0, 0.0) };
     Moments {
         mean,
         rq: rq_unit * k,

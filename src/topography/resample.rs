@@ -77,7 +77,7 @@ pub fn to_height_map(t: &Topography, n: Option<usize>, conv: &Convention) -> Res
         }
     }
     let note = format!(
-        "resampled (bilinear) from {} x {} points of {:e} x {:e} m ({lx:e} x {ly:e} m) to a square {n} x {n} closed grid of spacing {h:e} m over {length:e} m, not periodic",
+        "resampled (bilinear) from {} x {} points of {:e} x {:e} m ({lx:e} x {ly:e} m) to a square {n} x {n} grid of spacing {h:e} m over {length:e} m (closed grid, not periodic)",
         t.nx, t.ny, t.dx, t.dy
     );
     Ok((HeightMap::closed(length, n, z), note))

@@ -209,7 +209,10 @@ pub fn compute_map(osc: &Oscillator, s: &MapSettings) -> Result<Map> {
     seed_settings.lambda_range = (s.omega_min, s.omega_max);
     seed_settings.validate().map_err(|e| e.within("the seeding FRC of the map"))?;
     let frc = Some(frequency_response(&top, &fs).map_err(|e| {
-        e.within(format!("the seeding FRC at F̂ = {} (no fold, period-doubling or contact-loss curve is seeded without it)", crate::error::number(s.force_max)))
+        e.within(format!(
+            "the seeding FRC at F̂ = {} (no fold, period-doubling or contact-loss curve is seeded without it)",
+            crate::error::number(s.force_max)
+        ))
     })?);
     let (mut fold_curves, mut pd_curves, mut graze_curves, mut cusps) = (vec![], vec![], vec![], vec![]);
     if let Some(frc) = &frc {
