@@ -298,7 +298,7 @@ pub fn write(t: &Topography) -> Result<Vec<u8>> {
     write_with_comment(t, "written by roughcontact")
 }
 
-/// As [`write`], with `comment` (plain text, no markup) in Record2's `<Comment>`.
+/// As [`write()`], with `comment` (plain text, no markup) in Record2's `<Comment>`.
 pub fn write_with_comment(t: &Topography, comment: &str) -> Result<Vec<u8>> {
     let mut data = Vec::with_capacity(t.z.len() * 8);
     for iy in 0..t.ny {
