@@ -232,7 +232,10 @@ fn bad_measured_entries_are_one_line_errors_naming_key_and_value() {
         ("file = \"data/scan.txt\"\ngrid = 1", vec!["key `surface[0].grid`", "1: need >= 2"]),
         // An overflowing size and a grid that cannot be allocated: errors, not a NaN mesh or
         // an allocation abort.
-        ("file = \"data/scan.txt\"\npixel_size = 1e308", vec!["pixel_size = 1e308 x 1e308", "must be finite"]),
+        (
+            "file = \"data/scan.txt\"\npixel_size = 1e308",
+            vec!["key `surface[0].pixel_size`", "1e308, 1e308", "must lie in [1e-30, 1e30] m"],
+        ),
         ("file = \"data/scan.txt\"\ngrid = 100000000", vec!["grid = 100000000", "more than the limit"]),
     ] {
         let (dir, toml) = study_dir(&study_text(surface, "builtin"));
