@@ -287,7 +287,12 @@ fn bad_adhesion_input_gives_one_line_errors() {
         &dir.path().join("o"),
     );
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success() && err.trim().lines().count() == 1 && err.contains("--solver bem"), "{err}");
+    assert!(
+        !o.status.success()
+            && err.trim().lines().count() == 1
+            && err.contains("--adhesion is not used by the builtin solver"),
+        "{err}"
+    );
 }
 
 /// The exponential law against Tamaas's `PolonskyKeerRey` with `ExponentialAdhesionFunctional`

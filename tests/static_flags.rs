@@ -37,6 +37,9 @@ fn sample(flag: &str) -> Option<&'static str> {
         "--refine" => "2",
         "--grading" => "2",
         "--order" => return None,
+        // The adhesion flags need each other (a law and its parameters) and `--retract` takes
+        // no value: tests/bem_adhesion.rs walks them with their companions.
+        "--adhesion" | "--work" | "--stress" | "--range" | "--retract" => return None,
         other => panic!("no sample value for {other}: add one when adding a row to the table"),
     })
 }

@@ -90,23 +90,6 @@ impl BemArgs {
         law.validate()?;
         Ok(Some(law))
     }
-
-    /// Whether any adhesion or retract flag is given (they need --solver bem).
-    pub fn adhesive_flag(&self) -> Option<&'static str> {
-        if self.adhesion.is_some() {
-            Some("--adhesion")
-        } else if self.retract {
-            Some("--retract")
-        } else if self.work.is_some() {
-            Some("--work")
-        } else if self.stress.is_some() {
-            Some("--stress")
-        } else if self.range.is_some() {
-            Some("--range")
-        } else {
-            None
-        }
-    }
 }
 
 /// Solve with the BEM; writes the maps of the last step (3D) into `dir`: pressure and gap as

@@ -115,12 +115,6 @@ impl StaticCmd {
 pub fn run(a: StaticCmd) -> Result<()> {
     a.check_flags()?;
     a.out.check()?;
-    if a.solver != SolverArg::Bem {
-        if let Some(flag) = a.bem.adhesive_flag() {
-            let name = format!("{:?}", a.solver).to_lowercase();
-            bail!("{flag} is for --solver bem: the {name} solver has no adhesive law or retract sweep");
-        }
-    }
     let law = a.bem.law()?;
     if !(a.fit_from >= 0.0 && a.fit_from < a.fit_to && a.fit_to <= 1.0) {
         bail!("invalid fit window --fit-from {} --fit-to {}: need 0 <= from < to <= 1", a.fit_from, a.fit_to);

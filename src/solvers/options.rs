@@ -58,6 +58,11 @@ pub const OPTIONS: &[SolverOption] = &[
     SolverOption { flag: "--refine", key: Some("refinement"), solvers: FE, what: "subdivisions of a grid cell" },
     SolverOption { flag: "--grading", key: Some("grading"), solvers: FE, what: "bottom/top mesh-size ratio" },
     SolverOption { flag: "--order", key: Some("order"), solvers: FE, what: "element order" },
+    SolverOption { flag: "--adhesion", key: None, solvers: BEM, what: "adhesive interaction law" },
+    SolverOption { flag: "--work", key: None, solvers: BEM, what: "work of adhesion w" },
+    SolverOption { flag: "--stress", key: None, solvers: BEM, what: "Maugis-Dugdale cohesive stress σ₀" },
+    SolverOption { flag: "--range", key: None, solvers: BEM, what: "range ρ of the exponential law" },
+    SolverOption { flag: "--retract", key: None, solvers: BEM, what: "approach-retract sweep" },
 ];
 
 /// The solvers that model plasticity as a pressure cap without hardening: a tangent modulus
