@@ -180,9 +180,9 @@ mod tests {
         }
         // The Maugis range is w/σ₀ and its work is the area under σ(g).
         let m = AdhesionLaw::Maugis { work: 0.1, stress: 2e6 };
-        assert_eq!(m.range(), 5e-8);
-        assert_eq!(m.tension(5e-8), 2e6);
-        assert_eq!(m.tension(5.000001e-8), 0.0);
+        assert_eq!(m.range(), 0.1 / 2e6);
+        assert_eq!(m.tension(m.range()), 2e6);
+        assert_eq!(m.tension(m.range() * (1.0 + 1e-6)), 0.0);
     }
 
     #[test]
