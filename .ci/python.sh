@@ -18,10 +18,12 @@ trap 'rm -rf "$work"' EXIT
 export PYO3_PYTHON="$work/build/bin/python"
 "$work/build/bin/maturin" build --quiet -m python/Cargo.toml -i "$work/build/bin/python" -o "$work/wheels"
 
-# A fresh environment: the wheel from its directory only, then the test tools and peers.
+# A fresh environment.
 "$python" -m venv "$work/test"
+# Its one dependency (numpy) and the test tools and peers come first from PyPI, so that the
+# wheel itself is installed with --no-index: nothing but the built wheel can be picked up.
+"$work/test/bin/pip" install -q numpy pytest mypy "tamaas==2.9.*" SurfaceTopography
 "$work/test/bin/pip" install -q --no-index --find-links "$work/wheels" roughcontact
-"$work/test/bin/pip" install -q pytest mypy "tamaas==2.9.*" SurfaceTopography
 
 cd "$work"
 "$work/test/bin/python" -m pytest -q -p no:cacheprovider --rootdir "$work" "$repo/python/tests"
