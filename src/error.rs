@@ -67,9 +67,9 @@ pub enum Error {
     #[error("{program} failed ({status}); command: {command}; work dir: {workdir}\n--- log tail ---\n{log_tail}")]
     External { program: String, command: String, workdir: PathBuf, status: String, log_tail: String },
 
-    /// The run was interrupted ([`crate::runctl::interrupted`]: SIGINT, SIGTERM, or a caller's
-    /// [`crate::runctl::request_interrupt`], e.g. Ctrl-C in Python) while `during` ran.
-    #[error("interrupted by {} during {during}", crate::runctl::signal_name(*signal))]
+    /// The run was interrupted (SIGINT, SIGTERM, or a caller's request, e.g. Ctrl-C in
+    /// Python) while `during` ran.
+    #[error("interrupted by {} during {during}", signal_name(*signal))]
     Interrupted { signal: i32, during: String },
 
     /// Anything else, with an explanation.
@@ -185,5 +185,14 @@ mod tests {
         let kept = "md5 8f00b204e9800998ecf8427e12345678901234567 run-12345678901234567890x";
         assert_eq!(super::shorten_numbers(kept), kept);
         assert_eq!(super::shorten_numbers("x -0.30000000000000004441 y"), "x -0.30000000000000004 y");
+    }
+}
+
+/// The name of a signal number in messages: SIGINT, SIGTERM, else "signal N".
+pub fn signal_name(sig: i32) -> String {
+    match sig {
+        libc::SIGINT => "SIGINT".into(),
+        libc::SIGTERM => "SIGTERM".into(),
+        s => format!("signal {s}"),
     }
 }

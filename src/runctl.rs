@@ -61,7 +61,7 @@ pub fn interrupted() -> Option<i32> {
 
 /// Mark the run interrupted by `sig` without a signal (a library caller's Ctrl-C, e.g. the
 /// Python binding's): every [`interrupted`] poll sees it, the process runner terminates its
-/// child's group, the numerical loops that poll return [`crate::Error::Interrupted`]. Nothing
+/// child's group, the numerical loops that poll return [`crate::error::Error::Interrupted`]. Nothing
 /// exits; [`clear_interrupt`] ends it.
 pub fn request_interrupt(sig: i32) {
     SIGNAL.store(sig, Ordering::SeqCst);
@@ -74,21 +74,15 @@ pub fn clear_interrupt() {
 
 /// `Err(Error::Interrupted)` naming `during` when the run was interrupted, else `Ok`. The
 /// numerical loops poll this between iterations (one atomic load).
-pub fn check(during: &str) -> crate::Result<()> {
+pub fn check(during: &str) -> crate::error::Result<()> {
     match interrupted() {
         None => Ok(()),
-        Some(signal) => Err(crate::Error::Interrupted { signal, during: during.to_string() }),
+        Some(signal) => Err(crate::error::Error::Interrupted { signal, during: during.to_string() }),
     }
 }
 
 /// "SIGINT", "SIGTERM" or "signal N".
-pub fn signal_name(sig: i32) -> String {
-    match sig {
-        libc::SIGINT => "SIGINT".into(),
-        libc::SIGTERM => "SIGTERM".into(),
-        s => format!("signal {s}"),
-    }
-}
+pub use crate::error::signal_name;
 
 /// While the returned guard lives, `label` (e.g. "stage static D2.4-r0") is what an
 /// interruption message says was running.

@@ -11,7 +11,7 @@ const RANKS: &[(&str, u32)] = &[
     ("error", 0),
     ("budget", 0),
     ("input", 1),
-    ("runctl", 0),
+    ("runctl", 1),
     ("docs", 0),
     ("fit", 1),
     ("reference", 1),

@@ -213,7 +213,6 @@ space = "3d"
 steps = 4
 delta_max = 1e-8
 [static.mesh]
-mesher = "gmsh"
 layers = 2
 grading = 2.0
 [fit]

@@ -14,7 +14,8 @@ from conftest import cli_json
 def test_surface_heights_bit_for_bit(tmp_path: Path) -> None:
     cli_json("surface", "--grid", "17", "--seed", "7", "--ridges", "10", "--format", "csv", "-o", "s", cwd=tmp_path)
     with open(tmp_path / "s" / "surface.csv") as f:
-        z = np.array([float(r["z"]) for r in csv.DictReader(f)])
+        # The grid tag is a `#` line before the header.
+        z = np.array([float(r["z"]) for r in csv.DictReader(line for line in f if not line.startswith("#"))])
     t = rc.wm(grid=17, seed=7, ridges=10)
     assert np.array_equal(t.heights.ravel(), z)
 
@@ -30,7 +31,7 @@ def test_spectral_bem_load_sweep_bit_for_bit(tmp_path: Path) -> None:
     assert np.array_equal(r.contact_fraction, [p["contact_fraction"] for p in curve])
     assert np.array_equal(r.iterations, [p["cg_iterations"] for p in curve])
     # Load control too: the CLI's --load.
-    out = cli_json("static", "--solver", "bem", *args, "--delta-max", "3e-9", "--load", "1e-6,2e-6", "-o", "l", cwd=tmp_path)
+    out = cli_json("static", "--solver", "bem", *args, "--load", "1e-6,2e-6", "-o", "l", cwd=tmp_path)
     r = rc.bem(rc.spectral(grid=33, hurst=0.8, seed=4, rq=2e-9), loads=[1e-6, 2e-6])
     assert np.array_equal(r.approach, [p["delta"] for p in out["curve"]])
 

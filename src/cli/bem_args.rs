@@ -189,8 +189,18 @@ fn write_maps(result: &BemResult, case: &ContactCase, dir: &OutputDir) -> Result
     ];
     let mut files = Vec::new();
     for (name, values, title, unit) in [
-        ("pressure.png", &result.pressure, titles[0].as_str(), "Pa"),
-        ("gap.png", &result.gap, titles[1].as_str(), "m"),
+        // PNG text is Latin-1: plain titles here, the SVGs carry δ and P.
+        (
+            "pressure.png",
+            &result.pressure,
+            if result.sweep.is_some() {
+                "net pressure at delta_max (tension < 0)"
+            } else {
+                "pressure at the last step"
+            },
+            "Pa",
+        ),
+        ("gap.png", &result.gap, if result.sweep.is_some() { "gap at delta_max" } else { "gap at the last step" }, "m"),
     ] {
         let path = dir.file(name);
         heat_map_png(&path, rows, cols, values, title, unit).with_context(|| format!("writing {name}"))?;
