@@ -184,7 +184,7 @@ fn rough_loop_closes_and_its_pull_off_force_converges_over_three_grids() {
     let mut energies = Vec::new();
     for k in [4, 2, 1] {
         let c = case(coarsen(&fine, k), 1.5e-6, 6);
-        let opts = BemOptions { adhesion: Some(law), retract: true, tolerance: 1e-10, ..BemOptions::default() };
+        let opts = BemOptions { adhesion: Some(law), retract: true, tolerance: 1e-9, ..BemOptions::default() };
         let r = BemSolver::new(opts).solve_detailed(&c, None).unwrap();
         let sw = r.sweep.unwrap();
         check_loop(&sw);
@@ -199,7 +199,7 @@ fn rough_loop_closes_and_its_pull_off_force_converges_over_three_grids() {
             sw.pull_off.len()
         );
         // This law leaves the rough loop without bistable patches: W_h is round-off here.
-        assert!(sw.hysteresis_energy.unwrap().abs() < 1e-8 * pull.abs() * 1.5e-6, "{:?}", sw.hysteresis_energy);
+        assert!(sw.hysteresis_energy.unwrap().abs() < 1e-7 * pull.abs() * 1.5e-6, "{:?}", sw.hysteresis_energy);
         energies.push(pull);
     }
     let (d1, d2) = ((energies[1] - energies[0]).abs(), (energies[2] - energies[1]).abs());

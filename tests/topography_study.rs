@@ -36,8 +36,10 @@ poisson = 0.3
 
 /// A study of one case on `surface` (the body of a `[[surface]]` named "scan").
 fn study_text(surface: &str, solver: &str) -> String {
+    // Mesh keys only for a solver with a mesh: the half-space solvers refuse them.
+    let mesh = if solver.starts_with("bem") { "" } else { "\n[static.mesh]\nlayers = 3\n" };
     format!(
-        "[study]\nname = \"measured\"\n\n[[surface]]\nname = \"scan\"\n{surface}\n{MATERIAL}\n[[case]]\nname = \"scan-steel\"\nsurface = \"scan\"\nmaterial = \"steel\"\n\n[static]\nsolver = \"{solver}\"\nspace = \"3d\"\nsteps = 6\ndelta_max = 3e-9\n\n[static.mesh]\nlayers = 3\n"
+        "[study]\nname = \"measured\"\n\n[[surface]]\nname = \"scan\"\n{surface}\n{MATERIAL}\n[[case]]\nname = \"scan-steel\"\nsurface = \"scan\"\nmaterial = \"steel\"\n\n[static]\nsolver = \"{solver}\"\nspace = \"3d\"\nsteps = 6\ndelta_max = 3e-9\n{mesh}"
     )
 }
 
