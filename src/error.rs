@@ -170,6 +170,15 @@ pub fn require(ok: bool, name: &str, value: impl std::fmt::Display, reason: &str
     }
 }
 
+/// The name of a signal number in messages: SIGINT, SIGTERM, else "signal N".
+pub fn signal_name(sig: i32) -> String {
+    match sig {
+        libc::SIGINT => "SIGINT".into(),
+        libc::SIGTERM => "SIGTERM".into(),
+        s => format!("signal {s}"),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     #[test]
@@ -185,14 +194,5 @@ mod tests {
         let kept = "md5 8f00b204e9800998ecf8427e12345678901234567 run-12345678901234567890x";
         assert_eq!(super::shorten_numbers(kept), kept);
         assert_eq!(super::shorten_numbers("x -0.30000000000000004441 y"), "x -0.30000000000000004 y");
-    }
-}
-
-/// The name of a signal number in messages: SIGINT, SIGTERM, else "signal N".
-pub fn signal_name(sig: i32) -> String {
-    match sig {
-        libc::SIGINT => "SIGINT".into(),
-        libc::SIGTERM => "SIGTERM".into(),
-        s => format!("signal {s}"),
     }
 }
