@@ -229,6 +229,37 @@ fn a_fit_window_wider_than_the_data_names_both() {
     assert!(e.contains("steps:1,1000000") && e.contains("1 to 20"), "{e}");
     let o = run_in(&d.path().join("ok"), &["fit", f.to_str().unwrap(), "--window", "steps:1,20"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The same for δ* bounds, at either end: both ranges are named.
+    for w in ["delta:0.001,5", "delta:0.0001,0.01"] {
+        let e = refused(&["fit", f.to_str().unwrap(), "--window", w]);
+        assert!(e.contains(w) && e.contains("δ* = 1e-3 to 0.02"), "{e}");
+    }
+    let o = run_in(&d.path().join("ok2"), &["fit", f.to_str().unwrap(), "--window", "delta:2e-3,1.9e-2"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn unknown_header_fields_are_errors_naming_the_line() {
+    let d = tempfile::tempdir().unwrap();
+    // A misspelt '# Width:' would otherwise leave the size to a default.
+    let m = write(d.path(), "m.txt", b"# Channel: Height\n# Widht: 10 um\n# Height: 10 um\n1 2\n3 4\n");
+    let e = refused(&["analyse", m.to_str().unwrap()]);
+    assert!(e.contains("m.txt:2:") && e.contains("Widht") && e.contains("known: Channel, Width"), "{e}");
+    // GSF: a misspelt XReal would fall back to 1.
+    let mut g = b"Gwyddion Simple Field 1.0\nXRes = 2\nYRes = 2\nXReel = 1e-6\n".to_vec();
+    g.resize(g.len().div_ceil(4) * 4 + if g.len() % 4 == 0 { 4 } else { 0 }, 0);
+    g.extend((0..4).flat_map(|i| (i as f32).to_le_bytes()));
+    let f = write(d.path(), "g.gsf", &g);
+    let e = refused(&["analyse", f.to_str().unwrap()]);
+    assert!(e.contains("header line 4") && e.contains("'XReel' is not a GSF field"), "{e}");
+    // x y z: a header that does not name the three columns could swap a coordinate and z.
+    let t = write(d.path(), "t.xyz", b"height,x,y\n0,0,0\n1,1e-6,0\n2,0,1e-6\n3,1e-6,1e-6\n");
+    let e = refused(&["analyse", t.to_str().unwrap()]);
+    assert!(e.contains("t.xyz:1:") && e.contains("does not name the x, y and z columns"), "{e}");
+    // Named with units, in any order, it is read.
+    let t = write(d.path(), "u.xyz", b"z(m) X [m] y(m)\n0 0 0\n1 1e-6 0\n2 0 1e-6\n3 1e-6 1e-6\n");
+    let o = run_in(&d.path().join("ok"), &["analyse", t.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
 
 #[test]

@@ -95,10 +95,10 @@ impl Settings {
                 "max_step",
                 number(self.max_step),
                 &format!(
-                    "crossing the range [{}, {}] takes at least {} steps of at most {}, more than the {} points a curve may have (narrow the range or raise the step)",
+                    "crossing the range [{}, {}] takes {} steps of at most {}, more than the {} points a curve may have (narrow the range or raise the step)",
                     number(lo),
                     number(hi),
-                    if steps.is_finite() { number(steps.ceil()) } else { "more than 1e308".into() },
+                    if steps.is_finite() { format!("at least {}", number(steps.ceil())) } else { "more than 1e308".into() },
                     number(self.max_step),
                     self.max_points
                 ),

@@ -72,7 +72,24 @@ pub fn select(choice: WindowChoice, rows: &[Row], nloc: &[f64], band: &[f64]) ->
             )?;
             inside(&|r| r.step >= first && r.step <= last)
         }
-        WindowChoice::Delta { lo, hi } => inside(&|r| r.delta_star >= lo && r.delta_star <= hi),
+        WindowChoice::Delta { lo, hi } => {
+            // The same for δ*: a bound outside the usable rows' range would be clamped silently.
+            let (first, last) = (rows.first().map_or(0.0, |r| r.delta_star), rows.last().map_or(0.0, |r| r.delta_star));
+            let slack = 1e-12 * last.abs();
+            require(
+                lo >= first - slack && hi <= last + slack,
+                "window",
+                choice,
+                &format!(
+                    "is wider than the data: the curve's usable rows span δ* = {} to {}, the window asks for {} to {}",
+                    crate::error::number(first),
+                    crate::error::number(last),
+                    crate::error::number(lo),
+                    crate::error::number(hi)
+                ),
+            )?;
+            inside(&|r| r.delta_star >= lo && r.delta_star <= hi)
+        }
     }
 }
 

@@ -1,5 +1,6 @@
 //! Gwyddion Simple Field (GSF): the magic line `Gwyddion Simple Field 1.0`, `Key = Value` lines
-//! (XRes, YRes required; XReal, YReal, XOffset, YOffset, XYUnits, ZUnits optional), 1 to 4 NUL
+//! (XRes, YRes required; XReal, YReal, XOffset, YOffset, XYUnits, ZUnits, Title optional, and
+//! `Comment`; any other key is an error naming its line), 1 to 4 NUL
 //! bytes padding the header to a multiple of 4, then XRes · YRes little-endian float32 heights,
 //! row by row (a row runs along x; row r is y_r). NaN marks a missing point.
 
@@ -9,6 +10,12 @@ use crate::error::{Error, Result};
 use std::path::Path;
 
 const MAGIC: &str = "Gwyddion Simple Field 1.0";
+
+/// The header fields read here: the GSF specification's own, and `Comment` (the grid tag this
+/// tool writes). Any other key is an error naming its line: a misspelt optional field would
+/// otherwise fall back to its default and change the surface.
+const FIELDS: [&str; 10] =
+    ["XRes", "YRes", "XReal", "YReal", "XOffset", "YOffset", "XYUnits", "ZUnits", "Title", "Comment"];
 
 /// Read a GSF file. `unit` (metres per unit) is used only when the file names no units.
 pub fn read(path: &Path, unit: Option<f64>) -> Result<Topography> {
@@ -31,6 +38,13 @@ pub fn read(path: &Path, unit: Option<f64>) -> Result<Topography> {
         let (key, value) =
             line.split_once('=').ok_or_else(|| bad(format!("header line {}: '{line}' is not 'Key = Value'", k + 1)))?;
         let (key, value) = (key.trim().to_string(), value.trim().to_string());
+        if !FIELDS.contains(&key.as_str()) {
+            return Err(bad(format!(
+                "header line {}: '{key}' is not a GSF field (known: {}; keys are case-sensitive)",
+                k + 1,
+                FIELDS.join(", ")
+            )));
+        }
         if let Some(before) = keys.get(&key).filter(|v| **v != value) {
             return Err(bad(format!(
                 "header line {}: {key} = {value} contradicts the earlier {key} = {before}",

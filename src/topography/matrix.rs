@@ -4,13 +4,17 @@
 //! export): `# Width: 10.00 µm` and `# Height: 10.00 µm` give the extent Lx = nx dx,
 //! Ly = ny dy; `# Value units: m` the height unit. Without them, the pixel size and the unit
 //! are given by the caller (`--pixel-size`, `--unit`). A header field given twice with
-//! different values is an error naming both lines; `inf` is an error (only the NaN markers
+//! different values is an error naming both lines, and a `# Key: value` line with any other key
+//! is an error naming the line (a free comment is a `#` line without `:`); `inf` is an error (only the NaN markers
 //! mark a missing point); the pixel size must lie in [1e-30, 1e30] m.
 
 use super::units::{length_factor, quantity, KNOWN};
 use super::Topography;
 use crate::error::{Error, Result};
 use std::path::Path;
+
+/// The `# Key: value` header fields a height matrix may carry (Gwyddion's ASCII export).
+const FIELDS: &str = "Channel, Width, Height, Value units";
 
 /// What the caller supplies for a file that does not say it itself.
 #[derive(Debug, Clone, Copy, Default)]
@@ -70,7 +74,16 @@ pub fn read(path: &Path, given: Given) -> Result<Topography> {
                             bad(k + 1, format!("value unit '{}' is not a length ({KNOWN})", value.trim()))
                         })?)
                     }
-                    _ => {}
+                    "channel" => {}
+                    _ => {
+                        return Err(bad(
+                            k + 1,
+                            format!(
+                                "'# {shown}:' is not a header field of a height matrix (known: {FIELDS}); \
+                                 a free comment is a '#' line without ':'"
+                            ),
+                        ))
+                    }
                 }
             }
             continue;

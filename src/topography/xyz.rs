@@ -1,5 +1,6 @@
 //! x y z tables: one point a line, columns separated by commas, semicolons or white space, an
-//! optional header line naming the columns (`x,y,z`; other names are taken in that order). The
+//! optional header line naming the columns (`x,y,z` in any order, a unit after a name
+//! ignored: `x(m)`, `X [um]`; a header that does not name all three is an error). The
 //! points must lie on a regular grid (any order, any nx × ny, dx ≠ dy allowed); grid points
 //! without a line, and lines with z = NaN, are missing points.
 
@@ -36,11 +37,26 @@ pub fn read(path: &Path, unit: Option<f64>) -> Result<Topography> {
         }
         let f = split(l);
         if pts.is_empty() && f.iter().any(|s| s.parse::<f64>().is_err()) {
-            // Header: find x, y, z by name, else keep the first three columns.
-            let names: Vec<String> = f.iter().map(|s| s.trim_matches('"').to_lowercase()).collect();
+            // Header: it must name the x, y and z columns (a unit after the name, `x(m)` or
+            // `X [um]`, is allowed and ignored: `--unit` gives it). Taking unnamed columns in
+            // order could swap a coordinate with the height without a word.
+            let names: Vec<String> = f
+                .iter()
+                .map(|s| s.trim_matches('"'))
+                .filter(|s| !(s.starts_with('[') || s.starts_with('(')))
+                .map(|s| s.split(['(', '[']).next().unwrap_or("").trim().to_lowercase())
+                .collect();
             let find = |n: &str| names.iter().position(|c| c == n);
-            if let (Some(x), Some(y), Some(z)) = (find("x"), find("y"), find("z")) {
-                cols = [x, y, z];
+            match (find("x"), find("y"), find("z")) {
+                (Some(x), Some(y), Some(z)) => cols = [x, y, z],
+                _ => {
+                    return Err(bad(
+                        k + 1,
+                        format!(
+                            "the header '{l}' does not name the x, y and z columns (e.g. 'x,y,z' or 'x(m) y(m) z(m)')"
+                        ),
+                    ))
+                }
             }
             continue;
         }
