@@ -247,7 +247,7 @@ fn unknown_header_fields_are_errors_naming_the_line() {
     assert!(e.contains("m.txt:2:") && e.contains("Widht") && e.contains("known: Channel, Width"), "{e}");
     // GSF: a misspelt XReal would fall back to 1.
     let mut g = b"Gwyddion Simple Field 1.0\nXRes = 2\nYRes = 2\nXReel = 1e-6\n".to_vec();
-    g.resize(g.len().div_ceil(4) * 4 + if g.len() % 4 == 0 { 4 } else { 0 }, 0);
+    g.resize(g.len().div_ceil(4) * 4 + if g.len().is_multiple_of(4) { 4 } else { 0 }, 0);
     g.extend((0..4).flat_map(|i| (i as f32).to_le_bytes()));
     let f = write(d.path(), "g.gsf", &g);
     let e = refused(&["analyse", f.to_str().unwrap()]);

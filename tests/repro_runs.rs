@@ -4,6 +4,9 @@
 //! program kills its whole process group and exits 143. No timing assertions: waits are
 //! bounded polls on files and pids.
 
+mod common;
+
+use common::outputs::{assert_same, results};
 use rand_core::{Rng, SeedableRng};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -13,20 +16,6 @@ use std::time::Duration;
 
 const BIN: &str = env!("CARGO_BIN_EXE_roughcontact");
 const THESIS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/thesis.toml");
-
-/// report.md and every file under `dir`'s result folders, by relative path, with its bytes.
-fn results(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    let mut m = BTreeMap::new();
-    m.insert("report.md".to_string(), std::fs::read(dir.join("report.md")).unwrap());
-    for sub in ["tables", "cases", "figures"] {
-        let d = dir.join(sub);
-        for e in std::fs::read_dir(&d).unwrap_or_else(|e| panic!("{}: {e}", d.display())) {
-            let p = e.unwrap().path();
-            m.insert(format!("{sub}/{}", p.file_name().unwrap().to_string_lossy()), std::fs::read(&p).unwrap());
-        }
-    }
-    m
-}
 
 fn study(out: &Path, threads: usize) -> Command {
     let mut c = Command::new(BIN);
@@ -48,13 +37,6 @@ fn fresh() -> &'static (tempfile::TempDir, BTreeMap<String, Vec<u8>>) {
         let r = results(&out);
         (dir, r)
     })
-}
-
-fn assert_same(a: &BTreeMap<String, Vec<u8>>, b: &BTreeMap<String, Vec<u8>>, what: &str) {
-    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>(), "{what}: different files");
-    for (k, v) in a {
-        assert!(v == &b[k], "{what}: {k} differs");
-    }
 }
 
 fn stage_count(out: &Path) -> usize {

@@ -6,6 +6,9 @@
 //! shard finished is refused, naming exactly the stages missing. No timing assertions: waits
 //! are bounded polls on files.
 
+mod common;
+
+use common::outputs::results;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -15,26 +18,10 @@ use std::time::Duration;
 const BIN: &str = env!("CARGO_BIN_EXE_roughcontact");
 const STUDY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/support/shard-study.toml");
 
-/// report.md and every file under the result folders, by relative path, with its bytes.
-fn results(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    let mut m = BTreeMap::new();
-    m.insert("report.md".to_string(), std::fs::read(dir.join("report.md")).unwrap());
-    for sub in ["tables", "cases", "figures"] {
-        let d = dir.join(sub);
-        for e in std::fs::read_dir(&d).unwrap_or_else(|e| panic!("{}: {e}", d.display())) {
-            let p = e.unwrap().path();
-            m.insert(format!("{sub}/{}", p.file_name().unwrap().to_string_lossy()), std::fs::read(&p).unwrap());
-        }
-    }
-    m
-}
-
+/// The same files and bytes, and the run has cases and tables at all.
 fn assert_same(a: &BTreeMap<String, Vec<u8>>, b: &BTreeMap<String, Vec<u8>>, what: &str) {
-    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>(), "{what}: different files");
     assert!(a.keys().any(|k| k.starts_with("cases/")) && a.keys().any(|k| k.starts_with("tables/")));
-    for (k, v) in a {
-        assert!(v == &b[k], "{what}: {k} differs");
-    }
+    common::outputs::assert_same(a, b, what);
 }
 
 fn study(out: &Path, extra: &[&str]) -> Command {

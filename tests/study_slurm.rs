@@ -7,6 +7,7 @@
 
 mod common;
 
+use common::outputs::{assert_same, results};
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -15,26 +16,6 @@ use std::time::Duration;
 
 const BIN: &str = env!("CARGO_BIN_EXE_roughcontact");
 const STUDY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/support/shard-study.toml");
-
-fn results(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    let mut m = BTreeMap::new();
-    m.insert("report.md".to_string(), std::fs::read(dir.join("report.md")).unwrap());
-    for sub in ["tables", "cases", "figures"] {
-        let d = dir.join(sub);
-        for e in std::fs::read_dir(&d).unwrap_or_else(|e| panic!("{}: {e}", d.display())) {
-            let p = e.unwrap().path();
-            m.insert(format!("{sub}/{}", p.file_name().unwrap().to_string_lossy()), std::fs::read(&p).unwrap());
-        }
-    }
-    m
-}
-
-fn assert_same(a: &BTreeMap<String, Vec<u8>>, b: &BTreeMap<String, Vec<u8>>, what: &str) {
-    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>(), "{what}: different files");
-    for (k, v) in a {
-        assert!(v == &b[k], "{what}: {k} differs");
-    }
-}
 
 fn run(cmd: &mut Command, what: &str) -> String {
     let o = cmd.stderr(Stdio::piped()).stdout(Stdio::piped()).output().unwrap();

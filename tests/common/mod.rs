@@ -2,6 +2,7 @@
 // Each test crate uses only some of them.
 #![allow(dead_code)]
 
+pub mod outputs;
 pub mod solver_cases;
 
 use roughcontact::fe::Material;
