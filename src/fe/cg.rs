@@ -33,6 +33,10 @@ pub fn preconditioned_cg(
     let mut p = z.clone();
     let mut rz = dot(&r, &z);
     for k in 1..=max_iterations {
+        // Interrupted (`runctl`): give up like a breakdown; the Newton loop then stops.
+        if k % 16 == 0 && crate::runctl::interrupted().is_some() {
+            return None;
+        }
         let q = a.sym_matvec(&p);
         let pq = dot(&p, &q);
         if pq.is_nan() || pq <= 0.0 {

@@ -133,6 +133,10 @@ impl Condensed {
         }
         let mut worst = f64::NAN;
         for _ in 0..max_iterations {
+            // Interrupted (`runctl`): stop; the caller reports the interruption.
+            if crate::runctl::interrupted().is_some() {
+                return Err(worst);
+            }
             info.iterations += 1;
             let set: Vec<usize> = (0..ntop).filter(|&t| active[t]).collect();
             let Some(lambda) = self.reactions(&set, delta, &u) else { return Err(worst) };

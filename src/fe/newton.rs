@@ -199,6 +199,10 @@ impl Newton {
         let mut search: Option<LineSearch> = None;
         let mut stagnation = Stagnation::default();
         for it in 0..max_iterations {
+            // Interrupted (`runctl`): stop; the caller reports the interruption.
+            if crate::runctl::interrupted().is_some() {
+                return Err(last);
+            }
             let (f, states, plastic) = self.residual(&u);
             if it == 0 {
                 // At the converged state the trial update sees no strain increment and returns

@@ -138,7 +138,10 @@ pub fn solve_with(
     let mut done = 0.0;
     for (k, &target) in case.deltas().iter().enumerate() {
         let mut info = StepInfo::new(target);
-        engine.load_step(done, target, options, &mut info).map_err(|(next, residual, unit)| Error::NotConverged {
+        let stepped = engine.load_step(done, target, options, &mut info);
+        // An interruption stops the iterations (each polls it); it is the error, not theirs.
+        crate::runctl::check("the built-in FE contact solve")?;
+        stepped.map_err(|(next, residual, unit)| Error::NotConverged {
             method: "Newton (built-in FE contact)".into(),
             detail: format!(
                 "load step {} of {} (δ = {:e} m): no convergence after {} step cuts (last increment to δ = {next:e} m), residual {:e} {}",
@@ -216,6 +219,9 @@ impl Engine {
         let mut cuts = 0;
         while done < target {
             let next = if target - done <= increment * (1.0 + 1e-12) { target } else { done + increment };
+            if crate::runctl::interrupted().is_some() {
+                return Err((next, f64::NAN, "(interrupted)"));
+            }
             match self.increment(next, options.max_iterations, info) {
                 Ok(()) => {
                     done = next;
