@@ -5,6 +5,7 @@ use super::oscillator_args::RestoringArg;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use roughcontact::dynamics::free::{orbit, FreeOrbit};
+use roughcontact::dynamics::free_options::FreeOptions;
 use roughcontact::plot::{LinePlot, Style};
 use roughcontact::reference::oscillator::u_max;
 use serde_json::json;
@@ -21,7 +22,7 @@ pub struct FreeCmd {
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub u0: Option<Vec<f64>>,
     /// Points of the default curve.
-    #[arg(long, default_value_t = 201, value_parser = clap::value_parser!(u64).range(2..))]
+    #[arg(long, default_value_t = FreeOptions::default().points, value_parser = clap::value_parser!(u64).range(2..))]
     pub points: u64,
     /// Restoring law: exact, or `table FILE` (a tabulated static curve, docs/theory.md §3.1).
     #[arg(long, value_enum, default_value_t = RestoringArg::Exact)]
@@ -51,13 +52,7 @@ pub fn run(mut a: FreeCmd) -> Result<()> {
     }
     let mut orbits: Vec<Vec<FreeOrbit>> = Vec::new();
     for &n in &a.exponent {
-        let u0s: Vec<f64> = match &a.u0 {
-            Some(list) => list.clone(),
-            None => {
-                let um = u_max(n);
-                (0..a.points).map(|i| -1.0 + (um + 1.0) * i as f64 / (a.points - 1) as f64).collect()
-            }
-        };
+        let u0s = FreeOptions { u0: a.u0.clone(), points: a.points }.u0s(n);
         let curve = u0s
             .iter()
             .map(|&u0| orbit(n, u0).with_context(|| format!("free vibration n = {n}, u0 = {u0:e}")))

@@ -7,8 +7,8 @@ use anyhow::{Context, Result};
 use clap::{ArgGroup, Args};
 use roughcontact::dynamics::map::auto::{auto_response, AutoChoice};
 use roughcontact::dynamics::model::{Oscillator, Restoring};
-use roughcontact::dynamics::ode::Options;
-use roughcontact::dynamics::response::{time_history, ResponseOptions};
+use roughcontact::dynamics::response::time_history;
+use roughcontact::dynamics::response_options::ResponseSettings;
 use roughcontact::plot::{LinePlot, Style};
 use serde_json::json;
 
@@ -39,31 +39,31 @@ pub struct ResponseCmd {
     #[arg(long, value_enum, default_value_t = RestoringArg::Exact)]
     pub restoring: RestoringArg,
     /// --restoring auto: largest relative amplitude error |A_taylor − A_exact|/A_exact of the Taylor model.
-    #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = ResponseSettings::default().tolerance, allow_negative_numbers = true)]
     pub tolerance: f64,
     /// Initial displacement u(0).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = ResponseSettings::default().u0, allow_negative_numbers = true)]
     pub u0: f64,
     /// Initial velocity u'(0).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = ResponseSettings::default().v0, allow_negative_numbers = true)]
     pub v0: f64,
     /// Forcing periods integrated.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = ResponseSettings::default().periods)]
     pub periods: u64,
     /// Last periods written to the CSV and plots.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = ResponseSettings::default().record_periods)]
     pub record_periods: u64,
     /// Samples per forcing period in the CSV and plots.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = ResponseSettings::default().samples_per_period)]
     pub samples_per_period: usize,
     /// Relative tolerance of the integrator (atol = rtol/100), in [1e-13, 1e-2].
-    #[arg(long, default_value_t = 1e-9)]
+    #[arg(long, default_value_t = ResponseSettings::default().rtol)]
     pub rtol: f64,
     /// Most integrator steps before giving up with an error.
-    #[arg(long, default_value_t = 2_000_000)]
+    #[arg(long, default_value_t = ResponseSettings::default().max_steps)]
     pub max_steps: u64,
     /// Tolerance for `periodic`: max |Δu|, |Δu'| of the last two Poincaré points.
-    #[arg(long, default_value_t = 1e-6)]
+    #[arg(long, default_value_t = ResponseSettings::default().periodic_tol)]
     pub periodic_tol: f64,
     #[command(flatten)]
     pub adhesion: super::adhesion_args::AdhesionArgs,
@@ -89,23 +89,21 @@ pub fn run(a: ResponseCmd) -> Result<()> {
     let exponent = a.fit.exponent(&from_fit, a.exponent)?;
     let excitation = a.model.excitation(a.force, a.base)?;
     let restoring = a.restoring.into();
-    // Looser than 1e-2 the trajectory is not a solution; tighter than 1e-13 the steps stall at
-    // the rounding level of τ.
-    roughcontact::error::require(
-        a.rtol.is_finite() && (1e-13..=1e-2).contains(&a.rtol),
-        "rtol",
-        format!("{:e}", a.rtol),
-        "the integrator's relative tolerance must be in [1e-13, 1e-2]",
-    )?;
-    let osc = Oscillator { exponent, damping_ratio: a.damping, excitation, restoring, omega: a.omega };
-    osc.validate()?;
-    let opts = ResponseOptions {
+    let settings = ResponseSettings {
+        u0: a.u0,
+        v0: a.v0,
         periods: a.periods,
         record_periods: a.record_periods,
         samples_per_period: a.samples_per_period,
-        ode: Options { rtol: a.rtol, atol: a.rtol * 1e-2, max_steps: a.max_steps, ..Default::default() },
-        periodic_tolerance: a.periodic_tol,
+        rtol: a.rtol,
+        max_steps: a.max_steps,
+        periodic_tol: a.periodic_tol,
+        tolerance: a.tolerance,
     };
+    settings.validate()?;
+    let osc = Oscillator { exponent, damping_ratio: a.damping, excitation, restoring, omega: a.omega };
+    osc.validate()?;
+    let opts = settings.options();
     if let Some(ad) = a.adhesion.law(a.restoring, exponent, &a.fit, from_fit.as_ref())? {
         return super::adhesive::response(&a.out, osc, ad, a.u0, a.v0, &opts, from_fit.as_ref());
     }
