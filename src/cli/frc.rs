@@ -53,10 +53,10 @@ pub struct FrcCmd {
     #[arg(long, allow_negative_numbers = true)]
     pub base: Option<f64>,
     /// Lowest frequency Ω.
-    #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = FrcSettings::default().omega_min, allow_negative_numbers = true)]
     pub omega_min: f64,
     /// Highest frequency Ω.
-    #[arg(long, default_value_t = 1.5, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = FrcSettings::default().omega_max, allow_negative_numbers = true)]
     pub omega_max: f64,
     #[arg(long, value_enum, default_value_t = MethodArg::Continuation)]
     pub method: MethodArg,
@@ -69,10 +69,10 @@ pub struct FrcCmd {
     #[arg(long)]
     pub harmonics: Option<usize>,
     /// Continuation: largest arclength step (smaller resolves narrow superharmonic peaks).
-    #[arg(long, default_value_t = 0.03)]
+    #[arg(long, default_value_t = FrcSettings::default().continuation.max_step)]
     pub max_step: f64,
     /// Sweep: number of frequencies.
-    #[arg(long, default_value_t = 121)]
+    #[arg(long, default_value_t = FrcSettings::default().sweep_points)]
     pub sweep_points: usize,
     /// Continuation parameter: omega (the FRC) or force (the S-curve at --omega).
     #[arg(long = "continue", value_enum, default_value_t = ContinueArg::Omega)]

@@ -26,28 +26,28 @@ pub struct MapCmd {
     /// Damping ratio ζ ≥ 0.
     #[arg(long, allow_negative_numbers = true)]
     pub damping: f64,
-    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = MapSettings::default().omega_min, allow_negative_numbers = true)]
     pub omega_min: f64,
-    #[arg(long, default_value_t = 1.5, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = MapSettings::default().omega_max, allow_negative_numbers = true)]
     pub omega_max: f64,
     /// Lowest forcing F̂ (Model I) or base amplitude Z (Model II).
-    #[arg(long, alias = "base-min", default_value_t = 0.01, allow_negative_numbers = true)]
+    #[arg(long, alias = "base-min", default_value_t = MapSettings::default().force_min, allow_negative_numbers = true)]
     pub force_min: f64,
     /// Highest forcing F̂ (Model I) or base amplitude Z (Model II).
-    #[arg(long, alias = "base-max", default_value_t = 0.3, allow_negative_numbers = true)]
+    #[arg(long, alias = "base-max", default_value_t = MapSettings::default().force_max, allow_negative_numbers = true)]
     pub force_max: f64,
     /// Restoring law of the map (the Taylor boundary always compares Taylor with exact; auto:
     /// the Taylor law's fold curves where adequate at the point, the exact law's elsewhere).
     #[arg(long, value_enum, default_value_t = RestoringArg::Exact)]
     pub restoring: RestoringArg,
     /// Relative amplitude difference Taylor vs exact bounding the Taylor-adequate region.
-    #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = MapSettings::default().tolerance, allow_negative_numbers = true)]
     pub tolerance: f64,
     /// Largest step of the seeding FRC (as `frc --max-step`).
-    #[arg(long, default_value_t = 0.03, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = MapSettings::default().frc_max_step, allow_negative_numbers = true)]
     pub max_step: f64,
     /// Lines of constant Ω seeding the Taylor boundary (0: skip it).
-    #[arg(long, default_value_t = 5)]
+    #[arg(long, default_value_t = MapSettings::default().taylor_lines)]
     pub taylor_lines: usize,
     /// Adhesive law: frequencies of each sweep of the map's grid.
     #[arg(long, default_value_t = 21)]
