@@ -3,7 +3,8 @@
 use super::SurfaceArgs;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use roughcontact::fe::{ContactCase, Material, MeshSpec, Mesher, Space};
+use roughcontact::fe::{ContactCase, MeshSpec, Mesher, Space};
+use roughcontact::solvers::static_options::{MaterialKind, StaticOptions};
 use std::path::PathBuf;
 
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -43,29 +44,29 @@ pub struct CaseArgs {
     #[arg(long, value_enum, default_value_t = MaterialArg::Elastic)]
     pub material: MaterialArg,
     /// Young's modulus E (Pa).
-    #[arg(long, default_value_t = 200e9, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = StaticOptions::default().young, allow_negative_numbers = true)]
     pub young: f64,
     /// Poisson's ratio ν.
-    #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = StaticOptions::default().poisson, allow_negative_numbers = true)]
     pub poisson: f64,
     /// Yield strength Y (Pa), bilinear material.
-    #[arg(long = "yield", default_value_t = 250e6, allow_negative_numbers = true)]
+    #[arg(long = "yield", default_value_t = StaticOptions::default().yield_strength, allow_negative_numbers = true)]
     pub yield_strength: f64,
     /// Tangent modulus E_t (Pa), bilinear material; 0 = perfectly plastic.
-    #[arg(long = "tangent", default_value_t = 10e9, allow_negative_numbers = true)]
+    #[arg(long = "tangent", default_value_t = StaticOptions::default().tangent_modulus, allow_negative_numbers = true)]
     pub tangent_modulus: f64,
     /// Final interference δ_max of the flat (m); required for displacement control (not with
     /// `static --load`).
     #[arg(long, allow_negative_numbers = true)]
     pub delta_max: Option<f64>,
     /// Number of equal displacement steps.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = StaticOptions::default().steps)]
     pub steps: usize,
     /// Subdivisions of each surface-grid cell in x and y (Gmsh: top mesh size = spacing / refine).
-    #[arg(long, default_value_t = MeshSpec::default().refinement)]
+    #[arg(long, default_value_t = StaticOptions::default().refine)]
     pub refine: usize,
     /// Thickness (mesh-size) ratio of the bottom to the top (≥ 1).
-    #[arg(long, default_value_t = MeshSpec::default().grading)]
+    #[arg(long, default_value_t = StaticOptions::default().grading)]
     pub grading: f64,
 }
 
@@ -73,7 +74,7 @@ pub struct CaseArgs {
 #[derive(Args, Debug, Clone)]
 pub struct TimeoutArgs {
     /// Seconds an external program (Gmsh, a solver) may run before it is killed.
-    #[arg(long, value_name = "SECONDS", default_value_t = 1800.0, value_parser = super::limits::parse_positive)]
+    #[arg(long, value_name = "SECONDS", default_value_t = StaticOptions::default().timeout, value_parser = super::limits::parse_positive)]
     pub timeout: f64,
 }
 
@@ -104,6 +105,25 @@ pub fn inputs(case: &ContactCase) -> String {
 }
 
 impl CaseArgs {
+    /// The library's case options of these flags (layers and the fit window are `static`'s
+    /// own flags: the defaults here).
+    pub fn options(&self) -> StaticOptions {
+        StaticOptions {
+            material: match self.material {
+                MaterialArg::Elastic => MaterialKind::Elastic,
+                MaterialArg::Bilinear => MaterialKind::Bilinear,
+            },
+            young: self.young,
+            poisson: self.poisson,
+            yield_strength: self.yield_strength,
+            tangent_modulus: self.tangent_modulus,
+            steps: self.steps,
+            refine: self.refine,
+            grading: self.grading,
+            ..StaticOptions::default()
+        }
+    }
+
     /// The validated case for the given mesher, layers and element order, and a sentence
     /// saying which model space was chosen and why.
     pub fn case(&self, mesher: Mesher, layers: usize, order: usize) -> Result<(ContactCase, String)> {
@@ -161,15 +181,7 @@ impl CaseArgs {
             Some(f) => format!("{note}; {f}"),
             None => note,
         };
-        let material = match self.material {
-            MaterialArg::Elastic => Material::Elastic { young: self.young, poisson: self.poisson },
-            MaterialArg::Bilinear => Material::Bilinear {
-                young: self.young,
-                poisson: self.poisson,
-                yield_strength: self.yield_strength,
-                tangent_modulus: self.tangent_modulus,
-            },
-        };
+        let material = self.options().material();
         let case = ContactCase {
             surface,
             space,

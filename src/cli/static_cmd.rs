@@ -11,10 +11,11 @@ use clap::{Args, ValueEnum};
 use roughcontact::external::gmsh::MeshFormat;
 use roughcontact::external::tamaas::Control;
 use roughcontact::external::Tamaas;
-use roughcontact::fe::{ContactCase, ContactSolver, ForceCurve, MeshSpec, Mesher, Space};
+use roughcontact::fe::{ContactCase, ContactSolver, ForceCurve, Mesher, Space};
 use roughcontact::fit::PowerLaw;
 use roughcontact::plot::{LinePlot, Style};
 use roughcontact::report::{OutputDir, RunInfo};
+use roughcontact::solvers::static_options::StaticOptions;
 use serde_json::json;
 
 /// Which contact solver runs the case.
@@ -51,15 +52,15 @@ pub struct StaticCmd {
     #[arg(long, value_name = "PATH")]
     pub python: Option<std::path::PathBuf>,
     /// Element layers through the depth.
-    #[arg(long, default_value_t = MeshSpec::default().layers)]
+    #[arg(long, default_value_t = StaticOptions::default().layers)]
     pub layers: usize,
     #[arg(long, value_enum, default_value_t = MesherArg::Builtin)]
     pub mesher: MesherArg,
     /// Fit window: lowest δ as a fraction of δ_max.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = StaticOptions::default().fit_from)]
     pub fit_from: f64,
     /// Fit window: highest δ as a fraction of δ_max.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = StaticOptions::default().fit_to)]
     pub fit_to: f64,
     #[command(flatten)]
     pub timeout: TimeoutArgs,

@@ -14,6 +14,7 @@
 
 pub mod builtin_gmsh;
 pub mod options;
+pub mod static_options;
 pub mod winkler;
 
 pub use builtin_gmsh::BuiltinOnGmsh;
