@@ -9,6 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use roughcontact::bem::{BemOptions, BemSolver, Boundary, Schedule};
 use roughcontact::fe::{ContactCase, ContactSolver, Material, MeshSpec, Mesher, Space};
+use roughcontact::solvers::static_options::{MaterialKind, StaticOptions};
 use roughcontact::surface::HeightMap;
 
 /// The model space: "auto" (2D when the surface varies in x only, as the CLI), "2d", "3d".
@@ -29,12 +30,15 @@ fn space(name: &str, map: &HeightMap) -> PyResult<Space> {
     }
 }
 
+/// The material of the library's case options (their defaults: [`StaticOptions`]).
 fn material(name: &str, young: f64, poisson: f64, yield_strength: f64, tangent_modulus: f64) -> PyResult<Material> {
-    match name {
-        "elastic" => Ok(Material::Elastic { young, poisson }),
-        "bilinear" => Ok(Material::Bilinear { young, poisson, yield_strength, tangent_modulus }),
-        m => Err(bad("material", m, "the material is elastic or bilinear")),
-    }
+    let material = match name {
+        "elastic" => MaterialKind::Elastic,
+        "bilinear" => MaterialKind::Bilinear,
+        m => return Err(bad("material", m, "the material is elastic or bilinear")),
+    };
+    Ok(StaticOptions { material, young, poisson, yield_strength, tangent_modulus, ..StaticOptions::default() }
+        .material())
 }
 
 fn boundary(name: &str) -> PyResult<Boundary> {
@@ -53,9 +57,11 @@ fn vec1<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyAny> {
 /// The FFT boundary-element solve of `heights` with every step's fields kept (module doc of
 /// `roughcontact.bem`). Returns a dict of numpy arrays and numbers.
 #[pyfunction]
-#[pyo3(signature = (heights, dx, dy, closed, periodic, *, young=200e9, poisson=0.3, loads=None, approaches=None,
-    delta_max=None, steps=20, boundary="periodic", hardness=None, tolerance=None, max_iterations=None,
-    material="elastic", yield_strength=250e6, space="auto", fields=None, progress=None, **kwargs))]
+#[pyo3(signature = (heights, dx, dy, closed, periodic, *, young=StaticOptions::default().young,
+    poisson=StaticOptions::default().poisson, loads=None, approaches=None, delta_max=None,
+    steps=StaticOptions::default().steps, boundary="periodic", hardness=None, tolerance=None, max_iterations=None,
+    material="elastic", yield_strength=StaticOptions::default().yield_strength, space="auto", fields=None,
+    progress=None, **kwargs))]
 #[allow(clippy::too_many_arguments)]
 pub fn bem<'py>(
     py: Python<'py>,
@@ -175,10 +181,11 @@ pub fn bem<'py>(
 
 /// The `static` command's force curve of one solver. Returns a dict of numpy arrays.
 #[pyfunction]
-#[pyo3(signature = (heights, dx, dy, closed, periodic, *, solver="builtin", young=200e9, poisson=0.3, delta_max,
-    steps=20, material="elastic", yield_strength=250e6, tangent_modulus=10e9, space="auto",
-    refine=MeshSpec::default().refinement, grading=MeshSpec::default().grading, layers=MeshSpec::default().layers,
-    mesher="builtin", timeout=1800.0, python=None, work_dir=None, boundary="periodic", tolerance=None, hardness=None,
+#[pyo3(signature = (heights, dx, dy, closed, periodic, *, solver="builtin", young=StaticOptions::default().young,
+    poisson=StaticOptions::default().poisson, delta_max, steps=StaticOptions::default().steps, material="elastic",
+    yield_strength=StaticOptions::default().yield_strength, tangent_modulus=StaticOptions::default().tangent_modulus,
+    space="auto", refine=StaticOptions::default().refine, grading=StaticOptions::default().grading,
+    layers=StaticOptions::default().layers, mesher="builtin", timeout=StaticOptions::default().timeout, python=None, work_dir=None, boundary="periodic", tolerance=None, hardness=None,
     progress=None, **kwargs))]
 #[allow(clippy::too_many_arguments)]
 pub fn static_curve<'py>(

@@ -7,7 +7,7 @@ use crate::run::solve;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use roughcontact::dynamics::frc::{frequency_response, FrcSettings, Method};
-use roughcontact::dynamics::model::{Excitation, Oscillator, Restoring};
+use roughcontact::dynamics::model::{Oscillator, Restoring};
 use roughcontact::fit::{analyse, FitOptions, Law, Method as FitMethod, WindowChoice};
 
 fn json_text(v: &serde_json::Value) -> PyResult<String> {
@@ -82,14 +82,7 @@ pub fn frc(
     kwargs: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<String> {
     no_extra("frc", kwargs)?;
-    let excitation = match (model, force, base) {
-        ("force", Some(f), None) => Excitation::Force { amplitude: f },
-        ("base", None, Some(z)) => Excitation::Base { amplitude: z },
-        ("base-thesis", None, Some(z)) => Excitation::BaseThesis { amplitude: z },
-        ("force", _, _) => return Err(bad("force", "None", "model='force' takes force=F (not base=)")),
-        ("base" | "base-thesis", _, _) => return Err(bad("base", "None", "model='base' takes base=Z (not force=)")),
-        (m, _, _) => return Err(bad("model", m, "the model is force, base or base-thesis")),
-    };
+    let excitation = crate::oscillator::excitation(model, force, base)?;
     let restoring = match restoring {
         "exact" => Restoring::Exact,
         "taylor" => Restoring::Taylor,

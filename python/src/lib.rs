@@ -8,7 +8,9 @@ mod args;
 mod contact;
 mod dynamics;
 mod errors;
+mod oscillator;
 mod run;
+mod study;
 mod surface;
 
 use pyo3::prelude::*;
@@ -51,6 +53,11 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(contact::static_curve, m)?)?;
     m.add_function(wrap_pyfunction!(dynamics::fit_power_law, m)?)?;
     m.add_function(wrap_pyfunction!(dynamics::frc, m)?)?;
+    m.add_function(wrap_pyfunction!(oscillator::free, m)?)?;
+    m.add_function(wrap_pyfunction!(oscillator::response, m)?)?;
+    m.add_function(wrap_pyfunction!(oscillator::map, m)?)?;
+    m.add_function(wrap_pyfunction!(study::compare, m)?)?;
+    m.add_function(wrap_pyfunction!(study::study, m)?)?;
     if let Ok(v) = std::env::var("ROUGHCONTACT_THREADS") {
         if let Ok(n) = v.trim().parse::<usize>() {
             roughcontact::runctl::set_threads(n);

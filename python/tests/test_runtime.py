@@ -70,6 +70,50 @@ def test_sigint_raises_keyboard_interrupt_within_a_second() -> None:
     assert kids == []
 
 
+FE_SCRIPT = textwrap.dedent(
+    """
+    import sys, time
+    import roughcontact as rc
+    t = rc.wm(grid=17, ridges=10, seed=3)
+
+    def progress(done, total):
+        if done == 3:
+            print("solving", flush=True)
+
+    try:
+        # Bilinear: Newton iterations, about 0.5 s per load step on a loaded 2-core machine.
+        rc.static(t, solver="builtin", material="bilinear", delta_max=2e-8, steps=400, layers=4, progress=progress)
+        print("finished", flush=True)
+    except KeyboardInterrupt:
+        at, cpu = time.monotonic(), time.process_time()
+        time.sleep(1.0)
+        # CPU time burnt in the second after: ~0 when the solve stopped, ~1 s (a core) if
+        # it ran on in the background.
+        print("interrupted", at, time.process_time() - cpu, flush=True)
+        r = rc.static(rc.wm(grid=9, ridges=10, seed=3), solver="builtin", delta_max=2e-9, steps=2, layers=3)
+        print("again", len(r.force), flush=True)
+    """
+)
+
+
+def test_sigint_stops_a_builtin_fe_solve_within_a_second() -> None:
+    p = subprocess.Popen([sys.executable, "-c", FE_SCRIPT], stdout=subprocess.PIPE, text=True)
+    assert p.stdout is not None
+    assert p.stdout.readline().strip() == "solving"
+    time.sleep(0.5)  # inside the 400 load steps
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    line = p.stdout.readline().split()
+    again = p.stdout.readline().split()
+    assert p.wait(timeout=120) == 0
+    assert line[0] == "interrupted", line
+    assert float(line[1]) - sent < 1.0, float(line[1]) - sent
+    # The FE polls the interruption: its thread stopped, no core stays busy after.
+    assert float(line[2]) < 0.3, float(line[2])
+    # The interruption is lifted for the next solve.
+    assert again == ["again", "2"], again
+
+
 def _solve_in_child(seed: int) -> float:
     s = rc.spectral(grid=33, seed=seed)
     return float(rc.bem(s, delta_max=5e-10, steps=2, fields=[]).force[-1])
