@@ -5,8 +5,8 @@
 //! external program may run. The defaults are declared here once; both fronts build this type
 //! (the surface, the model space and the schedule's δ_max come with the case).
 
-use crate::fe::{Material, MeshSpec};
 use crate::external::DEFAULT_TIMEOUT;
+use crate::fe::{Material, MeshSpec};
 
 /// Which constitutive law the block has.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
