@@ -2,9 +2,11 @@
 //! with errors naming key and line), [`run`] (the stages: surfaces, static contact, fits, ...),
 //! [`cache`] (resumable stages by input hash), [`shard`] (a study split over processes or a
 //! batch job array), [`estimate`] (its size budget), [`report`] (figures, report.md), [`tables`] (the tables),
-//! [`fit_output`] (the files of one fit), [`map`](mod@map) (the (Ω, F̂) maps).
+//! [`fit_output`] (the files of one fit), [`map`](mod@map) (the (Ω, F̂) maps),
+//! [`adhesion`] (a series in the work of adhesion through to the dynamics).
 //! Solvers are built by name with `crate::solvers::solver_by_name`.
 
+pub mod adhesion;
 pub mod cache;
 pub mod compare;
 pub mod config;

@@ -38,10 +38,16 @@ pub fn write_report(
         md.push_str(&dynamics_section(cfg, d, out)?);
     }
     let mut map_failures = vec![];
+    let mut adhesion_failures: Vec<String> = vec![];
     if let Some(spec) = &cfg.map {
         let maps = super::map::run_maps(cfg, spec, res, out)?;
         md.push_str(&super::map::map_section(&maps, spec.damping(cfg), out)?);
         map_failures = maps.failures;
+    }
+    if let Some(spec) = &cfg.adhesion {
+        let series = super::adhesion::run_adhesion(cfg, spec, res, out)?;
+        md.push_str(&super::adhesion::adhesion_section(&series, out)?);
+        adhesion_failures = series.failures;
     }
 
     md.push_str(&surfaces(cfg, res, out)?);
@@ -52,6 +58,13 @@ pub fn write_report(
         return Err(crate::error::Error::Other(format!(
             "{} map stage(s) failed (listed in {}); the first: {first}",
             map_failures.len(),
+            out.file("report.md").display()
+        )));
+    }
+    if let Some(first) = adhesion_failures.first() {
+        return Err(crate::error::Error::Other(format!(
+            "{} adhesion stage(s) failed (listed in {}); the first: {first}",
+            adhesion_failures.len(),
             out.file("report.md").display()
         )));
     }

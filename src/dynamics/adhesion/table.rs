@@ -131,8 +131,56 @@ impl TableLaw {
             crate::error::number(load),
             "the static load W of the table must be finite and > 0 (N)",
         )?;
-        let bad = |m: String| Error::bad_file(path, m);
         let (approach, retract, has_branch) = read_rows(path)?;
+        TableLaw::from_rows(path, approach, retract, has_branch, exponent, load)
+    }
+
+    /// The law of curves held in memory (a study's static stage): `approach` rows in δ
+    /// ascending, `retract` rows in δ descending (None: one curve, the non-adhesive law), as
+    /// [`TableLaw::read`] takes them from a file; `name` stands for the file in errors (the
+    /// row numbers are 1-based within the approach rows, then the retract rows).
+    pub fn from_curves(
+        name: &str,
+        approach: &[(f64, f64)],
+        retract: Option<&[(f64, f64)]>,
+        exponent: f64,
+        load: f64,
+    ) -> Result<TableLaw> {
+        require(exponent.is_finite() && exponent > 0.0, "exponent", exponent, "the exponent n must be finite and > 0")?;
+        let rows = |r: &[(f64, f64)], first: usize| -> Result<Rows> {
+            r.iter()
+                .enumerate()
+                .map(|(i, &(d, p))| {
+                    require(
+                        d.is_finite() && p.is_finite(),
+                        "table",
+                        format!("{name} row {}", first + i),
+                        "delta and force must be finite",
+                    )?;
+                    Ok((first + i, d, p))
+                })
+                .collect()
+        };
+        let a = rows(approach, 1)?;
+        let r = rows(retract.unwrap_or(&[]), approach.len() + 1)?;
+        TableLaw::from_rows(Path::new(name), a, r, retract.is_some(), exponent, load)
+    }
+
+    fn from_rows(
+        path: &Path,
+        approach: Rows,
+        retract: Rows,
+        has_branch: bool,
+        exponent: f64,
+        load: f64,
+    ) -> Result<TableLaw> {
+        require(
+            load.is_finite() && load > 0.0,
+            "load",
+            crate::error::number(load),
+            "the static load W of the table must be finite and > 0 (N)",
+        )?;
+        let bad = |m: String| Error::bad_file(path, m);
         check_monotone(path, &approach, 1.0, if has_branch { "approach" } else { "force-curve" })?;
         check_monotone(path, &retract, -1.0, "retract")?;
         if approach.len() < 2 {

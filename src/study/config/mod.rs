@@ -44,6 +44,8 @@ pub struct StudyConfig {
     pub quick: QuickSpec,
     /// The (Ω, F̂) maps of the cases (`[map]`, see [`crate::study::map`]).
     pub map: Option<crate::study::map::MapSpec>,
+    /// A series in the work of adhesion (`[adhesion]`, see [`crate::study::adhesion`]).
+    pub adhesion: Option<crate::study::adhesion::AdhesionSpec>,
 }
 
 impl StudyConfig {

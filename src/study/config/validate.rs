@@ -131,8 +131,11 @@ pub fn study(cfg: &StudyConfig, loc: &Locator) -> Result<()> {
     if let Some(d) = &cfg.dynamics {
         dynamics(d, &is_case, loc)?;
     }
-    match &cfg.map {
-        Some(m) => crate::study::map::validate(m, cfg, loc),
+    if let Some(m) = &cfg.map {
+        crate::study::map::validate(m, cfg, loc)?;
+    }
+    match &cfg.adhesion {
+        Some(a) => crate::study::adhesion::validate(a, cfg, loc),
         None => Ok(()),
     }
 }
