@@ -8,7 +8,8 @@
 //!   here, by the library, from the non-adhesive stage;
 //! - the pull-off force is tensile and its magnitude grows with w, and the pull-off
 //!   displacement u_off lies below the first touch and moves further out with w;
-//! - the contact-loss boundary moves the way adhesion pushes it: the free orbit needs a larger
+//! - the contact-loss boundary moves the way adhesion pushes it (measured: u₀* = 0.777, 0.928,
+//!   1.068; contact-loss bands at F̂ = 0.3 of width 0.2, 0.1, none): the free orbit needs a larger
 //!   initial displacement to lose contact, and the forced response loses contact over a
 //!   narrower band of Ω (or none) at the same F̂;
 //! - every periodic orbit balances its energy (forcing work = viscous + hysteresis) to 1e-6;
@@ -139,7 +140,7 @@ fn adhesion_series_runs_from_the_half_space_to_the_oscillator() {
     let ao = AdhesiveOscillator::new(osc, AdhesiveLaw { exponent: n, branches: Branches::Table(Box::new(t)) }).unwrap();
     let omegas: Vec<f64> = (0..7).map(|i| 0.6 + 0.6 * i as f64 / 6.0).collect();
     let st = AdhesiveSweepSettings { max_periods: 300, ..AdhesiveSweepSettings::default() };
-    let direct = serde_json::to_value(sweep_level(&ao, 0.3, &omegas, &st).unwrap()).unwrap();
+    let direct = serde_json::to_value(sweep_level(&ao, 0.3, &omegas, &st, -1.0).unwrap()).unwrap();
     assert_eq!(d0["frc"], direct, "w = 0 FRC differs from the non-adhesive table's");
 
     // Pull-off force: tensile, growing in magnitude with w; the pull-off displacement u_off

@@ -16,8 +16,9 @@
 //!
 //! At w = 0 there is no adhesive law: the static stage is the same sweep with the inert law
 //! (its approach rows are the non-adhesive solve's) and the oscillator takes the approach curve
-//! as a one-branch table, never switched. Contact is lost at a pull-off with adhesion and where
-//! u falls below -1 (δ < 0: the surfaces apart) without.
+//! as a one-branch table, never switched. Contact is lost at a pull-off with adhesion (or, on
+//! the detached branch, below its first row in contact) and where u falls below -1 (δ < 0:
+//! the surfaces apart) without.
 //!
 //! `[adhesion]` keys: `law` ("maugis" | "exponential"), `work` (one w) or `works` (a list,
 //! J/m²), `stress` (σ₀, Pa, maugis), `range` (ρ, m, exponential); optional: `case` (default:
@@ -171,7 +172,10 @@ pub struct OrbitRow {
     pub max: f64,
     pub min: f64,
     pub pull_offs: usize,
-    /// A pull-off per period (adhesion) or u below -1 (w = 0).
+    /// On the attached branch at τ = 0 (false: the orbit stays on the approach branch).
+    pub attached: bool,
+    /// Contact lost in the period: a pull-off, or on the detached branch below its first row
+    /// in contact (adhesion), or u below -1 (w = 0).
     pub contact_loss: bool,
     pub forcing_work: f64,
     pub viscous_loss: f64,
@@ -342,12 +346,16 @@ fn span(rows: &[(f64, bool)]) -> Option<[f64; 2]> {
     (!hit.is_empty()).then(|| [hit[0], hit[hit.len() - 1]])
 }
 
-/// The pair of sweeps at one forcing level, summarised.
+/// The pair of sweeps at one forcing level, summarised. `touch`: the u below which the
+/// detached (approach) branch is out of contact (its lowest row in contact); an orbit loses
+/// contact when it pulls off, or stays detached and falls below `touch`, or (one-branch law,
+/// w = 0) falls below u = -1.
 pub fn sweep_level(
     ao: &AdhesiveOscillator,
     force: f64,
     omegas: &[f64],
     st: &AdhesiveSweepSettings,
+    touch: f64,
 ) -> Result<SweepLevel> {
     let level = AdhesiveOscillator {
         oscillator: Oscillator { excitation: Excitation::Force { amplitude: force }, ..ao.oscillator },
@@ -361,7 +369,12 @@ pub fn sweep_level(
         max: o.max,
         min: o.min,
         pull_offs: o.pull_offs,
-        contact_loss: if hysteretic { o.pull_offs > 0 } else { o.min < -1.0 },
+        attached: o.contact == crate::dynamics::adhesion::Contact::Attached,
+        contact_loss: if hysteretic {
+            o.pull_offs > 0 || (o.contact == crate::dynamics::adhesion::Contact::Detached && o.min < touch)
+        } else {
+            o.min < -1.0
+        },
         forcing_work: o.forcing_work,
         viscous_loss: o.viscous_loss,
         hysteresis_loss: o.hysteresis_loss,
@@ -458,7 +471,10 @@ fn dynamics_stage(
     let settings = AdhesiveSweepSettings { max_periods: spec.max_periods, ..AdhesiveSweepSettings::default() };
     let omegas = spec.omegas();
     let mut failures = vec![];
-    let mut level = |f: f64| match sweep_level(&ao, f, &omegas, &settings) {
+    // The detached branch is in contact from its lowest approach row with a contact area.
+    let first_contact = st.approach.iter().filter(|r| r[2] > 0.0).map(|r| r[0]).fold(f64::INFINITY, f64::min);
+    let touch = if hysteretic { first_contact / static_approach - 1.0 } else { -1.0 };
+    let mut level = |f: f64| match sweep_level(&ao, f, &omegas, &settings, touch) {
         Ok(l) => Some(l),
         Err(e) => {
             failures.push(format!("F̂ = {f}: {e}"));
@@ -586,7 +602,7 @@ pub fn adhesion_section(r: &AdhesionResults, out: &OutputDir) -> Result<String> 
         md.push_str(&format!("**Failed:** {f}. The study exits with an error.\n\n"));
     }
     md.push_str(&format!(
-        "Case {}: the static BEM approach-retract curve at each w, then the oscillator with that curve as its two-branch restoring law (attached: retract curve, detached: approach curve; docs/theory.md §3.1). Contact is lost at the pull-off with adhesion, below u = -1 at w = 0.\n\n",
+        "Case {}: the static BEM approach-retract curve at each w, then the oscillator with that curve as its two-branch restoring law (attached: retract curve, detached: approach curve; docs/theory.md §3.1). Contact is lost at the pull-off with adhesion (or on the detached branch below its first row in contact), below u = -1 at w = 0. Ω and u of each w are in its own scales (δ_s in the table).\n\n",
         r.case
     ));
     let mut static_rows = vec![];
@@ -625,6 +641,7 @@ pub fn adhesion_section(r: &AdhesionResults, out: &OutputDir) -> Result<String> 
             };
             dyn_rows.push(vec![
                 format!("{}", d.work),
+                format!("{:.4e}", d.static_approach),
                 format!("{:.4}", d.loop_energy),
                 format!("{:.4e}", d.loop_energy_joules),
                 opt(d.pull_off, |v| format!("{v:.4}")),
@@ -687,9 +704,12 @@ pub fn adhesion_section(r: &AdhesionResults, out: &OutputDir) -> Result<String> 
         },
         Table {
             name: "adhesion_dynamics".into(),
-            title: "The oscillator per w (FRC at the series' F̂)".into(),
+            title:
+                "The oscillator per w (FRC at the series' F̂; Ω, u in each w's own scales δ_s, ω_s = (nW/(mδ_s))^(1/2))"
+                    .into(),
             header: h(&[
                 "w (J/m²)",
+                "δ_s (m)",
                 "loop area (nWδ_s)",
                 "loop area (J)",
                 "pull-off u_off",
