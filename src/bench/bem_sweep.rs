@@ -12,12 +12,17 @@
 //! `seconds` the step's wall time and `error` |P/P_other - 1|, the force against the other
 //! method's at the same δ (both stop at the same residual, so this is the answers' agreement).
 //!
+//! For the periodic arrays, the same forces in load control against Tamaas
+//! ([`super::bem_tamaas`]: time per step).
+//!
 //! And the thesis-bem case of issue 29: W-M D = 2.6, M = 10 on 513², free, 20 steps to
-//! δ = 10 nm (quick: 129²), both methods, the totals.
+//! δ = 10 nm (quick: 129²), both methods run alternately (twice each in the full bench), the
+//! totals and the fastest time.
 //!
 //! `quick`: 128² only. Full: 512² and 1024².
 
 use super::{BenchRow, SWEEP_PREFIX};
+use crate::bem::drivers::Problem;
 use crate::bem::solver::surface_problem;
 use crate::bem::{Boundary, CgSettings, CgState, Control, Method};
 use crate::error::Result;
@@ -26,6 +31,8 @@ use std::time::Instant;
 
 const E_STAR: f64 = 2.2e11;
 const TOLERANCE: f64 = 1e-10;
+/// Alternating runs of each method on the thesis case (full bench).
+const THESIS_REPEATS: usize = 2;
 const METHODS: [(Method, &str); 2] =
     [(Method::Bugnicourt, "cg-bugnicourt"), (Method::PolonskyKeer, "cg-polonsky-keer")];
 
@@ -33,21 +40,26 @@ fn settings() -> CgSettings {
     CgSettings { tolerance: TOLERANCE, max_iterations: 100_000, hardness: f64::INFINITY }
 }
 
-/// All rows: the sweeps, then the thesis case.
+/// All rows: the thesis case, then the sweeps.
 pub fn rows(quick: bool) -> Result<Vec<BenchRow>> {
     let grids: &[usize] = if quick { &[128] } else { &[512, 1024] };
-    let mut rows = Vec::new();
+    let mut rows = if quick { thesis_case(129, 1)? } else { thesis_case(513, THESIS_REPEATS)? };
     for &g in grids {
         for (name, kind) in surfaces(g) {
             for boundary in [Boundary::Periodic, Boundary::Free] {
                 // Periodic: g² distinct points of a (g+1)-point map; free: a g-point map.
                 let n = if boundary == Boundary::Periodic { g + 1 } else { g };
                 let map = HeightMap::generate(&kind, n)?;
-                rows.extend(sweep(&map, boundary, &format!("{name}, {boundary:?}, {g}²"))?);
+                let label = format!("{name}, {boundary:?}, {g}²");
+                let mut problem = surface_problem(&map, boundary, E_STAR)?;
+                let (r, loads) = sweep(&mut problem, &label)?;
+                rows.extend(r);
+                if boundary == Boundary::Periodic {
+                    rows.extend(super::bem_tamaas::rows(&mut problem, E_STAR, &loads, TOLERANCE, &label)?);
+                }
             }
         }
     }
-    rows.extend(thesis_case(if quick { 129 } else { 513 })?);
     Ok(rows)
 }
 
@@ -87,10 +99,9 @@ fn schedule(s: &[f64], boundary: Boundary) -> Vec<f64> {
     d
 }
 
-/// Both methods through one schedule: rows per step.
-fn sweep(map: &HeightMap, boundary: Boundary, label: &str) -> Result<Vec<BenchRow>> {
-    let mut problem = surface_problem(map, boundary, E_STAR)?;
-    let deltas = schedule(&problem.separation, boundary);
+/// Both methods through one schedule: rows per step, and the forces of this CG's steps.
+fn sweep(problem: &mut Problem, label: &str) -> Result<(Vec<BenchRow>, Vec<f64>)> {
+    let deltas = schedule(&problem.separation, problem.boundary);
     let mut runs = Vec::new();
     for (method, _) in METHODS {
         let mut state = CgState::new(problem.cells());
@@ -98,7 +109,12 @@ fn sweep(map: &HeightMap, boundary: Boundary, label: &str) -> Result<Vec<BenchRo
         for &d in &deltas {
             let start = Instant::now();
             let s = problem.step_with(method, Control::Approach(d), &settings(), &mut state)?;
-            steps.push((s, start.elapsed().as_secs_f64()));
+            let seconds = start.elapsed().as_secs_f64();
+            eprintln!(
+                "bench bem: {label} {method:?} δ {d:.4e}: A_c/A_0 {:.4}, {} iterations, {seconds:.2} s",
+                s.contact_fraction, s.iterations
+            );
+            steps.push((s, seconds));
         }
         runs.push(steps);
     }
@@ -118,39 +134,57 @@ fn sweep(map: &HeightMap, boundary: Boundary, label: &str) -> Result<Vec<BenchRo
             });
         }
     }
-    Ok(rows)
+    let loads = runs[0].iter().map(|(s, _)| s.force).collect();
+    Ok((rows, loads))
 }
 
-/// The thesis-bem case: W-M D = 2.6, M = 10, free, 20 steps to 10 nm; totals per method.
-fn thesis_case(n: usize) -> Result<Vec<BenchRow>> {
+/// The thesis-bem case: W-M D = 2.6, M = 10, free, 20 steps to 10 nm; totals per method. The
+/// two methods run alternately, [`THESIS_REPEATS`] times each (once when quick), so that both
+/// see the same machine load; `seconds` is the fastest run, `seconds_spread` max - min, and each
+/// run's time and the load average (/proc/loadavg) go to stderr.
+fn thesis_case(n: usize, repeats: usize) -> Result<Vec<BenchRow>> {
     let wm = WmParams { fractal_dimension: 2.6, ridges: 10, seed: 1, ..WmParams::default() };
     let map = HeightMap::generate(&SurfaceKind::Wm(wm), n)?;
     // The default material: E = 200 GPa, ν = 0.3.
     let e_star = 200e9 / (1.0 - 0.3 * 0.3);
     let deltas: Vec<f64> = (1..=20).map(|k| 1e-8 * k as f64 / 20.0).collect();
-    let mut out = Vec::new();
-    for (method, _) in METHODS {
-        let mut problem = surface_problem(&map, Boundary::Free, e_star)?;
-        let controls: Vec<Control> = deltas.iter().map(|&d| Control::Approach(d)).collect();
-        let start = Instant::now();
-        let (steps, _) = problem.run_with(method, &controls, &settings())?;
-        out.push((steps, start.elapsed().as_secs_f64()));
+    let controls: Vec<Control> = deltas.iter().map(|&d| Control::Approach(d)).collect();
+    let mut out: Vec<(Vec<crate::bem::BemStep>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); METHODS.len()];
+    for rep in 0..repeats.max(1) {
+        for (k, (method, name)) in METHODS.iter().enumerate() {
+            let start = Instant::now();
+            let mut problem = surface_problem(&map, Boundary::Free, e_star)?;
+            let (steps, _) = problem.run_with(*method, &controls, &settings())?;
+            let seconds = start.elapsed().as_secs_f64();
+            let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+            let total: usize = steps.iter().map(|s| s.iterations).sum();
+            eprintln!(
+                "bench bem: thesis case {n}² run {} {name}: {total} iterations, {seconds:.2} s, load average {}",
+                rep + 1,
+                load.split_whitespace().take(3).collect::<Vec<_>>().join(" ")
+            );
+            out[k].0 = steps;
+            out[k].1.push(seconds);
+        }
     }
     let mut rows = Vec::new();
     for (k, (_, name)) in METHODS.iter().enumerate() {
-        let (steps, seconds) = &out[k];
+        let (steps, times) = &out[k];
         let last = steps[steps.len() - 1];
         let other = out[1 - k].0[steps.len() - 1].force;
+        let fastest = times.iter().cloned().fold(f64::INFINITY, f64::min);
+        let slowest = times.iter().cloned().fold(0.0, f64::max);
         rows.push(BenchRow {
             case: format!(
-                "W-M D=2.6 M=10, free, {n}², 20 steps to δ = 10 nm (A_c/A_0 = {:.3} at δ_max), tol 1e-10: |P/P_other method - 1| at δ_max; seconds for all steps",
-                last.contact_fraction
+                "W-M D=2.6 M=10, free, {n}², 20 steps to δ = 10 nm (A_c/A_0 = {:.3} at δ_max), tol 1e-10: |P/P_other method - 1| at δ_max; seconds for all steps, fastest of {} alternating runs",
+                last.contact_fraction,
+                times.len()
             ),
             method: name.to_string(),
             parameter: format!("{SWEEP_PREFIX}grid={n}"),
             error: (last.force / other - 1.0).abs(),
-            seconds: *seconds,
-            seconds_spread: 0.0,
+            seconds: fastest,
+            seconds_spread: slowest - fastest,
             evaluations: Some(steps.iter().map(|s| s.iterations as u64).sum()),
             peak_memory_bytes: None,
         });

@@ -12,6 +12,7 @@
 pub mod bem;
 pub mod bem_fe;
 pub mod bem_sweep;
+pub mod bem_tamaas;
 pub mod dynamics;
 pub mod external;
 pub mod external_scale;
