@@ -42,16 +42,27 @@ fn settings() -> CgSettings {
 
 /// All rows: the thesis case, then the sweeps.
 pub fn rows(quick: bool) -> Result<Vec<BenchRow>> {
-    let grids: &[usize] = if quick { &[128] } else { &[512, 1024] };
     let mut rows = if quick { thesis_case(129, 1)? } else { thesis_case(513, THESIS_REPEATS)? };
+    rows.extend(sweeps(if quick { &[128] } else { &[512, 1024] })?);
+    Ok(rows)
+}
+
+/// The sweeps of the module doc on g × g cells for each g of `grids` (both surfaces, periodic
+/// and free, with the Tamaas rows of the periodic ones).
+pub fn sweeps(grids: &[usize]) -> Result<Vec<BenchRow>> {
+    let mut rows = Vec::new();
     for &g in grids {
         for (name, kind) in surfaces(g) {
             for boundary in [Boundary::Periodic, Boundary::Free] {
-                // Periodic: g² distinct points of a (g+1)-point map; free: a g-point map.
-                let n = if boundary == Boundary::Periodic { g + 1 } else { g };
+                // g × g cells: a free problem takes every node; a periodic one the distinct
+                // samples of one period (all of an open spectral map, the first g of a closed
+                // W-M map of g + 1 nodes).
+                let closed = matches!(kind, SurfaceKind::Wm(_));
+                let n = if boundary == Boundary::Periodic && closed { g + 1 } else { g };
                 let map = HeightMap::generate(&kind, n)?;
                 let label = format!("{name}, {boundary:?}, {g}²");
                 let mut problem = surface_problem(&map, boundary, E_STAR)?;
+                debug_assert_eq!(problem.cells(), g * g);
                 let (r, loads) = sweep(&mut problem, &label)?;
                 rows.extend(r);
                 if boundary == Boundary::Periodic {
@@ -142,7 +153,7 @@ fn sweep(problem: &mut Problem, label: &str) -> Result<(Vec<BenchRow>, Vec<f64>)
 /// two methods run alternately, [`THESIS_REPEATS`] times each (once when quick), so that both
 /// see the same machine load; `seconds` is the fastest run, `seconds_spread` max - min, and each
 /// run's time and the load average (/proc/loadavg) go to stderr.
-fn thesis_case(n: usize, repeats: usize) -> Result<Vec<BenchRow>> {
+pub fn thesis_case(n: usize, repeats: usize) -> Result<Vec<BenchRow>> {
     let wm = WmParams { fractal_dimension: 2.6, ridges: 10, seed: 1, ..WmParams::default() };
     let map = HeightMap::generate(&SurfaceKind::Wm(wm), n)?;
     // The default material: E = 200 GPa, ν = 0.3.
