@@ -38,12 +38,17 @@
 //! direction lowers f), f is bounded below on the box, and a projected descent method with
 //! this sufficient decrease converges to a point that meets the optimality conditions (Moré &
 //! Toraldo 1991, §2). The solve stops at the stopping test below or, as a hard bound, after
-//! `max_iterations` with [`Error::NotConverged`].
+//! `max_iterations` with [`Error::NotConverged`]. (The proof is for the projected-gradient
+//! steps the safeguard falls back to; between them the Polak-Ribière directions are kept only
+//! while they are clear descent directions, gᵀt ≥ ½ zᵀr, so each unclipped step still lowers
+//! f; the iteration bound is what guarantees that every solve ends.)
 //!
 //! Load control (the total force W = A_cell Σ p given, δ unknown). Elastic: the same CG on the
 //! hyperplane Σ p = W / A_cell (Bugnicourt et al.'s mean-value variant): δ is the mean of u + s
 //! over the contact {p > 0}, r and the direction are centred on W (Σ_W r = Σ_W t = 0), and the
-//! pressures are rescaled to the load after each step, so the force is W exactly. Capped: the
+//! pressures are rescaled to the load after each step, so the force is W exactly (no
+//! safeguard there: the rescaling breaks the monotone decrease, and termination rests on the
+//! stopping test or the `max_iterations` bound alone). Capped: the
 //! force F(δ) of the displacement solution is continuous and non-decreasing in δ, so δ is found
 //! by a bracketed secant (Illinois) iteration on F(δ) = W, each evaluation a displacement solve
 //! of the method above warm-started from the last (the rescaling would push points through the
@@ -55,7 +60,8 @@
 //!
 //! Measured (`roughcontact bench --section bem`, docs/solvers.md): 8-62 iterations per step
 //! from 0.1 % to 98 % contact on 128² (spectral and W-M, periodic and free), against 15-382
-//! for the restarted CG.
+//! for the restarted CG; on the spectral periodic 512² surface 16-37 from 0.08 % to 92 %,
+//! against 27-1273; 21-24 per step on 4096².
 //!
 //! Every reduction is a sum of fixed chunks in a fixed order, so the result does not depend on
 //! the number of threads.
