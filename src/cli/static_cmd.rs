@@ -187,6 +187,9 @@ pub fn run(a: StaticCmd) -> Result<()> {
             let msh = work_path(&a, a.solver).join(MeshFormat::Msh41.file_name());
             provenance.add_case_mesh_from(&case, Some(&msh))
         }
+        // The half-space has no mesh: building the FE mesh of a 4096² case only to hash it
+        // would need many times the solve's memory.
+        (SolverArg::Bem, _) => {}
         _ => provenance.add_case_mesh(&case),
     }
     provenance.write(dir.path())?;
