@@ -177,8 +177,11 @@ fn zero_work_is_the_non_adhesive_solver_to_the_last_digit() {
 
 /// The exponential law on a periodic rough surface, L = 1 mm, Rq = 1 µm, E* = 1 MPa:
 /// w = 1e-3 J/m², ρ = 0.2 µm (ℓ = E* ρ²/w = 40 µm, 1.3 cells of the coarsest grid).
+/// (Measured: the pull-off force -4.808e-5, -4.955e-5, -4.964e-5 N on 32², 64², 128².) This
+/// case stalled at an outer residual of 1e-9 with the CG without restarts until the outer
+/// iteration took the contact cells' tension as σ(0) and tightened its inner tolerance
+/// (src/bem/adhesive.rs).
 #[test]
-#[ignore = "the convex-concave outer iteration stalls at 1e-9..1e-8 on this rough case since the CG without restarts became the default (open in issue 30); run with --ignored"]
 fn rough_loop_closes_and_its_pull_off_force_converges_over_three_grids() {
     let fine = rough(128, 1e-3, 1e-6);
     let law = AdhesionLaw::Exponential { work: 1e-3, range: 2e-7 };
@@ -207,6 +210,40 @@ fn rough_loop_closes_and_its_pull_off_force_converges_over_three_grids() {
     eprintln!("pull-off force differences {d1:e}, {d2:e}");
     assert!(d2 < d1, "not converging: {energies:?}");
     assert!(d2 < 0.1 * energies[2].abs(), "{energies:?}");
+}
+
+/// A longer-ranged, stronger law on the same surface, w = 0.05 J/m², ρ = 2 µm (ℓ = 80 µm,
+/// 1.3 cells of the coarsest grid): patches snap in and off, the loop has an area, and that
+/// hysteresis energy converges under grid refinement over 16², 32², 64². Measured (dev
+/// profile): W_h = 1.330e-9, 4.507e-10, 4.765e-10 J, successive differences 8.8e-10 then
+/// 2.6e-11.
+#[test]
+fn rough_hysteresis_energy_converges_over_three_grids() {
+    let fine = rough(128, 1e-3, 1e-6);
+    let law = AdhesionLaw::Exponential { work: 0.05, range: 2e-6 };
+    let mut energies = Vec::new();
+    for k in [8, 4, 2] {
+        let c = case(coarsen(&fine, k), 1.5e-6, 6);
+        let opts = BemOptions { adhesion: Some(law), retract: true, tolerance: 1e-10, ..BemOptions::default() };
+        let r = BemSolver::new(opts).solve_detailed(&c, None).unwrap();
+        let sw = r.sweep.unwrap();
+        check_loop(&sw);
+        let (wh, pull) = (sw.hysteresis_energy.unwrap(), sw.pull_off_force.unwrap());
+        eprintln!(
+            "grid {}: {} states, W_h = {wh:e} J, pull-off {pull:e} N, {} jump-in and {} pull-off events",
+            c.surface.intervals(),
+            sw.steps.len(),
+            sw.jump_in.len(),
+            sw.pull_off.len()
+        );
+        // A loop with an area: far above the round-off bound of the test above.
+        assert!(wh > 1e-3 * pull.abs() * 1.5e-6, "W_h {wh:e}, pull-off {pull:e}");
+        energies.push(wh);
+    }
+    let (d1, d2) = ((energies[1] - energies[0]).abs(), (energies[2] - energies[1]).abs());
+    eprintln!("hysteresis energy differences {d1:e}, {d2:e}");
+    assert!(d2 < 0.5 * d1, "not converging: {energies:?}");
+    assert!(d2 < 0.1 * energies[2], "{energies:?}");
 }
 
 fn roughcontact(args: &[&str], out: &std::path::Path) -> std::process::Output {

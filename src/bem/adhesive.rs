@@ -31,9 +31,18 @@
 //! {g ≤ h₀} is the same twice (the scheme of Bazrafshan, de Rooij, Valefi & Schipper 2017,
 //! Tribol. Int. 112, appears as DCA here); for the exponential law it converges linearly.
 //!
-//! Convergence test: the inner solve to the CG tolerance, and the outer one when
-//! ‖σ(g^{k+1}) - σ^k‖₂ ≤ tolerance · (‖p‖₂ + ‖σ^k‖₂) (the tension of the new gaps is the one
-//! used: the stationarity conditions hold to that residual), or σ unchanged.
+//! Convergence test: the outer one when ‖σ(g^{k+1}) - σ^k‖₂ ≤ tolerance · (‖p‖₂ + ‖σ^k‖₂)
+//! (the tension of the new gaps is the one used: the stationarity conditions hold to that
+//! residual), or σ unchanged. A contact cell (q > 0) takes σ(0): its gap is 0 exactly
+//! (complementarity), while the computed one is 0 only to the inner residual. The inner solve
+//! of the first outer iteration runs to the CG tolerance, each later one to
+//! [`INNER_FACTOR`] × the last outer residual (no looser than the CG tolerance, no tighter than
+//! [`inner_floor`]: 1e-4 × the outer tolerance, and never below the round-off level
+//! [`INNER_ROUND_OFF`]). Why: an inner gap error δg moves σ by σ'(g) δg, and with σ' up to
+//! w/ρ² the outer residual is the inner one amplified by about σ'(‖u‖ + ‖s‖)/(‖p‖ + ‖σ‖)
+//! (3-30 on the rough test case): with the inner solve stopped just at the outer tolerance
+//! (as the CG without restarts does; the restarted CG overshot it) the outer iteration stalled
+//! at 1e-9..1e-8, its warm-started inner solves taking 0 or 1 iteration.
 //!
 //! Cost per outer iteration: one FFT product for K σ^k and a warm-started CG solve (a few
 //! FFT products per cell-set change once the state is close). An instability (jump-in,
@@ -136,10 +145,12 @@ pub fn solve_adhesive(
     } else {
         state.cg.g.iter_mut().zip(s).for_each(|(g, s)| *g = s - delta);
     }
-    let inner = CgSettings { hardness: set.cg.hardness + law.tension(0.0), ..set.cg };
+    let mut inner = CgSettings { hardness: set.cg.hardness + law.tension(0.0), ..set.cg };
+    let floor = inner_floor(set);
     for (sg, g) in state.sigma.iter_mut().zip(&state.cg.g) {
         *sg = law.tension(*g);
     }
+    let contact_tension = law.tension(0.0);
     let (mut iterations, mut outer) = (0usize, 0usize);
     loop {
         if state.sigma.iter().any(|&v| v != 0.0) {
@@ -155,7 +166,9 @@ pub fn solve_adhesive(
         state.solved = true;
         let (mut change, mut sig, mut pres) = (0.0, 0.0, 0.0);
         for i in 0..n {
-            let t = law.tension(state.cg.g[i]);
+            // A contact cell's gap is 0 (q g = 0); its computed gap is that to the inner
+            // residual, which σ' would amplify.
+            let t = if state.cg.p[i] > 0.0 { contact_tension } else { law.tension(state.cg.g[i]) };
             state.next[i] = t;
             let d = t - state.sigma[i];
             change += d * d;
@@ -181,8 +194,22 @@ pub fn solve_adhesive(
                 ),
             });
         }
+        inner.tolerance = (INNER_FACTOR * residual).clamp(floor, set.cg.tolerance);
         std::mem::swap(&mut state.sigma, &mut state.next);
     }
+}
+
+/// The inner tolerance of outer iteration k + 1 against the outer residual r_k of iteration k.
+pub const INNER_FACTOR: f64 = 1e-2;
+/// The smallest inner tolerance, against the outer tolerance (and never below
+/// [`INNER_ROUND_OFF`]).
+pub const INNER_FLOOR_FACTOR: f64 = 1e-4;
+/// A relative gap residual the constrained CG reaches in double precision on any grid.
+pub const INNER_ROUND_OFF: f64 = 1e-14;
+
+/// The lowest inner tolerance of a solve with these settings.
+pub fn inner_floor(set: &AdhesiveSettings) -> f64 {
+    (INNER_FLOOR_FACTOR * set.tolerance).max(INNER_ROUND_OFF).min(set.cg.tolerance)
 }
 
 #[allow(clippy::too_many_arguments)]

@@ -9,6 +9,7 @@
 //! rows are shared by `roughcontact bench`, the Criterion benchmarks (`benches/`) and tests;
 //! the CLI only formats them (bench.csv, bench.md, plots).
 
+pub mod adhesion;
 pub mod bem;
 pub mod bem_fe;
 pub mod bem_sweep;
