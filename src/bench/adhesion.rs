@@ -139,8 +139,11 @@ pub fn run(quick: bool) -> Result<Vec<BenchRow>> {
     Ok(rows)
 }
 
-/// Tamaas on the δ list: (seconds of the solves, per state (force, contact cells, its error)).
-fn tamaas(python: &std::path::Path, z: &[f64], n: usize, deltas: &[f64]) -> Result<(f64, Vec<(f64, usize, f64)>)> {
+/// Per state: Tamaas's force, contact cells and its own error.
+type TamaasRows = Vec<(f64, usize, f64)>;
+
+/// Tamaas on the δ list: (seconds of the solves, its rows).
+fn tamaas(python: &std::path::Path, z: &[f64], n: usize, deltas: &[f64]) -> Result<(f64, TamaasRows)> {
     let dir = tempfile::tempdir().map_err(|e| Error::io("cannot create a temporary dir", std::env::temp_dir(), e))?;
     let mut heights = String::new();
     for r in z.chunks(n) {
