@@ -150,7 +150,7 @@ fn sweep(problem: &mut Problem, label: &str) -> Result<(Vec<BenchRow>, Vec<f64>)
 }
 
 /// The thesis-bem case: W-M D = 2.6, M = 10, free, 20 steps to 10 nm; totals per method. The
-/// two methods run alternately, [`THESIS_REPEATS`] times each (once when quick), so that both
+/// two methods run alternately, `THESIS_REPEATS` times each (once when quick), so that both
 /// see the same machine load; `seconds` is the fastest run, `seconds_spread` max - min, and each
 /// run's time and the load average (/proc/loadavg) go to stderr.
 pub fn thesis_case(n: usize, repeats: usize) -> Result<Vec<BenchRow>> {
