@@ -17,17 +17,18 @@
 //! - `tamaas-adhesive`: Tamaas on the same δ list (timed inside Python, without start-up);
 //!   `error` the largest force difference from `bem-adhesive` over max |P| on the states where
 //!   Tamaas reports convergence (its error ≤ 1e-9); the case names how many states it did not.
-//!   Missing when Tamaas is not installed.
+//!   Missing when Tamaas is not installed, and in the quick bench (it takes minutes even at 128²);
+//!   killed at 30 min.
 
 use super::{BenchRow, SWEEP_PREFIX};
 use crate::bem::adhesive::AdhesiveSettings;
 use crate::bem::adhesive_sweep::sweep;
 use crate::bem::{AdhesionLaw, Boundary, CgSettings, Control, Problem};
 use crate::error::{Error, Result};
+use crate::external::process::{Invocation, Program};
 use crate::external::Tamaas;
 use crate::surface::{HeightMap, SpectralAmplitude, SpectralParams, SurfaceKind};
 use std::fmt::Write as _;
-use std::process::Command;
 use std::time::Instant;
 
 const WORK: f64 = 2e-5;
@@ -37,6 +38,9 @@ const STEPS: usize = 20;
 const TOLERANCE: f64 = 1e-10;
 
 /// The rows of the module doc.
+/// How long Tamaas's adhesive sweep may take in the full bench.
+const TAMAAS_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(1800);
+
 pub fn run(quick: bool) -> Result<Vec<BenchRow>> {
     let n = if quick { 128 } else { 512 };
     let p = SpectralParams {
@@ -106,7 +110,11 @@ pub fn run(quick: bool) -> Result<Vec<BenchRow>> {
             peak_memory_bytes: None,
         },
     ];
-    if let Ok(python) = Tamaas::default().interpreter() {
+    if quick {
+        // Tamaas's adhesive solver takes minutes even at 128² (and had not finished 75 states
+        // at 512² in 20 min): its row is for the full bench only.
+        eprintln!("notice: bench adhesion: the Tamaas row runs in the full bench only (minutes even at 128²)");
+    } else if let Ok(python) = Tamaas::default().interpreter() {
         let forces: Vec<f64> = sw.steps.iter().map(|s| s.report.force).collect();
         let areas: Vec<usize> = sw.steps.iter().map(|s| s.report.contact_points).collect();
         match tamaas(&python, &z, cells, &deltas) {
@@ -181,21 +189,19 @@ for f, c, e in out:
         w = WORK,
         list = list.join(", ")
     );
-    let o = Command::new(python)
-        .arg("-c")
-        .arg(&script)
-        .output()
-        .map_err(|e| Error::io("cannot run the Tamaas interpreter", python, e))?;
-    let text = String::from_utf8_lossy(&o.stdout);
+    // In a process group of its own, killed at the timeout or on Ctrl-C with the bench.
+    let spath = dir.path().join("adhesion.py");
+    std::fs::write(&spath, &script).map_err(|e| Error::io("cannot write", &spath, e))?;
+    let program = Program::new(&python.to_string_lossy(), "tamaas (pip)");
+    let run = Invocation::new(program, &["adhesion.py"], "tamaas", TAMAAS_TIMEOUT).run(dir.path())?;
+    let stdout = std::fs::read(&run.stdout_log).map_err(|e| Error::io("cannot read", &run.stdout_log, e))?;
+    let text = String::from_utf8_lossy(&stdout);
     let mut lines = text.lines();
     let seconds =
         lines.next().and_then(|l| l.strip_prefix("seconds ")).and_then(|v| v.trim().parse::<f64>().ok()).ok_or_else(
             || Error::Numerical {
                 context: "tamaas adhesion bench".into(),
-                detail: format!(
-                    "no timing line; stderr: {}",
-                    String::from_utf8_lossy(&o.stderr).lines().last().unwrap_or("")
-                ),
+                detail: format!("no timing line (see {})", run.stderr_log.display()),
             },
         )?;
     let mut table = Vec::new();
