@@ -10,8 +10,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use roughcontact::external::Provenance;
 use roughcontact::fe::ForceCurve;
-use roughcontact::plot::{LinePlot, Style};
-use roughcontact::report::{markdown_table, OutputDir, RunInfo};
+use roughcontact::report::{OutputDir, RunInfo};
 use roughcontact::solvers::solver_with_timeout;
 use roughcontact::study::compare::{compare as compare_solvers, SolverRow, MIN_LOAD_FRACTION};
 use roughcontact::study::config::CaseFile;
@@ -101,41 +100,8 @@ pub fn compare(
         provenance.add_case_mesh(&contact);
     }
     let curves: Vec<ForceCurve> = rows.iter().filter_map(|r| r.curve.clone()).collect();
-    let f = |v: Option<f64>, p: usize| v.map_or("–".to_string(), |x| format!("{x:.p$}"));
-    let table: Vec<Vec<String>> = rows
-        .iter()
-        .map(|r| {
-            vec![
-                r.name.clone(),
-                r.status.clone(),
-                f(r.max_rel_diff, 5),
-                f(r.k, 5),
-                f(r.n, 5),
-                r.dofs.map_or("–".into(), |d| d.to_string()),
-            ]
-        })
-        .collect();
-    let header = ["solver", "status", "max rel diff P", "k", "n", "DOFs"];
-    let md = markdown_table(&header, &table);
-    let costs: Vec<serde_json::Value> = rows
-        .iter()
-        .map(|r| json!({"solver": r.name, "seconds": r.seconds, "peak_memory_bytes": r.peak_memory_bytes}))
-        .collect();
     let mut run = run;
-    run.set("solvers", &costs).write(&out).py_err()?;
-    out.write("compare.md", md.as_bytes()).py_err()?;
-    let mut csv = header.join(",") + "\n";
-    for r in &table {
-        csv.push_str(&(r.iter().map(|c| c.replace(',', ";")).collect::<Vec<_>>().join(",") + "\n"));
-    }
-    out.write("compare.csv", csv.as_bytes()).py_err()?;
-    let mut plot = LinePlot::new("P* against δ*, every solver", "δ*", "P*").log_log();
-    for (i, r) in rows.iter().enumerate() {
-        if let Some(c) = &r.curve {
-            plot.add(&r.name, c.normalized(), if i == 0 { Style::Solid } else { Style::Points }, i);
-        }
-    }
-    plot.save(&out.file("compare.svg")).py_err()?;
+    roughcontact::study::compare_files::write(&rows, &mut run, &out).py_err()?;
     let exceeded: Vec<&str> =
         rows.iter().filter(|r| r.max_rel_diff.is_some_and(|d| d > tolerance)).map(|r| r.name.as_str()).collect();
     provenance.write(out.path()).py_err()?;

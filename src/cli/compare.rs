@@ -11,10 +11,10 @@ use clap::Args;
 use roughcontact::external::regression::{self, Baseline, Regression};
 use roughcontact::external::Provenance;
 use roughcontact::fe::ForceCurve;
-use roughcontact::plot::{LinePlot, Style};
 use roughcontact::report::{markdown_table, RunInfo};
 use roughcontact::solvers::solver_with_timeout;
 use roughcontact::study::compare::{compare, SolverRow, MIN_LOAD_FRACTION};
+use roughcontact::study::compare_files;
 use roughcontact::study::config::CaseFile;
 use std::path::PathBuf;
 
@@ -123,41 +123,9 @@ pub fn run(a: CompareCmd, limits: &super::limits::LimitArgs) -> Result<()> {
         None => None,
     };
 
-    let f = |v: Option<f64>, p: usize| v.map_or("–".to_string(), |x| format!("{x:.p$}"));
-    let table: Vec<Vec<String>> = rows
-        .iter()
-        .map(|r| {
-            vec![
-                r.name.clone(),
-                r.status.clone(),
-                f(r.max_rel_diff, 5),
-                f(r.k, 5),
-                f(r.n, 5),
-                r.dofs.map_or("–".into(), |d| d.to_string()),
-            ]
-        })
-        .collect();
     // Results only in compare.md/csv (they can be diffed); seconds and memory go to run.json.
-    let header = ["solver", "status", "max rel diff P", "k", "n", "DOFs"];
-    let md = markdown_table(&header, &table);
-    let costs: Vec<serde_json::Value> = rows
-        .iter()
-        .map(|r| serde_json::json!({"solver": r.name, "seconds": r.seconds, "peak_memory_bytes": r.peak_memory_bytes}))
-        .collect();
-    run.set("solvers", &costs).write(&out)?;
-    out.write("compare.md", md.as_bytes())?;
-    let mut csv = header.join(",") + "\n";
-    for r in &table {
-        csv.push_str(&(r.iter().map(|c| c.replace(',', ";")).collect::<Vec<_>>().join(",") + "\n"));
-    }
-    out.write("compare.csv", csv.as_bytes())?;
-    let mut plot = LinePlot::new("P* against δ*, every solver", "δ*", "P*").log_log();
-    for (i, r) in rows.iter().enumerate() {
-        if let Some(c) = &r.curve {
-            plot.add(&r.name, c.normalized(), if i == 0 { Style::Solid } else { Style::Points }, i);
-        }
-    }
-    plot.save(&out.file("compare.svg"))?;
+    compare_files::write(&rows, &mut run, &out)?;
+    let md = markdown_table(&compare_files::HEADER, &compare_files::table(&rows));
 
     let exceeded: Vec<&str> = match &regression {
         Some(_) => Vec::new(),
@@ -194,7 +162,7 @@ pub fn run(a: CompareCmd, limits: &super::limits::LimitArgs) -> Result<()> {
         human.push_str(&format!(
             "{}: {} s, peak {} MiB\n",
             r.name,
-            f(r.seconds, 3),
+            r.seconds.map_or("–".to_string(), |x| format!("{x:.3}")),
             r.peak_memory_bytes.map_or("–".into(), |b| format!("{:.1}", b as f64 / 1048576.0))
         ));
     }

@@ -9,6 +9,7 @@
 pub mod adhesion;
 pub mod cache;
 pub mod compare;
+pub mod compare_files;
 pub mod config;
 pub mod dynamics;
 pub mod estimate;
