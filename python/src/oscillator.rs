@@ -11,11 +11,10 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use roughcontact::dynamics::free::orbit;
 use roughcontact::dynamics::free_options::FreeOptions;
-use roughcontact::dynamics::map::auto::auto_response;
 use roughcontact::dynamics::map::{compute_auto_map, compute_map, MapSettings};
 use roughcontact::dynamics::model::{Excitation, Oscillator, Restoring};
-use roughcontact::dynamics::response::time_history;
 use roughcontact::dynamics::response_options::ResponseSettings;
+use roughcontact::dynamics::response_summary;
 use roughcontact::reference::oscillator::u_max;
 use serde_json::json;
 
@@ -138,40 +137,9 @@ pub fn response(
     let osc = Oscillator { exponent, damping_ratio: damping, excitation, restoring: law, omega };
     osc.validate().py_err()?;
     let opts = settings.options();
-    let (th, choice) = solve(py, None, move |_| {
-        if auto {
-            auto_response(&osc, u0, v0, &opts, tolerance).map(|(t, c)| (t, Some(c)))
-        } else {
-            time_history(&osc, u0, v0, &opts).map(|t| (t, None))
-        }
-    })?;
-    let used = match &choice {
-        Some(c) => c.restoring,
-        None if law == Restoring::Exact => "exact",
-        None => "taylor",
-    };
-    let mut v = json!({
-        "model": model,
-        "exponent": exponent,
-        "damping": damping,
-        "excitation_amplitude": excitation.amplitude(),
-        "omega": omega,
-        "restoring": used,
-        "periods": periods,
-        "max": th.max,
-        "min": th.min,
-        "amplitude": th.amplitude,
-        "contact_loss": th.contact_loss,
-        "contact_losses": th.contact_losses,
-        "periodic": th.periodic,
-        "poincare_mismatch": th.poincare_mismatch,
-        "rhs_evaluations": th.stats.rhs_evaluations,
-    });
-    if let Some(c) = &choice {
-        v["restoring_requested"] = json!("auto");
-        v["tolerance"] = json!(tolerance);
-        v["taylor_error"] = json!(c.taylor_error);
-    }
+    let ran = solve(py, None, move |_| response_summary::run(&osc, u0, v0, &opts, auto, tolerance))?;
+    let th = &ran.history;
+    let mut v = ran.summary(&osc, periods, tolerance);
     v["tau"] = json!(th.tau);
     v["u"] = json!(th.u);
     v["v"] = json!(th.v);

@@ -5,10 +5,10 @@
 use super::oscillator_args::{ModelArg, RestoringArg};
 use anyhow::{Context, Result};
 use clap::{ArgGroup, Args};
-use roughcontact::dynamics::map::auto::{auto_response, AutoChoice};
-use roughcontact::dynamics::model::{Oscillator, Restoring};
-use roughcontact::dynamics::response::time_history;
+use roughcontact::dynamics::map::auto::AutoChoice;
+use roughcontact::dynamics::model::Oscillator;
 use roughcontact::dynamics::response_options::ResponseSettings;
+use roughcontact::dynamics::response_summary;
 use roughcontact::plot::{LinePlot, Style};
 use serde_json::json;
 
@@ -72,10 +72,7 @@ pub struct ResponseCmd {
 }
 
 /// --restoring auto: the law used and the Taylor error in the JSON; returns the human line.
-fn auto_json(value: &mut serde_json::Value, c: &AutoChoice, tolerance: f64) -> String {
-    value["restoring_requested"] = json!("auto");
-    value["tolerance"] = json!(tolerance);
-    value["taylor_error"] = json!(c.taylor_error);
+fn auto_line(c: &AutoChoice, tolerance: f64) -> String {
     format!(
         "restoring auto: {} law used (Taylor amplitude error {:+.3e} at the reached amplitude, tolerance {tolerance})\n",
         c.restoring,
@@ -107,17 +104,13 @@ pub fn run(a: ResponseCmd) -> Result<()> {
     if let Some(ad) = a.adhesion.law(a.restoring, exponent, &a.fit, from_fit.as_ref())? {
         return super::adhesive::response(&a.out, osc, ad, a.u0, a.v0, &opts, from_fit.as_ref());
     }
-    let (th, auto) = if a.restoring == RestoringArg::Auto {
-        let (th, choice) = auto_response(&osc, a.u0, a.v0, &opts, a.tolerance).context("time histories")?;
-        (th, Some(choice))
+    let auto = a.restoring == RestoringArg::Auto;
+    let ran = response_summary::run(&osc, a.u0, a.v0, &opts, auto, a.tolerance).context(if auto {
+        "time histories"
     } else {
-        (time_history(&osc, a.u0, a.v0, &opts).context("time history")?, None)
-    };
-    let restoring_used = match &auto {
-        Some(c) => c.restoring,
-        None if restoring == Restoring::Exact => "exact",
-        None => "taylor",
-    };
+        "time history"
+    })?;
+    let th = &ran.history;
 
     let dir = a.out.create()?;
     let rows: Vec<Vec<f64>> = (0..th.tau.len()).map(|i| vec![th.tau[i], th.u[i], th.v[i]]).collect();
@@ -143,33 +136,13 @@ pub fn run(a: ResponseCmd) -> Result<()> {
     let phase_svg = dir.file("phase.svg");
     phase_plot.save(&phase_svg)?;
 
-    let model = match a.model {
-        ModelArg::Force => "force",
-        ModelArg::Base => "base",
-        ModelArg::BaseThesis => "base-thesis",
-    };
     let files: Vec<String> = [&csv, &pcsv, &time_svg, &phase_svg].iter().map(|p| p.display().to_string()).collect();
-    let mut value = json!({
-        "model": model,
-        "exponent": exponent,
-        "damping": a.damping,
-        "excitation_amplitude": excitation.amplitude(),
-        "omega": a.omega,
-        "restoring": restoring_used,
-        "periods": a.periods,
-        "max": th.max,
-        "min": th.min,
-        "amplitude": th.amplitude,
-        "contact_loss": th.contact_loss,
-        "contact_losses": th.contact_losses,
-        "periodic": th.periodic,
-        "poincare_mismatch": th.poincare_mismatch,
-        "rhs_evaluations": th.stats.rhs_evaluations,
-        "files": files,
-    });
+    let mut value = ran.summary(&osc, a.periods, a.tolerance);
+    value["files"] = json!(files);
+    let model = response_summary::model_name(&osc.excitation);
     let mut human = from_fit.as_ref().map(|f| f.human()).unwrap_or_default();
-    if let Some(c) = &auto {
-        human += &auto_json(&mut value, c, a.tolerance);
+    if let Some(c) = &ran.auto {
+        human += &auto_line(c, a.tolerance);
     }
     human += &format!(
         "{model} model, {label}: over the last period max = {:.8}, min = {:.8}, amplitude = {:.8}; contact loss: {}; periodic: {} (Poincaré mismatch {:.2e})\nwrote {}\n",

@@ -18,6 +18,7 @@ pub mod ode;
 pub mod quadrature;
 pub mod response;
 pub mod response_options;
+pub mod response_summary;
 pub mod restoring;
 pub mod samples;
 pub mod shooting;
