@@ -53,6 +53,7 @@
 
 use super::adhesion::AdhesionLaw;
 use super::cg::{solve, CgReport, CgSettings, CgState, Control};
+use super::subcell::{dugdale_tension, CellGrid};
 use super::Influence;
 use crate::error::{Error, Result};
 
@@ -128,6 +129,7 @@ pub struct AdhesiveReport {
 /// The adhesive state at approach `delta` from the warm start in `state`.
 pub fn solve_adhesive(
     op: &mut Influence,
+    grid: CellGrid,
     s: &[f64],
     law: &AdhesionLaw,
     delta: f64,
@@ -147,10 +149,7 @@ pub fn solve_adhesive(
     }
     let mut inner = CgSettings { hardness: set.cg.hardness + law.tension(0.0), ..set.cg };
     let floor = inner_floor(set);
-    for (sg, g) in state.sigma.iter_mut().zip(&state.cg.g) {
-        *sg = law.tension(*g);
-    }
-    let contact_tension = law.tension(0.0);
+    tensions(law, grid, &state.cg.g, None, &mut state.sigma);
     let (mut iterations, mut outer) = (0usize, 0usize);
     loop {
         if state.sigma.iter().any(|&v| v != 0.0) {
@@ -164,13 +163,12 @@ pub fn solve_adhesive(
         let r = solve(op, &state.shifted, Control::Approach(delta), &inner, &mut state.cg)?;
         iterations += r.iterations;
         state.solved = true;
+        // A contact cell's gap is 0 (q g = 0); its computed gap is that to the inner
+        // residual, which σ' would amplify.
+        tensions(law, grid, &state.cg.g, Some(&state.cg.p), &mut state.next);
         let (mut change, mut sig, mut pres) = (0.0, 0.0, 0.0);
         for i in 0..n {
-            // A contact cell's gap is 0 (q g = 0); its computed gap is that to the inner
-            // residual, which σ' would amplify.
-            let t = if state.cg.p[i] > 0.0 { contact_tension } else { law.tension(state.cg.g[i]) };
-            state.next[i] = t;
-            let d = t - state.sigma[i];
+            let d = state.next[i] - state.sigma[i];
             change += d * d;
             sig += state.sigma[i] * state.sigma[i];
             let p = state.cg.p[i] - state.sigma[i];
@@ -196,6 +194,25 @@ pub fn solve_adhesive(
         }
         inner.tolerance = (INNER_FACTOR * residual).clamp(floor, set.cg.tolerance);
         std::mem::swap(&mut state.sigma, &mut state.next);
+    }
+}
+
+/// The tension of every cell from the gaps `g` into `out`, the cells with q > 0 (when `q` is
+/// given) at gap 0: σ(g_i) at the cell centre for the exponential law, the cell integral of
+/// [`super::subcell`] for the Maugis-Dugdale law; 0 everywhere when w = 0.
+fn tensions(law: &AdhesionLaw, grid: CellGrid, g: &[f64], q: Option<&[f64]>, out: &mut [f64]) {
+    let contact = |i: usize| q.is_some_and(|q| q[i] > 0.0);
+    if law.is_inert() {
+        out.iter_mut().for_each(|v| *v = 0.0);
+        return;
+    }
+    match *law {
+        AdhesionLaw::Maugis { stress, .. } => dugdale_tension(grid, g, contact, stress, law.range(), out),
+        AdhesionLaw::Exponential { .. } => {
+            for (i, v) in out.iter_mut().enumerate() {
+                *v = law.tension(if contact(i) { 0.0 } else { g[i] });
+            }
+        }
     }
 }
 

@@ -25,6 +25,7 @@
 use super::adhesion::AdhesionLaw;
 use super::adhesive::{solve_adhesive, AdhesiveReport, AdhesiveSettings, AdhesiveState};
 use super::drivers::Problem;
+use super::subcell::CellGrid;
 use super::Boundary;
 use crate::error::{require, Result};
 
@@ -234,7 +235,8 @@ fn one(
     state: &mut AdhesiveState,
     branch: Branch,
 ) -> Result<AdhesiveStep> {
-    let r = solve_adhesive(&mut problem.influence, &problem.separation, law, delta, set, state)?;
+    let grid = CellGrid { rows: problem.rows, cols: problem.cols, periodic: problem.boundary == Boundary::Periodic };
+    let r = solve_adhesive(&mut problem.influence, grid, &problem.separation, law, delta, set, state)?;
     let contact: Vec<bool> = state.cg.p.iter().map(|&q| q > 0.0).collect();
     let patches = count_patches(&contact, problem.rows, problem.cols, problem.boundary == Boundary::Periodic);
     let a = problem.influence.cell_area;
