@@ -42,36 +42,52 @@ fn sphere(cells: usize, half: f64) -> (Problem, f64, f64) {
     (Problem::new(&z, cells, cells, (h, h), Boundary::Free, E_STAR, 1.0).unwrap(), top, h)
 }
 
-/// The sphere at Maugis parameter λ: the largest error of the force on both branches in
-/// contact against Maugis-Dugdale at the same δ, over |P̄_pull-off|, and the pull-off force
-/// against the closed form's minimum over the same δ samples and its exact minimum.
-fn maugis_errors(lambda: f64, cells: usize, half: f64, delta_max: f64, steps: usize) -> (f64, f64, f64, f64) {
+/// Errors of one sweep against Maugis-Dugdale.
+struct MaugisErrors {
+    /// The largest error of the force on both branches in contact against the closed form at
+    /// the same δ, over |P_pull-off|.
+    curve: f64,
+    /// The pull-off force against the closed form's minimum over the same δ samples.
+    pull_off: f64,
+    /// The pull-off force and the closed form's exact minimum, over π w R.
+    measured: f64,
+    exact: f64,
+}
+
+/// The sphere at Maugis parameter λ on cells × cells cells of [-half, half]², δ up to
+/// `delta_max` in `steps` steps and back, against the closed form.
+fn maugis_errors(lambda: f64, cells: usize, half: f64, delta_max: f64, steps: usize) -> MaugisErrors {
     let md = MaugisSphere::with_lambda(E_STAR, R, W, lambda);
     let law = AdhesionLaw::Maugis { work: W, stress: md.stress };
     let (mut problem, top, h) = sphere(cells, half);
     let s = sweep(&mut problem, &law, delta_max, steps, true, &settings(1e-10)).unwrap();
     let exact = md.pull_off_force();
     let (mut worst, mut sampled) = (0.0f64, 0.0f64);
-    let mut smallest_radius = f64::INFINITY;
+    let mut radius = f64::INFINITY;
     for st in s.steps.iter().filter(|st| st.report.contact_points > 0) {
-        // δ from the sphere's apex: the highest cell is `top` below it.
-        let Some(m) = md.force_at(st.report.delta + top) else { continue };
+        // δ from the sphere's apex: the separation is z_max - z, and z_max = top < 0.
+        let Some(m) = md.force_at(st.report.delta - top) else { continue };
         worst = worst.max((st.report.force - m.force).abs() / exact.abs());
-        if st.branch == Branch::Retract {
-            sampled = sampled.min(m.force);
-            smallest_radius = smallest_radius.min(m.a);
+        if st.branch == Branch::Retract && m.force < sampled {
+            sampled = m.force;
+            radius = m.a;
         }
     }
     let pull_off = s.pull_off_force.unwrap();
     eprintln!(
-        "λ = {lambda}: {} states, pull-off {pull_off:.5} (closed form {exact:.5}, sampled {sampled:.5}), worst curve error {worst:.4}, contact radius >= {:.1} cells, W_h = {:?}",
+        "λ = {lambda}, {cells}² cells: {} states, pull-off {pull_off:.5} (closed form {exact:.5}, sampled {sampled:.5}), worst curve error {worst:.4}, contact radius {:.1} cells at the pull-off sample, W_h = {:?}",
         s.steps.len(),
-        smallest_radius / h,
+        radius / h,
         s.hysteresis_energy
     );
     check_loop(&s);
     assert!(s.hysteresis_energy.unwrap() > 0.0);
-    (worst, (pull_off / sampled - 1.0).abs(), pull_off / (PI * W * R), exact / (PI * W * R))
+    MaugisErrors {
+        curve: worst,
+        pull_off: (pull_off / sampled - 1.0).abs(),
+        measured: pull_off / (PI * W * R),
+        exact: exact / (PI * W * R),
+    }
 }
 
 /// The loop closes: the retract ends separated where the approach is separated too, with the
@@ -89,27 +105,76 @@ fn check_loop(s: &AdhesiveSweep) {
     assert_eq!(s.pull_off.last().unwrap().patches_after, 0);
 }
 
+/// Within 2 % of Maugis-Dugdale: the curve, and the pull-off force against the δ samples and
+/// against the exact minimum.
+fn assert_within_two_percent(e: &MaugisErrors) {
+    assert!(e.curve < 0.02, "curve error {}", e.curve);
+    assert!(e.pull_off < 0.02, "pull-off error {}", e.pull_off);
+    assert!((e.measured / e.exact - 1.0).abs() < 0.02, "{} vs {}", e.measured, e.exact);
+}
+
+// The errors quoted below were measured on the grids of these tests with
+// `cargo run --release --example maugis_sphere -- λ CELLS HALF δ_MAX STEPS`; docs/solvers.md
+// (adhesion) has the grid series.
+
 #[test]
 fn maugis_sphere_low_lambda_matches_the_closed_form() {
     // λ = 0.3 (DMT side): cohesive zone out to c ≈ 2.5 at δ_max, grid ±2.8 of 96 cells.
-    let (worst, pull, p, exact) = maugis_errors(0.3, 96, 2.8, 1.2, 6);
-    assert!(worst < 0.02, "curve error {worst}");
-    assert!(pull < 0.02, "pull-off error {pull}");
-    assert!((p / exact - 1.0).abs() < 0.02, "{p} vs {exact}");
+    // Measured: pull-off 0.04 %, curve 0.05 %.
+    let e = maugis_errors(0.3, 96, 2.8, 1.2, 6);
+    assert_within_two_percent(&e);
     // Nearer DMT's -2 than JKR's -1.5.
-    assert!(p < -1.75, "{p}");
+    assert!(e.measured < -1.75, "{}", e.measured);
 }
 
 #[test]
 fn maugis_sphere_unit_lambda_matches_the_closed_form() {
-    // λ = 1: contact radius ≥ 29 cells at the pull-off force (h = 0.0306).
-    let (worst, pull, p, exact) = maugis_errors(1.0, 144, 2.2, 1.0, 10);
-    // Measured on this grid: curve 4.0 %, pull-off 2.5 % (lattice trapping of the contact edge,
-    // ℓ = 31 cells; 1.4 % on a 160² grid of h = 0.03 with δ steps of 0.1 from δ_max = 1.6).
-    assert!(worst < 0.045, "curve error {worst}");
-    assert!(pull < 0.03, "pull-off error {pull}");
-    assert!((p / exact - 1.0).abs() < 0.03, "{p} vs {exact}");
-    assert!(p > -1.75 && p < -1.5, "{p}");
+    // λ = 1: contact radius 19.5 cells at the pull-off force (h = 0.046). Measured: pull-off
+    // 0.06 %, curve 0.19 % (144²: 0.04 %, 0.06 %).
+    let e = maugis_errors(1.0, 96, 2.2, 1.0, 10);
+    assert_within_two_percent(&e);
+    assert!(e.measured > -1.75 && e.measured < -1.5, "{}", e.measured);
+}
+
+#[test]
+fn maugis_sphere_high_lambda_matches_the_closed_form() {
+    // λ = 3 (JKR side): the cohesive zone c - a is 0.07 a at the pull-off force, 1.4 cells of
+    // h = 0.045 here. With the tension sampled at the cell centres the contact edge was
+    // trapped and the pull-off force 27 % off on such a grid (docs/solvers.md). Measured:
+    // pull-off 0.28 % (0.42 % from the exact minimum), curve 1.57 % (96² on ±2.0: 0.03 %,
+    // 0.64 %; 192²: 0.04 %, 0.46 %).
+    let e = maugis_errors(3.0, 80, 1.8, 0.5, 5);
+    assert_within_two_percent(&e);
+    assert!(e.measured > -1.55 && e.measured < -1.5, "{}", e.measured);
+}
+
+/// The pull-off force goes from DMT's -2 π w R to JKR's -3/2 π w R as λ grows, on modest
+/// grids: each within 2 % of the closed form's minimum, monotone in λ, λ = 0.1 within 3 % of
+/// DMT and λ = 5 within 1.5 % of JKR (the closed form: 2.5 % and 0.4 %). Measured P̄: TODO
+/// against the closed form's -1.9506, -1.8156, -1.6007, -1.5168, -1.5064.
+#[test]
+fn maugis_pull_off_goes_from_dmt_to_jkr_as_lambda_grows() {
+    // λ = 5: c - a = 0.86 cells of h = 0.033 at the pull-off force (the edge is resolved
+    // within a cell; on 64² of ±1.6 and ±1.8 it was 0.9 % and 1.3 % off, either side).
+    let cases = [
+        (0.1, 48, 4.5, 1.0, 4),
+        (0.3, 64, 2.8, 1.2, 6),
+        (1.0, 64, 2.2, 1.0, 10),
+        (3.0, 80, 1.8, 0.5, 5),
+        (5.0, 96, 1.6, 0.3, 3),
+    ];
+    let mut measured: Vec<f64> = Vec::new();
+    for (lambda, cells, half, delta_max, steps) in cases {
+        let e = maugis_errors(lambda, cells, half, delta_max, steps);
+        assert!((e.measured / e.exact - 1.0).abs() < 0.02, "λ = {lambda}: {} vs {}", e.measured, e.exact);
+        if let Some(&last) = measured.last() {
+            assert!(e.measured > last, "λ = {lambda}: {} after {last}", e.measured);
+        }
+        measured.push(e.measured);
+    }
+    let (dmt, jkr) = (measured[0] / -2.0 - 1.0, measured[4] / -1.5 - 1.0);
+    assert!(dmt.abs() < 0.03, "λ = 0.1 against DMT: {dmt}");
+    assert!(jkr.abs() < 0.015, "λ = 5 against JKR: {jkr}");
 }
 
 fn rough(n: usize, length: f64, rq: f64) -> HeightMap {

@@ -26,10 +26,14 @@
 //! solved by the constrained conjugate gradient of [`super::cg`] (Polonsky & Keer 1999), warm
 //! started from the last q. This holds for either boundary (periodic or free), since only
 //! products with K are needed (no K⁻¹). The pressure cap H acts on the net pressure of contact
-//! cells, p ≤ H, i.e. q ≤ H + σ(0). For the Maugis-Dugdale law σ^k only takes the values σ₀ and
-//! 0, so the iteration ends after finitely many outer steps, when the cohesive set
-//! {g ≤ h₀} is the same twice (the scheme of Bazrafshan, de Rooij, Valefi & Schipper 2017,
-//! Tribol. Int. 112, appears as DCA here); for the exponential law it converges linearly.
+//! cells, p ≤ H, i.e. q ≤ H + σ(0). For the Maugis-Dugdale law the cell tension is the cell
+//! integral of [`super::subcell`] over the interpolated gaps (Σ φ(g_i) becomes that concave
+//! integral), not σ(g_i): sampled at the cell centres the contact edge is trapped on grids
+//! whose cells span the cohesive zone. Its energy is piecewise linear in g (a finite set of
+//! quadrature points), so the iteration ends after finitely many outer steps, when the
+//! cohesive points are the same twice (with centre sampling this is the scheme of Bazrafshan,
+//! de Rooij, Valefi & Schipper 2017, Tribol. Int. 112); for the exponential law it converges
+//! linearly.
 //!
 //! Convergence test: the outer one when ‖σ(g^{k+1}) - σ^k‖₂ ≤ tolerance · (‖p‖₂ + ‖σ^k‖₂)
 //! (the tension of the new gaps is the one used: the stationarity conditions hold to that

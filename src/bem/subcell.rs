@@ -129,10 +129,10 @@ mod tests {
 
     #[test]
     fn a_straight_edge_carries_the_area_within_reach() {
-        // Gaps rising by 1 per column on a periodic strip of 1 x 8 ... no: a free 3 x 8 grid,
-        // g = column index; within reach h₀ = 2.5: the interpolant is within reach up to
-        // x = 2.5 centres, i.e. 3 cells of the 8 (x from 0 to 3.0 in cell units). The total
-        // tension over σ₀ is that area (rows x 3 cells), and cells 0, 1 carry σ₀ in full.
+        // A free 3 x 8 grid with g = the column index (centres at x = column + 1/2, in
+        // cells) and h₀ = 2.5: the interpolant x - 1/2 is within reach up to x = 3, so the
+        // total tension over σ₀ is 3 x 3 cells, columns 0 and 1 carry σ₀ in full, 2 and 3 a
+        // part (2 more), 4 on nothing.
         let grid = CellGrid { rows: 3, cols: 8, periodic: false };
         let g: Vec<f64> = (0..24).map(|i| (i % 8) as f64).collect();
         let mut out = vec![0.0; 24];
