@@ -8,6 +8,7 @@ mod common;
 use roughcontact::bem::adhesive::AdhesiveSettings;
 use roughcontact::bem::adhesive_sweep::{sweep, AdhesiveSweep};
 use roughcontact::bem::{AdhesionLaw, BemOptions, BemSolver, Boundary, Branch, CgSettings, Problem};
+use roughcontact::external::tamaas_adhesion::{adhesive_sweep, TamaasAdhesiveSettings};
 use roughcontact::fe::{ContactCase, Material, MeshSpec, Space};
 use roughcontact::reference::maugis::MaugisSphere;
 use roughcontact::surface::{HeightMap, SpectralAmplitude, SpectralParams, SurfaceKind};
@@ -351,47 +352,26 @@ fn exponential_law_agrees_with_tamaas_on_a_periodic_array() {
     law.validate_on(1.0, h).unwrap();
     let mut problem = Problem::new(&z, n, n, (h, h), Boundary::Periodic, 1.0, 1.0).unwrap();
     let s = sweep(&mut problem, &law, 0.01, 8, false, &settings(1e-12)).unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    let heights: Vec<String> =
-        z.chunks(n).map(|r| r.iter().map(|v| format!("{v:e}")).collect::<Vec<_>>().join(",")).collect();
-    std::fs::write(dir.path().join("h.csv"), heights.join("\n")).unwrap();
-    let deltas: Vec<String> = s.steps.iter().map(|st| format!("{:e}", st.report.delta)).collect();
-    let script = format!(
-        r#"import numpy as np, tamaas as tm
-tm.set_log_level(tm.LogLevel.error)
-h = np.loadtxt("{dir}/h.csv", delimiter=",")
-model = tm.ModelFactory.createModel(tm.model_type.basic_2d, [1.0, 1.0], list(h.shape))
-model.E = 1.0
-model.nu = 0.0
-solver = tm.PolonskyKeerRey(model, h, 1e-10, tm.PolonskyKeerRey.gap, tm.PolonskyKeerRey.gap)
-adh = tm.ExponentialAdhesionFunctional(h)
-adh.parameters = {{"rho": {rho:e}, "surface_energy": {w:e}}}
-solver.addFunctionalTerm(adh)
-solver.max_iter = 5000
-full = h.max() - h.mean()
-for d in [{deltas}]:
-    err = solver.solve(full - d)
-    g = model.displacement - h
-    print(d, model.traction.mean(), int((g <= 0).sum()), err)
-"#,
-        dir = dir.path().display(),
-        deltas = deltas.join(", ")
-    );
-    let o = Command::new(&python).arg("-c").arg(&script).output().unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let text = String::from_utf8_lossy(&o.stdout);
-    let rows: Vec<Vec<f64>> =
-        text.lines().map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect()).collect();
+    let deltas: Vec<f64> = s.steps.iter().map(|st| st.report.delta).collect();
+    let set = TamaasAdhesiveSettings {
+        length: 1.0,
+        e_star: 1.0,
+        tolerance: 1e-10,
+        max_iter: 5000,
+        timeout: std::time::Duration::from_secs(1800),
+    };
+    let rows = adhesive_sweep(&python, &z, n, &law, &deltas, &set).unwrap().states;
     assert_eq!(rows.len(), s.steps.len());
     let scale = s.steps.iter().map(|st| st.report.force.abs()).fold(0.0, f64::max);
     let (mut df, mut da) = (0.0f64, 0.0f64);
     let mut unconverged = 0;
     for (st, t) in s.steps.iter().zip(&rows) {
-        let (force, cells) = (t[1], t[2] as usize);
-        if !(t[3] <= 1e-9) {
+        assert_eq!(t.delta, st.report.delta);
+        let (force, cells) = (t.force, t.contact_cells);
+        if !t.converged() {
             // Tamaas's own error above its tolerance: not a reference there (counted, said).
             unconverged += 1;
-            eprintln!("δ {:e}: Tamaas did not converge (error {:e}), not compared", st.report.delta, t[3]);
+            eprintln!("δ {:e}: Tamaas did not converge (error {:e}), not compared", st.report.delta, t.error);
             continue;
         }
         df = df.max((st.report.force - force).abs() / scale);

@@ -15,6 +15,9 @@
 //! - every periodic orbit balances its energy (forcing work = viscous + hysteresis) to 1e-6;
 //! - a rerun reuses every stage (files untouched), and adding a w computes only its stages.
 
+mod common;
+
+use common::outputs::{assert_same, results};
 use roughcontact::dynamics::adhesion::sweep::AdhesiveSweepSettings;
 use roughcontact::dynamics::adhesion::table::TableLaw;
 use roughcontact::dynamics::adhesion::{AdhesiveLaw, AdhesiveOscillator, Branches};
@@ -227,4 +230,69 @@ fn bad_adhesion_sections_give_one_line_errors() {
         }
         assert!(!dir.path().join("o").exists(), "an output was written for {to}");
     }
+}
+
+/// Two surfaces (two chains), the series on the first: the one-process run counts the
+/// series' stages in run.json; two shards then `--merge-only` give its report, tables,
+/// figures and adhesion.json byte for byte, with nothing computed by the merge; the merge
+/// before the shard that owns the series has run is refused, naming the missing stage.
+#[test]
+fn a_sharded_adhesion_study_merges_to_the_bytes_of_one_process() {
+    let text = STUDY
+        .replace("WORKS", "[0.002]")
+        .replace("points = 7", "points = 3")
+        .replace("u0_points = 5", "u0_points = 2")
+        .replace("max_periods = 300", "max_periods = 60")
+        .replace(
+            "[[material]]",
+            "[[surface]]\nname = \"wide\"\nkind = \"paraboloid\"\nradius = 2e-3\n\n[[material]]",
+        )
+        .replace("[static]", "[[case]]\nname = \"wide\"\nsurface = \"wide\"\nmaterial = \"soft\"\n\n[static]");
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("study.toml");
+    std::fs::write(&file, text).unwrap();
+    let study = |out: &Path, extra: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_roughcontact"))
+            .args(["study", file.to_str().unwrap(), "--json", "-o", out.to_str().unwrap()])
+            .args(extra)
+            .env("ROUGHCONTACT_THREADS", "1")
+            .output()
+            .unwrap()
+    };
+    let ok = |o: std::process::Output, what: &str| -> Value {
+        assert!(o.status.success(), "{what}: {}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let one = dir.path().join("one");
+    let v = ok(study(&one, &[]), "one process");
+    // 2 surfaces + 2 static solves + the series' static and dynamics stages.
+    assert_eq!(v["stages_computed"], 6, "{v}");
+    let run: Value = serde_json::from_str(&std::fs::read_to_string(one.join("run.json")).unwrap()).unwrap();
+    assert_eq!((run["stages_computed"].as_u64(), run["stages_reused"].as_u64()), (Some(6), Some(0)), "{run}");
+    let again = ok(study(&one, &[]), "rerun");
+    assert_eq!((again["stages_computed"].as_u64(), again["stages_reused"].as_u64()), (Some(0), Some(6)));
+
+    // The estimate places the series in the chain of the sphere's realisation 0.
+    let out = dir.path().join("sharded");
+    let status = ok(study(&out, &["--status", "--shards", "2"]), "status");
+    let shards = status["shard"].as_array().unwrap();
+    let left: Vec<f64> = shards.iter().map(|s| f(&s["work_left"])).collect();
+    let sphere_shard = shards.iter().position(|s| s["pending"].to_string().contains("sphere-r0")).unwrap_or_else(|| panic!("{status}"));
+    // 14 × the steps of half-space work for the series against the steps of one static solve.
+    assert!(left[sphere_shard] > 2.0 * left[1 - sphere_shard], "the series' work is not counted: {left:?}");
+
+    let shard = |i: usize| ok(study(&out, &["--shard", &format!("{i}/2")]), &format!("shard {i}/2"));
+    let other = shard(1 - sphere_shard);
+    assert_eq!(other["stages_computed"], 2, "{other}");
+    let o = study(&out, &["--merge-only"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("--merge-only computes nothing"), "{err}");
+    let mine = shard(sphere_shard);
+    assert_eq!(mine["stages_computed"], 4, "{mine}");
+    let merged = ok(study(&out, &["--merge-only"]), "merge");
+    assert_eq!((merged["stages_computed"].as_u64(), merged["stages_reused"].as_u64()), (Some(0), Some(6)));
+    let (a, b) = (results(&one), results(&out));
+    assert!(a.contains_key("figures/adhesion_static.svg") && a.contains_key("tables/adhesion_static.csv"), "{:?}", a.keys());
+    assert_same(&a, &b, "two shards and the merge");
+    assert_eq!(std::fs::read(one.join("adhesion.json")).unwrap(), std::fs::read(out.join("adhesion.json")).unwrap());
 }

@@ -172,10 +172,11 @@ pub fn study(
             Some(spec) if !no_dynamics => Some(run_dynamics(&cfg, spec, &res, &out, quick, &mut Silent)?),
             _ => None,
         };
-        write_report(&cfg, &text, &res, dynamics.as_ref(), &out)?;
+        let written = write_report(&cfg, &text, &res, dynamics.as_ref(), &out)?;
         let report = out.file("report.md");
         let (dc, dr) = dynamics.as_ref().map_or((0, 0), |d| (d.computed, d.reused));
-        run.set("stages_computed", res.computed + dc).set("stages_reused", res.reused + dr).write(&out)?;
+        let (computed, reused) = (res.computed + dc + written.computed, res.reused + dr + written.reused);
+        run.set("stages_computed", computed).set("stages_reused", reused).write(&out)?;
         let cases: Vec<serde_json::Value> = (0..cfg.case.len())
             .map(|c| {
                 let f = &res.runs[c][0].fit;
@@ -195,8 +196,8 @@ pub fn study(
             .collect();
         let v = json!({
             "study": res.name, "quick": res.quick, "seeds": res.seeds, "solver": res.solver,
-            "stages_computed": res.computed + dc,
-            "stages_reused": res.reused + dr,
+            "stages_computed": computed,
+            "stages_reused": reused,
             "cases": cases, "report": report.display().to_string(),
         });
         let failures = dynamics.as_ref().map(|d| d.failures()).unwrap_or_default();

@@ -24,6 +24,7 @@ pub mod polonsky_keer;
 pub mod precondition;
 pub mod profile;
 pub mod solver;
+pub mod stickiness;
 
 pub use adhesion::AdhesionLaw;
 pub use adhesive_sweep::{AdhesiveSweep, Branch};

@@ -22,6 +22,7 @@ pub mod fit;
 pub mod frc;
 pub mod map;
 pub mod material;
+pub mod stickiness;
 pub mod surface;
 
 use serde::{Deserialize, Serialize};

@@ -14,7 +14,7 @@ pub struct BenchCmd {
     /// Reduced sizes and repetitions (about a minute; what CI runs).
     #[arg(long)]
     pub quick: bool,
-    /// Run only these sections (repeatable): surface, material, dynamics, frc, map, fit, fe, bem, bem-fe, external, adhesion.
+    /// Run only these sections (repeatable): surface, material, dynamics, frc, map, fit, fe, bem, bem-fe, external, adhesion, stickiness.
     #[arg(long = "section", value_name = "NAME")]
     pub sections: Vec<String>,
     #[command(flatten)]
@@ -37,6 +37,7 @@ fn sections() -> Vec<(&'static str, Section)> {
         ("bem-fe", bench::bem_fe::run),
         ("external", |q| Ok(bench::external::external_solvers(q))),
         ("adhesion", bench::adhesion::run),
+        ("stickiness", bench::stickiness::run),
     ]
 }
 

@@ -92,11 +92,13 @@ pub fn run(a: StudyCmd, limits: &super::limits::LimitArgs) -> Result<()> {
         Some(spec) if !a.no_dynamics => Some(run_dynamics(&cfg, spec, &res, &out, a.quick, &mut bars)?),
         _ => None,
     };
-    write_report(&cfg, &text, &res, dynamics.as_ref(), &out)?;
+    let written = write_report(&cfg, &text, &res, dynamics.as_ref(), &out)?;
     let report = out.file("report.md");
-    run.set("stages_computed", res.computed + dynamics.as_ref().map_or(0, |d| d.computed))
-        .set("stages_reused", res.reused + dynamics.as_ref().map_or(0, |d| d.reused))
-        .write(&out)?;
+    // Every stage of the run: static, dynamics, and the report's series ([map], [adhesion]).
+    let (dc, dr) = dynamics.as_ref().map_or((0, 0), |d| (d.computed, d.reused));
+    let computed = res.computed + dc + written.computed;
+    let reused = res.reused + dr + written.reused;
+    run.set("stages_computed", computed).set("stages_reused", reused).write(&out)?;
 
     let cases: Vec<serde_json::Value> = (0..cfg.case.len())
         .map(|c| {
@@ -115,8 +117,8 @@ pub fn run(a: StudyCmd, limits: &super::limits::LimitArgs) -> Result<()> {
         .collect();
     let json = serde_json::json!({
         "study": res.name, "quick": res.quick, "seeds": res.seeds, "solver": res.solver,
-        "stages_computed": res.computed + dynamics.as_ref().map_or(0, |d| d.computed),
-        "stages_reused": res.reused + dynamics.as_ref().map_or(0, |d| d.reused),
+        "stages_computed": computed,
+        "stages_reused": reused,
         "cases": cases, "report": report.display().to_string(),
     });
     let mut human = format!(
@@ -138,13 +140,7 @@ pub fn run(a: StudyCmd, limits: &super::limits::LimitArgs) -> Result<()> {
             if f.warnings.is_empty() { "" } else { "  [warnings]" }
         ));
     }
-    let (dc, dr) = dynamics.as_ref().map_or((0, 0), |d| (d.computed, d.reused));
-    human.push_str(&format!(
-        "stages computed {}, reused {}\nwrote {}\n",
-        res.computed + dc,
-        res.reused + dr,
-        report.display()
-    ));
+    human.push_str(&format!("stages computed {computed}, reused {reused}\nwrote {}\n", report.display()));
     a.out.emit(&json, &human);
     for w in dynamics.as_ref().map(|d| d.partial_failures()).unwrap_or_default() {
         eprintln!("warning: {w}");

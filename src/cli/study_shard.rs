@@ -11,6 +11,7 @@ use roughcontact::budget::Estimate;
 use roughcontact::error::Error;
 use roughcontact::fe::ContactSolver;
 use roughcontact::report::{lock, OutputDir};
+use roughcontact::study::adhesion::run_adhesion;
 use roughcontact::study::dynamics::run_dynamics;
 use roughcontact::study::map::run_maps;
 use roughcontact::study::shard::{chains, Chain, ChainKind, Plan, Selection};
@@ -134,6 +135,10 @@ fn shard(
         let m = run_maps(cfg, spec, &res, &out)?;
         (computed, reused) = (computed + m.computed, reused + m.reused);
     }
+    if let Some(spec) = &cfg.adhesion {
+        let m = run_adhesion(cfg, spec, &res, &out)?;
+        (computed, reused) = (computed + m.computed, reused + m.reused);
+    }
     let mine = plan.owner.iter().filter(|&&o| o == i).count();
     let total: f64 = loads.iter().sum();
     let json = serde_json::json!({
@@ -178,6 +183,9 @@ fn probe(
         }
         if let Some(spec) = &cfg.map {
             run_maps(cfg, spec, &res, &out)?;
+        }
+        if let Some(spec) = &cfg.adhesion {
+            run_adhesion(cfg, spec, &res, &out)?;
         }
         Ok(())
     };

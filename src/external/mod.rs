@@ -22,6 +22,7 @@ pub mod process;
 pub mod provenance;
 pub mod regression;
 pub mod tamaas;
+pub mod tamaas_adhesion;
 
 use crate::error::{Error, Result};
 use crate::fe::case::{ContactCase, ForceCurve, ForcePoint, Space};

@@ -14,14 +14,26 @@ use super::dynamics::{DynamicsResults, FrcCurve};
 use crate::dynamics::branches::stretches;
 use crate::dynamics::frc::Method;
 
-/// Write every table, figure and `report.md`; returns the report's Markdown.
+/// What [`write_report`] wrote.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Written {
+    /// The report's Markdown.
+    pub markdown: String,
+    /// Stages the report's series (`[map]`, `[adhesion]`) computed and reused: with the static
+    /// and dynamics stages', the counts of `run.json`.
+    pub computed: usize,
+    pub reused: usize,
+}
+
+/// Write every table, figure and `report.md`, running (or reusing) the `[map]` and
+/// `[adhesion]` series on the way.
 pub fn write_report(
     cfg: &StudyConfig,
     config_text: &str,
     res: &StudyResults,
     dynamics: Option<&DynamicsResults>,
     out: &OutputDir,
-) -> Result<String> {
+) -> Result<Written> {
     for sub in ["tables", "figures", "cases"] {
         let d = out.file(sub);
         std::fs::create_dir_all(&d).map_err(|e| crate::error::Error::io("cannot create directory", &d, e))?;
@@ -39,13 +51,16 @@ pub fn write_report(
     }
     let mut map_failures = vec![];
     let mut adhesion_failures: Vec<String> = vec![];
+    let (mut computed, mut reused) = (0, 0);
     if let Some(spec) = &cfg.map {
         let maps = super::map::run_maps(cfg, spec, res, out)?;
+        (computed, reused) = (computed + maps.computed, reused + maps.reused);
         md.push_str(&super::map::map_section(&maps, spec.damping(cfg), out)?);
         map_failures = maps.failures;
     }
     if let Some(spec) = &cfg.adhesion {
         let series = super::adhesion::run_adhesion(cfg, spec, res, out)?;
+        (computed, reused) = (computed + series.computed, reused + series.reused);
         md.push_str(&super::adhesion::adhesion_section(&series, out)?);
         adhesion_failures = series.failures;
     }
@@ -68,7 +83,7 @@ pub fn write_report(
             out.file("report.md").display()
         )));
     }
-    Ok(md)
+    Ok(Written { markdown: md, computed, reused })
 }
 
 /// The opening paragraph: solver, resolution, realisations, stages.

@@ -3,8 +3,8 @@
 //!
 //! The DAG: a *chain* is one surface realisation (surface i, realisation r) with everything
 //! that depends on it alone: the surface stage, the static solve and fit of every case on
-//! that surface at r, and, for r = 0, the dynamics and map stages of those cases (they take
-//! their exponent n from realisation 0). Chains share no stage, so no shard waits for
+//! that surface at r, and, for r = 0, the dynamics, map and `[adhesion]` stages of those cases
+//! (they take their exponent n from realisation 0). Chains share no stage, so no shard waits for
 //! another. A measured surface is one chain (it stands for every seed). The dynamics stages
 //! tied to no case (Model II at given exponents, phase portraits) are one more chain of their
 //! own. The merge (the whole study without `--shard`) then reads every stage and writes the
@@ -13,8 +13,8 @@
 //! back from its JSON whether it computed it or not.
 //!
 //! The split: the chains are balanced over N shards by the size budget's work estimate
-//! ([`super::estimate`]: the surface and the static solves; the dynamics are not counted, they
-//! are seconds against the solves' minutes), longest first onto the least loaded shard
+//! ([`super::estimate`]: the surface and the static solves, and the adhesive static sweeps of
+//! `[adhesion]`; the dynamics are not counted, they are seconds against the solves' minutes), longest first onto the least loaded shard
 //! (Graham's LPT rule: the largest load is within 4/3 of the best possible; Graham 1969).
 //! Ties go to the lower index, so the same file and flags give the same shards on every
 //! machine.
@@ -94,8 +94,20 @@ pub fn chains(cfg: &StudyConfig, seeds: usize, quick: bool, solver: &str) -> Vec
                 bytes = bytes.max(e.bytes);
             }
         }
+        // The `[adhesion]` series runs in the chain of its case's realisation 0.
+        let adhesion = cfg
+            .adhesion
+            .as_ref()
+            .and_then(|a| a.case_index(cfg))
+            .filter(|c| cases.contains(c))
+            .and_then(|_| super::estimate::adhesion(cfg, quick));
         let realisations = if s.measured.is_some() { 1 } else { seeds };
         for r in 0..realisations {
+            let (mut flops, mut bytes) = (flops, bytes);
+            if let Some(a) = adhesion.filter(|_| r == 0) {
+                flops += a.flops;
+                bytes = bytes.max(a.bytes);
+            }
             out.push(Chain { kind: ChainKind::Surface { surface: i, realisation: r }, flops, bytes });
         }
     }
