@@ -245,7 +245,7 @@ fn a_sharded_adhesion_study_merges_to_the_bytes_of_one_process() {
         .replace("max_periods = 300", "max_periods = 60")
         .replace(
             "[[material]]",
-            "[[surface]]\nname = \"wide\"\nkind = \"paraboloid\"\nradius = 2e-3\n\n[[material]]",
+            "[[surface]]\nname = \"wide\"\nkind = \"paraboloid\"\nradius = 1.2e-3\n\n[[material]]",
         )
         .replace("[static]", "[[case]]\nname = \"wide\"\nsurface = \"wide\"\nmaterial = \"soft\"\n\n[static]");
     let dir = tempfile::tempdir().unwrap();
