@@ -243,10 +243,7 @@ fn a_sharded_adhesion_study_merges_to_the_bytes_of_one_process() {
         .replace("points = 7", "points = 3")
         .replace("u0_points = 5", "u0_points = 2")
         .replace("max_periods = 300", "max_periods = 60")
-        .replace(
-            "[[material]]",
-            "[[surface]]\nname = \"wide\"\nkind = \"paraboloid\"\nradius = 1.2e-3\n\n[[material]]",
-        )
+        .replace("[[material]]", "[[surface]]\nname = \"wide\"\nkind = \"paraboloid\"\nradius = 1.2e-3\n\n[[material]]")
         .replace("[static]", "[[case]]\nname = \"wide\"\nsurface = \"wide\"\nmaterial = \"soft\"\n\n[static]");
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("study.toml");
@@ -277,7 +274,10 @@ fn a_sharded_adhesion_study_merges_to_the_bytes_of_one_process() {
     let status = ok(study(&out, &["--status", "--shards", "2"]), "status");
     let shards = status["shard"].as_array().unwrap();
     let left: Vec<f64> = shards.iter().map(|s| f(&s["work_left"])).collect();
-    let sphere_shard = shards.iter().position(|s| s["pending"].to_string().contains("sphere-r0")).unwrap_or_else(|| panic!("{status}"));
+    let sphere_shard = shards
+        .iter()
+        .position(|s| s["pending"].to_string().contains("sphere-r0"))
+        .unwrap_or_else(|| panic!("{status}"));
     // 14 × the steps of half-space work for the series against the steps of one static solve.
     assert!(left[sphere_shard] > 2.0 * left[1 - sphere_shard], "the series' work is not counted: {left:?}");
 
@@ -292,7 +292,11 @@ fn a_sharded_adhesion_study_merges_to_the_bytes_of_one_process() {
     let merged = ok(study(&out, &["--merge-only"]), "merge");
     assert_eq!((merged["stages_computed"].as_u64(), merged["stages_reused"].as_u64()), (Some(0), Some(6)));
     let (a, b) = (results(&one), results(&out));
-    assert!(a.contains_key("figures/adhesion_static.svg") && a.contains_key("tables/adhesion_static.csv"), "{:?}", a.keys());
+    assert!(
+        a.contains_key("figures/adhesion_static.svg") && a.contains_key("tables/adhesion_static.csv"),
+        "{:?}",
+        a.keys()
+    );
     assert_same(&a, &b, "two shards and the merge");
     assert_eq!(std::fs::read(one.join("adhesion.json")).unwrap(), std::fs::read(out.join("adhesion.json")).unwrap());
 }

@@ -148,7 +148,15 @@ pub fn run(quick: bool) -> Result<Vec<BenchRow>> {
         eprintln!("notice: bench adhesion: Tamaas is not installed, its row is missing");
         return Ok(rows);
     };
-    let (small, sw, z, cells, scale) = adhesive_row(TAMAAS_GRID)?;
+    rows.extend(tamaas_comparison(&python, TAMAAS_GRID)?);
+    Ok(rows)
+}
+
+/// The case on `n` samples a side: its `bem-adhesive` row, and the `tamaas-adhesive` row of
+/// Tamaas (`python`) on the same array and δ list (missing, with a notice, when Tamaas fails or
+/// is killed at its timeout).
+pub fn tamaas_comparison(python: &std::path::Path, n: usize) -> Result<Vec<BenchRow>> {
+    let (small, sw, z, cells, scale) = adhesive_row(n)?;
     let deltas: Vec<f64> = sw.steps.iter().map(|s| s.report.delta).collect();
     let law = AdhesionLaw::Exponential { work: WORK, range: RANGE };
     let set = TamaasAdhesiveSettings {
@@ -159,8 +167,8 @@ pub fn run(quick: bool) -> Result<Vec<BenchRow>> {
         timeout: TAMAAS_TIMEOUT,
     };
     let t_bem = small.seconds;
-    rows.push(small);
-    match adhesive_sweep(&python, &z, cells, &law, &deltas, &set) {
+    let mut rows = vec![small];
+    match adhesive_sweep(python, &z, cells, &law, &deltas, &set) {
         Err(e) => eprintln!("notice: bench adhesion: the Tamaas row is missing: {e}"),
         Ok(t) => {
             let (mut df, mut da, mut skipped, mut capped) = (0.0f64, 0.0f64, 0usize, 0.0f64);

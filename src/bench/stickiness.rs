@@ -10,8 +10,9 @@
 //!   E* ρ²/w = 1.25 h);
 //! - non-sticky: w = 0.002 E* h, ρ = 0.05 h (peak tension 0.04 E*, cohesive length 1.25 h).
 //!
-//! Sizes L = 32, 64, 128, 256 h with 4 seeds (quick: 16, 32, 64 h with 3 seeds). One row per law
-//! and size: `error` the seeds' standard error of p_off over its mean, `seconds` the sweeps of
+//! Sizes L = 32, 64, 128, 256 h with 4 seeds (quick: 16 and 32 h with 2 seeds). One row per law
+//! and size: `error` the seeds' standard error of p_off over its mean (the standard error
+//! itself when the mean is not tensile), `seconds` the sweeps of
 //! that size, `evaluations` their states; the case gives p_off, the contact and attractive area
 //! fractions at the pull-off state, the contact fraction at δ_max and the law's verdict with the
 //! exponent α of -P_off ∝ A₀^α.
@@ -50,7 +51,7 @@ pub const NON_STICKY: AdhesionLaw = AdhesionLaw::Exponential { work: 0.002, rang
 /// The rows of the module doc.
 pub fn run(quick: bool) -> Result<Vec<BenchRow>> {
     let (sizes, seeds): (Vec<usize>, Vec<u64>) =
-        if quick { (vec![16, 32, 64], vec![1, 2, 3]) } else { (vec![32, 64, 128, 256], vec![1, 2, 3, 4]) };
+        if quick { (vec![16, 32], vec![1, 2]) } else { (vec![32, 64, 128, 256], vec![1, 2, 3, 4]) };
     let mut rows = Vec::new();
     for (name, law) in [("sticky", STICKY), ("non-sticky", NON_STICKY)] {
         let c = case(sizes.clone(), seeds.clone(), law);
@@ -84,7 +85,8 @@ pub fn run(quick: bool) -> Result<Vec<BenchRow>> {
                 ),
                 method: format!("bem-stickiness-{name}"),
                 parameter: format!("{SWEEP_PREFIX}L={}h", s.cells),
-                error: if s.pull_off_pressure > 0.0 { s.standard_error / s.pull_off_pressure } else { f64::NAN },
+                // (the absolute standard error when there is no tension at all)
+                error: if s.pull_off_pressure > 0.0 { s.standard_error / s.pull_off_pressure } else { s.standard_error },
                 seconds: *t,
                 seconds_spread: 0.0,
                 evaluations: Some(st as u64),

@@ -133,7 +133,7 @@ pub fn adhesive_sweep(
     deltas: &[f64],
     set: &TamaasAdhesiveSettings,
 ) -> Result<TamaasAdhesiveSweep> {
-    require(cols >= 1 && z.len() % cols == 0 && !z.is_empty(), "heights", z.len(), "must be whole rows")?;
+    require(cols >= 1 && z.len().is_multiple_of(cols) && !z.is_empty(), "heights", z.len(), "must be whole rows")?;
     let dir = tempfile::tempdir().map_err(|e| Error::io("cannot create a temporary dir", std::env::temp_dir(), e))?;
     let mut heights = String::new();
     for r in z.chunks(cols) {
@@ -184,13 +184,10 @@ mod tests {
         let text = "seconds 1.5\n0.001 -2e-5 3 1e-10 0.25\n0.002 1e-4 7 5e-9 1.25\n";
         let s = parse(text, 2).unwrap();
         assert_eq!(s.seconds, 1.5);
-        assert_eq!(s.states[1], TamaasAdhesiveState {
-            delta: 0.002,
-            force: 1e-4,
-            contact_cells: 7,
-            error: 5e-9,
-            seconds: 1.25
-        });
+        assert_eq!(
+            s.states[1],
+            TamaasAdhesiveState { delta: 0.002, force: 1e-4, contact_cells: 7, error: 5e-9, seconds: 1.25 }
+        );
         assert!(s.states[0].converged() && !s.states[1].converged());
         assert!(parse(text, 3).unwrap_err().contains("2 states"));
         assert!(parse("0.1 1 2 3 4\n", 1).is_err());
