@@ -24,6 +24,7 @@ pub mod polonsky_keer;
 pub mod precondition;
 pub mod profile;
 pub mod solver;
+pub mod stickiness;
 pub mod subcell;
 
 pub use adhesion::AdhesionLaw;
