@@ -5,10 +5,11 @@
 use super::adhesion_args::Adhesive;
 use super::FromFit;
 use anyhow::{bail, Context, Result};
+use roughcontact::dynamics::adhesion::continuation::{adhesive_continuation, AdhesiveContinuationSettings};
 use roughcontact::dynamics::adhesion::free::{adhesive_free_orbit, adhesive_u_max, equilibrium};
 use roughcontact::dynamics::adhesion::sweep::{adhesive_frc, adhesive_map, AdhesiveSweepSettings};
 use roughcontact::dynamics::adhesion::{adhesive_time_history, AdhesiveOscillator, Branches, Contact};
-use roughcontact::dynamics::model::Oscillator;
+use roughcontact::dynamics::model::{Excitation, Oscillator};
 use roughcontact::dynamics::response::ResponseOptions;
 use roughcontact::plot::{LinePlot, Style};
 use serde_json::json;
@@ -268,6 +269,22 @@ pub fn frc(
     Ok(())
 }
 
+/// The forcing levels of a map, from force.0 to force.1 (one level: force.1).
+pub fn force_levels(force: (f64, f64), levels: usize) -> Result<Vec<f64>> {
+    if !(force.0.is_finite() && force.1.is_finite() && force.0 >= 0.0 && force.1 >= force.0) || levels < 1 {
+        bail!(
+            "invalid parameter force-min/force-max/force-levels = {}/{}/{levels}: 0 <= min <= max, at least one level",
+            force.0,
+            force.1
+        );
+    }
+    Ok(if levels == 1 {
+        vec![force.1]
+    } else {
+        (0..levels).map(|i| force.0 + (force.1 - force.0) * i as f64 / (levels - 1) as f64).collect()
+    })
+}
+
 /// `map` with the adhesive law: a grid of sweeps.
 #[allow(clippy::too_many_arguments)]
 pub fn map(
@@ -281,18 +298,7 @@ pub fn map(
     from_fit: Option<&FromFit>,
 ) -> Result<()> {
     let omegas = grid(omega.0, omega.1, omega_points)?;
-    if !(force.0.is_finite() && force.1.is_finite() && force.0 >= 0.0 && force.1 >= force.0) || levels < 1 {
-        bail!(
-            "invalid parameter force-min/force-max/force-levels = {}/{}/{levels}: 0 <= min <= max, at least one level",
-            force.0,
-            force.1
-        );
-    }
-    let forces: Vec<f64> = if levels == 1 {
-        vec![force.1]
-    } else {
-        (0..levels).map(|i| force.0 + (force.1 - force.0) * i as f64 / (levels - 1) as f64).collect()
-    };
+    let forces = force_levels(force, levels)?;
     let ao = AdhesiveOscillator::new(osc, ad.law)?;
     let map = adhesive_map(&ao, &omegas, &forces, &AdhesiveSweepSettings::default()).context("adhesive map")?;
     let dir = out.create()?;
@@ -365,6 +371,314 @@ pub fn map(
             &format!("forcing {}: bistable Ω {}, contact loss Ω {}\n", l.force, show(l.bistable), show(l.contact_loss));
     }
     dir.write("map.json", serde_json::to_string_pretty(&value)?.as_bytes())?;
+    human += &format!("wrote {}, {}\n", csv.display(), svg.display());
+    out.emit(&value, &human);
+    Ok(())
+}
+
+fn continuation_settings(omega: (f64, f64), max_step: f64) -> Result<AdhesiveContinuationSettings> {
+    let (lo, hi) = omega;
+    if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
+        bail!("invalid parameter omega-min/omega-max = {lo}/{hi}: the frequencies must be finite with 0 < min < max");
+    }
+    if !(max_step.is_finite() && max_step > 0.0) {
+        bail!("invalid parameter max-step = {max_step}: the continuation step must be finite and > 0");
+    }
+    let mut st = AdhesiveContinuationSettings { omega_min: lo, omega_max: hi, ..Default::default() };
+    st.continuation.max_step = max_step;
+    Ok(st)
+}
+
+fn interval(r: Option<[f64; 2]>) -> serde_json::Value {
+    r.map_or(serde_json::Value::Null, |r| json!(r))
+}
+
+/// `frc --method continuation` with the adhesive law: the pieces between grazings, with
+/// stability, folds, period doublings and grazing events.
+pub fn frc_continuation(
+    out: &super::OutputArgs,
+    osc: Oscillator,
+    ad: Adhesive,
+    omega: (f64, f64),
+    max_step: f64,
+    from_fit: Option<&FromFit>,
+) -> Result<()> {
+    let st = continuation_settings(omega, max_step)?;
+    let ao = AdhesiveOscillator::new(osc, ad.law)?;
+    let start = std::time::Instant::now();
+    let c = adhesive_continuation(&ao, &st).context("adhesive continuation")?;
+    let seconds = start.elapsed().as_secs_f64();
+    let dir = out.create()?;
+    let mut rows = Vec::new();
+    for p in &c.pieces {
+        for q in &p.points {
+            let o = &q.orbit;
+            rows.push(vec![
+                o.omega,
+                o.amplitude,
+                o.max,
+                o.min,
+                o.pull_offs as f64,
+                o.stable as u8 as f64,
+                o.max_multiplier,
+                q.piece as f64,
+                q.grazing_margin,
+                o.forcing_work,
+                o.viscous_loss,
+                o.hysteresis_loss,
+            ]);
+        }
+    }
+    let csv = dir.write_csv(
+        "frc.csv",
+        &[
+            "omega",
+            "amplitude",
+            "max",
+            "min",
+            "pull_offs",
+            "stable",
+            "max_multiplier",
+            "piece",
+            "grazing_margin",
+            "forcing_work",
+            "viscous_loss",
+            "hysteresis_loss",
+        ],
+        &rows,
+    )?;
+    let svg = dir.file("frc.svg");
+    let mut plot = LinePlot::new(
+        "Frequency response with adhesion (continuation: stable solid, unstable dashed)",
+        "frequency Ω",
+        "amplitude (max − min)/2",
+    );
+    for (k, p) in c.pieces.iter().enumerate() {
+        let mut stretch: Vec<(f64, f64)> = Vec::new();
+        let mut stable = p.points.first().is_some_and(|q| q.orbit.stable);
+        let mut first = true;
+        let label = |first: bool| {
+            if first {
+                format!("piece {k}: {} pull-off(s) per period", p.pull_offs)
+            } else {
+                String::new()
+            }
+        };
+        for q in &p.points {
+            if q.orbit.stable != stable && !stretch.is_empty() {
+                let last = *stretch.last().unwrap();
+                plot.add(
+                    &label(first),
+                    std::mem::take(&mut stretch),
+                    if stable { Style::Solid } else { Style::Dashed },
+                    k,
+                );
+                first = false;
+                stretch.push(last);
+                stable = q.orbit.stable;
+            }
+            stretch.push((q.orbit.omega, q.orbit.amplitude));
+        }
+        if !stretch.is_empty() {
+            plot.add(&label(first), stretch, if stable { Style::Solid } else { Style::Dashed }, k);
+        }
+    }
+    if !c.folds.is_empty() {
+        plot.add("folds", c.folds.iter().map(|f| (f.omega, f.amplitude)).collect(), Style::Points, c.pieces.len());
+    }
+    if !c.grazings.is_empty() {
+        plot.add(
+            "grazings",
+            c.grazings.iter().map(|g| (g.omega, g.amplitude)).collect(),
+            Style::Points,
+            c.pieces.len() + 1,
+        );
+    }
+    plot.save(&svg)?;
+    let value = json!({
+        "method": "continuation",
+        "exponent": osc.exponent,
+        "damping": osc.damping_ratio,
+        "excitation_amplitude": osc.excitation.amplitude(),
+        "restoring": format!("adhesive-{}", ad.name),
+        "adhesion": ad.info,
+        "pieces": c.pieces,
+        "folds": c.folds,
+        "period_doublings": c.period_doublings,
+        "grazings": c.grazings,
+        "bistable": interval(c.bistable()),
+        "contact_loss_omega": interval(c.contact_loss()),
+        "notes": c.notes,
+        "files": paths(&[&csv, &svg]),
+    });
+    dir.write("frc.json", serde_json::to_string_pretty(&value)?.as_bytes())?;
+    let mut human = from_fit.map(|f| f.human()).unwrap_or_default();
+    human += &format!(
+        "adhesive ({}) FRC by continuation, n = {}, ζ = {}: {} pieces, {} points, {seconds:.2} s\n",
+        ad.name,
+        osc.exponent,
+        osc.damping_ratio,
+        c.pieces.len(),
+        rows.len()
+    );
+    for f in &c.folds {
+        human += &format!("  fold at Ω = {:.6}, amplitude {:.6} (piece {})\n", f.omega, f.amplitude, f.piece);
+    }
+    for f in &c.period_doublings {
+        human +=
+            &format!("  period doubling at Ω = {:.6}, amplitude {:.6} (piece {})\n", f.omega, f.amplitude, f.piece);
+    }
+    for g in &c.grazings {
+        human += &format!(
+            "  grazing at Ω = {:.6}, amplitude {:.6} (piece {}, {}, margin {:.1e})\n",
+            g.omega,
+            g.amplitude,
+            g.piece,
+            if g.stable { "stable" } else { "unstable" },
+            g.margin
+        );
+    }
+    let show = |r: Option<[f64; 2]>| r.map_or("none".to_string(), |r| format!("[{:.5}, {:.5}]", r[0], r[1]));
+    human += &format!("  bistable Ω {}, stable contact loss Ω {}\n", show(c.bistable()), show(c.contact_loss()));
+    for n in &c.notes {
+        human += &format!("  note: {n}\n");
+    }
+    human += &format!("wrote {}, {}\n", csv.display(), svg.display());
+    out.emit(&value, &human);
+    Ok(())
+}
+
+/// One row of the continuation summary of a map: w, the level, and what the curve shows.
+#[derive(serde::Serialize)]
+struct ContinuedLevel {
+    work: Option<f64>,
+    force: f64,
+    bistable: Option<[f64; 2]>,
+    contact_loss: Option<[f64; 2]>,
+    folds: Vec<roughcontact::dynamics::adhesion::continuation::Fold>,
+    period_doublings: Vec<roughcontact::dynamics::adhesion::continuation::Fold>,
+    grazings: Vec<roughcontact::dynamics::adhesion::continuation::Grazing>,
+    notes: Vec<String>,
+}
+
+/// `map --continuation` (and `--work-series`): the adhesive continuation at each forcing
+/// level, for each law of `laws` ((w, law); w None: the law of the flags).
+pub fn map_continuation(
+    out: &super::OutputArgs,
+    osc: Oscillator,
+    laws: Vec<(Option<f64>, Adhesive)>,
+    omega: (f64, f64),
+    max_step: f64,
+    forces: &[f64],
+) -> Result<()> {
+    let st = continuation_settings(omega, max_step)?;
+    let mut levels = Vec::new();
+    for (w, ad) in &laws {
+        for &f in forces {
+            let excitation = match osc.excitation {
+                Excitation::Force { .. } => Excitation::Force { amplitude: f },
+                Excitation::Base { .. } => Excitation::Base { amplitude: f },
+                Excitation::BaseThesis { .. } => Excitation::BaseThesis { amplitude: f },
+            };
+            let ao = AdhesiveOscillator::new(Oscillator { excitation, ..osc }, ad.law.clone())?;
+            let c = adhesive_continuation(&ao, &st).with_context(|| {
+                format!("adhesive continuation at forcing {f}{}", w.map_or(String::new(), |w| format!(", w = {w}")))
+            })?;
+            levels.push(ContinuedLevel {
+                work: *w,
+                force: f,
+                bistable: c.bistable(),
+                contact_loss: c.contact_loss(),
+                folds: c.folds.clone(),
+                period_doublings: c.period_doublings.clone(),
+                grazings: c.grazings.clone(),
+                notes: c.notes.clone(),
+            });
+        }
+    }
+    let dir = out.create()?;
+    let nan = f64::NAN;
+    let rows: Vec<Vec<f64>> = levels
+        .iter()
+        .map(|l| {
+            let b = l.bistable.unwrap_or([nan, nan]);
+            let c = l.contact_loss.unwrap_or([nan, nan]);
+            let fold = |k: usize| l.folds.get(k).map_or(nan, |f| f.omega);
+            let graze = l.grazings.iter().map(|g| g.omega).fold(nan, f64::min);
+            vec![
+                l.work.unwrap_or(nan),
+                l.force,
+                b[0],
+                b[1],
+                c[0],
+                c[1],
+                fold(0),
+                fold(1),
+                graze,
+                l.grazings.len() as f64,
+            ]
+        })
+        .collect();
+    let csv = dir.write_csv(
+        "map_continuation.csv",
+        &[
+            "work",
+            "force",
+            "bistable_lo",
+            "bistable_hi",
+            "contact_loss_lo",
+            "contact_loss_hi",
+            "fold_1",
+            "fold_2",
+            "first_grazing",
+            "grazings",
+        ],
+        &rows,
+    )?;
+    let svg = dir.file("map_continuation.svg");
+    let mut plot = LinePlot::new(
+        "Adhesive map by continuation: bistable Ω interval (solid ends) and grazings (points) per forcing",
+        "frequency Ω",
+        "forcing",
+    );
+    for (k, (w, ad)) in laws.iter().enumerate() {
+        let mine: Vec<&ContinuedLevel> = levels.iter().filter(|l| l.work == *w).collect();
+        let tag = w.map_or(ad.name.to_string(), |w| format!("w = {w}"));
+        let lo: Vec<(f64, f64)> = mine.iter().filter_map(|l| l.bistable.map(|b| (b[0], l.force))).collect();
+        let hi: Vec<(f64, f64)> = mine.iter().filter_map(|l| l.bistable.map(|b| (b[1], l.force))).collect();
+        if !lo.is_empty() {
+            plot.add(&format!("{tag}: bistable from"), lo, Style::LinePoints, k);
+            plot.add(&format!("{tag}: bistable to"), hi, Style::Dashed, k);
+        }
+        let g: Vec<(f64, f64)> = mine.iter().flat_map(|l| l.grazings.iter().map(move |g| (g.omega, l.force))).collect();
+        if !g.is_empty() {
+            plot.add(&format!("{tag}: grazings"), g, Style::Points, k);
+        }
+    }
+    plot.save(&svg)?;
+    let value = json!({
+        "method": "continuation",
+        "exponent": osc.exponent,
+        "damping": osc.damping_ratio,
+        "adhesion": laws.iter().map(|(w, ad)| json!({"work": w, "law": ad.info})).collect::<Vec<_>>(),
+        "forces": forces,
+        "continuation_levels": levels,
+        "files": paths(&[&csv, &svg]),
+    });
+    dir.write("map_continuation.json", serde_json::to_string_pretty(&value)?.as_bytes())?;
+    let show = |r: Option<[f64; 2]>| r.map_or("none".to_string(), |r| format!("[{:.5}, {:.5}]", r[0], r[1]));
+    let mut human = String::new();
+    for l in &levels {
+        human += &format!(
+            "{}forcing {}: bistable Ω {}, stable contact loss Ω {}, folds {:?}, grazings {:?}\n",
+            l.work.map_or(String::new(), |w| format!("w = {w}, ")),
+            l.force,
+            show(l.bistable),
+            show(l.contact_loss),
+            l.folds.iter().map(|f| (f.omega * 1e5).round() / 1e5).collect::<Vec<_>>(),
+            l.grazings.iter().map(|g| (g.omega * 1e5).round() / 1e5).collect::<Vec<_>>()
+        );
+    }
     human += &format!("wrote {}, {}\n", csv.display(), svg.display());
     out.emit(&value, &human);
     Ok(())

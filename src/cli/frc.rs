@@ -314,13 +314,24 @@ pub fn run(mut a: FrcCmd) -> Result<()> {
             if a.exponent.len() > 1 {
                 bail!("the adhesive law is normalised with one exponent: give one --exponent");
             }
-            if a.method != MethodArg::Sweep || a.continue_in == ContinueArg::Force || a.isolas {
+            if a.method == MethodArg::Hbm || a.continue_in == ContinueArg::Force || a.isolas {
                 bail!(
-                    "the adhesive law is hysteretic (two branches switched by events): use --method sweep \
-                     (shooting with event-located switching); hbm, continuation, --continue force and --isolas assume a smooth law"
+                    "the adhesive law is hysteretic (two branches switched by events): use --method continuation \
+                     (shooting with saltation matrices, piecewise between grazings) or --method sweep; hbm, \
+                     --continue force and --isolas assume a smooth law"
                 );
             }
             let osc = oscillator(&a, n)?;
+            if a.method == MethodArg::Continuation {
+                return super::adhesive::frc_continuation(
+                    &a.out,
+                    osc,
+                    ad,
+                    (a.omega_min, a.omega_max),
+                    a.max_step,
+                    from_fit.as_ref(),
+                );
+            }
             return super::adhesive::frc(
                 &a.out,
                 osc,

@@ -55,6 +55,14 @@ pub struct MapCmd {
     /// Adhesive law: forcing levels of the map's grid, from --force-min to --force-max.
     #[arg(long, default_value_t = 4)]
     pub force_levels: usize,
+    /// Adhesive law: also trace the FRC of each forcing level by continuation (stable and
+    /// unstable orbits, folds, grazings): map_continuation.{csv,svg,json}.
+    #[arg(long)]
+    pub continuation: bool,
+    /// Adhesive law (--adhesion dmt|maugis): a series in the work of adhesion w > 0 [J/m²],
+    /// each traced by continuation at every forcing level (implies --continuation, replaces --work).
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub work_series: Option<Vec<f64>>,
     #[command(flatten)]
     pub adhesion: super::adhesion_args::AdhesionArgs,
     #[command(flatten)]
@@ -136,7 +144,40 @@ pub fn run(a: MapCmd) -> Result<()> {
     let osc =
         Oscillator { exponent: n, damping_ratio: a.damping, excitation, restoring: a.restoring.into(), omega: 1.0 };
     osc.validate()?;
+    if let Some(series) = &a.work_series {
+        if a.adhesion.adhesion.is_none() {
+            bail!("--work-series is a series of the adhesive law: give --adhesion dmt|maugis");
+        }
+        if series.is_empty() {
+            bail!("invalid parameter work-series: give at least one w > 0");
+        }
+        let mut laws = Vec::new();
+        for &w in series {
+            if !(w.is_finite() && w > 0.0) {
+                bail!(
+                    "invalid parameter work-series = {}: each w must be finite and > 0 (J/m²; w = 0 is the non-adhesive map: run map without --adhesion)",
+                    roughcontact::error::number(w)
+                );
+            }
+            let args = super::adhesion_args::AdhesionArgs { work: Some(w), ..a.adhesion.clone() };
+            let ad = args.law(a.restoring, n, &a.fit, from_fit.as_ref())?.context("adhesive law of the series")?;
+            laws.push((Some(w), ad));
+        }
+        let forces = super::adhesive::force_levels((a.force_min, a.force_max), a.force_levels)?;
+        return super::adhesive::map_continuation(&a.out, osc, laws, (a.omega_min, a.omega_max), a.max_step, &forces);
+    }
     if let Some(ad) = a.adhesion.law(a.restoring, n, &a.fit, from_fit.as_ref())? {
+        if a.continuation {
+            let forces = super::adhesive::force_levels((a.force_min, a.force_max), a.force_levels)?;
+            return super::adhesive::map_continuation(
+                &a.out,
+                osc,
+                vec![(None, ad)],
+                (a.omega_min, a.omega_max),
+                a.max_step,
+                &forces,
+            );
+        }
         return super::adhesive::map(
             &a.out,
             osc,

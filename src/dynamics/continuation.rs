@@ -320,9 +320,37 @@ pub fn trace<P: Problem + ?Sized>(
     if (fold_test(&first) > 0.0) != (direction > 0.0) {
         first.tangent = -first.tangent;
     }
-    let (lmin, lmax) = s.lambda_range;
+    let (curve, stop) = trace_from(problem, first, s);
+    match stop {
+        None => Ok(curve),
+        Some(e) => Err(e),
+    }
+}
+
+/// One corrector step of length `h` from `from` (public for callers that bisect a step).
+pub fn try_step<P: Problem + ?Sized>(problem: &P, from: &Point, h: f64, s: &Settings) -> Result<Point> {
+    step(problem, from, h, s).map(|(p, _)| p)
+}
+
+/// [`trace`] from a converged, oriented first point; the curve is returned with the points
+/// found so far also when the continuation stops early (the error, `Some`), so a caller with
+/// a piecewise-smooth problem can restart past the point where it stopped.
+pub fn trace_from<P: Problem + ?Sized>(problem: &P, first: Point, s: &Settings) -> (Curve, Option<Error>) {
     let mut points = vec![first];
     let mut bifurcations = Vec::new();
+    match trace_loop(problem, &mut points, &mut bifurcations, s) {
+        Ok(()) => (Curve { points, bifurcations }, None),
+        Err(e) => (Curve { points, bifurcations }, Some(e)),
+    }
+}
+
+fn trace_loop<P: Problem + ?Sized>(
+    problem: &P,
+    points: &mut Vec<Point>,
+    bifurcations: &mut Vec<Bifurcation>,
+    s: &Settings,
+) -> Result<()> {
+    let (lmin, lmax) = s.lambda_range;
     let mut h = s.initial_step.min(s.max_step);
     while points.len() < s.max_points {
         let prev = points.last().unwrap().clone();
@@ -374,7 +402,7 @@ pub fn trace<P: Problem + ?Sized>(
                 end.tangent = -end.tangent;
             }
             points.push(end);
-            return Ok(Curve { points, bifurcations });
+            return Ok(());
         }
         points.push(p);
         h = if iterations <= 3 {

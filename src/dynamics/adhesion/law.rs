@@ -200,6 +200,14 @@ impl AdhesiveLaw {
         }
     }
 
+    /// g_s'(u) (the shift γ of the closed form does not change it).
+    pub fn stiffness(&self, s: Contact, u: f64) -> f64 {
+        match &self.branches {
+            Branches::Closed(_) => crate::dynamics::restoring::Restoring::Exact.stiffness(self.exponent, u),
+            Branches::Table(t) => t.stiffness(s, u),
+        }
+    }
+
     /// u_in: detached → attached when u rises through it.
     pub fn jump_in(&self) -> f64 {
         match &self.branches {

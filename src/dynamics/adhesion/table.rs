@@ -280,6 +280,20 @@ impl TableLaw {
         (self.pressure(p, self.delta(u)) - self.load) / (self.exponent * self.load)
     }
 
+    /// g_s'(u) = P'(δ) δ_s / (n W) (0 below the branch's first row).
+    pub fn stiffness(&self, s: Contact, u: f64) -> f64 {
+        let p = match (s, &self.detached) {
+            (Contact::Detached, Some(d)) => d,
+            _ => &self.attached,
+        };
+        let delta = self.delta(u);
+        if delta < p.range().0 {
+            0.0
+        } else {
+            p.eval(delta).1 * self.static_approach / (self.exponent * self.load)
+        }
+    }
+
     pub fn jump_in(&self) -> f64 {
         self.u_of(self.delta_in)
     }
