@@ -250,3 +250,40 @@ fn bad_input_is_one_line_before_any_file() {
     assert!(!r.status.success() && err.contains("--method sweep") && err.trim_end().lines().count() == 1, "{err}");
     assert!(!out.exists());
 }
+
+/// `frc --method continuation` with adhesion (docs/theory.md §3.1.1): over Ω ∈ [0.5, 0.9] the
+/// attached piece folds and grazes the pull-off, the one-pull-off piece is stable there, so the
+/// JSON has a bistable interval ending at the grazing (the same numbers as the library run of
+/// docs/theory.md: grazing at Ω = 0.784096 for w = 0.1); `map --work-series` refuses w <= 0 in
+/// one line before any file.
+#[test]
+fn adhesive_frc_by_continuation() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut args =
+        vec!["--exponent", "1.5", "--damping", "0.1", "--force", "1.0", "--omega-min", "0.5", "--omega-max", "0.9"];
+    args.extend(["--adhesion", "dmt", "--work", "0.1"]);
+    args.extend(ASPERITY);
+    let v = json("frc", &args, &dir.path().join("c"));
+    assert_eq!(v["method"], "continuation");
+    let pieces = v["pieces"].as_array().unwrap();
+    assert!(pieces.len() >= 2, "{}", pieces.len());
+    assert!(pieces.iter().any(|p| p["pull_offs"] == 1) && pieces.iter().any(|p| p["pull_offs"] == 0));
+    let grazing = v["grazings"].as_array().unwrap().iter().map(|g| g["omega"].as_f64().unwrap()).collect::<Vec<_>>();
+    assert!(grazing.iter().any(|w| (w - 0.784096).abs() < 1e-5), "{grazing:?}");
+    let b = v["bistable"].as_array().unwrap();
+    assert!((b[1].as_f64().unwrap() - 0.784096).abs() < 1e-5, "{b:?}");
+    for p in pieces {
+        for q in p["points"].as_array().unwrap() {
+            assert_eq!(q["stable"].as_bool().unwrap(), q["max_multiplier"].as_f64().unwrap() < 1.0);
+        }
+    }
+    let out = dir.path().join("bad");
+    let mut m = vec!["--exponent", "1.5", "--damping", "0.1", "--adhesion", "dmt", "--work-series", "0.1,0", "-o"];
+    m.push(out.to_str().unwrap());
+    m.extend(ASPERITY);
+    let r = run("map", &m);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(!r.status.success() && err.starts_with("error: ") && err.contains("work-series = 0"), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(!out.exists());
+}

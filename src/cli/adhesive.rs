@@ -597,44 +597,31 @@ pub fn map_continuation(
         }
     }
     let dir = out.create()?;
-    let nan = f64::NAN;
-    let rows: Vec<Vec<f64>> = levels
-        .iter()
-        .map(|l| {
-            let b = l.bistable.unwrap_or([nan, nan]);
-            let c = l.contact_loss.unwrap_or([nan, nan]);
-            let fold = |k: usize| l.folds.get(k).map_or(nan, |f| f.omega);
-            let graze = l.grazings.iter().map(|g| g.omega).fold(nan, f64::min);
-            vec![
-                l.work.unwrap_or(nan),
-                l.force,
-                b[0],
-                b[1],
-                c[0],
-                c[1],
-                fold(0),
-                fold(1),
-                graze,
-                l.grazings.len() as f64,
-            ]
-        })
-        .collect();
-    let csv = dir.write_csv(
-        "map_continuation.csv",
-        &[
-            "work",
-            "force",
-            "bistable_lo",
-            "bistable_hi",
-            "contact_loss_lo",
-            "contact_loss_hi",
-            "fold_1",
-            "fold_2",
-            "first_grazing",
-            "grazings",
-        ],
-        &rows,
-    )?;
+    // One row per located value: kind 0 fold, 1 grazing, 2 period doubling, 3/4 the bistable
+    // interval's ends, 5/6 the stable contact-loss interval's ends (amplitude 0 for 3-6).
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    for l in &levels {
+        let w = l.work.unwrap_or(0.0);
+        let mut add = |kind: f64, omega: f64, amplitude: f64| rows.push(vec![w, l.force, kind, omega, amplitude]);
+        for f in &l.folds {
+            add(0.0, f.omega, f.amplitude);
+        }
+        for g in &l.grazings {
+            add(1.0, g.omega, g.amplitude);
+        }
+        for f in &l.period_doublings {
+            add(2.0, f.omega, f.amplitude);
+        }
+        if let Some(b) = l.bistable {
+            add(3.0, b[0], 0.0);
+            add(4.0, b[1], 0.0);
+        }
+        if let Some(c) = l.contact_loss {
+            add(5.0, c[0], 0.0);
+            add(6.0, c[1], 0.0);
+        }
+    }
+    let csv = dir.write_csv("map_continuation.csv", &["work", "force", "kind", "omega", "amplitude"], &rows)?;
     let svg = dir.file("map_continuation.svg");
     let mut plot = LinePlot::new(
         "Adhesive map by continuation: bistable Ω interval (solid ends) and grazings (points) per forcing",

@@ -18,7 +18,9 @@
 //! [`Grazing`] event with its margin. The curve is restarted on the other side: from the
 //! grazing state at Ω_g ± 10⁻³ by Newton with the signature free (an orbit with another
 //! signature is a new piece), and failing that from the steady state that the hybrid Poincaré
-//! map reaches there (the orbit a slow sweep jumps to). Seeds: the steady states reached
+//! map reaches there (the orbit a slow sweep jumps to). A piece that stops for another reason
+//! (typically a switch crossing the section τ = 0, where the branch at τ = 0 changes) is
+//! restarted from its last state on the other branch. Seeds: the steady states reached
 //! from rest at Ω_min and Ω_max; each seed is traced in both directions; a seed that lies on a
 //! traced piece is dropped. At most [`MAX_PIECES`] pieces; isolas not reached this way are not
 //! found.
@@ -349,6 +351,9 @@ fn linear_start(ao: &AdhesiveOscillator, omega: f64) -> Option<[f64; 2]> {
     (x[0].is_finite() && x[1].is_finite()).then_some(x)
 }
 
+/// A traced piece with its located bifurcations (point index, kind).
+type TracedPiece = (Piece, Vec<(usize, BifurcationKind)>);
+
 /// Trace one piece from a seed in both directions; None when the seed does not converge
 /// or lies on a traced piece.
 fn trace_piece(
@@ -358,7 +363,7 @@ fn trace_piece(
     s: &Settings,
     st: &AdhesiveContinuationSettings,
     exclude: Option<&[Contact]>,
-) -> Result<Option<(Piece, Vec<(usize, BifurcationKind)>)>> {
+) -> Result<Option<TracedPiece>> {
     let free =
         AdhesiveShooting { oscillator: ao, contact: seed.contact, signature: None, options: st.shooting.options };
     let x0 = DVector::from_vec(seed.state.to_vec());
@@ -475,7 +480,14 @@ pub fn adhesive_continuation(
                     }
                 }
                 PieceEnd::Stopped { omega, reason } => {
-                    out.notes.push(format!("piece {index} stops at Ω = {omega:.6}: {reason}"))
+                    out.notes.push(format!("piece {index} stops at Ω = {omega:.6}: {reason}"));
+                    // A switch crossing the section τ = 0 changes the branch there: restart
+                    // from the same state on the other branch.
+                    let other = match p.orbit.contact {
+                        Contact::Attached => Contact::Detached,
+                        Contact::Detached => Contact::Attached,
+                    };
+                    queue.push((Seed { omega: *omega, state: p.orbit.state, contact: other }, None));
                 }
                 PieceEnd::Bound => {}
             }

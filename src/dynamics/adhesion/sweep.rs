@@ -4,9 +4,9 @@
 //! criterion of [`crate::dynamics::sweep`]: estimated distance to the fixed point
 //! |Δ_k| ρ/(1 - ρ) below `tolerance` (1 + |x|)) and then polished by shooting
 //! ([`crate::dynamics::adhesion::periodic`]) to the shooting tolerance, which also gives its
-//! stability and energy accounts. So only stable orbits are found (a continuation of the
-//! unstable branch through the non-smooth folds is not done); the folds show as jumps between
-//! the sweep up and the sweep down, and the bistable region is where the two differ.
+//! stability and energy accounts. So only stable orbits are found (the unstable ones, folds
+//! and grazings come from [`crate::dynamics::adhesion::continuation`]); the folds show as jumps
+//! between the sweep up and the sweep down, and the bistable region is where the two differ.
 //!
 //! Where no period-1 steady state is reached within `max_periods` (a subharmonic, a chaotic
 //! bouncing response), the point is kept with `periodic = false` and the last period's extremes,
