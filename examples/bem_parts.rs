@@ -4,6 +4,7 @@
 //! progress goes to stderr.
 //!
 //!   cargo run --release --example bem_parts -- sweep 512 1024   # iterations and Tamaas rows
+//!   cargo run --release --example bem_parts -- case 1024 1 periodic 600 0,4,8,11  # one sweep
 //!   cargo run --release --example bem_parts -- thesis 2         # D = 2.6, 513², alternating
 //!   cargo run --release --example bem_parts -- step 8192 3      # spectral periodic N², 3 steps
 //!
@@ -80,10 +81,24 @@ fn main() {
             let grids: Vec<usize> = args[1..].iter().filter_map(|v| v.parse().ok()).collect();
             grids.iter().try_for_each(|&g| bem_sweep::sweeps(&[g]).map(|r| print(&r)))
         }
+        Some("case") => {
+            // case G SURFACE(0 spectral, 1 W-M) periodic|free OLD_BUDGET_S [TAMAAS_STEPS: all|none|0,3,7]
+            let boundary = match args.get(3).map(String::as_str) {
+                Some("free") => Boundary::Free,
+                _ => Boundary::Periodic,
+            };
+            let budget = args.get(4).and_then(|v| v.parse().ok()).unwrap_or(f64::INFINITY);
+            let steps: Option<Vec<usize>> = match args.get(5).map(String::as_str) {
+                None | Some("none") => None,
+                Some("all") => Some(Vec::new()),
+                Some(list) => Some(list.split(',').filter_map(|v| v.parse().ok()).collect()),
+            };
+            bem_sweep::sweep_case(num(1, 512), num(2, 0), boundary, budget, steps.as_deref()).map(|r| print(&r))
+        }
         Some("thesis") => bem_sweep::thesis_case(513, num(1, 2)).map(|r| print(&r)),
         Some("step") => step(num(1, 4096), num(2, 3)),
         _ => {
-            eprintln!("error: usage: bem_parts sweep G... | thesis REPEATS | step N STEPS");
+            eprintln!("error: usage: bem_parts sweep G... | case G SURFACE periodic|free OLD_BUDGET_S [all|none|K,K..] | thesis REPEATS | step N STEPS");
             std::process::exit(2);
         }
     };

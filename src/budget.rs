@@ -173,18 +173,19 @@ pub fn contact(dim: f64, n: f64, refine: f64, layers: f64, order: f64, steps: f6
 /// A static contact case of a half-space boundary-element solver: only the surface's
 /// `n^(dim-1)` grid points are unknowns (no mesh). Each load step runs a constrained CG of
 /// at most about [`BEM_ITERATIONS`] iterations, each a product by the compliance (two real
-/// FFTs of M points, 5 M log₂M flops each) and one by the Fourier preconditioner (two of the
-/// grid's own points); M is the grid itself (`padded` false: periodic) or the zero-padded
-/// 2ⁿ⁻¹-times larger grid of the DC-FFT linear convolution (`padded` true: isolated patch).
-/// Memory as `bem::drivers::estimate_bytes`: seven CG fields, the separation and the
-/// preconditioner's buffers per point (92 bytes), the convolver's real and complex buffers and
-/// multiplier on M points (28 bytes; and the padded kernel array, 8 bytes), rounded up.
+/// FFTs of M points, 5 M log₂M flops each) and one by the Fourier preconditioner (two more of
+/// M points); M is the grid itself (`padded` false: periodic) or the zero-padded 2ⁿ⁻¹-times
+/// larger grid of the DC-FFT linear convolution (`padded` true: isolated patch, whose
+/// preconditioner lives on the padded grid too).
+/// Memory as `bem::drivers::estimate_bytes`: seven CG fields and the separation per point (64
+/// bytes), the convolver's and the preconditioner's real and complex buffers and multipliers on
+/// M points (28 bytes each; and the padded kernel array, 8 bytes), rounded up.
 pub fn half_space(dim: f64, n: f64, steps: f64, padded: bool) -> Estimate {
     let points = n.max(1.0).powf(dim - 1.0);
     let fft = if padded { points * 2f64.powf(dim - 1.0) } else { points };
     let flops_fft = |m: f64| 5.0 * m * m.max(2.0).log2();
-    let bytes = points * 96.0 + fft * 40.0 + steps * 200.0;
-    Estimate::new(bytes, steps * BEM_ITERATIONS * (2.0 * flops_fft(fft) + 2.0 * flops_fft(points) + 40.0 * points))
+    let bytes = points * 68.0 + fft * 68.0 + steps * 200.0;
+    Estimate::new(bytes, steps * BEM_ITERATIONS * (4.0 * flops_fft(fft) + 40.0 * points))
 }
 
 /// Constrained-CG iterations per load step assumed by [`half_space`] (measured: 8-62 per step
@@ -240,10 +241,11 @@ mod tests {
         assert!(b.check("fe", contact(3.0, 257.0, 1.0, 12.0, 1.0, 4.0)).is_err());
         let e = half_space(3.0, 257.0, 4.0, false);
         assert!(e.bytes < 64.0 * 1024.0 * 1024.0 && e.flops < 1e11, "{e:?}");
-        // The padded (free) FFT grid is 4× larger in 3D (the preconditioner's products and the
-        // pointwise work are not): between 2 and 3.5 times the work.
+        // The padded (free) FFT grid is 4× larger in 3D (the pointwise work is not): between
+        // 3.5 and 4.5 times the work (4 × 18/16 for the FFTs of 4 × 257² points, less for the
+        // pointwise terms).
         let free = half_space(3.0, 257.0, 4.0, true);
-        assert!(free.flops > 2.0 * e.flops && free.flops < 3.5 * e.flops, "{free:?} vs {e:?}");
+        assert!(free.flops > 3.5 * e.flops && free.flops < 4.5 * e.flops, "{free:?} vs {e:?}");
         // A 4096² periodic surface over 20 steps passes; 10⁶ per side is refused.
         assert!(b.check("bem", half_space(3.0, 4096.0, 20.0, false)).is_ok());
         assert!(b.check("bem", half_space(3.0, 1e6, 20.0, false)).is_err());

@@ -12,6 +12,7 @@ use super::cg::{solve_with, CgSettings, CgState, Control, Method};
 use super::fft::convolver_bytes;
 use super::influence::{free, padded};
 use super::kernel::periodic;
+use super::precondition::preconditioner_bytes;
 use super::{Boundary, Influence, MEMORY_LIMIT};
 use crate::error::{require, Error, Result};
 
@@ -48,7 +49,12 @@ pub fn estimate_bytes(rows: usize, cols: usize, boundary: Boundary) -> u64 {
     let fft = match boundary {
         Boundary::Periodic => convolver_bytes(rows, cols),
         // The kernel array is built once on the padded grid before its transform.
-        Boundary::Free => convolver_bytes(padded(rows), padded(cols)) + 8 * (padded(rows) * padded(cols)) as u64,
+        // The preconditioner is on the padded grid too (in place of the patch's, counted by
+        // `CgState::bytes`).
+        Boundary::Free => {
+            2 * convolver_bytes(padded(rows), padded(cols)) + 8 * (padded(rows) * padded(cols)) as u64
+                - preconditioner_bytes(rows * cols)
+        }
     };
     fft + CgState::bytes(rows * cols) + 8 * n
 }

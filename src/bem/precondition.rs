@@ -13,8 +13,22 @@
 //! the set because M⁻¹ is.
 //!
 //! Multiplier: for a periodic problem 1 / K̂ of its own kernel (so the cell aspect ratio is
-//! the kernel's); for a free (DC-FFT) patch the periodic symbol of its active grid with square
-//! cells, |q| h = 2π √((k_r / rows)² + (k_c / cols)²), its mean mode the smallest nonzero |q|.
+//! the kernel's). For a free (DC-FFT) patch, 1 / K̂ of its compliance's padded kernel on the
+//! padded grid: z = P_W F⁻¹[F(r zero-padded) / K̂] cropped to the patch. The free compliance is
+//! the padded circulant C restricted to the patch (K = P C P), so the free problem is the
+//! periodic problem of the padded grid whose contact set lies in the patch, and z = P_W C⁻¹
+//! P_W r is the periodic preconditioner of that problem. The padded K̂ is positive at every
+//! wave number (the sampled 1/|x| kernel summed over the padded grid is finite at q = 0), so
+//! no mode needs a special value. It costs one FFT pair on the padded grid (like the
+//! compliance's) instead of one on the patch, about 1.6 times the patch version per
+//! iteration, and 84 bytes more per cell; measured (spectral H = 0.8 free sweep of `roughcontact
+//! bench --section bem`, `examples/bem_parts.rs case G 0 free 0`): the most iterations per
+//! step fall from 50, 61 and 91 (the periodic symbol of the patch, |q| h = 2π √((k_r / rows)²
+//! + (k_c / cols)²), its mean mode the smallest nonzero |q|) to 33, 38 and MAX512 on 128²,
+//! 256² and 512², and the sweep's wall time by a quarter to a third (docs/solvers.md). The
+//! patch version grew with the grid because its periodic wrap joins opposite edges of the
+//! patch, which the free compliance does not (its inverse is singular like 1/√d at the edge
+//! of a contact set, Johnson 1985 §5.8), and its mean mode had no counterpart in K.
 //! On a periodic grid K̂(0) = 0: f is linear along the mean pressure, which only the contact
 //! constraints fix, and near full contact the constant-on-the-contact direction is the
 //! nearly singular one (its curvature comes from the few open points). Its multiplier is the
@@ -26,7 +40,6 @@
 use super::fft::{convolver_bytes, Convolver};
 use super::Influence;
 use crate::error::Result;
-use std::f64::consts::PI;
 
 /// The preconditioner of one active grid.
 pub struct Preconditioner {
@@ -39,41 +52,58 @@ impl Preconditioner {
     /// The preconditioner for the compliance `op` on its active rows × cols grid.
     pub fn new(op: &Influence) -> Result<Preconditioner> {
         let (rows, cols) = op.conv.active();
+        let periodic = op.conv.rows() == rows && op.conv.cols() == cols;
+        if !periodic {
+            return Preconditioner::padded(op);
+        }
         let mut conv = Convolver::new(rows, cols, rows, cols)?;
         let norm = 1.0 / (rows * cols) as f64;
-        let periodic = op.conv.rows() == rows && op.conv.cols() == cols;
-        let symbol = |kr: i64, kc: i64| {
-            2.0 * PI * ((kr as f64 / rows as f64).powi(2) + (kc as f64 / cols as f64).powi(2)).sqrt()
-        };
-        // The smallest nonzero |q| h (for the mean mode).
-        let q_min = if rows > 1 { symbol(1, 0).min(symbol(0, 1)) } else { symbol(0, 1) };
-        if periodic {
-            // 1 / K̂ of the kernel at the unsigned wave numbers (K̂ = 0 at the mean mode), with
-            // the 1 / (rows cols) of the multipliers; the mean mode gets the largest stiffness.
-            let mut k_min = f64::INFINITY;
-            let mut kinv = vec![0.0; rows * (cols / 2 + 1)];
-            for kc in 0..=cols / 2 {
-                for kr in 0..rows {
-                    let k = op.conv.multiplier_at(kr, kc);
-                    if k > 0.0 {
-                        kinv[kc * rows + kr] = norm * norm / k;
-                        k_min = k_min.min(k);
-                    }
+        // 1 / K̂ of the kernel at the unsigned wave numbers (K̂ = 0 at the mean mode), with
+        // the 1 / (rows cols) of the multipliers; the mean mode gets the largest stiffness.
+        let mut k_min = f64::INFINITY;
+        let mut kinv = vec![0.0; rows * (cols / 2 + 1)];
+        for kc in 0..=cols / 2 {
+            for kr in 0..rows {
+                let k = op.conv.multiplier_at(kr, kc);
+                if k > 0.0 {
+                    kinv[kc * rows + kr] = norm * norm / k;
+                    k_min = k_min.min(k);
                 }
             }
-            let mean = if k_min.is_finite() { norm * norm / k_min } else { norm };
-            conv.set_multiplier(|kr, kc| {
-                let kr = if kr < 0 { (kr + rows as i64) as usize } else { kr as usize };
-                let v = kinv[kc as usize * rows + kr];
-                if v > 0.0 {
-                    v
-                } else {
-                    mean
-                }
-            });
-        } else {
-            conv.set_multiplier(|kr, kc| if kr == 0 && kc == 0 { q_min * norm } else { symbol(kr, kc) * norm });
         }
+        let mean = if k_min.is_finite() { norm * norm / k_min } else { norm };
+        conv.set_multiplier(|kr, kc| {
+            let kr = if kr < 0 { (kr + rows as i64) as usize } else { kr as usize };
+            let v = kinv[kc as usize * rows + kr];
+            if v > 0.0 {
+                v
+            } else {
+                mean
+            }
+        });
+        Ok(Preconditioner { conv, rows, cols })
+    }
+
+    /// The free patch's preconditioner on the padded grid of its compliance: the inverse of the
+    /// padded circulant, 1 / K̂ at every wave number of the padded grid.
+    fn padded(op: &Influence) -> Result<Preconditioner> {
+        let (rows, cols) = op.conv.active();
+        let (pr, pc) = (op.conv.rows(), op.conv.cols());
+        let mut conv = Convolver::new(pr, pc, rows, cols)?;
+        let norm = 1.0 / (pr * pc) as f64;
+        let mut k_max = 0.0f64;
+        for kc in 0..=pc / 2 {
+            for kr in 0..pr {
+                k_max = k_max.max(op.conv.multiplier_at(kr, kc));
+            }
+        }
+        conv.set_multiplier(|kr, kc| {
+            let kr = if kr < 0 { (kr + pr as i64) as usize } else { kr as usize };
+            let k = op.conv.multiplier_at(kr, kc as usize);
+            // A nonpositive value (none expected: the padded kernel is positive definite) gets
+            // the softest stiffness.
+            norm * norm / if k > 0.0 { k } else { k_max }
+        });
         Ok(Preconditioner { conv, rows, cols })
     }
 

@@ -63,13 +63,39 @@ pub fn sweeps(grids: &[usize]) -> Result<Vec<BenchRow>> {
                 let label = format!("{name}, {boundary:?}, {g}²");
                 let mut problem = surface_problem(&map, boundary, E_STAR)?;
                 debug_assert_eq!(problem.cells(), g * g);
-                let (r, loads) = sweep(&mut problem, &label)?;
+                let (r, loads) = sweep(&mut problem, &label, f64::INFINITY)?;
                 rows.extend(r);
                 if boundary == Boundary::Periodic {
                     rows.extend(super::bem_tamaas::rows(&mut problem, E_STAR, &loads, TOLERANCE, &label)?);
                 }
             }
         }
+    }
+    Ok(rows)
+}
+
+/// One sweep of [`sweeps`] alone: surface `surface` (0 spectral, 1 W-M) on g × g cells with
+/// `boundary`; the restarted CG stops starting steps once its steps have taken `old_budget`
+/// seconds (its later rows are absent); for a periodic case, the Tamaas rows at the loads of
+/// the steps numbered in `tamaas_steps` (all when empty, none when `None`).
+pub fn sweep_case(
+    g: usize,
+    surface: usize,
+    boundary: Boundary,
+    old_budget: f64,
+    tamaas_steps: Option<&[usize]>,
+) -> Result<Vec<BenchRow>> {
+    let (name, kind) = surfaces(g).swap_remove(surface.min(1));
+    let closed = matches!(kind, SurfaceKind::Wm(_));
+    let n = if boundary == Boundary::Periodic && closed { g + 1 } else { g };
+    let map = HeightMap::generate(&kind, n)?;
+    let label = format!("{name}, {boundary:?}, {g}²");
+    let mut problem = surface_problem(&map, boundary, E_STAR)?;
+    let (mut rows, loads) = sweep(&mut problem, &label, old_budget)?;
+    if let (Boundary::Periodic, Some(steps)) = (boundary, tamaas_steps) {
+        let loads: Vec<f64> =
+            if steps.is_empty() { loads } else { steps.iter().filter_map(|&k| loads.get(k).copied()).collect() };
+        rows.extend(super::bem_tamaas::rows(&mut problem, E_STAR, &loads, TOLERANCE, &label)?);
     }
     Ok(rows)
 }
@@ -111,13 +137,19 @@ fn schedule(s: &[f64], boundary: Boundary) -> Vec<f64> {
 }
 
 /// Both methods through one schedule: rows per step, and the forces of this CG's steps.
-fn sweep(problem: &mut Problem, label: &str) -> Result<(Vec<BenchRow>, Vec<f64>)> {
+/// The restarted CG starts no step once its steps have taken `old_budget` seconds.
+fn sweep(problem: &mut Problem, label: &str, old_budget: f64) -> Result<(Vec<BenchRow>, Vec<f64>)> {
     let deltas = schedule(&problem.separation, problem.boundary);
     let mut runs = Vec::new();
     for (method, _) in METHODS {
         let mut state = CgState::new(problem.cells());
         let mut steps = Vec::new();
+        let mut spent = 0.0;
         for &d in &deltas {
+            if method == Method::PolonskyKeer && spent >= old_budget {
+                eprintln!("bench bem: {label} {method:?}: budget of {old_budget} s spent, later steps not run");
+                break;
+            }
             let start = Instant::now();
             let s = problem.step_with(method, Control::Approach(d), &settings(), &mut state)?;
             let seconds = start.elapsed().as_secs_f64();
@@ -125,6 +157,7 @@ fn sweep(problem: &mut Problem, label: &str) -> Result<(Vec<BenchRow>, Vec<f64>)
                 "bench bem: {label} {method:?} δ {d:.4e}: A_c/A_0 {:.4}, {} iterations, {seconds:.2} s",
                 s.contact_fraction, s.iterations
             );
+            spent += seconds;
             steps.push((s, seconds));
         }
         runs.push(steps);
@@ -132,7 +165,7 @@ fn sweep(problem: &mut Problem, label: &str) -> Result<(Vec<BenchRow>, Vec<f64>)
     let mut rows = Vec::new();
     for (k, (_, name)) in METHODS.iter().enumerate() {
         for (j, (s, seconds)) in runs[k].iter().enumerate() {
-            let other = runs[1 - k][j].0.force;
+            let other = runs[1 - k].get(j).map_or(f64::NAN, |o| o.0.force);
             rows.push(BenchRow {
                 case: format!("iterations per step against A_c/A_0, {label}, tol 1e-10: |P/P_other method - 1|"),
                 method: name.to_string(),
