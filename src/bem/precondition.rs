@@ -21,14 +21,18 @@
 //! wave number (the sampled 1/|x| kernel summed over the padded grid is finite at q = 0), so
 //! no mode needs a special value. It costs one FFT pair on the padded grid (like the
 //! compliance's) instead of one on the patch, about 1.6 times the patch version per
-//! iteration, and 84 bytes more per cell; measured (spectral H = 0.8 free sweep of `roughcontact
-//! bench --section bem`, `examples/bem_parts.rs case G 0 free 0`): the most iterations per
-//! step fall from 50, 61 and 91 (the periodic symbol of the patch, |q| h = 2π √((k_r / rows)²
-//! + (k_c / cols)²), its mean mode the smallest nonzero |q|) to 33, 38 and MAX512 on 128²,
-//! 256² and 512², and the sweep's wall time by a quarter to a third (docs/solvers.md). The
-//! patch version grew with the grid because its periodic wrap joins opposite edges of the
-//! patch, which the free compliance does not (its inverse is singular like 1/√d at the edge
-//! of a contact set, Johnson 1985 §5.8), and its mean mode had no counterpart in K.
+//! iteration, and 84 bytes more per cell. Measured (the spectral H = 0.8 free sweep of
+//! `roughcontact bench --section bem`, `examples/bem_parts.rs case G 0 free 0`, 11 steps from
+//! 0.1 % to 70-75 % contact, load average 17-18): the most iterations per step fall from 50, 61
+//! and 91 (the periodic symbol of the patch, |q| h = 2π √((k_r / rows)² + (k_c / cols)²), its
+//! mean mode the smallest nonzero |q|) to 33, 38 and 56 on 128², 256² and 512² (all steps: 300,
+//! 359, 457 against 231, 279, 340), the sweep's wall time 8.5, 31.3, 112.6 s against 8.7, 24.5,
+//! 114.3 s: fewer iterations at about the same time, and a count that grows more slowly with
+//! the grid (at most 71 per step on 1024², docs/solvers.md). The patch version grew with the
+//! grid because its periodic wrap joins opposite edges of the patch, which the free compliance
+//! does not couple, and its mean mode had no counterpart in K. (The inverse kernel decays like
+//! 1/|x|³, so a grid padded by a few cells may do as well at the patch's cost: not tried.)
+//!
 //! On a periodic grid K̂(0) = 0: f is linear along the mean pressure, which only the contact
 //! constraints fix, and near full contact the constant-on-the-contact direction is the
 //! nearly singular one (its curvature comes from the few open points). Its multiplier is the
