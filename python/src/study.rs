@@ -15,7 +15,7 @@ use roughcontact::solvers::solver_with_timeout;
 use roughcontact::study::compare::{compare as compare_solvers, SolverRow, MIN_LOAD_FRACTION};
 use roughcontact::study::config::CaseFile;
 use roughcontact::study::dynamics::run_dynamics;
-use roughcontact::study::report::write_report;
+use roughcontact::study::summary::{finish, Finished};
 use roughcontact::study::{run_static, RunOptions, Silent, StudyConfig};
 use roughcontact::Error;
 use serde_json::json;
@@ -165,41 +165,14 @@ pub fn study(
     let out = OutputDir::create(&out_dir).py_err()?;
     let done = solve(py, None, move |_| -> roughcontact::Result<(serde_json::Value, Vec<String>)> {
         let solver = solver_with_timeout(&name, cfg.statics.mesh.mesher, timeout)?;
-        let mut run = RunInfo::start();
+        let run = RunInfo::start();
         let opts = RunOptions { quick, seeds, select: None };
         let res = run_static(&cfg, &out, opts, solver.as_ref(), &mut Silent)?;
         let dynamics = match &cfg.dynamics {
             Some(spec) if !no_dynamics => Some(run_dynamics(&cfg, spec, &res, &out, quick, &mut Silent)?),
             _ => None,
         };
-        let written = write_report(&cfg, &text, &res, dynamics.as_ref(), &out)?;
-        let report = out.file("report.md");
-        let (dc, dr) = dynamics.as_ref().map_or((0, 0), |d| (d.computed, d.reused));
-        let (computed, reused) = (res.computed + dc + written.computed, res.reused + dr + written.reused);
-        run.set("stages_computed", computed).set("stages_reused", reused).write(&out)?;
-        let cases: Vec<serde_json::Value> = (0..cfg.case.len())
-            .map(|c| {
-                let f = &res.runs[c][0].fit;
-                let (k, n) = res.spread(c);
-                let note = cfg
-                    .surface_index(&cfg.case[c].surface)
-                    .ok()
-                    .and_then(|i| res.surface_notes.get(i).cloned().flatten());
-                json!({
-                    "name": cfg.case[c].name, "k": f.k, "n": f.n, "k_ci": f.k_ci, "n_ci": f.n_ci, "r2": f.r2,
-                    "window": f.window, "warnings": f.warnings,
-                    "k_mean": k.mean, "k_std": k.std, "n_mean": n.mean, "n_std": n.std,
-                    "thesis_k": cfg.case[c].thesis_k, "thesis_n": cfg.case[c].thesis_n,
-                    "surface_note": note,
-                })
-            })
-            .collect();
-        let v = json!({
-            "study": res.name, "quick": res.quick, "seeds": res.seeds, "solver": res.solver,
-            "stages_computed": computed,
-            "stages_reused": reused,
-            "cases": cases, "report": report.display().to_string(),
-        });
+        let Finished { json: v, report, .. } = finish(&cfg, &text, &res, dynamics.as_ref(), &out, run)?;
         let failures = dynamics.as_ref().map(|d| d.failures()).unwrap_or_default();
         let failures = match failures.first() {
             Some(first) => {

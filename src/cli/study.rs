@@ -7,7 +7,7 @@ use anyhow::Result;
 use clap::Args;
 use roughcontact::solvers::solver_with_timeout;
 use roughcontact::study::dynamics::run_dynamics;
-use roughcontact::study::report::write_report;
+use roughcontact::study::summary::{finish, Finished};
 use roughcontact::study::{run_static, Progress, RunOptions, StudyConfig};
 use std::path::PathBuf;
 
@@ -84,7 +84,7 @@ pub fn run(a: StudyCmd, limits: &super::limits::LimitArgs) -> Result<()> {
         super::study_shard::refuse_missing(&a, &cfg, &out, solver.as_ref())?;
         out = out.reuse_only();
     }
-    let mut run = roughcontact::report::RunInfo::start();
+    let run = roughcontact::report::RunInfo::start();
     let mut bars = Bars { out: &a.out, bar: None };
     let opts = RunOptions { quick: a.quick, seeds: a.seeds, select: None };
     let res = run_static(&cfg, &out, opts, solver.as_ref(), &mut bars)?;
@@ -92,35 +92,7 @@ pub fn run(a: StudyCmd, limits: &super::limits::LimitArgs) -> Result<()> {
         Some(spec) if !a.no_dynamics => Some(run_dynamics(&cfg, spec, &res, &out, a.quick, &mut bars)?),
         _ => None,
     };
-    let written = write_report(&cfg, &text, &res, dynamics.as_ref(), &out)?;
-    let report = out.file("report.md");
-    // Every stage of the run: static, dynamics, and the report's series ([map], [adhesion]).
-    let (dc, dr) = dynamics.as_ref().map_or((0, 0), |d| (d.computed, d.reused));
-    let computed = res.computed + dc + written.computed;
-    let reused = res.reused + dr + written.reused;
-    run.set("stages_computed", computed).set("stages_reused", reused).write(&out)?;
-
-    let cases: Vec<serde_json::Value> = (0..cfg.case.len())
-        .map(|c| {
-            let f = &res.runs[c][0].fit;
-            let (k, n) = res.spread(c);
-            let note =
-                cfg.surface_index(&cfg.case[c].surface).ok().and_then(|i| res.surface_notes.get(i).cloned().flatten());
-            serde_json::json!({
-                "name": cfg.case[c].name, "k": f.k, "n": f.n, "k_ci": f.k_ci, "n_ci": f.n_ci, "r2": f.r2,
-                "window": f.window, "warnings": f.warnings,
-                "k_mean": k.mean, "k_std": k.std, "n_mean": n.mean, "n_std": n.std,
-                "thesis_k": cfg.case[c].thesis_k, "thesis_n": cfg.case[c].thesis_n,
-                "surface_note": note,
-            })
-        })
-        .collect();
-    let json = serde_json::json!({
-        "study": res.name, "quick": res.quick, "seeds": res.seeds, "solver": res.solver,
-        "stages_computed": computed,
-        "stages_reused": reused,
-        "cases": cases, "report": report.display().to_string(),
-    });
+    let Finished { json, computed, reused, report } = finish(&cfg, &text, &res, dynamics.as_ref(), &out, run)?;
     let mut human = format!(
         "study '{}' ({} cases, solver {}, {} seed(s){})\n",
         res.name,

@@ -19,6 +19,7 @@ pub mod report;
 pub mod run;
 pub mod shard;
 pub mod slurm;
+pub mod summary;
 pub mod tables;
 
 pub use config::StudyConfig;
