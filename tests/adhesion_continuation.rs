@@ -4,6 +4,9 @@
 //! two-branch law, the stable pieces and the stability-loss points (folds, grazings) against
 //! the sweeps up and down, and w → 0 against the non-adhesive continuation.
 
+mod common;
+
+use common::two_branch_rk4::BruteForce;
 use roughcontact::dynamics::adhesion::continuation::{
     adhesive_continuation, AdhesiveContinuation, AdhesiveContinuationSettings, PieceEnd,
 };
@@ -38,82 +41,6 @@ fn adhesive(gamma: f64, eta: f64) -> AdhesiveOscillator {
 fn curve(ao: &AdhesiveOscillator, lo: f64, hi: f64) -> AdhesiveContinuation {
     let st = AdhesiveContinuationSettings { omega_min: lo, omega_max: hi, ..Default::default() };
     adhesive_continuation(ao, &st).unwrap()
-}
-
-/// An independent integration of the two-branch law: fixed-step RK4, switches located by
-/// bisection on the RK4 step (as in tests/adhesion_dynamics.rs), over one period from (x, s).
-struct BruteForce {
-    omega: f64,
-}
-
-impl BruteForce {
-    fn g(&self, attached: bool, u: f64) -> f64 {
-        let c = 1.0 + u;
-        let rep = if c > 0.0 { c.powf(N) } else { 0.0 };
-        (rep - 1.0) / N - if attached { GAMMA } else { 0.0 }
-    }
-    fn f(&self, t: f64, y: [f64; 2], attached: bool) -> [f64; 2] {
-        [y[1], FORCE / N * (self.omega * t).cos() - 2.0 * ZETA * y[1] - self.g(attached, y[0])]
-    }
-    fn rk4(&self, t: f64, y: [f64; 2], h: f64, a: bool) -> [f64; 2] {
-        let add = |y: [f64; 2], k: [f64; 2], s: f64| [y[0] + s * k[0], y[1] + s * k[1]];
-        let k1 = self.f(t, y, a);
-        let k2 = self.f(t + h / 2.0, add(y, k1, h / 2.0), a);
-        let k3 = self.f(t + h / 2.0, add(y, k2, h / 2.0), a);
-        let k4 = self.f(t + h, add(y, k3, h), a);
-        [
-            y[0] + h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
-            y[1] + h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
-        ]
-    }
-    fn events(&self, attached: bool) -> Vec<(f64, bool)> {
-        if attached {
-            vec![(-1.0 - ETA, true), (-1.0, false)]
-        } else {
-            vec![(-1.0, true)]
-        }
-    }
-    fn period(&self, mut y: [f64; 2], mut a: bool, steps: usize) -> ([f64; 2], bool) {
-        let t_stop = 2.0 * PI / self.omega;
-        let h = t_stop / steps as f64;
-        let mut t = 0.0;
-        while t < t_stop - 1e-12 {
-            let hs = h.min(t_stop - t);
-            let y1 = self.rk4(t, y, hs, a);
-            let mut hit: Option<(f64, bool)> = None;
-            for (level, switch) in self.events(a) {
-                let (e0, e1) = (y[0] - level, y1[0] - level);
-                if e0 * e1 < 0.0 {
-                    let (mut lo, mut hi) = (0.0, 1.0);
-                    for _ in 0..60 {
-                        let mid = 0.5 * (lo + hi);
-                        if (self.rk4(t, y, mid * hs, a)[0] - level) * e0 > 0.0 {
-                            lo = mid;
-                        } else {
-                            hi = mid;
-                        }
-                    }
-                    if hi * hs > 1e-12 && hit.is_none_or(|(th, _)| hi < th) {
-                        hit = Some((hi, switch));
-                    }
-                }
-            }
-            match hit {
-                Some((theta, switch)) => {
-                    y = self.rk4(t, y, theta * hs, a);
-                    t += theta * hs;
-                    if switch {
-                        a = !a;
-                    }
-                }
-                None => {
-                    y = y1;
-                    t += hs;
-                }
-            }
-        }
-        (y, a)
-    }
 }
 
 /// Φ(T) and dφ_T/dΩ with the saltation matrices against central differences of the hybrid
@@ -267,7 +194,11 @@ fn continuation_pieces_against_sweeps_and_brute_force() {
         .flat_map(|p| p.points.iter())
         .find(|q| !q.orbit.stable && q.orbit.max_multiplier > 1.05 && q.orbit.max_multiplier < 5.0)
         .expect("an unstable continued orbit");
-    let (y, a) = BruteForce { omega: q.orbit.omega }.period(q.orbit.state, q.orbit.contact == Contact::Attached, 20000);
+    let (y, a) = BruteForce { n: N, gamma: GAMMA, eta: ETA, zeta: ZETA, force: FORCE, omega: q.orbit.omega }.period(
+        q.orbit.state,
+        q.orbit.contact == Contact::Attached,
+        20000,
+    );
     let d = (y[0] - q.orbit.state[0]).hypot(y[1] - q.orbit.state[1]);
     println!(
         "unstable orbit at Ω = {} (μ = {}): brute-force period map mismatch {d:.1e}",

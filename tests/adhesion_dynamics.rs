@@ -3,13 +3,15 @@
 //! two-branch law, the free vibration's closed forms, the tabulated law against the closed form
 //! and the exact law, and bad tables.
 
+mod common;
+
+use common::two_branch_rk4::BruteForce;
 use roughcontact::dynamics::adhesion::free::{adhesive_free_orbit, adhesive_u_max, equilibrium};
 use roughcontact::dynamics::adhesion::periodic::{AdhesiveOrbit, ShootingSettings};
 use roughcontact::dynamics::adhesion::sweep::{adhesive_steady_state, AdhesiveSweepSettings};
 use roughcontact::dynamics::adhesion::table::TableLaw;
 use roughcontact::dynamics::adhesion::{AdhesiveLaw, AdhesiveOscillator, Branches, ClosedForm, Contact};
 use roughcontact::dynamics::model::{Excitation, Oscillator, Restoring};
-use std::f64::consts::PI;
 
 const N: f64 = 1.5;
 const GAMMA: f64 = 0.2;
@@ -60,100 +62,13 @@ fn energy_balance_over_a_steady_cycle_with_contact_loss() {
     assert!(((o.forcing_work - o.viscous_loss) / o.forcing_work).abs() < 1e-6, "{o:?}");
 }
 
-/// Classical RK4 at a fixed step with the events (switches and the contact edge) located by
-/// bisection on the step length: an integration independent of the library's.
-struct BruteForce {
-    zeta: f64,
-    force: f64,
-    omega: f64,
-}
-
-impl BruteForce {
-    fn g(&self, attached: bool, u: f64) -> f64 {
-        let c = 1.0 + u;
-        let rep = if c > 0.0 { c.powf(N) } else { 0.0 };
-        (rep - 1.0) / N - if attached { GAMMA } else { 0.0 }
-    }
-    fn f(&self, t: f64, y: [f64; 2], attached: bool) -> [f64; 2] {
-        [y[1], self.force / N * (self.omega * t).cos() - 2.0 * self.zeta * y[1] - self.g(attached, y[0])]
-    }
-    fn rk4(&self, t: f64, y: [f64; 2], h: f64, a: bool) -> [f64; 2] {
-        let add = |y: [f64; 2], k: [f64; 2], s: f64| [y[0] + s * k[0], y[1] + s * k[1]];
-        let k1 = self.f(t, y, a);
-        let k2 = self.f(t + h / 2.0, add(y, k1, h / 2.0), a);
-        let k3 = self.f(t + h / 2.0, add(y, k2, h / 2.0), a);
-        let k4 = self.f(t + h, add(y, k3, h), a);
-        [
-            y[0] + h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
-            y[1] + h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
-        ]
-    }
-    /// Event levels of u for the branch: (level, switches the branch).
-    fn events(&self, attached: bool) -> Vec<(f64, bool)> {
-        if attached {
-            vec![(-1.0 - ETA, true), (-1.0, false)]
-        } else {
-            vec![(-1.0, true)]
-        }
-    }
-    /// The state at τ = kT, k = 1..=periods, from rest at 0, attached.
-    fn poincare(&self, periods: usize, steps_per_period: usize) -> Vec<([f64; 2], bool)> {
-        let period = 2.0 * PI / self.omega;
-        let h = period / steps_per_period as f64;
-        let (mut t, mut y, mut a) = (0.0, [0.0, 0.0], true);
-        let mut out = Vec::new();
-        for k in 1..=periods {
-            let t_stop = k as f64 * period;
-            while t < t_stop - 1e-12 {
-                let hs = h.min(t_stop - t);
-                let y1 = self.rk4(t, y, hs, a);
-                // The earliest event crossed in this step.
-                let mut hit: Option<(f64, bool)> = None;
-                for (level, switch) in self.events(a) {
-                    let (e0, e1) = (y[0] - level, y1[0] - level);
-                    if e0 * e1 < 0.0 {
-                        let (mut lo, mut hi) = (0.0, 1.0);
-                        for _ in 0..60 {
-                            let mid = 0.5 * (lo + hi);
-                            if (self.rk4(t, y, mid * hs, a)[0] - level) * e0 > 0.0 {
-                                lo = mid;
-                            } else {
-                                hi = mid;
-                            }
-                        }
-                        if hi * hs > 1e-12 && hit.is_none_or(|(th, _)| hi < th) {
-                            hit = Some((hi, switch));
-                        }
-                    }
-                }
-                match hit {
-                    Some((theta, switch)) => {
-                        y = self.rk4(t, y, theta * hs, a);
-                        t += theta * hs;
-                        if switch {
-                            a = !a;
-                        }
-                    }
-                    None => {
-                        y = y1;
-                        t += hs;
-                    }
-                }
-            }
-            t = t_stop;
-            out.push((y, a));
-        }
-        out
-    }
-}
-
 #[test]
 fn steady_state_with_contact_loss_matches_brute_force_integration() {
     let (zeta, force, omega) = (0.1, 1.0, 1.0);
     let ao = AdhesiveOscillator::new(oscillator(N, zeta, force, omega), closed()).unwrap();
     let o = steady(&ao);
     assert_eq!(o.pull_offs, 1);
-    let bf = BruteForce { zeta, force, omega }.poincare(300, 4000);
+    let bf = BruteForce { n: N, gamma: GAMMA, eta: ETA, zeta, force, omega }.poincare(300, 4000);
     let (y, a) = bf[bf.len() - 1];
     let d = (y[0] - o.state[0]).hypot(y[1] - o.state[1]);
     assert_eq!(a, o.contact == Contact::Attached);

@@ -4,6 +4,7 @@
 
 pub mod outputs;
 pub mod solver_cases;
+pub mod two_branch_rk4;
 
 use roughcontact::fe::Material;
 use std::path::PathBuf;
