@@ -196,16 +196,7 @@ impl AdhesiveOscillator {
             first = false;
             match sol.terminated_by {
                 None => break,
-                Some(i) if Some(i) == top_index => {
-                    return Err(Error::Numerical {
-                        context: "adhesive oscillator".into(),
-                        detail: format!(
-                            "the orbit reaches u = {} at τ = {}, beyond the restoring table's last row (u = {u_top})",
-                            crate::error::number(state.y[0]),
-                            crate::error::number(state.tau)
-                        ),
-                    })
-                }
+                Some(i) if Some(i) == top_index => return Err(beyond_table(state.y[0], state.tau, u_top)),
                 Some(i) if Some(i) == switch_index => {
                     let to = match s {
                         Contact::Attached => Contact::Detached,
@@ -236,5 +227,17 @@ impl AdhesiveOscillator {
     /// φ_T: the hybrid state after one forcing period from (x, s) at τ = 0.
     pub fn period_map(&self, x: [f64; 2], s: Contact, options: Options) -> Result<HybridRun> {
         self.integrate(0.0, x, s, self.oscillator.forcing_period(), options, &[], &[])
+    }
+}
+
+/// The orbit left the restoring table's range: u at τ went past its last row u_top.
+pub(crate) fn beyond_table(u: f64, tau: f64, u_top: f64) -> Error {
+    Error::Numerical {
+        context: "adhesive oscillator".into(),
+        detail: format!(
+            "the orbit reaches u = {} at τ = {}, beyond the restoring table's last row (u = {u_top})",
+            crate::error::number(u),
+            crate::error::number(tau)
+        ),
     }
 }

@@ -148,16 +148,7 @@ impl AdhesiveOscillator {
             (t, y) = (sol.t, sol.y);
             match sol.terminated_by {
                 None => break,
-                Some(i) if Some(i) == top_index => {
-                    return Err(Error::Numerical {
-                        context: "adhesive oscillator".into(),
-                        detail: format!(
-                            "the orbit reaches u = {} at τ = {}, beyond the restoring table's last row (u = {u_top})",
-                            crate::error::number(y[0]),
-                            crate::error::number(t)
-                        ),
-                    })
-                }
+                Some(i) if Some(i) == top_index => return Err(super::hybrid::beyond_table(y[0], t, u_top)),
                 Some(i) if Some(i) == switch_index => {
                     let to = match s {
                         Contact::Attached => Contact::Detached,
