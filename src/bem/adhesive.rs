@@ -39,7 +39,9 @@
 //! (the tension of the new gaps is the one used: the stationarity conditions hold to that
 //! residual), or σ unchanged. A contact cell (q > 0) takes σ(0): its gap is 0 exactly
 //! (complementarity), while the computed one is 0 only to the inner residual. The inner solve
-//! of the first outer iteration runs to the CG tolerance, each later one to
+//! of the first outer iteration of an adhesive state runs to [`FIRST_INNER`] (or the CG
+//! tolerance if looser: σ moves by far more than that before the outer iteration ends), each
+//! later one to
 //! [`INNER_FACTOR`] × the last outer residual (no looser than the CG tolerance, no tighter than
 //! [`inner_floor`]: 1e-4 × the outer tolerance, and never below the round-off level
 //! [`INNER_ROUND_OFF`]). Why: an inner gap error δg moves σ by σ'(g) δg, and with σ' up to
@@ -48,14 +50,29 @@
 //! (as the CG without restarts does; the restarted CG overshot it) the outer iteration stalled
 //! at 1e-9..1e-8, its warm-started inner solves taking 0 or 1 iteration.
 //!
+//! Acceleration (exponential law only). The outer iteration is a fixed point σ = T(σ) (T: the
+//! tension of the gaps of the subproblem's solution) converging linearly; σ^{k+1} is taken
+//! from the Anderson mixing of the last [`ANDERSON_DEPTH`] iterates ([`super::anderson`]),
+//! clamped to the law's range [0, σ(0)]. A mixed step gives up the monotone decrease of Π,
+//! so it is safeguarded: the first mixed step that does not lower the outer residual ends the
+//! mixing for the rest of the state, which then goes on with the plain (monotone) step. The
+//! Maugis-Dugdale law keeps the plain step: its iteration ends in finitely many steps when the
+//! cohesive points repeat, which a mixed σ would not. On the 128² quick bench (exponential law,
+//! 20 steps in and out) the mixing with [`INNER_FACTOR`] = 0.1 took the sweep from 535 to 384
+//! outer iterations and from 1279 to 918 CG iterations (the non-adhesive sweep: 343), the
+//! pull-off force unchanged to 2e-9 relative.
+//!
 //! Cost per outer iteration: one FFT product for K σ^k and a warm-started CG solve (a few
-//! FFT products per cell-set change once the state is close). An instability (jump-in,
-//! pull-off, a patch that snaps in or off) is not a failure: the procedure is monotone in Π
-//! and walks to the next local minimum, usually in more outer iterations.
+//! FFT products per cell-set change once the state is close; the solve starts from the stored
+//! u = K q, [`CgState::reuse_deflection`], since only s' changed), plus the mixer's 2m + 1 dot
+//! products. An instability (jump-in, pull-off, a patch that snaps in or off) is not a
+//! failure: the plain procedure is monotone in Π and walks to the next local minimum, usually
+//! in more outer iterations.
 //!
 //! With w = 0, σ ≡ 0, s' = s exactly and one inner solve: the non-adhesive solution bit for bit.
 
 use super::adhesion::AdhesionLaw;
+use super::anderson::Anderson;
 use super::cg::{solve, CgReport, CgSettings, CgState, Control};
 use super::subcell::{dugdale_tension, CellGrid};
 use super::Influence;
@@ -103,9 +120,9 @@ impl AdhesiveState {
         self.cg.p.iter().zip(&self.sigma).map(|(q, s)| q - s).collect()
     }
 
-    /// Bytes held by a state of n cells.
+    /// Bytes held by a state of n cells (with the outer iteration's Anderson history).
     pub fn bytes(n: usize) -> u64 {
-        CgState::bytes(n) + 4 * 8 * n as u64
+        CgState::bytes(n) + 4 * 8 * n as u64 + Anderson::bytes(ANDERSON_DEPTH, n)
     }
 }
 
@@ -153,10 +170,18 @@ pub fn solve_adhesive(
     }
     let mut inner = CgSettings { hardness: set.cg.hardness + law.tension(0.0), ..set.cg };
     let floor = inner_floor(set);
+    if !law.is_inert() {
+        inner.tolerance = inner.tolerance.max(FIRST_INNER);
+    }
     tensions(law, grid, &state.cg.g, None, &mut state.sigma);
+    // Anderson mixing of σ for the smooth (exponential) law, dropped for the rest of the state
+    // after a mixed step that did not lower the outer residual (module doc).
+    let mut mixer = matches!(law, AdhesionLaw::Exponential { .. }).then(|| Anderson::new(ANDERSON_DEPTH));
+    let (mut mixed, mut residual_last) = (false, f64::INFINITY);
     let (mut iterations, mut outer) = (0usize, 0usize);
     loop {
-        if state.sigma.iter().any(|&v| v != 0.0) {
+        let attracts = state.sigma.iter().any(|&v| v != 0.0);
+        if attracts {
             op.conv.apply(&state.sigma, &mut state.ksigma)?;
             for ((d, s), k) in state.shifted.iter_mut().zip(s).zip(&state.ksigma) {
                 *d = s - k;
@@ -164,6 +189,8 @@ pub fn solve_adhesive(
         } else {
             state.shifted.copy_from_slice(s);
         }
+        // q is the last solve's (only s' and δ changed): its product K q is still u.
+        state.cg.reuse_deflection();
         let r = solve(op, &state.shifted, Control::Approach(delta), &inner, &mut state.cg)?;
         iterations += r.iterations;
         state.solved = true;
@@ -197,10 +224,29 @@ pub fn solve_adhesive(
             });
         }
         inner.tolerance = (INNER_FACTOR * residual).clamp(floor, set.cg.tolerance);
-        std::mem::swap(&mut state.sigma, &mut state.next);
+        // A mixed step that did not lower the residual ends the mixing for this state.
+        if mixed && residual > residual_last {
+            mixer = None;
+        }
+        residual_last = residual;
+        match mixer.as_mut() {
+            Some(m) => {
+                // σ^{k+1} from the history, kept in the law's range [0, σ(0)].
+                let top = law.tension(0.0);
+                mixed = m.step(&state.sigma, &state.next, &mut state.shifted) > 0;
+                state.shifted.iter_mut().for_each(|v| *v = v.clamp(0.0, top));
+                std::mem::swap(&mut state.sigma, &mut state.shifted);
+            }
+            None => {
+                mixed = false;
+                std::mem::swap(&mut state.sigma, &mut state.next);
+            }
+        }
     }
 }
 
+/// Differences of the outer iteration's σ kept by its Anderson mixer.
+pub const ANDERSON_DEPTH: usize = 5;
 /// The tension of every cell from the gaps `g` into `out`, the cells with q > 0 (when `q` is
 /// given) at gap 0: σ(g_i) at the cell centre for the exponential law, the cell integral of
 /// [`super::subcell`] for the Maugis-Dugdale law; 0 everywhere when w = 0.
@@ -220,8 +266,12 @@ fn tensions(law: &AdhesionLaw, grid: CellGrid, g: &[f64], q: Option<&[f64]>, out
     }
 }
 
+/// The inner tolerance of the first outer iteration of an adhesive state (no tighter than
+/// that of the CG settings): the tension moves by far more than this before the outer
+/// iteration converges, so a tighter first solve is wasted.
+pub const FIRST_INNER: f64 = 1e-6;
 /// The inner tolerance of outer iteration k + 1 against the outer residual r_k of iteration k.
-pub const INNER_FACTOR: f64 = 1e-2;
+pub const INNER_FACTOR: f64 = 0.1;
 /// The smallest inner tolerance, against the outer tolerance (and never below
 /// [`INNER_ROUND_OFF`]).
 pub const INNER_FLOOR_FACTOR: f64 = 1e-4;

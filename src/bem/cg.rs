@@ -113,6 +113,10 @@ pub struct CgState {
     pub(super) r_old: Vec<f64>,
     /// The Fourier preconditioner of the grid, made at the first solve.
     pub(super) precond: PreconditionerCache,
+    /// Whether `u` is the product K p of the current `p` (as the last accepted solve left it).
+    u_matches: bool,
+    /// Whether the next solve may start from that `u` ([`CgState::reuse_deflection`]).
+    reuse: bool,
 }
 
 /// A [`Preconditioner`] kept with the state; a clone starts without one (it is rebuilt).
@@ -146,7 +150,20 @@ impl CgState {
             previous: vec![0.0; n],
             r_old: vec![0.0; n],
             precond: PreconditionerCache(None),
+            u_matches: false,
+            reuse: false,
         }
+    }
+
+    /// Lets the next solve start from the stored deflection instead of a fresh product u = K p:
+    /// the caller states that it has not changed `p` since the last solve returned (the gaps
+    /// and the separation may change: u depends on p only). Without effect when that solve did
+    /// not end on a fresh product (only an accepted displacement solve does), and for one solve
+    /// only. It saves one FFT product per solve of a sequence that changes only s or δ, as the
+    /// adhesive outer iteration does ([`super::adhesive`]); the u it starts from is bit for bit
+    /// the one a fresh product would give (the same product of the same p).
+    pub fn reuse_deflection(&mut self) {
+        self.reuse = self.u_matches;
     }
     /// Bytes held by a state of n cells (with its preconditioner).
     pub fn bytes(n: usize) -> u64 {
@@ -264,9 +281,17 @@ pub fn solve_with(
         Method::Bugnicourt => solve_approach,
         Method::PolonskyKeer => polonsky_keer::solve_approach,
     };
+    // Only a Bugnicourt displacement solve starts from a reused u; every solve but an
+    // accepted one of those leaves u unknown.
+    let reuse = std::mem::take(&mut state.reuse) && method == Method::Bugnicourt;
+    state.u_matches = false;
     match control {
         Control::Approach(d) => {
-            let (iterations, residual) = approach(op, s, d, set, set.max_iterations, state)?;
+            state.reuse = reuse;
+            let solved = approach(op, s, d, set, set.max_iterations, state);
+            state.reuse = false;
+            let (iterations, residual) = solved?;
+            state.u_matches = method == Method::Bugnicourt;
             Ok(report(state, set.hardness, op.cell_area, iterations, residual, d))
         }
         Control::Load(w) if set.hardness.is_infinite() => match method {
@@ -292,11 +317,26 @@ fn solve_approach(
     let h = set.hardness;
     state.approach = delta;
     let total = reduce(n, |i| [state.p[i]])[0];
+    // A reused u (CgState::reuse_deflection) holds while the clamp changes no p.
+    let mut reused = std::mem::take(&mut state.reuse) && total > 0.0;
     if total > 0.0 {
-        state.p.par_iter_mut().for_each(|p| *p = p.clamp(0.0, h));
+        let clipped = AtomicFlag::default();
+        state.p.par_iter_mut().for_each(|p| {
+            let c = p.clamp(0.0, h);
+            if c != *p {
+                clipped.set();
+            }
+            *p = c;
+        });
+        reused &= !clipped.get();
     } else {
         let k = op.diagonal;
         state.p.par_iter_mut().zip(s.par_iter()).for_each(|(p, &s)| *p = ((delta - s).max(0.0) / k).min(h));
+        // No cell touches yet: u = K 0 = 0 without a product.
+        if reduce(n, |i| [state.p[i]])[0] == 0.0 {
+            state.u.par_iter_mut().for_each(|u| *u = 0.0);
+            reused = true;
+        }
     }
     state.t.par_iter_mut().for_each(|t| *t = 0.0);
     state.r_old.par_iter_mut().for_each(|r| *r = 0.0);
@@ -305,7 +345,7 @@ fn solve_approach(
     // `zr_old`: zᵀr of the previous iteration.
     let (mut restart, mut tau, mut zr_old) = (true, 0.0, 0.0);
     // `fresh`: u must be recomputed as K p; `since`: iterations since the last fresh u.
-    let (mut fresh, mut since) = (true, 0usize);
+    let (mut fresh, mut since) = (!reused, 0usize);
     let (mut f_old, mut halvings) = (f64::INFINITY, 0usize);
     let mut iterations = 0;
     loop {

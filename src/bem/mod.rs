@@ -15,6 +15,7 @@
 pub mod adhesion;
 pub mod adhesive;
 pub mod adhesive_sweep;
+pub mod anderson;
 pub mod cg;
 pub mod drivers;
 pub mod fft;
