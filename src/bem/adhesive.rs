@@ -38,17 +38,30 @@
 //! Convergence test: the outer one when ‖σ(g^{k+1}) - σ^k‖₂ ≤ tolerance · (‖p‖₂ + ‖σ^k‖₂)
 //! (the tension of the new gaps is the one used: the stationarity conditions hold to that
 //! residual), or σ unchanged. A contact cell (q > 0) takes σ(0): its gap is 0 exactly
-//! (complementarity), while the computed one is 0 only to the inner residual. The inner solve
-//! of the first outer iteration of an adhesive state runs to [`FIRST_INNER`] (or the CG
-//! tolerance if looser: σ moves by far more than that before the outer iteration ends), each
-//! later one to
-//! [`INNER_FACTOR`] × the last outer residual (no looser than the CG tolerance, no tighter than
-//! [`inner_floor`]: 1e-4 × the outer tolerance, and never below the round-off level
-//! [`INNER_ROUND_OFF`]). Why: an inner gap error δg moves σ by σ'(g) δg, and with σ' up to
-//! w/ρ² the outer residual is the inner one amplified by about σ'(‖u‖ + ‖s‖)/(‖p‖ + ‖σ‖)
-//! (3-30 on the rough test case): with the inner solve stopped just at the outer tolerance
-//! (as the CG without restarts does; the restarted CG overshot it) the outer iteration stalled
-//! at 1e-9..1e-8, its warm-started inner solves taking 0 or 1 iteration.
+//! (complementarity), while the computed one is 0 only to the inner residual.
+//!
+//! Inner tolerances. The inner solve of the first outer iteration of an adhesive state runs to
+//! [`FIRST_INNER`] (or the CG tolerance if looser: σ moves by far more than that before the
+//! outer iteration ends), each later one to f × the last outer residual, f starting at
+//! [`INNER_FACTOR`] and multiplied by it again whenever a plain outer step lowers the residual
+//! by less than [`STALL_RATIO`] (the inner error is then what limits the outer iteration); no
+//! looser than the CG tolerance, no tighter than [`inner_floor`]: 1e-4 × the outer tolerance,
+//! and never below the round-off level [`INNER_ROUND_OFF`]. Why: an inner gap error δg moves
+//! σ by σ'(g) δg, and with σ' up to w/ρ² the outer residual is the inner one amplified by
+//! about σ'(‖u‖ + ‖s‖)/(‖p‖ + ‖σ‖) (3-30 on the rough test case). Without the stall rule the
+//! outer iteration of the 64² stickiness case stalled at 1.3e-7 against a 1e-8 tolerance for
+//! 5000 outer steps. The constants were chosen on the 128² bench case (below): 0.3 and 1e-4
+//! took 2403 FFT products, 0.1 and 1e-6 took 2597, and a first inner tolerance of 1e-3 moved
+//! the pull-off force by 3.5e-8 relative (rejected).
+//!
+//! Warm start. A state starts from the last one: its gaps moved by the step in δ, σ their
+//! tension (the start fixes which local minimum the iteration reaches, so σ is never
+//! extrapolated: a secant predictor of σ too picked other minima near instabilities, so the
+//! approach-retract loop of the rough test case no longer closed to 2e-4 and a hysteresis came
+//! out negative), and q from the secant predictor along the branch, q + θ (q - q_prev) clamped
+//! at 0, θ = (δ - δ_k)/(δ_k - δ_{k-1}) in (0, [`PREDICTOR_MAX_RATIO`]] (a same-direction
+//! step; a reversal or the first state keeps q). q is only the inner CG's starting point: the
+//! subproblem is convex, so its solution, and the state reached, do not depend on it.
 //!
 //! Acceleration (exponential law only). The outer iteration is a fixed point σ = T(σ) (T: the
 //! tension of the gaps of the subproblem's solution) converging linearly; σ^{k+1} is taken
@@ -57,10 +70,10 @@
 //! so it is safeguarded: the first mixed step that does not lower the outer residual ends the
 //! mixing for the rest of the state, which then goes on with the plain (monotone) step. The
 //! Maugis-Dugdale law keeps the plain step: its iteration ends in finitely many steps when the
-//! cohesive points repeat, which a mixed σ would not. On the 128² quick bench (exponential law,
-//! 20 steps in and out) the mixing with [`INNER_FACTOR`] = 0.1 took the sweep from 535 to 384
-//! outer iterations and from 1279 to 918 CG iterations (the non-adhesive sweep: 343), the
-//! pull-off force unchanged to 2e-9 relative.
+//! cohesive points repeat, which a mixed σ would not. On the 128² bench case (spectral H = 0.8,
+//! periodic, exponential law w = 2e-5, ρ = 2e-3, δ up to 0.01 in 20 steps and back, tolerance
+//! 1e-10) the sweep takes 2403 FFT products (812 CG iterations, 377 outer ones) against 849 for
+//! the non-adhesive sweep, 2.8×; at 512², 3066 against 1232, 2.5×.
 //!
 //! Cost per outer iteration: one FFT product for K σ^k and a warm-started CG solve (a few
 //! FFT products per cell-set change once the state is close; the solve starts from the stored
@@ -73,10 +86,11 @@
 
 use super::adhesion::AdhesionLaw;
 use super::anderson::Anderson;
-use super::cg::{solve, CgReport, CgSettings, CgState, Control};
+use super::cg::{reduce, solve, CgReport, CgSettings, CgState, Control};
 use super::subcell::{dugdale_tension, CellGrid};
 use super::Influence;
 use crate::error::{Error, Result};
+use rayon::prelude::*;
 
 /// Settings of the adhesive solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -101,6 +115,8 @@ pub struct AdhesiveState {
     shifted: Vec<f64>,
     ksigma: Vec<f64>,
     next: Vec<f64>,
+    /// The state before the last one (its δ and q), for the secant predictor of q.
+    before: Option<(f64, Vec<f64>)>,
 }
 
 impl AdhesiveState {
@@ -112,6 +128,7 @@ impl AdhesiveState {
             shifted: vec![0.0; n],
             ksigma: vec![0.0; n],
             next: vec![0.0; n],
+            before: None,
         }
     }
 
@@ -120,9 +137,31 @@ impl AdhesiveState {
         self.cg.p.iter().zip(&self.sigma).map(|(q, s)| q - s).collect()
     }
 
-    /// Bytes held by a state of n cells (with the outer iteration's Anderson history).
+    /// Bytes held by a state of n cells (with the outer iteration's Anderson history and the
+    /// predictor's previous state).
     pub fn bytes(n: usize) -> u64 {
-        CgState::bytes(n) + 4 * 8 * n as u64 + Anderson::bytes(ANDERSON_DEPTH, n)
+        CgState::bytes(n) + 5 * 8 * n as u64 + Anderson::bytes(ANDERSON_DEPTH, n)
+    }
+
+    /// The secant predictor of the warm start q at `delta` (module doc), in place; whether it
+    /// applied. Either way the current state becomes the one before.
+    fn predict(&mut self, delta: f64) -> bool {
+        let (now, n) = (self.cg.approach, self.cg.p.len());
+        let theta = match &self.before {
+            Some((then, _)) => (delta - now) / (now - then),
+            None => f64::NAN,
+        };
+        let applies = theta > 0.0 && theta <= PREDICTOR_MAX_RATIO;
+        let (then, q_then) = self.before.get_or_insert_with(|| (now, vec![0.0; n]));
+        *then = now;
+        for (q, old) in self.cg.p.iter_mut().zip(q_then.iter_mut()) {
+            let current = *q;
+            if applies {
+                *q = (current + theta * (current - *old)).max(0.0);
+            }
+            *old = current;
+        }
+        applies
     }
 }
 
@@ -164,47 +203,50 @@ pub fn solve_adhesive(
     // The gaps of the last state moved to the new approach (u unchanged).
     if state.solved {
         let shift = state.cg.approach - delta;
-        state.cg.g.iter_mut().for_each(|g| *g += shift);
+        state.cg.g.par_iter_mut().for_each(|g| *g += shift);
     } else {
-        state.cg.g.iter_mut().zip(s).for_each(|(g, s)| *g = s - delta);
+        state.cg.g.par_iter_mut().zip(s).for_each(|(g, s)| *g = s - delta);
     }
     let mut inner = CgSettings { hardness: set.cg.hardness + law.tension(0.0), ..set.cg };
     let floor = inner_floor(set);
     if !law.is_inert() {
         inner.tolerance = inner.tolerance.max(FIRST_INNER);
     }
+    // The first σ: the tension of the moved gaps (the start fixes which local minimum the
+    // iteration reaches); the first q: the secant predictor along the branch.
     tensions(law, grid, &state.cg.g, None, &mut state.sigma);
+    let predicted = state.solved && !law.is_inert() && state.predict(delta);
     // Anderson mixing of σ for the smooth (exponential) law, dropped for the rest of the state
     // after a mixed step that did not lower the outer residual (module doc).
     let mut mixer = matches!(law, AdhesionLaw::Exponential { .. }).then(|| Anderson::new(ANDERSON_DEPTH));
     let (mut mixed, mut residual_last) = (false, f64::INFINITY);
+    // The inner tolerance against the outer residual, tightened where the outer one stalls.
+    let mut factor = INNER_FACTOR;
     let (mut iterations, mut outer) = (0usize, 0usize);
     loop {
         let attracts = state.sigma.iter().any(|&v| v != 0.0);
         if attracts {
             op.conv.apply(&state.sigma, &mut state.ksigma)?;
-            for ((d, s), k) in state.shifted.iter_mut().zip(s).zip(&state.ksigma) {
-                *d = s - k;
-            }
+            state.shifted.par_iter_mut().zip(s).zip(&state.ksigma).for_each(|((d, s), k)| *d = s - k);
         } else {
             state.shifted.copy_from_slice(s);
         }
-        // q is the last solve's (only s' and δ changed): its product K q is still u.
-        state.cg.reuse_deflection();
+        // q is the last solve's (only s' and δ changed): its product K q is still u; not so
+        // for a predicted q.
+        if outer > 0 || !predicted {
+            state.cg.reuse_deflection();
+        }
         let r = solve(op, &state.shifted, Control::Approach(delta), &inner, &mut state.cg)?;
         iterations += r.iterations;
         state.solved = true;
         // A contact cell's gap is 0 (q g = 0); its computed gap is that to the inner
         // residual, which σ' would amplify.
         tensions(law, grid, &state.cg.g, Some(&state.cg.p), &mut state.next);
-        let (mut change, mut sig, mut pres) = (0.0, 0.0, 0.0);
-        for i in 0..n {
-            let d = state.next[i] - state.sigma[i];
-            change += d * d;
-            sig += state.sigma[i] * state.sigma[i];
-            let p = state.cg.p[i] - state.sigma[i];
-            pres += p * p;
-        }
+        let (next, sigma, q) = (&state.next, &state.sigma, &state.cg.p);
+        let [change, sig, pres] = reduce(n, |i| {
+            let (d, p) = (next[i] - sigma[i], q[i] - sigma[i]);
+            [d * d, sigma[i] * sigma[i], p * p]
+        });
         let scale = sig.sqrt() + pres.sqrt();
         let residual = if scale > 0.0 { change.sqrt() / scale } else { 0.0 };
         if !residual.is_finite() {
@@ -223,18 +265,21 @@ pub fn solve_adhesive(
                 ),
             });
         }
-        inner.tolerance = (INNER_FACTOR * residual).clamp(floor, set.cg.tolerance);
-        // A mixed step that did not lower the residual ends the mixing for this state.
+        // A mixed step that did not lower the residual ends the mixing for this state; a plain
+        // one that lowered it by less than STALL_RATIO tightens the inner solves.
         if mixed && residual > residual_last {
             mixer = None;
+        } else if !mixed && residual > STALL_RATIO * residual_last {
+            factor *= INNER_FACTOR;
         }
+        inner.tolerance = (factor * residual).clamp(floor, set.cg.tolerance);
         residual_last = residual;
         match mixer.as_mut() {
             Some(m) => {
                 // σ^{k+1} from the history, kept in the law's range [0, σ(0)].
                 let top = law.tension(0.0);
                 mixed = m.step(&state.sigma, &state.next, &mut state.shifted) > 0;
-                state.shifted.iter_mut().for_each(|v| *v = v.clamp(0.0, top));
+                state.shifted.par_iter_mut().for_each(|v| *v = v.clamp(0.0, top));
                 std::mem::swap(&mut state.sigma, &mut state.shifted);
             }
             None => {
@@ -247,6 +292,8 @@ pub fn solve_adhesive(
 
 /// Differences of the outer iteration's σ kept by its Anderson mixer.
 pub const ANDERSON_DEPTH: usize = 5;
+/// The largest ratio of the new δ step to the last one that the secant predictor extrapolates.
+pub const PREDICTOR_MAX_RATIO: f64 = 2.0;
 /// The tension of every cell from the gaps `g` into `out`, the cells with q > 0 (when `q` is
 /// given) at gap 0: σ(g_i) at the cell centre for the exponential law, the cell integral of
 /// [`super::subcell`] for the Maugis-Dugdale law; 0 everywhere when w = 0.
@@ -259,9 +306,7 @@ fn tensions(law: &AdhesionLaw, grid: CellGrid, g: &[f64], q: Option<&[f64]>, out
     match *law {
         AdhesionLaw::Maugis { stress, .. } => dugdale_tension(grid, g, contact, stress, law.range(), out),
         AdhesionLaw::Exponential { .. } => {
-            for (i, v) in out.iter_mut().enumerate() {
-                *v = law.tension(if contact(i) { 0.0 } else { g[i] });
-            }
+            out.par_iter_mut().enumerate().for_each(|(i, v)| *v = law.tension(if contact(i) { 0.0 } else { g[i] }));
         }
     }
 }
@@ -269,9 +314,13 @@ fn tensions(law: &AdhesionLaw, grid: CellGrid, g: &[f64], q: Option<&[f64]>, out
 /// The inner tolerance of the first outer iteration of an adhesive state (no tighter than
 /// that of the CG settings): the tension moves by far more than this before the outer
 /// iteration converges, so a tighter first solve is wasted.
-pub const FIRST_INNER: f64 = 1e-6;
-/// The inner tolerance of outer iteration k + 1 against the outer residual r_k of iteration k.
-pub const INNER_FACTOR: f64 = 0.1;
+pub const FIRST_INNER: f64 = 1e-4;
+/// The inner tolerance of outer iteration k + 1 against the outer residual r_k of iteration k
+/// (multiplied by itself each time the outer iteration stalls, [`STALL_RATIO`]).
+pub const INNER_FACTOR: f64 = 0.3;
+/// A plain outer step whose residual is above this fraction of the last one stalls: the inner
+/// error is then what limits the outer iteration.
+pub const STALL_RATIO: f64 = 0.9;
 /// The smallest inner tolerance, against the outer tolerance (and never below
 /// [`INNER_ROUND_OFF`]).
 pub const INNER_FLOOR_FACTOR: f64 = 1e-4;

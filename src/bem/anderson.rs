@@ -24,6 +24,7 @@
 
 use super::cg::reduce;
 use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
 use std::collections::VecDeque;
 
 /// The deepest history allowed.
@@ -82,12 +83,14 @@ impl Anderson {
             };
             dg.resize(n, 0.0);
             df.resize(n, 0.0);
-            for i in 0..n {
-                let fi = image[i] - x[i];
-                df[i] = fi - f[i];
-                dg[i] = x[i] - x_last[i] + df[i];
-                f[i] = fi;
-            }
+            (&mut df[..], &mut dg[..], &mut f[..], (x, image, &x_last[..])).into_par_iter().for_each(
+                |(dfi, dgi, fi, (&xi, &ti, &li))| {
+                    let new = ti - xi;
+                    *dfi = new - *fi;
+                    *dgi = xi - li + *dfi;
+                    *fi = new;
+                },
+            );
             // The new row and column of the Gram matrix.
             let mut row: VecDeque<f64> = self.df.iter().map(|fa| reduce(n, |i| [fa[i] * df[i]])[0]).collect();
             row.push_back(reduce(n, |i| [df[i] * df[i]])[0]);
@@ -103,17 +106,17 @@ impl Anderson {
         }
         x_last.clear();
         x_last.extend_from_slice(x);
-        out.copy_from_slice(image);
         let m = self.df.len();
-        if m > 0 {
-            let gamma = self.coefficients(&f);
-            for a in 0..m {
-                let (g, dga) = (gamma[a], &self.dg[a]);
-                if g != 0.0 && g.is_finite() {
-                    out.iter_mut().zip(dga).for_each(|(o, d)| *o -= g * d);
-                }
-            }
-        }
+        let gamma = if m > 0 { self.coefficients(&f) } else { DVector::zeros(0) };
+        let (gamma, dg) = (gamma.as_slice(), &self.dg);
+        out.par_iter_mut().zip(image).enumerate().for_each(|(i, (o, &t))| {
+            *o = t - gamma
+                .iter()
+                .zip(dg)
+                .filter(|(g, _)| **g != 0.0 && g.is_finite())
+                .map(|(g, d)| g * d[i])
+                .sum::<f64>();
+        });
         self.last = Some((x_last, f));
         m
     }
