@@ -216,6 +216,8 @@ pub fn solve_adhesive(
     // iteration reaches); the first q: the secant predictor along the branch.
     tensions(law, grid, &state.cg.g, None, &mut state.sigma);
     let predicted = state.solved && !law.is_inert() && state.predict(delta);
+    // The inner solves end on their updated u (one FFT product fewer each), not at w = 0.
+    state.cg.accept_updated(!law.is_inert());
     // Anderson mixing of σ for the smooth (exponential) law, dropped for the rest of the state
     // after a mixed step that did not lower the outer residual (module doc).
     let mut mixer = matches!(law, AdhesionLaw::Exponential { .. }).then(|| Anderson::new(ANDERSON_DEPTH));
@@ -290,8 +292,10 @@ pub fn solve_adhesive(
     }
 }
 
-/// Differences of the outer iteration's σ kept by its Anderson mixer.
-pub const ANDERSON_DEPTH: usize = 5;
+/// Differences of the outer iteration's σ kept by its Anderson mixer. On the 512² bench case
+/// depths 3, 5 and 8 took 386, 392 and 393 outer iterations (1062, 1061, 1060 CG ones); the
+/// shallowest history costs the fewest vector passes.
+pub const ANDERSON_DEPTH: usize = 3;
 /// The largest ratio of the new δ step to the last one that the secant predictor extrapolates.
 pub const PREDICTOR_MAX_RATIO: f64 = 2.0;
 /// The tension of every cell from the gaps `g` into `out`, the cells with q > 0 (when `q` is

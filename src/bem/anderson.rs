@@ -18,11 +18,12 @@
 //! Nothing guarantees descent or convergence by itself: the caller safeguards (the adhesive
 //! outer iteration of [`super::adhesive`] checks its residual and falls back to the plain step).
 //!
-//! Cost per step: 2m + 1 dot products (the Gram matrix gains one row a step) and m + 1 vector
-//! updates of n cells; memory 2 (m + 1) fields of n cells. Every sum is over fixed chunks in a fixed order
-//! ([`super::cg::reduce`]), so the result does not depend on the number of threads.
+//! Cost per step: 2m + 1 dot products (the Gram matrix gains one row a step), taken in one pass
+//! over the cells ([`super::cg::dots`]), and two vector passes (the differences, the update);
+//! memory 2 (m + 1) fields of n cells. Every sum is over fixed chunks in a fixed order, so the
+//! result does not depend on the number of threads.
 
-use super::cg::reduce;
+use super::cg::dots;
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 use std::collections::VecDeque;
@@ -70,6 +71,7 @@ impl Anderson {
     pub fn step(&mut self, x: &[f64], image: &[f64], out: &mut [f64]) -> usize {
         let n = x.len();
         let (mut x_last, mut f) = self.last.take().unwrap_or_else(|| (Vec::new(), Vec::new()));
+        let mut rhs = Vec::new();
         if x_last.len() == n {
             // Δx = x - x_old and Δf = f - f_old, in recycled columns once the history is full.
             let (mut dg, mut df) = if self.df.len() == self.depth {
@@ -91,13 +93,20 @@ impl Anderson {
                     *fi = new;
                 },
             );
-            // The new row and column of the Gram matrix.
-            let mut row: VecDeque<f64> = self.df.iter().map(|fa| reduce(n, |i| [fa[i] * df[i]])[0]).collect();
-            row.push_back(reduce(n, |i| [df[i] * df[i]])[0]);
+            // The new row and column of the Gram matrix and the right-hand side ΔFᵀ f, in one
+            // pass over the cells.
+            let m_old = self.df.len();
+            let mut pairs: Vec<(&[f64], &[f64])> = self.df.iter().map(|fa| (&fa[..], &df[..])).collect();
+            pairs.push((&df, &df));
+            pairs.extend(self.df.iter().map(|fa| (&fa[..], &f[..])));
+            pairs.push((&df, &f));
+            let products = dots(&pairs);
+            let row: VecDeque<f64> = products[..=m_old].iter().copied().collect();
             for (a, r) in self.gram.iter_mut().enumerate() {
                 r.push_back(row[a]);
             }
             self.gram.push_back(row);
+            rhs = products[m_old + 1..].to_vec();
             self.dg.push_back(dg);
             self.df.push_back(df);
         } else {
@@ -107,25 +116,26 @@ impl Anderson {
         x_last.clear();
         x_last.extend_from_slice(x);
         let m = self.df.len();
-        let gamma = if m > 0 { self.coefficients(&f) } else { DVector::zeros(0) };
-        let (gamma, dg) = (gamma.as_slice(), &self.dg);
+        let gamma = if m > 0 { self.coefficients(rhs) } else { DVector::zeros(0) };
+        let terms: Vec<(f64, &[f64])> = gamma
+            .iter()
+            .zip(&self.dg)
+            .filter(|(g, _)| **g != 0.0 && g.is_finite())
+            .map(|(g, d)| (*g, &d[..]))
+            .collect();
         out.par_iter_mut().zip(image).enumerate().for_each(|(i, (o, &t))| {
-            *o = t - gamma
-                .iter()
-                .zip(dg)
-                .filter(|(g, _)| **g != 0.0 && g.is_finite())
-                .map(|(g, d)| g * d[i])
-                .sum::<f64>();
+            *o = t - terms.iter().map(|(g, d)| g * d[i]).sum::<f64>();
         });
         self.last = Some((x_last, f));
         m
     }
 
     /// γ = argmin ‖f - ΔF γ‖₂ from the normal equations (ΔFᵀΔF) γ = ΔFᵀ f.
-    fn coefficients(&self, f: &[f64]) -> DVector<f64> {
-        let (n, m) = (f.len(), self.df.len());
+    /// `rhs`: ΔFᵀ f.
+    fn coefficients(&self, rhs: Vec<f64>) -> DVector<f64> {
+        let m = self.df.len();
         let gram = DMatrix::<f64>::from_fn(m, m, |a, b| self.gram[a][b]);
-        let rhs = DVector::<f64>::from_iterator(m, self.df.iter().map(|fa| reduce(n, |i| [fa[i] * f[i]])[0]));
+        let rhs = DVector::<f64>::from_vec(rhs);
         let largest = (0..m).map(|a| gram[(a, a)]).fold(0.0, f64::max);
         if !(largest > 0.0 && largest.is_finite()) {
             return DVector::zeros(m);

@@ -117,6 +117,8 @@ pub struct CgState {
     u_matches: bool,
     /// Whether the next solve may start from that `u` ([`CgState::reuse_deflection`]).
     reuse: bool,
+    /// Whether a displacement solve may end on its updated `u` ([`CgState::accept_updated`]).
+    accept_updated: bool,
 }
 
 /// A [`Preconditioner`] kept with the state; a clone starts without one (it is rebuilt).
@@ -152,6 +154,7 @@ impl CgState {
             precond: PreconditionerCache(None),
             u_matches: false,
             reuse: false,
+            accept_updated: false,
         }
     }
 
@@ -161,9 +164,20 @@ impl CgState {
     /// not end on a fresh product (only an accepted displacement solve does), and for one solve
     /// only. It saves one FFT product per solve of a sequence that changes only s or δ, as the
     /// adhesive outer iteration does ([`super::adhesive`]); the u it starts from is bit for bit
-    /// the one a fresh product would give (the same product of the same p).
+    /// the one a fresh product would give (the same product of the same p), unless that solve
+    /// ended on an updated u ([`CgState::accept_updated`]).
     pub fn reuse_deflection(&mut self) {
         self.reuse = self.u_matches;
+    }
+
+    /// Lets every later displacement solve end on its incrementally updated u (u ← u - τ K t,
+    /// fewer than [`REFRESH`] updates since the last product) instead of checking the converged
+    /// iterate on a fresh product u = K p: u then equals K p only to the round-off of those
+    /// updates (about 1e-16 relative each), and the solve saves one FFT product. For callers
+    /// whose tolerance is far above that round-off and that solve many times from a close
+    /// start, as the inner solves of the adhesive outer iteration ([`super::adhesive`]).
+    pub fn accept_updated(&mut self, on: bool) {
+        self.accept_updated = on;
     }
     /// Bytes held by a state of n cells (with its preconditioner).
     pub fn bytes(n: usize) -> u64 {
@@ -212,6 +226,28 @@ pub(super) fn reduce<const K: usize>(n: usize, f: impl Fn(usize) -> [f64; K] + S
         for k in 0..K {
             total[k] += p[k];
         }
+    }
+    total
+}
+
+/// The dot products aᵀb of all `pairs` (slices of one length) in one pass over the cells, each
+/// summed as [`reduce`] sums it (bit for bit one `reduce` per pair): a chunk of every pair is
+/// read while it is in cache.
+pub(super) fn dots(pairs: &[(&[f64], &[f64])]) -> Vec<f64> {
+    let n = pairs.first().map_or(0, |(a, _)| a.len());
+    let parts: Vec<Vec<f64>> = (0..n.div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            let cells = c * CHUNK..((c + 1) * CHUNK).min(n);
+            pairs
+                .iter()
+                .map(|(a, b)| a[cells.clone()].iter().zip(&b[cells.clone()]).fold(0.0, |s, (x, y)| s + x * y))
+                .collect()
+        })
+        .collect();
+    let mut total = vec![0.0; pairs.len()];
+    for part in parts {
+        total.iter_mut().zip(part).for_each(|(t, v)| *t += v);
     }
     total
 }
@@ -386,10 +422,10 @@ fn solve_approach(
         }
         halvings = 0;
         if residual <= set.tolerance {
-            if since == 0 {
+            if since == 0 || state.accept_updated {
                 return Ok((iterations, residual));
             }
-            // Accept only on a fresh product.
+            // Accept only on a fresh product (unless told otherwise).
             fresh = true;
             continue;
         }
