@@ -8,7 +8,8 @@
 //! λ_r = L/4, λ_s = L/8, Rq = 0.01, seed 5) on 512² periodic cells (quick: 128²), w = 2e-5,
 //! ρ = 2e-3 (cohesive length ℓ = E* ρ²/w = 0.2 L), δ_max = 0.01 in 20 steps up and down again
 //! (with the out-of-reach start of the sweep: the rows count the states), CG and outer
-//! tolerance 1e-10. Rows:
+//! tolerance 1e-10. Our two rows time the median of [`REPS`] runs after a warm-up (spread: max -
+//! min). Rows:
 //! - `bem-adhesive`: the whole sweep (approach and retract); `error` the loop mismatch
 //!   |P_retract - P_approach| at the lowest δ over max |P|; `evaluations` the CG iterations.
 //! - `bem-non-adhesive`: the plain CG on the same δ list (approach then retract order; a δ
@@ -26,7 +27,7 @@
 //!   not and how much of its time they took. Missing when Tamaas is not installed, and in the
 //!   quick bench; killed at 30 min.
 
-use super::{BenchRow, SWEEP_PREFIX};
+use super::{time_it, BenchRow, SWEEP_PREFIX};
 use crate::bem::adhesive::AdhesiveSettings;
 use crate::bem::adhesive_sweep::sweep;
 use crate::bem::{AdhesionLaw, Boundary, CgSettings, Control, Problem};
@@ -34,13 +35,15 @@ use crate::error::Result;
 use crate::external::tamaas_adhesion::{adhesive_sweep, TamaasAdhesiveSettings};
 use crate::external::Tamaas;
 use crate::surface::{HeightMap, SpectralAmplitude, SpectralParams, SurfaceKind};
-use std::time::Instant;
 
 const WORK: f64 = 2e-5;
 const RANGE: f64 = 2e-3;
 const DELTA_MAX: f64 = 0.01;
 const STEPS: usize = 20;
 const TOLERANCE: f64 = 1e-10;
+/// Timed repetitions of each of our sweeps after one warm-up (the median is the row's time:
+/// single runs on this 2-core machine scattered the time ratio between 2.2 and 3.0).
+const REPS: usize = 3;
 
 /// How long Tamaas's adhesive sweep may take in the full bench.
 const TAMAAS_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(1800);
@@ -80,9 +83,8 @@ fn adhesive_row(n: usize) -> Result<(BenchRow, crate::bem::adhesive_sweep::Adhes
     let law = AdhesionLaw::Exponential { work: WORK, range: RANGE };
     law.validate_on(1.0, h)?;
     let mut problem = Problem::new(&z, cells, cells, (h, h), Boundary::Periodic, 1.0, 1.0)?;
-    let start = Instant::now();
-    let sw = sweep(&mut problem, &law, DELTA_MAX, STEPS, true, &settings())?;
-    let t_adh = start.elapsed().as_secs_f64();
+    let (t_adh, spread, sw) = time_it(REPS, || sweep(&mut problem, &law, DELTA_MAX, STEPS, true, &settings()));
+    let sw = sw?;
     let scale = sw.steps.iter().map(|s| s.report.force.abs()).fold(0.0, f64::max);
     let iterations: usize = sw.steps.iter().map(|s| s.report.iterations).sum();
     let outer: usize = sw.steps.iter().map(|s| s.report.outer).sum();
@@ -97,7 +99,7 @@ fn adhesive_row(n: usize) -> Result<(BenchRow, crate::bem::adhesive_sweep::Adhes
         parameter: format!("{SWEEP_PREFIX}grid={cells}"),
         error: sw.loop_mismatch.unwrap_or(f64::NAN) / scale,
         seconds: t_adh,
-        seconds_spread: 0.0,
+        seconds_spread: spread,
         evaluations: Some(iterations as u64),
         peak_memory_bytes: None,
     };
@@ -118,9 +120,8 @@ pub fn run(quick: bool) -> Result<Vec<BenchRow>> {
     let h = 1.0 / cells as f64;
     let mut plain = Problem::new(&z, cells, cells, (h, h), Boundary::Periodic, 1.0, 1.0)?;
     let controls: Vec<Control> = deltas.iter().map(|&d| Control::Approach(d.max(0.0))).collect();
-    let start = Instant::now();
-    let (steps, _) = plain.run(&controls, &settings().cg)?;
-    let t_plain = start.elapsed().as_secs_f64();
+    let (t_plain, spread, out) = time_it(REPS, || plain.run(&controls, &settings().cg));
+    let (steps, _) = out?;
     let plain_iterations: usize = steps.iter().map(|s| s.iterations).sum();
     adhesive.case.push_str(&format!("; {:.2}x the non-adhesive time", adhesive.seconds / t_plain));
     let mut rows = vec![
@@ -134,7 +135,7 @@ pub fn run(quick: bool) -> Result<Vec<BenchRow>> {
             parameter: format!("{SWEEP_PREFIX}grid={cells}"),
             error: 0.0,
             seconds: t_plain,
-            seconds_spread: 0.0,
+            seconds_spread: spread,
             evaluations: Some(plain_iterations as u64),
             peak_memory_bytes: None,
         },
