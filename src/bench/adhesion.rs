@@ -9,7 +9,9 @@
 //! ρ = 2e-3 (cohesive length ℓ = E* ρ²/w = 0.2 L), δ_max = 0.01 in 20 steps up and down again
 //! (with the out-of-reach start of the sweep: the rows count the states), CG and outer
 //! tolerance 1e-10. Our two rows time the median of [`REPS`] runs after a warm-up (spread: max -
-//! min). Rows:
+//! min), and the time ratio is also given as the median over [`REPS`] interleaved pairs (one
+//! adhesive sweep, then one plain), which cancels the machine's drift between the two medians.
+//! Rows:
 //! - `bem-adhesive`: the whole sweep (approach and retract); `error` the loop mismatch
 //!   |P_retract - P_approach| at the lowest δ over max |P|; `evaluations` the CG iterations.
 //! - `bem-non-adhesive`: the plain CG on the same δ list (approach then retract order; a δ
@@ -35,6 +37,7 @@ use crate::error::Result;
 use crate::external::tamaas_adhesion::{adhesive_sweep, TamaasAdhesiveSettings};
 use crate::external::Tamaas;
 use crate::surface::{HeightMap, SpectralAmplitude, SpectralParams, SurfaceKind};
+use std::time::Instant;
 
 const WORK: f64 = 2e-5;
 const RANGE: f64 = 2e-3;
@@ -123,7 +126,27 @@ pub fn run(quick: bool) -> Result<Vec<BenchRow>> {
     let (t_plain, spread, out) = time_it(REPS, || plain.run(&controls, &settings().cg));
     let (steps, _) = out?;
     let plain_iterations: usize = steps.iter().map(|s| s.iterations).sum();
-    adhesive.case.push_str(&format!("; {:.2}x the non-adhesive time", adhesive.seconds / t_plain));
+    // The ratio from interleaved pairs (one adhesive sweep, then one plain): this machine's
+    // speed drifts by tens of percent over a minute, which the separate medians do not cancel.
+    let law = AdhesionLaw::Exponential { work: WORK, range: RANGE };
+    let mut sticky = Problem::new(&z, cells, cells, (h, h), Boundary::Periodic, 1.0, 1.0)?;
+    let mut ratios = Vec::with_capacity(REPS);
+    for _ in 0..REPS {
+        let start = Instant::now();
+        sweep(&mut sticky, &law, DELTA_MAX, STEPS, true, &settings())?;
+        let t_a = start.elapsed().as_secs_f64();
+        let start = Instant::now();
+        plain.run(&controls, &settings().cg)?;
+        ratios.push(t_a / start.elapsed().as_secs_f64());
+    }
+    ratios.sort_by(f64::total_cmp);
+    adhesive.case.push_str(&format!(
+        "; {:.2}x the non-adhesive time (ratio of the medians), {:.2}x (median of {REPS} interleaved pairs, {:.2}-{:.2})",
+        adhesive.seconds / t_plain,
+        ratios[REPS / 2],
+        ratios[0],
+        ratios[REPS - 1]
+    ));
     let mut rows = vec![
         adhesive,
         BenchRow {
