@@ -19,7 +19,7 @@
 //! outer iteration of [`super::adhesive`] checks its residual and falls back to the plain step).
 //!
 //! Cost per step: 2m + 1 dot products (the Gram matrix gains one row a step), taken in one pass
-//! over the cells ([`super::cg::dots`]), and two vector passes (the differences, the update);
+//! over the cells (`cg::dots`), and two vector passes (the differences, the update);
 //! memory 2 (m + 1) fields of n cells. Every sum is over fixed chunks in a fixed order, so the
 //! result does not depend on the number of threads.
 

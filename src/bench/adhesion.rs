@@ -46,7 +46,7 @@ const STEPS: usize = 20;
 const TOLERANCE: f64 = 1e-10;
 /// Timed repetitions of each of our sweeps after one warm-up (the median is the row's time:
 /// single runs on this 2-core machine scattered the time ratio between 2.2 and 3.0).
-const REPS: usize = 3;
+pub const REPS: usize = 3;
 
 /// How long Tamaas's adhesive sweep may take in the full bench.
 const TAMAAS_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(1800);
