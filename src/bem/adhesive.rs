@@ -226,8 +226,7 @@ pub fn solve_adhesive(
     let mut factor = INNER_FACTOR;
     let (mut iterations, mut outer) = (0usize, 0usize);
     loop {
-        let attracts = state.sigma.iter().any(|&v| v != 0.0);
-        if attracts {
+        if state.sigma.iter().any(|&v| v != 0.0) {
             op.conv.apply(&state.sigma, &mut state.ksigma)?;
             state.shifted.par_iter_mut().zip(s).zip(&state.ksigma).for_each(|((d, s), k)| *d = s - k);
         } else {
