@@ -52,6 +52,7 @@ fn step(n: usize, k: usize) -> roughcontact::error::Result<()> {
     eprintln!("step {n}²: surface and problem {:.1} s", start.elapsed().as_secs_f64());
     let set = CgSettings { tolerance: 1e-10, max_iterations: 10_000, hardness: f64::INFINITY };
     let mut state = CgState::new(problem.cells());
+    state.follow_branch();
     for j in 1..=k {
         let d = 1.5 * rq * j as f64 / k as f64;
         let t = Instant::now();

@@ -177,14 +177,14 @@ pub fn contact(dim: f64, n: f64, refine: f64, layers: f64, order: f64, steps: f6
 /// M points); M is the grid itself (`padded` false: periodic) or the zero-padded 2ⁿ⁻¹-times
 /// larger grid of the DC-FFT linear convolution (`padded` true: isolated patch, whose
 /// preconditioner lives on the padded grid too).
-/// Memory as `bem::drivers::estimate_bytes`: seven CG fields and the separation per point (64
-/// bytes), the convolver's and the preconditioner's real and complex buffers and multipliers on
+/// Memory as `bem::drivers::estimate_bytes`: seven CG fields, the branch predictor's previous
+/// pressures and the separation per point (72 bytes), the convolver's and the preconditioner's real and complex buffers and multipliers on
 /// M points (28 bytes each; and the padded kernel array, 8 bytes), rounded up.
 pub fn half_space(dim: f64, n: f64, steps: f64, padded: bool) -> Estimate {
     let points = n.max(1.0).powf(dim - 1.0);
     let fft = if padded { points * 2f64.powf(dim - 1.0) } else { points };
     let flops_fft = |m: f64| 5.0 * m * m.max(2.0).log2();
-    let bytes = points * 68.0 + fft * 68.0 + steps * 200.0;
+    let bytes = points * 76.0 + fft * 68.0 + steps * 200.0;
     Estimate::new(bytes, steps * BEM_ITERATIONS * (4.0 * flops_fft(fft) + 40.0 * points))
 }
 

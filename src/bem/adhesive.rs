@@ -59,7 +59,7 @@
 //! extrapolated: a secant predictor of σ too picked other minima near instabilities, so the
 //! approach-retract loop of the rough test case no longer closed to 2e-4 and a hysteresis came
 //! out negative), and q from the secant predictor along the branch, q + θ (q - q_prev) clamped
-//! at 0, θ = (δ - δ_k)/(δ_k - δ_{k-1}) in (0, [`PREDICTOR_MAX_RATIO`]] (a same-direction
+//! at 0, θ = (δ - δ_k)/(δ_k - δ_{k-1}) in (0, [`super::secant::MAX_RATIO`]] (a same-direction
 //! step; a reversal or the first state keeps q). q is only the inner CG's starting point: the
 //! subproblem is convex, so its solution, and the state reached, do not depend on it.
 //!
@@ -87,6 +87,7 @@
 use super::adhesion::AdhesionLaw;
 use super::anderson::Anderson;
 use super::cg::{reduce, solve, CgReport, CgSettings, CgState, Control};
+use super::secant::Secant;
 use super::subcell::{dugdale_tension, CellGrid};
 use super::Influence;
 use crate::error::{Error, Result};
@@ -116,7 +117,7 @@ pub struct AdhesiveState {
     ksigma: Vec<f64>,
     next: Vec<f64>,
     /// The state before the last one (its δ and q), for the secant predictor of q.
-    before: Option<(f64, Vec<f64>)>,
+    before: Secant,
 }
 
 impl AdhesiveState {
@@ -128,7 +129,7 @@ impl AdhesiveState {
             shifted: vec![0.0; n],
             ksigma: vec![0.0; n],
             next: vec![0.0; n],
-            before: None,
+            before: Secant::new(),
         }
     }
 
@@ -140,28 +141,13 @@ impl AdhesiveState {
     /// Bytes held by a state of n cells (with the outer iteration's Anderson history and the
     /// predictor's previous state).
     pub fn bytes(n: usize) -> u64 {
-        CgState::bytes(n) + 5 * 8 * n as u64 + Anderson::bytes(ANDERSON_DEPTH, n)
+        CgState::bytes(n) + 4 * 8 * n as u64 + Secant::bytes(n) + Anderson::bytes(ANDERSON_DEPTH, n)
     }
 
     /// The secant predictor of the warm start q at `delta` (module doc), in place; whether it
     /// applied. Either way the current state becomes the one before.
     fn predict(&mut self, delta: f64) -> bool {
-        let (now, n) = (self.cg.approach, self.cg.p.len());
-        let theta = match &self.before {
-            Some((then, _)) => (delta - now) / (now - then),
-            None => f64::NAN,
-        };
-        let applies = theta > 0.0 && theta <= PREDICTOR_MAX_RATIO;
-        let (then, q_then) = self.before.get_or_insert_with(|| (now, vec![0.0; n]));
-        *then = now;
-        for (q, old) in self.cg.p.iter_mut().zip(q_then.iter_mut()) {
-            let current = *q;
-            if applies {
-                *q = (current + theta * (current - *old)).max(0.0);
-            }
-            *old = current;
-        }
-        applies
+        self.before.predict(self.cg.approach, delta, &mut self.cg.p)
     }
 }
 
@@ -216,6 +202,10 @@ pub fn solve_adhesive(
     // iteration reaches); the first q: the secant predictor along the branch.
     tensions(law, grid, &state.cg.g, None, &mut state.sigma);
     let predicted = state.solved && !law.is_inert() && state.predict(delta);
+    // At w = 0 a state is one solve: that of the non-adhesive drivers, with their predictor.
+    if law.is_inert() {
+        state.cg.follow_branch();
+    }
     // The inner solves end on their updated u (one FFT product fewer each), not at w = 0.
     state.cg.accept_updated(!law.is_inert());
     // Anderson mixing of σ for the smooth (exponential) law, dropped for the rest of the state
@@ -295,8 +285,6 @@ pub fn solve_adhesive(
 /// depths 3, 5 and 8 took 386, 392 and 393 outer iterations (1062, 1061, 1060 CG ones); the
 /// shallowest history costs the fewest vector passes.
 pub const ANDERSON_DEPTH: usize = 3;
-/// The largest ratio of the new δ step to the last one that the secant predictor extrapolates.
-pub const PREDICTOR_MAX_RATIO: f64 = 2.0;
 /// The tension of every cell from the gaps `g` into `out`, the cells with q > 0 (when `q` is
 /// given) at gap 0: σ(g_i) at the cell centre for the exponential law, the cell integral of
 /// [`super::subcell`] for the Maugis-Dugdale law; 0 everywhere when w = 0.

@@ -70,6 +70,7 @@
 //! the number of threads.
 
 use super::precondition::{preconditioner_bytes, Preconditioner};
+use super::secant::Secant;
 use super::{polonsky_keer, Influence};
 use crate::error::{Error, Result};
 use rayon::prelude::*;
@@ -119,6 +120,8 @@ pub struct CgState {
     reuse: bool,
     /// Whether a displacement solve may end on its updated `u` ([`CgState::accept_updated`]).
     accept_updated: bool,
+    /// The secant predictor of the next displacement solve's start ([`CgState::follow_branch`]).
+    branch: Option<Secant>,
 }
 
 /// A [`Preconditioner`] kept with the state; a clone starts without one (it is rebuilt).
@@ -155,6 +158,7 @@ impl CgState {
             u_matches: false,
             reuse: false,
             accept_updated: false,
+            branch: None,
         }
     }
 
@@ -179,7 +183,17 @@ impl CgState {
     pub fn accept_updated(&mut self, on: bool) {
         self.accept_updated = on;
     }
-    /// Bytes held by a state of n cells (with its preconditioner).
+    /// Lets every later displacement solve of the Bugnicourt CG start from the secant
+    /// prediction along the branch of the last two solved states ([`super::secant`]) instead of
+    /// the last state's pressures: for a sweep whose caller does not change `p` between solves
+    /// (the drivers' [`super::Problem::run_each`]). Only the start moves; the problem is convex,
+    /// so the answer is the same to the stopping tolerance.
+    pub fn follow_branch(&mut self) {
+        self.branch.get_or_insert_with(Secant::new);
+    }
+
+    /// Bytes held by a state of n cells (with its preconditioner; without the branch
+    /// predictor's previous state, [`Secant::bytes`], held once [`CgState::follow_branch`] is on).
     pub fn bytes(n: usize) -> u64 {
         7 * 8 * n as u64 + preconditioner_bytes(n)
     }
@@ -323,7 +337,10 @@ pub fn solve_with(
     state.u_matches = false;
     match control {
         Control::Approach(d) => {
-            state.reuse = reuse;
+            // The predicted start: its u is not the stored one.
+            let predicted = method == Method::Bugnicourt
+                && state.branch.as_mut().is_some_and(|b| b.predict(state.approach, d, &mut state.p));
+            state.reuse = reuse && !predicted;
             let solved = approach(op, s, d, set, set.max_iterations, state);
             state.reuse = false;
             let (iterations, residual) = solved?;

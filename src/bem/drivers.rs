@@ -3,7 +3,9 @@
 //! A [`Problem`] holds the compliance of the grid and the separation at first touch
 //! s_i = z_max - z_i. Displacement control steps the approach δ of the rigid flat from first
 //! touch (the thesis protocol); load control steps the total force W and finds δ. Each step
-//! starts from the previous step's pressures (plans, buffers and the warm start are reused).
+//! reuses the plans and buffers and starts from the previous step's pressures, in
+//! displacement control extrapolated along the branch from the two steps before
+//! ([`super::secant`]).
 //! On a periodic surface the mean deflection is the rigid approach, so δ can reach at most the
 //! mean separation z_max - z_mean (full contact, where the load becomes indeterminate); a δ at
 //! or beyond it is refused.
@@ -13,6 +15,7 @@ use super::fft::convolver_bytes;
 use super::influence::{free, padded};
 use super::kernel::periodic;
 use super::precondition::preconditioner_bytes;
+use super::secant::Secant;
 use super::{Boundary, Influence, MEMORY_LIMIT};
 use crate::error::{require, Error, Result};
 
@@ -56,7 +59,8 @@ pub fn estimate_bytes(rows: usize, cols: usize, boundary: Boundary) -> u64 {
                 - preconditioner_bytes(rows * cols)
         }
     };
-    fft + CgState::bytes(rows * cols) + 8 * n
+    // The state, its branch predictor and the separation.
+    fft + CgState::bytes(rows * cols) + Secant::bytes(rows * cols) + 8 * n
 }
 
 impl Problem {
@@ -160,6 +164,7 @@ impl Problem {
         on_step: &mut dyn FnMut(&BemStep, &CgState) -> Result<()>,
     ) -> Result<(Vec<BemStep>, CgState)> {
         let mut state = CgState::new(self.cells());
+        state.follow_branch();
         let mut steps = Vec::with_capacity(controls.len());
         for &c in controls {
             let step = self.step_with(method, c, set, &mut state)?;

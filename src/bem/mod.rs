@@ -24,6 +24,7 @@ pub mod kernel;
 pub mod polonsky_keer;
 pub mod precondition;
 pub mod profile;
+pub mod secant;
 pub mod solver;
 pub mod stickiness;
 pub mod subcell;

@@ -142,7 +142,9 @@ fn sweep(problem: &mut Problem, label: &str, old_budget: f64) -> Result<(Vec<Ben
     let deltas = schedule(&problem.separation, problem.boundary);
     let mut runs = Vec::new();
     for (method, _) in METHODS {
+        // The drivers' warm start: the secant prediction along the branch (this CG only).
         let mut state = CgState::new(problem.cells());
+        state.follow_branch();
         let mut steps = Vec::new();
         let mut spent = 0.0;
         for &d in &deltas {
