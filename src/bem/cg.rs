@@ -58,13 +58,18 @@
 //! p = H)‖₂ / (‖u‖₂ + ‖s‖₂) ≤ tolerance, checked on a freshly computed u; in capped load
 //! control also |F - W| ≤ tolerance · W.
 //!
+//! Warm start. A solve starts from `state.p` (clamped into the box); the drivers' sweeps put
+//! there the secant prediction along the branch of the two steps before
+//! ([`CgState::follow_branch`], [`super::secant`]), else it is the last solution.
+//!
 //! Measured (`roughcontact bench --section bem`, docs/solvers.md): 8-62 iterations per step
 //! from 0.1 % to 98 % contact on 128² (spectral and W-M, periodic and free), against 15-382
-//! for the restarted CG; on 512² 14-54 periodic (spectral and W-M, 0.08 % to 99 %) against
-//! 27-1273, and free (with the padded preconditioner of [`super::precondition`]) 16-56
-//! spectral (to 70 %) and 16-36 W-M (to 97.5 %); on 1024² 17-48 periodic but one step of 105
-//! (W-M at 44.6 % contact) against 35-1593, 17-71 free; 21-24 per step on 4096² (12-16 s a
-//! step on the idle 2-core machine), 46 on a cold 8192² step (8.06 GB peak, as estimated).
+//! for the restarted CG; with the branch predictor, on 512² 14-52 periodic (spectral and W-M,
+//! 0.08 % to 99 %) against 27-1273 and 16-56 free (with the padded preconditioner of
+//! [`super::precondition`]; spectral to 70 %, W-M to 97.5 %), on 1024² 17-58 periodic against
+//! 35-1593 and 17-75 free (without the predictor one W-M periodic step at 44.6 % contact took
+//! 105); 21-24 per step on 4096² (12-16 s a step on the idle 2-core machine), 46 on a cold
+//! 8192² step (8.06 GB peak, as estimated).
 //!
 //! Every reduction is a sum of fixed chunks in a fixed order, so the result does not depend on
 //! the number of threads.

@@ -100,7 +100,8 @@ pub fn sweep_case(
     Ok(rows)
 }
 
-fn surfaces(g: usize) -> Vec<(&'static str, SurfaceKind)> {
+/// The two surfaces of the sweeps for a g × g grid: (label, kind), spectral then W-M.
+pub fn surfaces(g: usize) -> Vec<(&'static str, SurfaceKind)> {
     let length = 1e-4;
     let spectral = SpectralParams {
         hurst: 0.8,
@@ -115,7 +116,7 @@ fn surfaces(g: usize) -> Vec<(&'static str, SurfaceKind)> {
 }
 
 /// The δ schedule of the module doc for separations `s`.
-fn schedule(s: &[f64], boundary: Boundary) -> Vec<f64> {
+pub fn schedule(s: &[f64], boundary: Boundary) -> Vec<f64> {
     let mut sorted = s.to_vec();
     sorted.sort_by(f64::total_cmp);
     let q = |b: f64| sorted[((b * sorted.len() as f64) as usize).min(sorted.len() - 1)];
