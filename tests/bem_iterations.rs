@@ -4,7 +4,7 @@
 //! from sparse to nearly full contact on a small grid (not a timing: a count of FFT products).
 
 use roughcontact::bem::solver::surface_problem;
-use roughcontact::bem::{Boundary, CgSettings, Control, Method};
+use roughcontact::bem::{Boundary, CgSettings, CgState, Control, Method};
 use roughcontact::surface::{HeightMap, SpectralAmplitude, SpectralParams, SurfaceKind, WmParams};
 
 const E_STAR: f64 = 2.2e11;
@@ -118,6 +118,45 @@ fn capped_and_load_controlled_solves_agree_between_methods() {
                 );
                 assert_eq!(a[0].plastic_points > 0, b[0].plastic_points > 0, "{label}");
             }
+        }
+    }
+}
+
+/// The drivers' warm start, the secant prediction along the branch (`CgState::follow_branch`),
+/// against the last step's pressures on the bench's W-M D = 2.6 free 128² sweep (measured 202
+/// against 222 iterations, docs/solvers.md): fewer iterations in all, the same answers to the
+/// stopping tolerance, and a capped sweep that stays inside the box.
+#[test]
+fn the_branch_predictor_saves_iterations_without_moving_the_answers() {
+    use roughcontact::bench::bem_sweep::{schedule, surfaces};
+    let (_, kind) = surfaces(128).swap_remove(1);
+    let map = HeightMap::generate(&kind, 128).unwrap();
+    let mut pr = surface_problem(&map, Boundary::Free, E_STAR).unwrap();
+    let deltas = schedule(&pr.separation, Boundary::Free);
+    for hardness in [f64::INFINITY, 5e9] {
+        let mut runs = Vec::new();
+        for follow in [false, true] {
+            let mut state = CgState::new(pr.cells());
+            if follow {
+                state.follow_branch();
+            }
+            let steps: Vec<_> = deltas
+                .iter()
+                .map(|&d| pr.step(Control::Approach(d), &settings(hardness), &mut state).unwrap())
+                .collect();
+            assert!(state.p.iter().all(|&p| (0.0..=hardness).contains(&p)), "H = {hardness:e}");
+            runs.push(steps);
+        }
+        let total = |v: &[roughcontact::bem::BemStep]| v.iter().map(|s| s.iterations).sum::<usize>();
+        let (plain, predicted) = (&runs[0], &runs[1]);
+        for (a, b) in plain.iter().zip(predicted) {
+            assert!((b.force / a.force - 1.0).abs() < 1e-7, "H = {hardness:e}: {:e} vs {:e}", b.force, a.force);
+            assert_eq!(a.plastic_points > 0, b.plastic_points > 0);
+        }
+        if hardness.is_infinite() {
+            assert!(total(predicted) < total(plain), "{} vs {}", total(predicted), total(plain));
+        } else {
+            assert!(predicted.iter().any(|s| s.plastic_points > 0), "the cap H = {hardness:e} is never reached");
         }
     }
 }
