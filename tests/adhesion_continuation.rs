@@ -238,3 +238,40 @@ fn vanishing_adhesion_reproduces_the_non_adhesive_folds() {
     }
     let _ = PieceEnd::Bound;
 }
+
+/// A switch crossing the section τ = 0 (docs/theory.md §3.1.1): at γ = 0.419, η = 0.095 (w =
+/// 0.1 J/m² of the map series), F̂ = 1, the one-pull-off piece detached at τ = 0 stops near
+/// Ω = 1.1728 where its jump-in reaches τ = 0. The curve goes on attached at τ = 0 with the
+/// switches in the other order: every stopped end is met, within 1e-5 in Ω, by an end of a
+/// piece on the other branch at τ = 0, and that piece's orbits are periodic orbits of the
+/// brute-force RK4 integration of the two-branch law.
+#[test]
+fn a_switch_crossing_the_section_is_continued_on_the_other_branch() {
+    let (gamma, eta) = (0.419, 0.095);
+    let c = curve(&adhesive(gamma, eta), 1.1, 1.25);
+    let ends = |p: &roughcontact::dynamics::adhesion::continuation::Piece| {
+        [p.points[0].orbit.omega, p.points[p.points.len() - 1].orbit.omega]
+    };
+    let mut crossings = 0;
+    for (i, p) in c.pieces.iter().enumerate() {
+        for (k, end) in p.ends.iter().enumerate() {
+            let PieceEnd::Stopped { omega, .. } = end else { continue };
+            let partner = c.pieces.iter().enumerate().find(|(j, q)| {
+                *j != i && q.contact != p.contact && ends(q).iter().any(|w| (w - omega).abs() < 1e-5)
+            });
+            let (j, q) = partner.unwrap_or_else(|| panic!("piece {i} stops at Ω = {omega} ({k}): no piece goes on there"));
+            assert_ne!(q.signature, p.signature, "pieces {i} and {j}");
+            crossings += 1;
+            let o = &q.points[q.points.len() / 2].orbit;
+            let (y, attached) = BruteForce { n: N, gamma, eta, zeta: ZETA, force: FORCE, omega: o.omega }.period(
+                o.state,
+                o.contact == Contact::Attached,
+                20000,
+            );
+            let d = (y[0] - o.state[0]).hypot(y[1] - o.state[1]);
+            assert_eq!(attached, o.contact == Contact::Attached);
+            assert!(d < 1e-6, "RK4 φ_T(x) − x = {d:e} at Ω = {}", o.omega);
+        }
+    }
+    assert!(crossings >= 1, "no section crossing in [1.1, 1.25]: {:?}", c.notes);
+}

@@ -20,7 +20,8 @@
 //! signature is a new piece), and failing that from the steady state that the hybrid Poincaré
 //! map reaches there (the orbit a slow sweep jumps to). A piece that stops for another reason
 //! (typically a switch crossing the section τ = 0, where the branch at τ = 0 changes) is
-//! restarted from its last state on the other branch. Seeds: the steady states reached
+//! restarted from its last state on the other branch, at its Ω and at Ω(1 ± 10⁻³) (at the
+//! crossing itself the switch sits on the section, where neither branch may close the orbit). Seeds: the steady states reached
 //! from rest at Ω_min and Ω_max; each seed is traced in both directions; a seed that lies on a
 //! traced piece is dropped. At most [`MAX_PIECES`] pieces; isolas not reached this way are not
 //! found.
@@ -89,6 +90,7 @@ impl AdhesiveShooting<'_> {
 
     fn map(&self, x: [f64; 2], omega: f64) -> Result<[f64; 2]> {
         let run = self.oscillator.at(omega).period_map(x, self.contact, self.options)?;
+
         self.check(run.end.contact, &run.switches, omega)?;
         Ok([run.end.y[0], run.end.y[1]])
     }
@@ -487,7 +489,14 @@ pub fn adhesive_continuation(
                         Contact::Attached => Contact::Detached,
                         Contact::Detached => Contact::Attached,
                     };
-                    queue.push((Seed { omega: *omega, state: p.orbit.state, contact: other }, None));
+                    // At the crossing the switch sits on the section itself (τ ≈ 0), where
+                    // neither branch closes the orbit: try 10⁻³ to either side as well, where
+                    // the switch is clear of the section.
+                    for w in [*omega, omega * (1.0 + 1e-3), omega * (1.0 - 1e-3)] {
+                        if w > st.omega_min && w < st.omega_max {
+                            queue.push((Seed { omega: w, state: p.orbit.state, contact: other }, None));
+                        }
+                    }
                 }
                 PieceEnd::Bound => {}
             }
