@@ -256,10 +256,12 @@ fn a_switch_crossing_the_section_is_continued_on_the_other_branch() {
     for (i, p) in c.pieces.iter().enumerate() {
         for (k, end) in p.ends.iter().enumerate() {
             let PieceEnd::Stopped { omega, .. } = end else { continue };
-            let partner = c.pieces.iter().enumerate().find(|(j, q)| {
-                *j != i && q.contact != p.contact && ends(q).iter().any(|w| (w - omega).abs() < 1e-5)
-            });
-            let (j, q) = partner.unwrap_or_else(|| panic!("piece {i} stops at Ω = {omega} ({k}): no piece goes on there"));
+            let partner =
+                c.pieces.iter().enumerate().find(|(j, q)| {
+                    *j != i && q.contact != p.contact && ends(q).iter().any(|w| (w - omega).abs() < 1e-5)
+                });
+            let (j, q) =
+                partner.unwrap_or_else(|| panic!("piece {i} stops at Ω = {omega} ({k}): no piece goes on there"));
             assert_ne!(q.signature, p.signature, "pieces {i} and {j}");
             crossings += 1;
             let o = &q.points[q.points.len() / 2].orbit;
